@@ -1,0 +1,1 @@
+//! The `felis` command line: one module per subcommand; `main.rs` only parses and dispatches.

@@ -1,0 +1,15 @@
+//! Felis server: the paper's pipeline (Girgin et al., "Affordance-Based Hierarchical Reinforcement
+//! Learning for Quadruped Pedipulation") for a Unitree Go2, against an embedded MuJoCo world or the
+//! real robot.
+//!
+//! Layers, bottom up: `go2` (names and constants) → `robot` (the `Robot` trait) → `sim` (MuJoCo world,
+//! sensors, vectorised envs) → `perception` and `affordance` (paper III-C, V) → `control` (FSM,
+//! posture monitor, safe modes; paper V) → `policy` (ONNX actors, observations) → `train` (PPO) → `cli`.
+
+pub mod affordance;
+pub mod cli;
+pub mod control;
+pub mod go2;
+pub mod perception;
+pub mod robot;
+pub mod sim;

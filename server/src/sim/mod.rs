@@ -1,0 +1,1 @@
+//! Simulated Go2 world (MuJoCo 3.17). Work in progress.

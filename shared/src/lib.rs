@@ -1,0 +1,1 @@
+//! Felis shared types.

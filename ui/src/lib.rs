@@ -1,0 +1,1 @@
+//! Felis operator console (work in progress: see issue "Console").
