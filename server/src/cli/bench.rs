@@ -1,0 +1,18 @@
+//! `felis bench ...`: speed and memory figures, each printed beside a baseline measured in the same run.
+
+use anyhow::Result;
+use clap::Subcommand;
+
+/// What to benchmark.
+#[derive(Subcommand)]
+pub enum BenchTarget {
+    /// Physics steps/s of the env (1 world, N worlds) beside bare `mj_step`, and the LiDAR scan time.
+    Sim(super::bench_sim::Args),
+}
+
+/// Runs one benchmark.
+pub fn run(target: BenchTarget) -> Result<()> {
+    match target {
+        BenchTarget::Sim(args) => super::bench_sim::run(args),
+    }
+}
