@@ -1,1 +1,2 @@
 //! Felis shared types.
+pub mod modes;
