@@ -17,7 +17,6 @@
 <mujoco model="felis_go2">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.005" integrator="implicitfast" cone="elliptic" impratio="10"/>
-  <size memory="8M"/>
 
   <default>
     <default class="go2">

@@ -11,5 +11,7 @@ pub mod cli;
 pub mod control;
 pub mod go2;
 pub mod perception;
+pub mod policy;
 pub mod robot;
 pub mod sim;
+pub mod train;

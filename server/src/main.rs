@@ -14,6 +14,13 @@ struct Cli {
 enum Command {
     /// Stand the simulated robot in a scenario's world and report what its sensors saw.
     Sim(cli::sim::Args),
+    /// Train a policy with PPO on the simulator.
+    Train {
+        #[command(subcommand)]
+        target: cli::train::TrainTarget,
+    },
+    /// Inject each controller fault into a run and check it ends in its safe mode within one tick.
+    Faults(cli::faults::Args),
     /// Benchmarks, each printed beside a baseline measured in the same run.
     Bench {
         #[command(subcommand)]
@@ -30,5 +37,7 @@ fn main() -> Result<()> {
     match cli.command {
         Command::Sim(args) => cli::sim::run(args),
         Command::Bench { target } => cli::bench::run(target),
+        Command::Faults(args) => cli::faults::run(args),
+        Command::Train { target } => cli::train::run(target),
     }
 }

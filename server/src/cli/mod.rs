@@ -1,5 +1,8 @@
 //! The `felis` command line: one module per subcommand; `main.rs` only parses and dispatches.
 
 pub mod bench;
+pub mod bench_control;
 pub mod bench_sim;
+pub mod faults;
 pub mod sim;
+pub mod train;

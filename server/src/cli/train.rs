@@ -1,0 +1,102 @@
+//! `felis train locomotion`: trains the locomotion policy in the background-friendly way (CSV log,
+//! checkpoints, resume, a progress bar) and, with `--ship`, installs it as the shipped policy.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use anyhow::{bail, Context, Result};
+use rand::SeedableRng;
+
+use crate::sim::scenario::assets_dir;
+use crate::train::config::load_toml;
+use crate::train::env::VecEnv;
+use crate::train::locomotion::{LocomotionConfig, LocomotionTask};
+use crate::train::runner::{train, RunOptions};
+
+/// Which policy to train.
+#[derive(clap::Subcommand)]
+pub enum TrainTarget {
+    /// The 49-D velocity-tracking locomotion policy (paper III-A).
+    Locomotion(Args),
+}
+
+/// Options of a training run.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Training config (TOML).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Output folder for log.csv, checkpoint.json, policy.onnx.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Override `[train] iterations`.
+    #[arg(long)]
+    pub iterations: Option<usize>,
+    /// Override `[train] seed`.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Override `[env] num_envs`.
+    #[arg(long)]
+    pub num_envs: Option<usize>,
+    /// Resume from the run's checkpoint.json.
+    #[arg(long)]
+    pub resume: bool,
+    /// Copy the final policy over the shipped one in assets/policies (never done otherwise).
+    #[arg(long)]
+    pub ship: bool,
+    /// No progress bar (logs only).
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Runs `felis train ...`.
+pub fn run(target: TrainTarget) -> Result<()> {
+    match target {
+        TrainTarget::Locomotion(args) => locomotion(args),
+    }
+}
+
+fn locomotion(args: Args) -> Result<()> {
+    let config_path = args.config.clone().unwrap_or_else(|| assets_dir().join("train/locomotion.toml"));
+    let mut cfg: LocomotionConfig = load_toml(&config_path).map_err(anyhow::Error::msg)?;
+    cfg.rewards.resolve(&crate::train::locomotion::TERMS).map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
+    if let Some(n) = args.num_envs {
+        cfg.env.num_envs = n;
+    }
+    if let Some(s) = args.seed {
+        cfg.train.seed = s;
+    }
+    let iterations = args.iterations.unwrap_or(cfg.train.iterations);
+    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("runs/locomotion"));
+    let resume = out.join("checkpoint.json");
+    if args.resume && !resume.exists() {
+        bail!("--resume: {} does not exist", resume.display());
+    }
+    if !args.resume && out.join("log.csv").exists() {
+        bail!("{} already holds a run; pass --resume to continue it or --out for a new folder", out.display());
+    }
+    std::fs::create_dir_all(&out)?;
+    std::fs::copy(&config_path, out.join("config.toml")).context("copying the config into the run folder")?;
+    let cfg = Arc::new(cfg);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(cfg.train.seed);
+    let tasks = LocomotionTask::make_all(&cfg, cfg.env.num_envs, &mut rng)?;
+    let mut env = VecEnv::new(tasks, cfg.train.seed);
+    let opts = RunOptions {
+        out_dir: out.clone(),
+        iterations,
+        steps_per_env: cfg.env.steps_per_env,
+        seed: cfg.train.seed,
+        save_every: cfg.train.save_every,
+        resume: args.resume.then_some(resume),
+        progress: !args.quiet,
+        doc: format!("Felis locomotion policy: obs 49 (paper layout) -> actions 12, Isaac Lab joint order; seed {}", cfg.train.seed),
+    };
+    let (_, summary) = train(&mut env, cfg.ppo.clone(), &opts)?;
+    println!("{}", serde_json::to_string_pretty(&summary)?);
+    if args.ship {
+        let dest = assets_dir().join("policies/locomotion.onnx");
+        std::fs::copy(out.join("policy.onnx"), &dest)?;
+        println!("installed {}", dest.display());
+    }
+    Ok(())
+}

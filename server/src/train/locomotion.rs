@@ -1,0 +1,352 @@
+//! The locomotion task (paper III-A "Locomotion Policy", IV-A): track a base velocity command
+//! (v_x, v_y ∈ [−1, 1] m/s, yaw from a heading command) on flat ground and slopes up to 15°, with the
+//! 49-D observation, 12 joint-target actions at 50 Hz, reward R^l, and the paper's randomisation.
+
+use std::sync::Arc;
+
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+use serde::Deserialize;
+
+use super::config::{RewardWeights, TrainSection};
+use super::env::{StepResult, Task};
+use super::ppo::PpoConfig;
+use super::rewards;
+use crate::go2::{self, NUM_JOINTS};
+use crate::policy::action;
+use crate::policy::observation::{self, Proprio};
+use crate::robot::LowCmd;
+use crate::sim::randomization::DomainRandomization;
+use crate::sim::scenario::{wrap_angle, WorldSpec};
+use crate::sim::{SimError, World};
+
+/// The env section of the locomotion config.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LocomotionEnvConfig {
+    /// Parallel envs.
+    pub num_envs: usize,
+    /// Rollout steps per env per iteration.
+    pub steps_per_env: usize,
+    /// Episode length, s.
+    pub episode_s: f64,
+    /// Command resampling period, s.
+    pub command_resample_s: f64,
+    /// Forward velocity command range, m/s.
+    pub lin_vel_x: [f64; 2],
+    /// Lateral velocity command range, m/s.
+    pub lin_vel_y: [f64; 2],
+    /// Yaw-rate command range, rad/s.
+    pub ang_vel_z: [f64; 2],
+    /// Derive the yaw rate from a heading target.
+    pub heading_command: bool,
+    /// Fraction of zero commands.
+    pub standing_fraction: f64,
+    /// Terrain slopes, degrees; env i gets `slopes_deg[i % len]` toward a random direction.
+    pub slopes_deg: Vec<f64>,
+    /// Add Isaac Lab's uniform observation noise.
+    pub obs_noise: bool,
+}
+
+impl Default for LocomotionEnvConfig {
+    fn default() -> Self {
+        Self {
+            num_envs: 1024,
+            steps_per_env: 24,
+            episode_s: 20.0,
+            command_resample_s: 10.0,
+            lin_vel_x: [-1.0, 1.0],
+            lin_vel_y: [-1.0, 1.0],
+            ang_vel_z: [-1.0, 1.0],
+            heading_command: true,
+            standing_fraction: 0.02,
+            slopes_deg: vec![0.0, 0.0, 4.0, 8.0, 12.0, 15.0],
+            obs_noise: true,
+        }
+    }
+}
+
+/// Reward shape parameters.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LocomotionRewardParams {
+    /// σ_l of the tracking terms.
+    pub tracking_sigma: f64,
+    /// t_h of the air-time term, s.
+    pub air_time_threshold: f64,
+}
+
+impl Default for LocomotionRewardParams {
+    fn default() -> Self {
+        Self { tracking_sigma: 0.5, air_time_threshold: 0.5 }
+    }
+}
+
+/// The whole locomotion training config (`assets/train/locomotion.toml`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LocomotionConfig {
+    /// Env.
+    #[serde(default)]
+    pub env: LocomotionEnvConfig,
+    /// Reward weights by term name.
+    pub rewards: RewardWeights,
+    /// Reward parameters.
+    #[serde(default)]
+    pub reward_params: LocomotionRewardParams,
+    /// Domain randomisation.
+    #[serde(default)]
+    pub randomization: DomainRandomization,
+    /// PPO.
+    #[serde(default)]
+    pub ppo: PpoConfig,
+    /// Iterations, seed, checkpoints.
+    #[serde(default)]
+    pub train: TrainSection,
+}
+
+/// The reward terms of R^l, in log order.
+pub const TERMS: [&str; 9] = [
+    "track_lin_vel_xy_exp",
+    "track_ang_vel_z_exp",
+    "feet_air_time",
+    "lin_vel_z_l2",
+    "ang_vel_xy_l2",
+    "dof_torques_l2",
+    "dof_acc_l2",
+    "action_rate_l2",
+    "flat_orientation_l2",
+];
+
+/// Foot force above which a foot counts as in contact, N.
+pub const CONTACT_FORCE_N: f64 = 1.0;
+
+/// One locomotion env.
+pub struct LocomotionTask {
+    cfg: Arc<LocomotionConfig>,
+    weights: [f64; TERMS.len()],
+    world: World,
+    /// Velocity command (v_x, v_y, ω_z), base frame.
+    pub cmd: [f64; 3],
+    heading: Option<f64>,
+    cmd_timer: f64,
+    t: f64,
+    last_action: [f32; NUM_JOINTS],
+    dq_prev: [f64; NUM_JOINTS],
+    air_time: [f64; 4],
+    obs: Vec<f32>,
+    /// Observations are noise-free (evaluation).
+    pub noiseless: bool,
+    /// Disable randomisation (evaluation).
+    pub randomize: bool,
+}
+
+impl LocomotionTask {
+    /// An env on `slope_rad` terrain ascending toward `slope_dir_rad`.
+    pub fn new(cfg: Arc<LocomotionConfig>, slope_rad: f64, slope_dir_rad: f64) -> Result<Self, SimError> {
+        let weights = cfg.rewards.resolve(&TERMS).map_err(SimError::Model)?;
+        let mut spec = WorldSpec::flat();
+        spec.slope_rad = slope_rad;
+        spec.slope_dir_rad = slope_dir_rad;
+        let world = World::new(spec)?;
+        Ok(Self {
+            cfg,
+            weights,
+            world,
+            cmd: [0.0; 3],
+            heading: None,
+            cmd_timer: 0.0,
+            t: 0.0,
+            last_action: [0.0; NUM_JOINTS],
+            dq_prev: [0.0; NUM_JOINTS],
+            air_time: [0.0; 4],
+            obs: vec![0.0; observation::LOCOMOTION_DIM],
+            noiseless: false,
+            randomize: true,
+        })
+    }
+
+    /// The envs of a training run: terrains from `env.slopes_deg` in turn, random directions.
+    pub fn make_all(cfg: &Arc<LocomotionConfig>, n: usize, rng: &mut impl Rng) -> Result<Vec<Self>, SimError> {
+        (0..n)
+            .map(|i| {
+                let slopes = &cfg.env.slopes_deg;
+                let slope = if slopes.is_empty() { 0.0 } else { slopes[i % slopes.len()] };
+                Self::new(cfg.clone(), slope.to_radians(), rng.random_range(-std::f64::consts::PI..std::f64::consts::PI))
+            })
+            .collect()
+    }
+
+    /// The world (evaluation).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// Sets a fixed command (evaluation); `None` heading keeps ω_z as given.
+    pub fn set_command(&mut self, cmd: [f64; 3]) {
+        self.cmd = cmd;
+        self.heading = None;
+        self.cmd_timer = f64::INFINITY;
+    }
+
+    fn sample_command(&mut self, rng: &mut ChaCha8Rng) {
+        let e = &self.cfg.env;
+        let u = |rng: &mut ChaCha8Rng, r: [f64; 2]| if r[1] > r[0] { rng.random_range(r[0]..r[1]) } else { r[0] };
+        if rng.random_bool(e.standing_fraction.clamp(0.0, 1.0)) {
+            self.cmd = [0.0; 3];
+            self.heading = None;
+        } else {
+            self.cmd = [u(rng, e.lin_vel_x), u(rng, e.lin_vel_y), u(rng, e.ang_vel_z)];
+            self.heading = e.heading_command.then(|| rng.random_range(-std::f64::consts::PI..std::f64::consts::PI));
+        }
+        self.cmd_timer = e.command_resample_s;
+    }
+
+    fn yaw(&self) -> f64 {
+        self.world.base_rotation().euler_angles().2
+    }
+
+    fn proprio(&self, rng: Option<&mut ChaCha8Rng>) -> Proprio {
+        let t = self.world.truth();
+        let ground = self.world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
+        let mut p = Proprio {
+            v_base_b: t.v_base_b,
+            w_base_b: t.w_base_b,
+            base_height: t.p_base_w[2] - ground,
+            g_proj_b: t.g_proj_b,
+            q: t.q,
+            dq: t.dq,
+            last_action: self.last_action,
+        };
+        if let Some(rng) = rng {
+            // Isaac Lab's noise: lin vel ±0.1, ang vel ±0.2, gravity ±0.05, q ±0.01, dq ±1.5; height ±0.02.
+            let mut n = |b: f64| rng.random_range(-b..b);
+            p.v_base_b = p.v_base_b.map(|v| v + n(0.1));
+            p.w_base_b = p.w_base_b.map(|v| v + n(0.2));
+            p.g_proj_b = p.g_proj_b.map(|v| v + n(0.05));
+            p.base_height += n(0.02);
+            p.q = p.q.map(|v| v + n(0.01));
+            p.dq = p.dq.map(|v| v + n(1.5));
+        }
+        p
+    }
+
+    fn refresh_obs(&mut self, rng: &mut ChaCha8Rng) {
+        let noisy = self.cfg.env.obs_noise && !self.noiseless;
+        let p = self.proprio(noisy.then_some(rng));
+        self.obs = observation::locomotion(&p, &self.cmd);
+    }
+}
+
+impl Task for LocomotionTask {
+    fn obs_dim(&self) -> usize {
+        observation::LOCOMOTION_DIM
+    }
+
+    fn act_dim(&self) -> usize {
+        NUM_JOINTS
+    }
+
+    fn term_names(&self) -> Vec<&'static str> {
+        TERMS.to_vec()
+    }
+
+    fn reset(&mut self, rng: &mut ChaCha8Rng) {
+        if self.randomize {
+            let dr = self.cfg.randomization.draw_body(rng);
+            if let Err(e) = self.world.set_body_randomization(dr) {
+                tracing::warn!("randomisation skipped: {e}");
+            }
+        }
+        let yaw = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+        let (x, y) = (rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+        let z = self.world.spec.ground_height(x, y) + crate::sim::mjcf::SPAWN_HEIGHT;
+        let q: [f64; NUM_JOINTS] = std::array::from_fn(|j| go2::LOCOMOTION_DEFAULT_POS[j] + rng.random_range(-0.05..0.05));
+        self.world.reset_to(&[x, y, z], yaw, &q);
+        self.t = 0.0;
+        self.last_action = [0.0; NUM_JOINTS];
+        self.dq_prev = q.map(|_| 0.0);
+        self.air_time = [0.0; 4];
+        self.sample_command(rng);
+        self.refresh_obs(rng);
+    }
+
+    fn observe(&self, out: &mut [f32]) {
+        out.copy_from_slice(&self.obs);
+    }
+
+    fn step(&mut self, raw: &[f32], rng: &mut ChaCha8Rng, terms: &mut [f32]) -> StepResult {
+        let dt = go2::POLICY_DT;
+        let Ok(targets) = action::joint_targets(raw, &go2::LOCOMOTION_DEFAULT_POS) else {
+            return StepResult { reward: 0.0, terminated: true, timeout: false };
+        };
+        let cmd = LowCmd::pd(targets, go2::GAINS_LOCO);
+        self.world.set_command(&cmd).ok();
+        if self.randomize
+            && let Some(push) = self.cfg.randomization.maybe_push(rng, dt)
+        {
+            self.world.push(push);
+        }
+        let mut air_time = [0.0; 4];
+        let mut first_contact = [false; 4];
+        let mut tau_sq = [0.0; NUM_JOINTS];
+        for _ in 0..go2::POLICY_DECIMATION {
+            self.world.step();
+            let t = self.world.applied_torques();
+            for j in 0..NUM_JOINTS {
+                tau_sq[j] += t[j] * t[j] / go2::POLICY_DECIMATION as f64;
+            }
+        }
+        let truth = self.world.truth();
+        for leg in 0..4 {
+            let contact = truth.foot_force[leg] > CONTACT_FORCE_N;
+            if contact {
+                if self.air_time[leg] > 0.0 {
+                    first_contact[leg] = true;
+                    air_time[leg] = self.air_time[leg];
+                }
+                self.air_time[leg] = 0.0;
+            } else {
+                self.air_time[leg] += dt;
+            }
+        }
+        let a: [f32; NUM_JOINTS] = std::array::from_fn(|i| raw[i]);
+        let p = &self.cfg.reward_params;
+        let tau_rms = tau_sq.map(f64::sqrt);
+        let values = [
+            rewards::track_lin_vel_xy_exp(&truth.v_base_b, &self.cmd, p.tracking_sigma),
+            rewards::track_ang_vel_z_exp(&truth.w_base_b, &self.cmd, p.tracking_sigma),
+            rewards::feet_air_time(&air_time, &first_contact, &self.cmd, p.air_time_threshold),
+            rewards::lin_vel_z_l2(&truth.v_base_b),
+            rewards::ang_vel_xy_l2(&truth.w_base_b),
+            rewards::dof_torques_l2(&tau_rms),
+            rewards::dof_acc_l2(&truth.dq, &self.dq_prev, dt),
+            rewards::action_rate_l2(&a, &self.last_action),
+            rewards::flat_orientation_l2(&truth.g_proj_b),
+        ];
+        let mut reward = 0.0;
+        for (k, v) in values.iter().enumerate() {
+            let weighted = self.weights[k] * v * dt;
+            terms[k] = weighted as f32;
+            reward += weighted;
+        }
+        self.last_action = a;
+        self.dq_prev = truth.dq;
+        self.t += dt;
+        let ground = self.world.spec.ground_height(truth.p_base_w[0], truth.p_base_w[1]);
+        let terminated = truth.fallen_contact || !self.world.is_finite() || truth.p_base_w[2] - ground < 0.12 || truth.g_proj_b[2] > -0.3;
+        let timeout = self.t >= self.cfg.env.episode_s - 1e-9;
+        self.cmd_timer -= dt;
+        if self.cmd_timer <= 0.0 {
+            self.sample_command(rng);
+        }
+        if let Some(heading) = self.heading {
+            let r = self.cfg.env.ang_vel_z;
+            self.cmd[2] = (0.5 * wrap_angle(heading - self.yaw())).clamp(r[0], r[1]);
+        }
+        if !terminated {
+            self.refresh_obs(rng);
+        }
+        StepResult { reward: reward as f32, terminated, timeout }
+    }
+}

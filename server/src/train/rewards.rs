@@ -1,0 +1,129 @@
+//! Reward terms, one named function each (paper III-A, eq. R^l and R^p; Isaac Lab mdp/rewards.py
+//! names). Each takes only what it needs and returns the unweighted term; the sign and size live in
+//! the weight (`assets/train/*.toml`), and the env multiplies the weighted sum by the policy dt.
+
+/// Locomotion R_t^l, linear part: `exp(−‖v_xy − v*_xy‖² / σ²)`. 1 for perfect tracking.
+pub fn track_lin_vel_xy_exp(v_base_b: &[f64; 3], cmd: &[f64; 3], sigma: f64) -> f64 {
+    let e = (v_base_b[0] - cmd[0]).powi(2) + (v_base_b[1] - cmd[1]).powi(2);
+    (-e / (sigma * sigma)).exp()
+}
+
+/// Locomotion R_t^l, yaw part: `exp(−(ω_z − ω*_z)² / σ²)`.
+pub fn track_ang_vel_z_exp(w_base_b: &[f64; 3], cmd: &[f64; 3], sigma: f64) -> f64 {
+    (-(w_base_b[2] - cmd[2]).powi(2) / (sigma * sigma)).exp()
+}
+
+/// Locomotion R_f^l: `Σ_i (s_i − t_h) · first_contact_i` when `‖v*_xy‖ ≥ 0.1`, else 0. `air_time` is
+/// each foot's time in the air that ended with this step's touchdown.
+pub fn feet_air_time(air_time: &[f64; 4], first_contact: &[bool; 4], cmd: &[f64; 3], threshold: f64) -> f64 {
+    if (cmd[0] * cmd[0] + cmd[1] * cmd[1]).sqrt() < 0.1 {
+        return 0.0;
+    }
+    air_time.iter().zip(first_contact).filter(|(_, c)| **c).map(|(s, _)| s - threshold).sum()
+}
+
+/// Penalty on vertical base velocity: `v_z²`.
+pub fn lin_vel_z_l2(v_base_b: &[f64; 3]) -> f64 {
+    v_base_b[2] * v_base_b[2]
+}
+
+/// Penalty on roll/pitch rates: `ω_x² + ω_y²`.
+pub fn ang_vel_xy_l2(w_base_b: &[f64; 3]) -> f64 {
+    w_base_b[0] * w_base_b[0] + w_base_b[1] * w_base_b[1]
+}
+
+/// Penalty on base linear velocity (pedipulation R_p^p): `‖v‖²`.
+pub fn lin_vel_l2(v_base_b: &[f64; 3]) -> f64 {
+    v_base_b.iter().map(|v| v * v).sum()
+}
+
+/// Penalty on base angular velocity (pedipulation R_p^p): `‖ω‖²`.
+pub fn ang_vel_l2(w_base_b: &[f64; 3]) -> f64 {
+    w_base_b.iter().map(|v| v * v).sum()
+}
+
+/// Penalty on joint torques: `‖τ‖²`.
+pub fn dof_torques_l2(tau: &[f64; 12]) -> f64 {
+    tau.iter().map(|t| t * t).sum()
+}
+
+/// Penalty on joint accelerations: `‖(dq − dq_prev) / dt‖²`.
+pub fn dof_acc_l2(dq: &[f64; 12], dq_prev: &[f64; 12], dt: f64) -> f64 {
+    dq.iter().zip(dq_prev).map(|(a, b)| ((a - b) / dt).powi(2)).sum()
+}
+
+/// Penalty on action changes: `‖a_t − a_{t−1}‖²`.
+pub fn action_rate_l2(action: &[f32; 12], last_action: &[f32; 12]) -> f64 {
+    action.iter().zip(last_action).map(|(a, b)| ((a - b) as f64).powi(2)).sum()
+}
+
+/// Penalty on a tilted base: `g_x² + g_y²` of the projected gravity.
+pub fn flat_orientation_l2(g_proj_b: &[f64; 3]) -> f64 {
+    g_proj_b[0] * g_proj_b[0] + g_proj_b[1] * g_proj_b[1]
+}
+
+/// Pedipulation R_ee^p: `1 / (1 + d) + (1 − tanh(d / σ_ee))`, d the foot–target distance. 2 at d = 0.
+pub fn foot_tracking(distance: f64, sigma_ee: f64) -> f64 {
+    1.0 / (1.0 + distance) + (1.0 - (distance / sigma_ee).tanh())
+}
+
+/// Pedipulation R_b^p: 1 when the foot has been within `delta_ee` of the target for at least `t_min`.
+pub fn foot_bonus(distance: f64, time_in_range: f64, delta_ee: f64, t_min: f64) -> f64 {
+    if distance < delta_ee && time_in_range >= t_min { 1.0 } else { 0.0 }
+}
+
+/// Navigation R_t^n: `(1 − tanh(‖p‖/σ₁)) + (1 − tanh(‖p‖/σ₂))`, p the goal position in the base frame.
+pub fn position_tracking_tanh(goal_xy_b: &[f64; 2], sigma1: f64, sigma2: f64) -> f64 {
+    let d = (goal_xy_b[0] * goal_xy_b[0] + goal_xy_b[1] * goal_xy_b[1]).sqrt();
+    (1.0 - (d / sigma1).tanh()) + (1.0 - (d / sigma2).tanh())
+}
+
+/// Navigation R_w^n: `|ω*_z|` of the commanded yaw rate (a penalty through its weight).
+pub fn yaw_command_l1(cmd: &[f64; 3]) -> f64 {
+    cmd[2].abs()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tracking_terms() {
+        assert_eq!(track_lin_vel_xy_exp(&[0.5, 0.1, 9.0], &[0.5, 0.1, 0.0], 0.5), 1.0);
+        // error² = 0.25, σ² = 0.25 → e^−1
+        assert!((track_lin_vel_xy_exp(&[0.0, 0.0, 0.0], &[0.5, 0.0, 0.0], 0.5) - (-1.0f64).exp()).abs() < 1e-12);
+        assert!((track_ang_vel_z_exp(&[0.0, 0.0, 1.0], &[0.0, 0.0, 0.5], 0.5) - (-1.0f64).exp()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn air_time_only_when_walking_and_on_touchdown() {
+        let air = [0.6, 0.3, 0.0, 0.0];
+        let contact = [true, true, false, false];
+        assert!((feet_air_time(&air, &contact, &[0.5, 0.0, 0.0], 0.5) - (0.1 - 0.2)).abs() < 1e-12);
+        assert_eq!(feet_air_time(&air, &contact, &[0.05, 0.05, 1.0], 0.5), 0.0);
+    }
+
+    #[test]
+    fn penalties_by_hand() {
+        assert_eq!(lin_vel_z_l2(&[1.0, 2.0, 3.0]), 9.0);
+        assert_eq!(ang_vel_xy_l2(&[1.0, 2.0, 3.0]), 5.0);
+        assert_eq!(flat_orientation_l2(&[0.1, 0.2, -0.97]), 0.1 * 0.1 + 0.2 * 0.2);
+        let mut dq = [0.0; 12];
+        dq[3] = 0.02;
+        assert!((dof_acc_l2(&dq, &[0.0; 12], 0.02) - 1.0).abs() < 1e-12);
+        let mut a = [0.0f32; 12];
+        a[0] = 0.5;
+        assert_eq!(action_rate_l2(&a, &[0.0; 12]), 0.25);
+    }
+
+    #[test]
+    fn pedipulation_and_navigation_terms() {
+        assert!((foot_tracking(0.0, 0.1) - 2.0).abs() < 1e-12);
+        assert!(foot_tracking(0.2, 0.1) < foot_tracking(0.05, 0.1));
+        assert_eq!(foot_bonus(0.01, 0.5, 0.03, 0.3), 1.0);
+        assert_eq!(foot_bonus(0.01, 0.1, 0.03, 0.3), 0.0);
+        assert_eq!(foot_bonus(0.05, 1.0, 0.03, 0.3), 0.0);
+        assert!((position_tracking_tanh(&[0.0, 0.0], 2.0, 0.2) - 2.0).abs() < 1e-12);
+        assert_eq!(yaw_command_l1(&[0.0, 0.0, -0.4]), 0.4);
+    }
+}

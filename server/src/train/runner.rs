@@ -1,0 +1,225 @@
+//! The training loop shared by every policy (rsl_rl's OnPolicyRunner): rollout → GAE → PPO update →
+//! log → checkpoint, with a CSV log per run, an indicatif progress bar, resume, and a NaN guard.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use super::env::{Task, VecEnv};
+use super::export::export_actor;
+use super::gae::compute_gae;
+use super::ppo::{sample_actions, ActorCritic, Batch, Ppo, PpoConfig};
+
+/// Errors of a training run.
+#[derive(Debug, thiserror::Error)]
+pub enum TrainError {
+    /// The networks or losses became NaN.
+    #[error("training diverged at iteration {iteration} (non-finite {what}); the last good checkpoint is {checkpoint}")]
+    Diverged {
+        /// Iteration.
+        iteration: usize,
+        /// What went non-finite.
+        what: &'static str,
+        /// Last good checkpoint.
+        checkpoint: String,
+    },
+    /// File I/O.
+    #[error("{0}")]
+    Io(String),
+}
+
+/// A saved run.
+#[derive(Serialize, Deserialize)]
+pub struct Checkpoint {
+    /// Networks.
+    pub ac: ActorCritic,
+    /// Optimiser.
+    pub ppo: Ppo,
+    /// Iterations done.
+    pub iteration: usize,
+    /// Env steps done.
+    pub env_steps: u64,
+    /// Wall seconds spent so far.
+    pub wall_s: f64,
+}
+
+/// How to run.
+pub struct RunOptions {
+    /// Folder for log.csv, checkpoint.json, policy.onnx.
+    pub out_dir: PathBuf,
+    /// Total iterations.
+    pub iterations: usize,
+    /// Rollout length per env.
+    pub steps_per_env: usize,
+    /// Seed.
+    pub seed: u64,
+    /// Checkpoint period, iterations.
+    pub save_every: usize,
+    /// Resume from this checkpoint.
+    pub resume: Option<PathBuf>,
+    /// Show a progress bar.
+    pub progress: bool,
+    /// Doc string for the exported ONNX.
+    pub doc: String,
+}
+
+/// What a run achieved.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunSummary {
+    /// Iterations done.
+    pub iterations: usize,
+    /// Env steps done.
+    pub env_steps: u64,
+    /// Wall seconds.
+    pub wall_s: f64,
+    /// Mean episode return over the last iteration's finished episodes.
+    pub last_mean_return: f64,
+}
+
+fn io(e: impl std::fmt::Display) -> TrainError {
+    TrainError::Io(e.to_string())
+}
+
+/// Trains `env` with PPO.
+pub fn train<T: Task>(env: &mut VecEnv<T>, ppo_cfg: PpoConfig, opts: &RunOptions) -> Result<(ActorCritic, RunSummary), TrainError> {
+    std::fs::create_dir_all(&opts.out_dir).map_err(io)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
+    let (n, obs_dim, act_dim) = (env.len(), env.obs_dim(), env.act_dim());
+    let (mut ac, mut ppo, mut start, mut env_steps, wall0) = match &opts.resume {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| TrainError::Io(format!("{}: {e}", path.display())))?;
+            let ck: Checkpoint = serde_json::from_str(&text).map_err(|e| TrainError::Io(format!("{}: {e}", path.display())))?;
+            (ck.ac, ck.ppo, ck.iteration, ck.env_steps, ck.wall_s)
+        }
+        None => {
+            let ac = ActorCritic::new(obs_dim, act_dim, &ppo_cfg, &mut rng);
+            let ppo = Ppo::new(ppo_cfg.clone(), &ac);
+            (ac, ppo, 0, 0, 0.0)
+        }
+    };
+    let log_path = opts.out_dir.join("log.csv");
+    let fresh_log = opts.resume.is_none() || !log_path.exists();
+    let mut log = std::fs::OpenOptions::new().create(true).append(!fresh_log).write(true).truncate(fresh_log).open(&log_path).map_err(io)?;
+    let terms = env.term_names();
+    if fresh_log {
+        let mut header = vec!["iteration", "env_steps", "wall_s", "steps_per_s", "rollout_s", "update_s", "mean_step_reward", "episodes", "mean_return", "mean_episode_length", "termination_rate", "policy_loss", "value_loss", "entropy", "approx_kl", "clipfrac", "learning_rate", "action_std"]
+            .into_iter()
+            .map(String::from)
+            .collect::<Vec<_>>();
+        header.extend(terms.iter().map(|t| format!("reward/{t}")));
+        writeln!(log, "{}", header.join(",")).map_err(io)?;
+    }
+    let checkpoint_path = opts.out_dir.join("checkpoint.json");
+    let bar = opts.progress.then(|| {
+        let bar = indicatif::ProgressBar::new(opts.iterations as u64);
+        bar.set_style(indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} it  {msg}").expect("valid template"));
+        bar.set_position(start as u64);
+        bar
+    });
+    let started = Instant::now();
+    let t = opts.steps_per_env;
+    let mut obs = vec![0.0f32; n * obs_dim];
+    let mut raw_all = Vec::with_capacity(t * n * obs_dim);
+    let mut last_mean_return = f64::NAN;
+    let gamma = ppo.cfg.gamma;
+    while start < opts.iterations {
+        let it_start = Instant::now();
+        let mut batch = Batch { sigma: ac.log_std.iter().map(|l| l.exp()).collect(), ..Default::default() };
+        let mut rewards = Vec::with_capacity(t * n);
+        let mut dones = Vec::with_capacity(t * n);
+        raw_all.clear();
+        for _ in 0..t {
+            env.observe(&mut obs);
+            raw_all.extend_from_slice(&obs);
+            ac.normalize(&mut obs);
+            let mu = ac.actor.predict(&obs, n);
+            let values = ac.critic.predict(&obs, n);
+            let (actions, logp) = sample_actions(&mu, &ac.log_std, &mut rng);
+            let (r, terminated, timeouts) = env.step(&actions);
+            for e in 0..n {
+                // Time-outs are bootstrapped with γ V(s) (rsl_rl).
+                rewards.push(r[e] + if timeouts[e] { gamma * values[e] } else { 0.0 });
+                dones.push(terminated[e] || timeouts[e]);
+            }
+            batch.obs.extend_from_slice(&obs);
+            batch.actions.extend(actions);
+            batch.logp.extend(logp);
+            batch.mu.extend(mu);
+            batch.values.extend(values);
+        }
+        env.observe(&mut obs);
+        ac.normalize(&mut obs);
+        let last_values = ac.critic.predict(&obs, n);
+        let (adv, ret) = compute_gae(&rewards, &batch.values, &dones, &last_values, n, ppo.cfg.gamma, ppo.cfg.lam);
+        batch.advantages = adv;
+        batch.returns = ret;
+        let rollout_s = it_start.elapsed().as_secs_f64();
+        let up_start = Instant::now();
+        let stats = ppo.update(&mut ac, &batch, &mut rng);
+        if ac.normalize_obs {
+            ac.norm.update(&raw_all, t * n);
+        }
+        let update_s = up_start.elapsed().as_secs_f64();
+        start += 1;
+        env_steps += (t * n) as u64;
+        if !ac.is_finite() || !stats.value_loss.is_finite() || !stats.policy_loss.is_finite() {
+            return Err(TrainError::Diverged {
+                iteration: start,
+                what: if ac.is_finite() { "loss" } else { "weights" },
+                checkpoint: checkpoint_path.display().to_string(),
+            });
+        }
+        let ep = env.take_stats();
+        let episodes = ep.episodes.max(1) as f64;
+        last_mean_return = if ep.episodes > 0 { ep.return_sum / episodes } else { last_mean_return };
+        let wall = wall0 + started.elapsed().as_secs_f64();
+        let mean_step_reward = rewards.iter().map(|&r| r as f64).sum::<f64>() / rewards.len() as f64;
+        let mut row = vec![
+            start.to_string(),
+            env_steps.to_string(),
+            format!("{wall:.1}"),
+            format!("{:.0}", (t * n) as f64 / it_start.elapsed().as_secs_f64()),
+            format!("{rollout_s:.3}"),
+            format!("{update_s:.3}"),
+            format!("{mean_step_reward:.5}"),
+            ep.episodes.to_string(),
+            format!("{:.4}", if ep.episodes > 0 { ep.return_sum / episodes } else { f64::NAN }),
+            format!("{:.1}", if ep.episodes > 0 { ep.length_sum / episodes } else { f64::NAN }),
+            format!("{:.4}", if ep.episodes > 0 { ep.terminated as f64 / episodes } else { f64::NAN }),
+            format!("{:.5}", stats.policy_loss),
+            format!("{:.5}", stats.value_loss),
+            format!("{:.4}", stats.entropy),
+            format!("{:.5}", stats.approx_kl),
+            format!("{:.4}", stats.clipfrac),
+            format!("{:.2e}", stats.learning_rate),
+            format!("{:.4}", stats.action_std),
+        ];
+        row.extend(ep.term_sums.iter().map(|s| format!("{:.5}", if ep.episodes > 0 { s / episodes } else { f64::NAN })));
+        writeln!(log, "{}", row.join(",")).map_err(io)?;
+        if let Some(bar) = &bar {
+            bar.set_position(start as u64);
+            bar.set_message(format!("return {last_mean_return:.3}  len {:.0}  {:.0} steps/s", ep.length_sum / episodes, (t * n) as f64 / it_start.elapsed().as_secs_f64()));
+        }
+        if start % opts.save_every.max(1) == 0 || start == opts.iterations {
+            log.flush().map_err(io)?;
+            save_checkpoint(&checkpoint_path, &ac, &ppo, start, env_steps, wall)?;
+            export_actor(&ac, &opts.out_dir.join("policy.onnx"), &opts.doc).map_err(io)?;
+        }
+    }
+    if let Some(bar) = bar {
+        bar.finish();
+    }
+    let wall_s = wall0 + started.elapsed().as_secs_f64();
+    Ok((ac, RunSummary { iterations: start, env_steps, wall_s, last_mean_return }))
+}
+
+fn save_checkpoint(path: &Path, ac: &ActorCritic, ppo: &Ppo, iteration: usize, env_steps: u64, wall_s: f64) -> Result<(), TrainError> {
+    let ck = Checkpoint { ac: ac.clone(), ppo: ppo.clone(), iteration, env_steps, wall_s };
+    let tmp = path.with_extension("json.tmp");
+    std::fs::write(&tmp, serde_json::to_vec(&ck).map_err(io)?).map_err(io)?;
+    std::fs::rename(&tmp, path).map_err(io)
+}
