@@ -1,0 +1,139 @@
+//! Contact-point strategies for the pedipulation goal p_push (paper IV, Figure 5; paper V uses the
+//! surface point closest to the base): `closest-to-base`, `closest-to-foot` (the front-right foot
+//! at its home position) and `centre` (the object centroid, no surface point).
+//!
+//! Queries are made at the goal pose, where the push happens: the goal base frame is taken
+//! yaw-only (gravity aligned), its origin `base_height_m` above the local ground, and the foot at
+//! the executor's home position in that frame (x, y in the base frame, z above ground).
+
+use std::fmt;
+use std::str::FromStr;
+
+use nalgebra::{Point3, Rotation2, Vector2, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::perception::cluster::closest_point;
+
+/// How the contact point on the object is chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactStrategy {
+    /// The surface point closest to the base at the goal pose (paper V, real-world runs).
+    #[default]
+    ClosestToBase,
+    /// The surface point closest to the front-right foot at its home position (paper IV: the most
+    /// efficient in Figure 5).
+    ClosestToFoot,
+    /// The object centroid, no surface point (Figure 5's "Base-No" baseline).
+    Centre,
+}
+
+impl ContactStrategy {
+    /// All strategies, in the order they are reported.
+    pub const ALL: [Self; 3] = [Self::ClosestToBase, Self::ClosestToFoot, Self::Centre];
+
+    /// The name used in configs, on the command line and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::ClosestToBase => "closest-to-base",
+            Self::ClosestToFoot => "closest-to-foot",
+            Self::Centre => "centre",
+        }
+    }
+}
+
+impl fmt::Display for ContactStrategy {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// An unknown strategy name.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown contact strategy `{0}` (expected closest-to-base, closest-to-foot or centre)")]
+pub struct UnknownStrategy(pub String);
+
+impl FromStr for ContactStrategy {
+    type Err = UnknownStrategy;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL.into_iter().find(|k| k.name() == s).ok_or_else(|| UnknownStrategy(s.to_string()))
+    }
+}
+
+/// Where the base and the foot will be at the goal pose, world frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactQueries {
+    pub p_base_w: Point3<f64>,
+    pub p_foot_w: Point3<f64>,
+}
+
+impl ContactQueries {
+    /// Base and foot-home positions for a goal at `p_goal_xy_w` with world yaw `yaw_w`;
+    /// `ground_z(x, y)` gives the terrain height.
+    pub fn at_goal(
+        p_goal_xy_w: &Vector2<f64>,
+        yaw_w: f64,
+        ground_z: impl Fn(f64, f64) -> f64,
+        base_height_m: f64,
+        p_foot_home_b: &Vector3<f64>,
+    ) -> Self {
+        let foot_xy = p_goal_xy_w + Rotation2::new(yaw_w) * p_foot_home_b.xy();
+        Self {
+            p_base_w: Point3::new(p_goal_xy_w.x, p_goal_xy_w.y, ground_z(p_goal_xy_w.x, p_goal_xy_w.y) + base_height_m),
+            p_foot_w: Point3::new(foot_xy.x, foot_xy.y, ground_z(foot_xy.x, foot_xy.y) + p_foot_home_b.z),
+        }
+    }
+}
+
+/// The contact point for `strategy` on an object with surface `points` and `centroid`, world frame;
+/// `None` for an empty surface with a surface strategy.
+pub fn contact_point(
+    strategy: ContactStrategy,
+    points: &[Point3<f64>],
+    centroid: &Point3<f64>,
+    queries: &ContactQueries,
+) -> Option<Point3<f64>> {
+    match strategy {
+        ContactStrategy::ClosestToBase => closest_point(points, &queries.p_base_w),
+        ContactStrategy::ClosestToFoot => closest_point(points, &queries.p_foot_w),
+        ContactStrategy::Centre => Some(*centroid),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::FRAC_PI_2;
+
+    #[test]
+    fn names_round_trip_everywhere() {
+        for s in ContactStrategy::ALL {
+            assert_eq!(s.name().parse::<ContactStrategy>(), Ok(s));
+            assert_eq!(serde_json::to_string(&s).unwrap(), format!("\"{}\"", s.name()));
+            assert_eq!(serde_json::from_str::<ContactStrategy>(&format!("\"{s}\"")).unwrap(), s);
+        }
+        assert!("center".parse::<ContactStrategy>().unwrap_err().to_string().contains("closest-to-foot"));
+    }
+
+    /// Goal at (1, 0) facing +y on flat ground z = −0.3: base at (1, 0, −0.03), foot home
+    /// (0.20, −0.30) in the base frame is (1.30, 0.20) in the world.
+    #[test]
+    fn queries_at_a_turned_goal() {
+        let q = ContactQueries::at_goal(&Vector2::new(1.0, 0.0), FRAC_PI_2, |_, _| -0.3, 0.27, &Vector3::new(0.20, -0.30, 0.0));
+        assert!((q.p_base_w - Point3::new(1.0, 0.0, -0.03)).norm() < 1e-12);
+        assert!((q.p_foot_w - Point3::new(1.30, 0.20, -0.3)).norm() < 1e-12, "{:?}", q.p_foot_w);
+    }
+
+    #[test]
+    fn each_strategy_picks_its_point() {
+        // A bar of points along y at x = 2; the base is level with y = 0, the foot with y = −0.5.
+        let pts: Vec<Point3<f64>> = (-10..=10).map(|i| Point3::new(2.0, i as f64 * 0.1, 0.0)).collect();
+        let centroid = Point3::new(2.1, 0.0, 0.05);
+        let q = ContactQueries { p_base_w: Point3::new(1.0, 0.02, 0.3), p_foot_w: Point3::new(1.7, -0.48, 0.0) };
+        let at = |s| contact_point(s, &pts, &centroid, &q).unwrap();
+        assert!((at(ContactStrategy::ClosestToBase) - Point3::new(2.0, 0.0, 0.0)).norm() < 1e-12);
+        assert!((at(ContactStrategy::ClosestToFoot) - Point3::new(2.0, -0.5, 0.0)).norm() < 1e-12);
+        assert_eq!(at(ContactStrategy::Centre), centroid);
+        assert!(contact_point(ContactStrategy::ClosestToBase, &[], &centroid, &q).is_none());
+    }
+}

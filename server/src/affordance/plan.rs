@@ -1,0 +1,222 @@
+//! From what perception found to what the robot does (paper III-C, last paragraph): the pushing
+//! heading from the target's local slope, the base-pose goal (Algorithm 1), the contact point for
+//! each strategy at that goal, and the push spline (Algorithm 2) for the selected one.
+
+use nalgebra::{Point3, Rotation2, UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
+
+use super::base_pose::{self, BasePoseConfig, BasePoseGoal, HeadingSource};
+use super::contact::{self, ContactQueries, ContactStrategy};
+use super::spline::{self, PushSpline, PushSplineConfig, SplineError};
+use crate::perception::{ConfigError, Perception};
+
+/// Contact-point settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ContactConfig {
+    /// The strategy whose point feeds the spline.
+    pub strategy: ContactStrategy,
+    /// Base height above the ground at the goal, for the closest-to-base query, m (Go2 stance).
+    pub base_height_m: f64,
+}
+
+impl Default for ContactConfig {
+    fn default() -> Self {
+        Self { strategy: ContactStrategy::ClosestToBase, base_height_m: 0.27 }
+    }
+}
+
+/// All affordance settings (TOML table `[affordance]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AffordanceConfig {
+    pub base_pose: BasePoseConfig,
+    pub contact: ContactConfig,
+    pub spline: PushSplineConfig,
+    /// Points in the reported spline, evenly spaced over [0, T], ends included.
+    pub spline_samples: usize,
+}
+
+impl Default for AffordanceConfig {
+    fn default() -> Self {
+        Self {
+            base_pose: BasePoseConfig::default(),
+            contact: ContactConfig::default(),
+            spline: PushSplineConfig::default(),
+            spline_samples: 41,
+        }
+    }
+}
+
+impl AffordanceConfig {
+    /// Checks every value, naming the first bad key and why.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let bad = |key: &'static str, reason: &str| Err(ConfigError::Invalid { key, reason: reason.into() });
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        let b = &self.base_pose;
+        if !finite(&b.command_box_min_b) || !finite(&b.command_box_max_b) || (0..3).any(|i| b.command_box_min_b[i] > b.command_box_max_b[i]) {
+            return bad("affordance.base_pose.command_box_*", "corners must be finite with min ≤ max");
+        }
+        if !finite(&b.q_ee_wxyz) || b.q_ee_wxyz.iter().map(|v| v * v).sum::<f64>() < 1e-12 {
+            return bad("affordance.base_pose.q_ee_wxyz", "must be a finite, non-zero quaternion");
+        }
+        if !(b.min_slope_rad.is_finite() && b.min_slope_rad >= 0.0) {
+            return bad("affordance.base_pose.min_slope_rad", "must be an angle ≥ 0 in radians");
+        }
+        if !self.contact.base_height_m.is_finite() {
+            return bad("affordance.contact.base_height_m", "must be finite");
+        }
+        let s = &self.spline;
+        if !(s.duration_s.is_finite() && s.duration_s > 0.0) {
+            return bad("affordance.spline.duration_s", "the push needs a positive duration in seconds");
+        }
+        if !s.z_cap_m.is_finite() {
+            return bad("affordance.spline.z_cap_m", "must be finite");
+        }
+        if ![&s.home, &s.offset, &s.push_min, &s.push_max].iter().all(|v| finite(&v[..])) || (0..3).any(|i| s.push_min[i] > s.push_max[i]) {
+            return bad("affordance.spline", "home, offset and push ranges must be finite with push_min ≤ push_max");
+        }
+        Ok(())
+    }
+}
+
+/// The robot's base pose in the cloud's frame (the origin and identity for a base-frame cloud).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RobotPose {
+    pub p_w: Point3<f64>,
+    pub q_w: UnitQuaternion<f64>,
+}
+
+/// What the robot should do about the target.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// Index of the target in `Perception::clusters`.
+    pub target: usize,
+    /// Pushing heading ψ, world frame, rad.
+    pub push_heading_w: f64,
+    pub heading_source: HeadingSource,
+    pub goal: BasePoseGoal,
+    /// The contact point of every strategy, world frame, in `ContactStrategy::ALL` order.
+    pub contacts: Vec<(ContactStrategy, Point3<f64>)>,
+    /// The strategy whose point feeds the spline.
+    pub strategy: ContactStrategy,
+    /// p_push after clamping: x, y in the goal base frame, z above the ground, m.
+    pub p_push_b: Vector3<f64>,
+    pub spline: PushSpline,
+}
+
+impl Plan {
+    /// The contact point of `strategy`, world frame.
+    pub fn contact(&self, strategy: ContactStrategy) -> Option<Point3<f64>> {
+        self.contacts.iter().find(|(s, _)| *s == strategy).map(|(_, p)| *p)
+    }
+}
+
+/// Plans the push on the perceived target; `Ok(None)` when there is no target.
+pub fn plan(perception: &Perception, robot: &RobotPose, cfg: &AffordanceConfig) -> Result<Option<Plan>, SplineError> {
+    let (Some(choice), Some(cluster)) = (perception.target, perception.target_cluster()) else { return Ok(None) };
+    let points = cluster.points(&perception.cloud.points);
+    let o_w = cluster.features.centroid;
+    let (slope_rad, ascent) = cluster.ground.map_or((0.0, None), |g| (g.slope_rad(), g.ascent_dir_xy()));
+    let (psi, heading_source) = base_pose::push_heading(ascent, slope_rad, &o_w, &robot.p_w, &cfg.base_pose);
+    let goal = base_pose::base_pose_goal(psi, &robot.p_w, &robot.q_w, &o_w, &cfg.base_pose.p_ee_d_b(), &cfg.base_pose.q_ee());
+
+    // Heights: above the local plane when known, else above the object's lowest point.
+    let floor_z = cluster.features.aabb.min.z;
+    let ground_z = |x: f64, y: f64| cluster.ground.map_or(floor_z, |g| g.z_at(x, y));
+    let height = |p: &Point3<f64>| cluster.ground.map_or(p.z - floor_z, |g| g.height_of(p));
+    let queries = ContactQueries::at_goal(
+        &goal.p_goal_w.xy(),
+        goal.yaw_goal_w,
+        ground_z,
+        cfg.contact.base_height_m,
+        &Vector3::from(cfg.spline.home),
+    );
+    let contacts: Vec<(ContactStrategy, Point3<f64>)> = ContactStrategy::ALL
+        .into_iter()
+        .filter_map(|s| contact::contact_point(s, &points, &o_w, &queries).map(|p| (s, p)))
+        .collect();
+    let Some(p_contact_w) = contacts.iter().find(|(s, _)| *s == cfg.contact.strategy).map(|(_, p)| *p) else {
+        return Ok(None);
+    };
+    let xy_b = Rotation2::new(-goal.yaw_goal_w) * (p_contact_w.coords.xy() - goal.p_goal_w.xy());
+    let p_push_b = spline::clamp_push_point(&Vector3::new(xy_b.x, xy_b.y, height(&p_contact_w)), &cfg.spline);
+    let spline = PushSpline::from_config(&p_push_b, &cfg.spline)?;
+    Ok(Some(Plan {
+        target: choice.index,
+        push_heading_w: psi,
+        heading_source,
+        goal,
+        contacts,
+        strategy: cfg.contact.strategy,
+        p_push_b,
+        spline,
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::perception::synthetic::{self, SceneSpec};
+    use crate::perception::{PerceptionConfig, perceive};
+    use nalgebra::Vector2;
+
+    fn scene_plan(cfg: &AffordanceConfig) -> (SceneSpec, Perception, Plan) {
+        let spec = SceneSpec::rock_on_slope(20_000, 8);
+        let p = perceive(&synthetic::generate(&spec).points, &Point3::origin(), &PerceptionConfig::default());
+        let plan = plan(&p, &RobotPose::default(), cfg).unwrap().unwrap();
+        (spec, p, plan)
+    }
+
+    /// Slope rising toward 225°: push heading 45° (down-slope), goal up-slope of the rock.
+    #[test]
+    fn rock_on_slope_gives_a_downhill_push_from_above() {
+        let (spec, p, plan) = scene_plan(&AffordanceConfig::default());
+        assert_eq!(plan.heading_source, HeadingSource::Slope);
+        assert!((plan.push_heading_w - 45f64.to_radians()).abs() < 2f64.to_radians(), "{}", plan.push_heading_w.to_degrees());
+        let o = p.clusters[plan.target].features.centroid;
+        let up = (plan.goal.p_goal_w.xy() - o.coords.xy()).dot(&spec.ascent_dir());
+        assert!(up > 0.3, "goal is up-slope of the object by {up} m");
+        // The base-frame goal equals the world goal here (robot at the origin, identity attitude).
+        assert!((plan.goal.p_goal_b - plan.goal.p_goal_w.xy()).norm() < 1e-12);
+        // Contact points lie on the rock; the closest-to-base one faces the goal.
+        let c_base = plan.contact(ContactStrategy::ClosestToBase).unwrap();
+        assert!((c_base - o).xy().norm() < 0.3);
+        let goal_xy = plan.goal.p_goal_w.xy();
+        assert!((c_base.coords.xy() - goal_xy).norm() < (o.coords.xy() - goal_xy).norm());
+        assert_eq!(plan.contact(ContactStrategy::Centre), Some(o));
+        // p_push is inside the executor box, and the spline starts and ends at home.
+        let s = &AffordanceConfig::default().spline;
+        assert!((0..3).all(|i| plan.p_push_b[i] >= s.push_min[i] && plan.p_push_b[i] <= s.push_max[i]));
+        let wp = plan.spline.waypoints();
+        assert!((wp[0] - Vector3::from(s.home)).norm() < 1e-12);
+        assert!((wp[1] - Vector3::new(plan.p_push_b.x, plan.p_push_b.y, plan.p_push_b.z.min(0.075))).norm() < 1e-12);
+    }
+
+    #[test]
+    fn strategy_selects_the_spline_point() {
+        let cfg = AffordanceConfig { contact: ContactConfig { strategy: ContactStrategy::ClosestToFoot, ..ContactConfig::default() }, ..AffordanceConfig::default() };
+        let (_, _, foot) = scene_plan(&cfg);
+        let (_, _, base) = scene_plan(&AffordanceConfig::default());
+        assert_eq!(foot.strategy, ContactStrategy::ClosestToFoot);
+        assert_eq!(foot.contacts, base.contacts, "all strategies are always reported");
+        let rotate = |p: Point3<f64>, g: &BasePoseGoal| Rotation2::new(-g.yaw_goal_w) * (p.coords.xy() - g.p_goal_w.xy());
+        let expect: Vector2<f64> = rotate(foot.contact(ContactStrategy::ClosestToFoot).unwrap(), &foot.goal);
+        let clamped = spline::clamp_push_point(&Vector3::new(expect.x, expect.y, 0.0), &cfg.spline);
+        assert!((foot.p_push_b.xy() - clamped.xy()).norm() < 1e-12);
+    }
+
+    #[test]
+    fn no_target_no_plan() {
+        let p = perceive(&[], &Point3::origin(), &PerceptionConfig::default());
+        assert!(plan(&p, &RobotPose::default(), &AffordanceConfig::default()).unwrap().is_none());
+    }
+
+    #[test]
+    fn validate_names_the_bad_key() {
+        assert!(AffordanceConfig::default().validate().is_ok());
+        let mut cfg = AffordanceConfig::default();
+        cfg.spline.duration_s = 0.0;
+        assert!(cfg.validate().unwrap_err().to_string().contains("affordance.spline.duration_s"));
+    }
+}

@@ -1,0 +1,147 @@
+//! Per-cluster geometry (paper V: "after computing the 3D bounding box of the object cluster"):
+//! centroid, axis-aligned and PCA-oriented bounding boxes, extent, point count, and the closest
+//! surface point to a query (the contact-point strategies of paper IV use it).
+
+use nalgebra::{Matrix3, Point3, Vector3};
+use serde::Serialize;
+
+/// Axis-aligned bounding box, input frame, m.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Aabb {
+    pub min: Point3<f64>,
+    pub max: Point3<f64>,
+}
+
+impl Aabb {
+    /// The smallest box holding all points; `None` for no points.
+    pub fn of(points: impl IntoIterator<Item = Point3<f64>>) -> Option<Self> {
+        let mut it = points.into_iter();
+        let first = it.next()?;
+        Some(it.fold(Self { min: first, max: first }, |b, p| Self { min: b.min.inf(&p), max: b.max.sup(&p) }))
+    }
+
+    /// Edge lengths (x, y, z), m.
+    pub fn extent(&self) -> Vector3<f64> {
+        self.max - self.min
+    }
+
+    /// Does the xy footprint, grown by `margin_m` on every side, contain `p`'s xy?
+    pub fn footprint_contains(&self, p: &Point3<f64>, margin_m: f64) -> bool {
+        p.x >= self.min.x - margin_m && p.x <= self.max.x + margin_m && p.y >= self.min.y - margin_m && p.y <= self.max.y + margin_m
+    }
+}
+
+/// Oriented bounding box along the principal axes of the points, input frame.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Obb {
+    /// Box centre, m.
+    pub centre: Point3<f64>,
+    /// Columns: the box axes (unit, right-handed), major axis first.
+    pub axes: Matrix3<f64>,
+    /// Half edge lengths along `axes`, m.
+    pub half_extents: Vector3<f64>,
+}
+
+impl Obb {
+    /// The PCA-aligned box of the points; `None` for no points.
+    pub fn of(points: &[Point3<f64>]) -> Option<Self> {
+        let n = points.len();
+        if n == 0 {
+            return None;
+        }
+        let mean = points.iter().map(|p| p.coords).sum::<Vector3<f64>>() / n as f64;
+        let scatter = points.iter().fold(Matrix3::zeros(), |c, p| {
+            let d = p.coords - mean;
+            c + d * d.transpose()
+        });
+        let eig = scatter.symmetric_eigen();
+        let mut order = [0, 1, 2];
+        order.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
+        let a0 = eig.eigenvectors.column(order[0]).normalize();
+        let a1 = eig.eigenvectors.column(order[1]).normalize();
+        let axes = Matrix3::from_columns(&[a0, a1, a0.cross(&a1)]);
+        let mut lo = Vector3::repeat(f64::INFINITY);
+        let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+        for p in points {
+            let local = axes.transpose() * (p.coords - mean);
+            lo = lo.inf(&local);
+            hi = hi.sup(&local);
+        }
+        Some(Self { centre: Point3::from(mean + axes * (lo + hi) / 2.0), axes, half_extents: (hi - lo) / 2.0 })
+    }
+}
+
+/// Geometry of one cluster, input frame.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClusterFeatures {
+    /// Mean of the cluster's points, m.
+    pub centroid: Point3<f64>,
+    pub aabb: Aabb,
+    pub obb: Obb,
+    /// Number of points.
+    pub point_count: usize,
+}
+
+impl ClusterFeatures {
+    /// Features of a non-empty point set; `None` when empty.
+    pub fn of(points: &[Point3<f64>]) -> Option<Self> {
+        let aabb = Aabb::of(points.iter().copied())?;
+        let obb = Obb::of(points)?;
+        let centroid = Point3::from(points.iter().map(|p| p.coords).sum::<Vector3<f64>>() / points.len() as f64);
+        Some(Self { centroid, aabb, obb, point_count: points.len() })
+    }
+}
+
+/// The surface point (one of `points`) closest to `query`; `None` for no points.
+pub fn closest_point(points: &[Point3<f64>], query: &Point3<f64>) -> Option<Point3<f64>> {
+    points.iter().copied().min_by(|a, b| (a - query).norm_squared().total_cmp(&(b - query).norm_squared()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The eight corners of a box 0.4 × 0.2 × 0.1 centred at (1, 2, 0.05), turned 30° about z.
+    fn turned_box() -> Vec<Point3<f64>> {
+        let r = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), 30f64.to_radians());
+        let mut pts = Vec::new();
+        for sx in [-1.0, 1.0] {
+            for sy in [-1.0, 1.0] {
+                for sz in [-1.0, 1.0] {
+                    pts.push(Point3::new(1.0, 2.0, 0.05) + r * Vector3::new(0.2 * sx, 0.1 * sy, 0.05 * sz));
+                }
+            }
+        }
+        pts
+    }
+
+    #[test]
+    fn boxes_of_a_turned_box() {
+        let f = ClusterFeatures::of(&turned_box()).unwrap();
+        assert!((f.centroid - Point3::new(1.0, 2.0, 0.05)).norm() < 1e-12);
+        assert_eq!(f.point_count, 8);
+        // OBB recovers the box: half extents 0.2, 0.1, 0.05 along the turned axes.
+        assert!((f.obb.half_extents - Vector3::new(0.2, 0.1, 0.05)).norm() < 1e-9);
+        assert!((f.obb.centre - f.centroid).norm() < 1e-9);
+        let major = f.obb.axes.column(0);
+        assert!(major.dot(&Vector3::new(30f64.to_radians().cos(), 30f64.to_radians().sin(), 0.0)).abs() > 1.0 - 1e-9);
+        assert!((f.obb.axes.determinant() - 1.0).abs() < 1e-9);
+        // AABB of the turned box: x half-width 0.2 cos30 + 0.1 sin30.
+        let hx = 0.2 * 30f64.to_radians().cos() + 0.1 * 30f64.to_radians().sin();
+        assert!((f.aabb.extent().x - 2.0 * hx).abs() < 1e-12);
+        assert!(f.aabb.footprint_contains(&Point3::new(1.0 + hx + 0.05, 2.0, 9.0), 0.1));
+        assert!(!f.aabb.footprint_contains(&Point3::new(1.0 + hx + 0.05, 2.0, 9.0), 0.0));
+    }
+
+    #[test]
+    fn closest_point_and_empty_sets() {
+        let pts = turned_box();
+        let q = Point3::new(0.0, 2.0, 0.0);
+        let c = closest_point(&pts, &q).unwrap();
+        assert!(pts.iter().all(|p| (p - q).norm() >= (c - q).norm()));
+        assert!(closest_point(&[], &q).is_none());
+        assert!(ClusterFeatures::of(&[]).is_none());
+        let one = ClusterFeatures::of(&[Point3::new(1.0, 1.0, 1.0)]).unwrap();
+        assert_eq!(one.obb.half_extents, Vector3::zeros());
+    }
+}
