@@ -8,11 +8,14 @@ use clap::Subcommand;
 pub enum BenchTarget {
     /// Physics steps/s of the env (1 world, N worlds) beside bare `mj_step`, and the LiDAR scan time.
     Sim(super::bench_sim::Args),
+    /// FSM update and controller tick cost (ns), and 200 Hz loop jitter beside a bare wait loop.
+    Control(super::bench_control::Args),
 }
 
 /// Runs one benchmark.
 pub fn run(target: BenchTarget) -> Result<()> {
     match target {
         BenchTarget::Sim(args) => super::bench_sim::run(args),
+        BenchTarget::Control(args) => super::bench_control::run(args),
     }
 }

@@ -88,7 +88,7 @@ impl ActionSlot {
                 self.error = None;
             }
             Ok(None) => {}
-            Err(e) => self.error = Some(e.to_string()),
+            Err(ActionError::Inference(why)) => self.error = Some(why),
         }
     }
 

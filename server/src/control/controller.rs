@@ -32,7 +32,7 @@ pub struct TickReport {
     pub cmd: LowCmd,
     /// The FSM's decision on this tick's requests (before any fault override).
     pub decision: Decision,
-    /// The status the FSM saw.
+    /// The status the FSM saw (of `prev_mode`: e.g. `ramp_done` is the previous mode's ramp).
     pub status: Status,
     /// The fault that switched the mode this tick, if any.
     pub fault: Option<Fault>,

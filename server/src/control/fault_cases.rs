@@ -273,7 +273,8 @@ pub fn run_case<R: Robot>(robot: R, case: &FaultCase) -> Result<CaseResult, Faul
     let mut stood = false;
     for _ in 0..800 {
         let r = lp.tick(&mut robot, &mut walking, &mut pedi)?;
-        if r.mode == Mode::Standing && r.status.good_stand && r.status.ramp_done {
+        // The status is the one the FSM saw, i.e. of the mode before this tick.
+        if r.prev_mode == Mode::Standing && r.mode == Mode::Standing && r.status.good_stand && r.status.ramp_done {
             stood = true;
             break;
         }
@@ -286,7 +287,8 @@ pub fn run_case<R: Robot>(robot: R, case: &FaultCase) -> Result<CaseResult, Faul
     for _ in 0..100 {
         let r = lp.tick(&mut robot, &mut walking, &mut pedi)?;
         if r.mode != case.during {
-            return Err(setup(format!("in {:?} instead of {:?} before the fault", r.mode, case.during)));
+            let why = r.decision.refused.first().map(|(_, why)| why.to_string()).or(r.fault.map(|f| f.cause.to_string()));
+            return Err(setup(format!("in {:?} instead of {:?} before the fault ({why:?})", r.mode, case.during)));
         }
     }
     // A frozen frame is first read in the injection tick; staleness counts from then.
@@ -429,6 +431,17 @@ mod tests {
     fn policy_inference_error() {
         assert!(run("policy_inference_error_walking").pass);
         assert!(run("policy_inference_error_pedipulation").pass);
+    }
+
+    #[test]
+    fn every_case_passes_on_the_mujoco_robot() {
+        let scenario = crate::sim::Scenario::load("default").expect("default scenario");
+        let results =
+            run_all(|| crate::sim::SimRobot::flat_ideal(&scenario).expect("flat world builds")).expect("setup succeeds");
+        assert!(results.len() >= 8);
+        for r in results {
+            assert!(r.pass, "{r:?}");
+        }
     }
 
     #[test]
