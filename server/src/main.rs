@@ -19,6 +19,8 @@ enum Command {
         #[command(subcommand)]
         target: cli::train::TrainTarget,
     },
+    /// Find the object in a LiDAR cloud (PCD/PLY) and plan the push: base-pose goal, contact point, spline.
+    Perceive(cli::perceive::Args),
     /// Inject each controller fault into a run and check it ends in its safe mode within one tick.
     Faults(cli::faults::Args),
     /// Benchmarks, each printed beside a baseline measured in the same run.
@@ -38,6 +40,7 @@ fn main() -> Result<()> {
         Command::Sim(args) => cli::sim::run(args),
         Command::Bench { target } => cli::bench::run(target),
         Command::Faults(args) => cli::faults::run(args),
+        Command::Perceive(args) => cli::perceive::run(args),
         Command::Train { target } => cli::train::run(target),
     }
 }

@@ -8,6 +8,8 @@ use clap::Subcommand;
 pub enum BenchTarget {
     /// Physics steps/s of the env (1 world, N worlds) beside bare `mj_step`, and the LiDAR scan time.
     Sim(super::bench_sim::Args),
+    /// Perception and affordance ms per stage for 5k, 20k and 80k points, beside the bare k-NN floor.
+    Perceive(super::bench_perceive::Args),
     /// FSM update and controller tick cost (ns), and 200 Hz loop jitter beside a bare wait loop.
     Control(super::bench_control::Args),
 }
@@ -16,6 +18,7 @@ pub enum BenchTarget {
 pub fn run(target: BenchTarget) -> Result<()> {
     match target {
         BenchTarget::Sim(args) => super::bench_sim::run(args),
+        BenchTarget::Perceive(args) => super::bench_perceive::run(args),
         BenchTarget::Control(args) => super::bench_control::run(args),
     }
 }

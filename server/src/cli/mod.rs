@@ -2,7 +2,9 @@
 
 pub mod bench;
 pub mod bench_control;
+pub mod bench_perceive;
 pub mod bench_sim;
 pub mod faults;
+pub mod perceive;
 pub mod sim;
 pub mod train;

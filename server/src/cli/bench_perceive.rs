@@ -1,0 +1,127 @@
+//! `felis bench perceive`: milliseconds per perception/affordance stage for synthetic clouds of
+//! 5k, 20k and 80k points (a rock on an 8° slope at constant point density, so bigger clouds cover
+//! more ground), on one thread, beside a baseline measured in the same run: building the k-d tree
+//! and answering the k-NN queries alone (the floor of the normals stage). Issue 3's target is the
+//! whole pipeline in ≤ 10 ms for 20k points on one core.
+
+use std::time::Instant;
+
+use anyhow::Result;
+use nalgebra::{Point3, Vector2};
+
+use crate::affordance::RobotPose;
+use crate::affordance::pipeline::{self, PipelineConfig, Timings};
+use crate::perception::synthetic::{self, SceneSpec};
+use crate::perception::tree::PointTree;
+
+/// Arguments of `felis bench perceive`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Cloud sizes, points.
+    #[arg(long, value_delimiter = ',', default_values_t = [5_000usize, 20_000, 80_000])]
+    pub points: Vec<usize>,
+    /// Runs per size; each stage's median is reported.
+    #[arg(long, default_value_t = 9)]
+    pub repeats: usize,
+}
+
+/// Points per square metre of the benchmark scenes (20k points on 3 m × 3 m, as the tests use).
+const DENSITY_PER_M2: f64 = 20_000.0 / 9.0;
+
+/// The benchmark scene for `n` points: the test rock on a square of ground sized for the density.
+pub fn scene(n: usize, seed: u64) -> SceneSpec {
+    let side = (n as f64 / DENSITY_PER_M2).sqrt();
+    let mut spec = SceneSpec::rock_on_slope(n, seed);
+    spec.region_min = Vector2::new(0.2, -side / 2.0);
+    spec.region_max = Vector2::new(0.2 + side, side / 2.0);
+    spec.obstacles[0].centre_xy = Vector2::new(0.2 + side / 2.0, 0.1);
+    spec
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// The k-NN floor: tree build plus one k-nearest query per point, ms.
+fn knn_baseline(points: &[Point3<f64>], k: usize) -> f64 {
+    let t = Instant::now();
+    let tree = PointTree::new(points);
+    let mut out = Vec::with_capacity(k);
+    let mut sink = 0usize;
+    for p in points {
+        tree.nearest(p, k, &mut out);
+        sink = sink.wrapping_add(out.len());
+    }
+    std::hint::black_box(sink);
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+/// Runs the benchmark.
+pub fn run(args: Args) -> Result<()> {
+    let cfg = PipelineConfig::default();
+    let repeats = args.repeats.max(1);
+    println!(
+        "felis bench perceive: rock on an 8° slope, {DENSITY_PER_M2:.0} points/m², 1 thread, median of {repeats} runs, ms"
+    );
+    println!(
+        "{:>7} {:>7} {:>8} {:>8} {:>8} {:>7} {:>7} {:>7} {:>7} | {:>9} {:>6}",
+        "points", "clean", "normals", "segment", "cluster", "slope", "afford", "total", "ns/pt", "kNN-floor", "target"
+    );
+    let mut totals = Vec::new();
+    for &n in &args.points {
+        let raw = synthetic::generate(&scene(n, 1)).points;
+        let mut runs: Vec<Timings> = Vec::with_capacity(repeats);
+        let mut found = true;
+        for _ in 0..repeats {
+            let r = pipeline::run(&raw, &RobotPose::default(), &cfg)?;
+            found &= r.plan.is_some();
+            runs.push(r.timings);
+        }
+        let m = |f: fn(&Timings) -> f64| median(runs.iter().map(f).collect());
+        let total = m(|t| t.total);
+        let floor = median((0..repeats).map(|_| knn_baseline(&raw, cfg.perception.normals.k)).collect());
+        println!(
+            "{n:>7} {:>7.2} {:>8.2} {:>8.2} {:>8.2} {:>7.2} {:>7.2} {:>7.2} {:>7.0} | {floor:>9.2} {:>6}",
+            m(|t| t.clean),
+            m(|t| t.normals),
+            m(|t| t.segmentation),
+            m(|t| t.clustering),
+            m(|t| t.slope),
+            m(|t| t.affordance),
+            total,
+            total * 1e6 / n as f64,
+            if found { "found" } else { "MISSED" },
+        );
+        totals.push((n, total));
+    }
+    for w in totals.windows(2) {
+        let ((n0, t0), (n1, t1)) = (w[0], w[1]);
+        println!(
+            "growth {n0} → {n1} points (×{:.1}): time ×{:.2} (linear would be ×{:.1})",
+            n1 as f64 / n0 as f64,
+            t1 / t0,
+            n1 as f64 / n0 as f64
+        );
+    }
+    if let Some(&(_, t)) = totals.iter().find(|(n, _)| *n == 20_000) {
+        println!("target ≤ 10 ms for 20k points on one core: {t:.2} ms, {}", if t <= 10.0 { "met" } else { "NOT met" });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bench_scenes_keep_the_density_and_the_rock() {
+        for n in [5_000, 80_000] {
+            let s = scene(n, 1);
+            let area = (s.region_max - s.region_min).product();
+            assert!((n as f64 / area - DENSITY_PER_M2).abs() < 1.0);
+            let c = s.obstacles[0].centre_xy;
+            assert!(c.x > s.region_min.x + 0.3 && c.x < s.region_max.x - 0.3);
+        }
+    }
+}

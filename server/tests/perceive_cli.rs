@@ -1,0 +1,124 @@
+//! End-to-end: `felis perceive` on cloud files written here, as a user runs it (issue 3): the JSON
+//! answer for a rock on a slope, and clear errors or a well-formed "no target" for bad input.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use felis_server::perception::io::{pcd, ply};
+use felis_server::perception::synthetic::{self, SceneSpec};
+use nalgebra::Point3;
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("felis-perceive-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir.join(name)
+}
+
+fn felis(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_felis")).args(args).output().expect("run felis")
+}
+
+fn perceive_json(file: &PathBuf, extra: &[&str]) -> serde_json::Value {
+    let path = file.to_str().expect("utf-8 path");
+    let out = felis(&[&["perceive", "--cloud", path, "--json"], extra].concat());
+    assert!(out.status.success(), "stderr: {}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).expect("utf-8 output");
+    assert!(!text.contains("NaN") && !text.contains("inf"), "{text}");
+    serde_json::from_str(&text).expect("one JSON object")
+}
+
+fn write(name: &str, bytes: &[u8]) -> PathBuf {
+    let p = tmp(name);
+    std::fs::write(&p, bytes).expect("write cloud");
+    p
+}
+
+#[test]
+fn rock_on_a_slope_from_a_binary_pcd() {
+    let spec = SceneSpec::rock_on_slope(20_000, 7);
+    let mut points = synthetic::generate(&spec).points;
+    points.extend([Point3::new(f64::NAN, 0.0, 0.0), Point3::new(0.0, f64::INFINITY, 1.0)]);
+    let file = write("rock.pcd", &pcd::write(&points, pcd::PcdData::Binary));
+    let v = perceive_json(&file, &[]);
+    assert_eq!(v["points"], 20_002);
+    assert_eq!(v["dropped_points"], 2);
+    assert_eq!(v["clusters"].as_array().unwrap().len(), 1);
+    assert_eq!(v["target"], 0);
+    let c = &v["clusters"][0]["centroid"];
+    assert!((c[0].as_f64().unwrap() - 1.5).abs() < 0.1 && (c[1].as_f64().unwrap() - 0.2).abs() < 0.1, "{c}");
+    assert!((v["slope_deg"].as_f64().unwrap() - 8.0).abs() < 0.5);
+    let d = &v["slope_dir"];
+    let dir = d[1].as_f64().unwrap().atan2(d[0].as_f64().unwrap()).to_degrees();
+    assert!((dir + 135.0).abs() < 5.0, "ascent toward 225° = −135°, got {dir}");
+    // Downhill push: heading 45°, robot yaw goal 45° (it starts facing +x).
+    assert!((v["base_goal"]["yaw"].as_f64().unwrap().to_degrees() - 45.0).abs() < 3.0);
+    for s in ["closest-to-base", "closest-to-foot", "centre"] {
+        assert_eq!(v["contact_point"][s].as_array().unwrap().len(), 3, "{s}");
+    }
+    assert_eq!(v["strategy"], "closest-to-base");
+    assert_eq!(v["spline"].as_array().unwrap().len(), 41);
+    for k in ["normals", "segmentation", "clustering", "slope", "affordance"] {
+        assert!(v["timings_ms"][k].as_f64().unwrap() >= 0.0, "{k}");
+    }
+    // The strategy flag selects the spline's point; a threshold flag is honoured.
+    let foot = perceive_json(&file, &["--strategy", "closest-to-foot", "--ground-cosine", "0.9"]);
+    assert_eq!(foot["strategy"], "closest-to-foot");
+    // The human summary names the target.
+    let out = felis(&["perceive", "--cloud", file.to_str().unwrap()]);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("target #0"));
+}
+
+#[test]
+fn ascii_pcd_and_ply_give_the_same_answer() {
+    let points = synthetic::generate(&SceneSpec::rock_on_slope(6_000, 2)).points;
+    let a = perceive_json(&write("rock-ascii.pcd", &pcd::write(&points, pcd::PcdData::Ascii)), &[]);
+    let b = perceive_json(&write("rock.ply", &ply::write(&points, ply::PlyFormat::Binary(felis_server::perception::io::scalar::Endian::Little))), &[]);
+    // ascii holds decimal text of the f32 values, binary the f32 bits: equal to ~1e-7.
+    let near = |x: &serde_json::Value, y: &serde_json::Value| (x.as_f64().unwrap() - y.as_f64().unwrap()).abs() < 1e-5;
+    assert_eq!(a["clusters"].as_array().unwrap().len(), 1);
+    assert_eq!(a["clusters"][0]["points"], b["clusters"][0]["points"]);
+    for k in 0..3 {
+        assert!(near(&a["clusters"][0]["centroid"][k], &b["clusters"][0]["centroid"][k]));
+    }
+    for k in ["x", "y", "yaw"] {
+        assert!(near(&a["base_goal"][k], &b["base_goal"][k]), "{k}");
+    }
+}
+
+#[test]
+fn empty_all_nan_and_object_free_clouds_have_no_target() {
+    let flat = synthetic::generate(&SceneSpec { obstacles: vec![], ..SceneSpec::rock_on_slope(3_000, 4) }).points;
+    for (name, pts) in [
+        ("empty.pcd", vec![]),
+        ("nan.pcd", vec![Point3::new(f64::NAN, f64::NAN, f64::NAN); 50]),
+        ("flat.pcd", flat),
+    ] {
+        let v = perceive_json(&write(name, &pcd::write(&pts, pcd::PcdData::Binary)), &[]);
+        assert!(v["target"].is_null(), "{name}");
+        assert!(v["base_goal"].is_null() && v["contact_point"].is_null(), "{name}");
+        assert_eq!(v["spline"].as_array().unwrap().len(), 0, "{name}");
+    }
+}
+
+#[test]
+fn bad_files_are_clear_errors() {
+    let good = pcd::write(&[Point3::new(1.0, 2.0, 3.0); 10], pcd::PcdData::Binary);
+    let cases = [
+        ("text.pcd", b"this is not a point cloud\n".to_vec(), "not a PCD or PLY"),
+        ("cut.pcd", good[..good.len() - 7].to_vec(), "truncated"),
+        ("noz.pcd", b"FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nDATA ascii\n1 2\n".to_vec(), "`z`"),
+    ];
+    for (name, bytes, expect) in cases {
+        let path = write(name, &bytes);
+        let out = felis(&["perceive", "--cloud", path.to_str().unwrap(), "--json"]);
+        assert!(!out.status.success(), "{name}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(expect), "{name}: {err}");
+        assert!(!err.contains("panicked"), "{name}: {err}");
+    }
+    let out = felis(&["perceive", "--cloud", "/nonexistent/x.pcd"]);
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("/nonexistent/x.pcd"));
+    let out = felis(&["perceive", "--cloud", "x.pcd", "--strategy", "sideways"]);
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("closest-to-foot"));
+}
