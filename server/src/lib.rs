@@ -9,6 +9,7 @@
 pub mod affordance;
 pub mod cli;
 pub mod control;
+pub mod eval;
 pub mod go2;
 pub mod perception;
 pub mod policy;

@@ -23,6 +23,13 @@ enum Command {
     Perceive(cli::perceive::Args),
     /// Inject each controller fault into a run and check it ends in its safe mode within one tick.
     Faults(cli::faults::Args),
+    /// Evaluate a policy on the simulator.
+    Eval {
+        #[command(subcommand)]
+        target: cli::eval::EvalTarget,
+    },
+    /// Drive the simulated Go2 with any Isaac Lab Go2 locomotion export (sim-to-sim).
+    RunPolicy(cli::run_policy::Args),
     /// Benchmarks, each printed beside a baseline measured in the same run.
     Bench {
         #[command(subcommand)]
@@ -42,5 +49,7 @@ fn main() -> Result<()> {
         Command::Faults(args) => cli::faults::run(args),
         Command::Perceive(args) => cli::perceive::run(args),
         Command::Train { target } => cli::train::run(target),
+        Command::Eval { target } => cli::eval::run(target),
+        Command::RunPolicy(args) => cli::run_policy::run(args),
     }
 }

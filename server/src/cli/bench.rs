@@ -10,6 +10,8 @@ pub enum BenchTarget {
     Sim(super::bench_sim::Args),
     /// Perception and affordance ms per stage for 5k, 20k and 80k points, beside the bare k-NN floor.
     Perceive(super::bench_perceive::Args),
+    /// Trainer throughput: env steps/s, PPO update time, samples/s, beside bare `mj_step`.
+    Train(super::bench_train::Args),
     /// FSM update and controller tick cost (ns), and 200 Hz loop jitter beside a bare wait loop.
     Control(super::bench_control::Args),
 }
@@ -18,6 +20,7 @@ pub enum BenchTarget {
 pub fn run(target: BenchTarget) -> Result<()> {
     match target {
         BenchTarget::Sim(args) => super::bench_sim::run(args),
+        BenchTarget::Train(args) => super::bench_train::run(args),
         BenchTarget::Perceive(args) => super::bench_perceive::run(args),
         BenchTarget::Control(args) => super::bench_control::run(args),
     }

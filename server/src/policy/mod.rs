@@ -2,5 +2,6 @@
 //! tract-onnx runtime that checks a file against the layout it is meant for.
 
 pub mod action;
+pub mod driver;
 pub mod observation;
 pub mod onnx;

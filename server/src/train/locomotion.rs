@@ -206,8 +206,7 @@ impl LocomotionTask {
         self.world.base_rotation().euler_angles().2
     }
 
-    fn proprio(&self, rng: Option<&mut ChaCha8Rng>) -> Proprio {
-        let t = self.world.truth();
+    fn proprio(&self, t: &crate::sim::Truth, rng: Option<&mut ChaCha8Rng>) -> Proprio {
         let ground = self.world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
         let mut p = Proprio {
             v_base_b: t.v_base_b,
@@ -231,9 +230,9 @@ impl LocomotionTask {
         p
     }
 
-    fn refresh_obs(&mut self, rng: &mut ChaCha8Rng) {
+    fn refresh_obs(&mut self, truth: &crate::sim::Truth, rng: &mut ChaCha8Rng) {
         let noisy = self.cfg.env.obs_noise && !self.noiseless;
-        let p = self.proprio(noisy.then_some(rng));
+        let p = self.proprio(truth, noisy.then_some(rng));
         self.obs = observation::locomotion(&p, &self.cmd);
     }
 }
@@ -260,7 +259,8 @@ impl Task for LocomotionTask {
         }
         let yaw = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
         let (x, y) = (rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
-        let z = self.world.spec.ground_height(x, y) + crate::sim::mjcf::SPAWN_HEIGHT;
+        // Clear the uphill feet too: they stand about 0.25 m from the base centre.
+        let z = self.world.spec.ground_height(x, y) + crate::sim::mjcf::SPAWN_HEIGHT + 0.25 * self.world.spec.slope_rad.tan();
         let q: [f64; NUM_JOINTS] = std::array::from_fn(|j| go2::LOCOMOTION_DEFAULT_POS[j] + rng.random_range(-0.05..0.05));
         self.world.reset_to(&[x, y, z], yaw, &q);
         self.t = 0.0;
@@ -268,7 +268,8 @@ impl Task for LocomotionTask {
         self.dq_prev = q.map(|_| 0.0);
         self.air_time = [0.0; 4];
         self.sample_command(rng);
-        self.refresh_obs(rng);
+        let truth = self.world.truth();
+        self.refresh_obs(&truth, rng);
     }
 
     fn observe(&self, out: &mut [f32]) {
@@ -345,8 +346,40 @@ impl Task for LocomotionTask {
             self.cmd[2] = (0.5 * wrap_angle(heading - self.yaw())).clamp(r[0], r[1]);
         }
         if !terminated {
-            self.refresh_obs(rng);
+            self.refresh_obs(&truth, rng);
         }
         StepResult { reward: reward as f32, terminated, timeout }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    fn config() -> Arc<LocomotionConfig> {
+        let path = crate::sim::scenario::assets_dir().join("train/locomotion.toml");
+        Arc::new(crate::train::config::load_toml(&path).unwrap())
+    }
+
+    #[test]
+    fn zero_action_keeps_standing_without_termination_or_nan() {
+        let cfg = config();
+        for slope in [0.0f64, 8.0] {
+            let mut task = LocomotionTask::new(cfg.clone(), slope.to_radians(), 0.7).unwrap();
+            task.randomize = false;
+            let mut rng = ChaCha8Rng::seed_from_u64(4);
+            task.reset(&mut rng);
+            let mut terms = vec![0.0f32; TERMS.len()];
+            let mut obs = vec![0.0f32; task.obs_dim()];
+            for k in 0..150 {
+                let r = task.step(&[0.0; 12], &mut rng, &mut terms);
+                task.observe(&mut obs);
+                assert!(r.reward.is_finite() && obs.iter().all(|v| v.is_finite()), "NaN at step {k}");
+                assert!(!r.terminated, "slope {slope}: terminated at step {k}: {:?}", task.world().truth().p_base_w);
+            }
+            // The height observation sits where the loco gains hold the trunk (sagging below the stand).
+            assert!((0.18..0.34).contains(&obs[6]), "height {}", obs[6]);
+        }
     }
 }

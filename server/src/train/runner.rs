@@ -87,6 +87,11 @@ fn io(e: impl std::fmt::Display) -> TrainError {
 /// Trains `env` with PPO.
 pub fn train<T: Task>(env: &mut VecEnv<T>, ppo_cfg: PpoConfig, opts: &RunOptions) -> Result<(ActorCritic, RunSummary), TrainError> {
     std::fs::create_dir_all(&opts.out_dir).map_err(io)?;
+    if std::env::var_os("MATMUL_NUM_THREADS").is_none() {
+        // matrixmultiply defaults to the physical core count, which VMs under-report; use them all.
+        // SAFETY: set before any other thread of this process reads the environment.
+        unsafe { std::env::set_var("MATMUL_NUM_THREADS", rayon::current_num_threads().to_string()) };
+    }
     let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
     let (n, obs_dim, act_dim) = (env.len(), env.obs_dim(), env.act_dim());
     let (mut ac, mut ppo, mut start, mut env_steps, wall0) = match &opts.resume {

@@ -1,0 +1,3 @@
+//! Evaluations of shipped policies on the simulator, each printing the figures its issue asks for.
+
+pub mod locomotion;
