@@ -1,2 +1,3 @@
 //! Felis shared types.
 pub mod modes;
+pub mod protocol;

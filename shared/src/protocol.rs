@@ -1,0 +1,1005 @@
+//! The console protocol: typed, versioned messages between `felis serve` and the operator console
+//! (paper V "Sim-to-Real": the console's buttons replace the wireless controller's mode
+//! confirmations; paper III-C / Algorithms 1–2: what the console draws — cloud, clusters, slope,
+//! base-pose goal, contact points, push spline).
+//!
+//! One WebSocket binary frame carries one message: the two magic bytes `FL`, the protocol version
+//! (postcard varint `u16`), then the postcard-encoded [`ServerMsg`] or [`ClientMsg`]. [`decode_server`]
+//! and [`decode_client`] check, in order, the size limit, the magic, the version (a mismatch is a
+//! [`ProtocolError::VersionMismatch`] naming both versions), the body and its invariants (lengths,
+//! finiteness, counts); nothing here panics on bad input.
+//!
+//! Frames: positions are world frame (z up, metres) unless a name says otherwise; angles in radians;
+//! times in seconds of controller (simulation) time unless named `*_unix_us`.
+
+use serde::{Deserialize, Serialize};
+
+use crate::modes::{Mode, Request, RequestVerdict};
+
+/// Protocol version; bump on any change to a message's shape.
+pub const PROTOCOL_VERSION: u16 = 1;
+/// First two bytes of every frame.
+pub const MAGIC: [u8; 2] = *b"FL";
+/// Largest server → client frame, bytes (a full cloud is about 0.2 MB).
+pub const MAX_SERVER_FRAME_BYTES: usize = 4 * 1024 * 1024;
+/// Largest client → server frame, bytes (commands are tiny).
+pub const MAX_CLIENT_FRAME_BYTES: usize = 1024;
+/// Most points in one [`PointCloud`].
+pub const MAX_CLOUD_POINTS: usize = 65_536;
+/// Most samples in a trace, a spline or a model list.
+pub const MAX_LIST: usize = 8_192;
+/// Cloud quantisation step, m (1 mm).
+pub const CLOUD_QUANTUM_M: f32 = 0.001;
+
+/// Why a frame was rejected.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ProtocolError {
+    /// The frame is larger than the limit for its direction.
+    #[error("frame of {len} bytes exceeds the {max}-byte limit")]
+    TooLarge {
+        /// Frame length, bytes.
+        len: usize,
+        /// The limit, bytes.
+        max: usize,
+    },
+    /// The frame does not start with the magic bytes `FL` (not a Felis frame: text, garbage).
+    #[error("not a Felis frame (bad magic bytes)")]
+    BadMagic,
+    /// The peer speaks another protocol version: rebuild or reload the console.
+    #[error("protocol version mismatch: frame is v{got}, this build speaks v{expected} (reload the console or rebuild it)")]
+    VersionMismatch {
+        /// Version in the frame.
+        got: u16,
+        /// [`PROTOCOL_VERSION`].
+        expected: u16,
+    },
+    /// The body does not decode.
+    #[error("malformed frame: {0}")]
+    Malformed(String),
+    /// Bytes left after the message.
+    #[error("{0} trailing bytes after the message")]
+    TrailingBytes(usize),
+    /// The message decodes but breaks an invariant (lengths, counts, non-finite numbers).
+    #[error("invalid message: {0}")]
+    Invalid(String),
+}
+
+// ---------------------------------------------------------------------------------------------
+// Shared geometry.
+
+/// A rigid pose, world frame.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Pose {
+    /// Position, m.
+    pub p: [f32; 3],
+    /// Orientation, unit quaternion (w, x, y, z).
+    pub q_wxyz: [f32; 4],
+}
+
+impl Pose {
+    /// The identity pose at the origin.
+    pub const IDENTITY: Pose = Pose { p: [0.0; 3], q_wxyz: [1.0, 0.0, 0.0, 0.0] };
+}
+
+/// A drawable primitive's shape, in its own frame (MuJoCo conventions).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Shape {
+    /// Box with half extents (x, y, z), m.
+    Box {
+        /// Half extents, m.
+        half: [f32; 3],
+    },
+    /// Sphere of radius r, m.
+    Sphere {
+        /// Radius, m.
+        r: f32,
+    },
+    /// Capsule along local z: radius and half length of the cylinder part, m.
+    Capsule {
+        /// Radius, m.
+        r: f32,
+        /// Half length, m.
+        half_len: f32,
+    },
+    /// Cylinder along local z: radius and half length, m.
+    Cylinder {
+        /// Radius, m.
+        r: f32,
+        /// Half length, m.
+        half_len: f32,
+    },
+    /// Triangle mesh (the rock): vertices in the geom frame, m, and triangles as vertex indices.
+    Mesh {
+        /// Vertices, m.
+        vertices: Vec<[f32; 3]>,
+        /// Triangles.
+        triangles: Vec<[u16; 3]>,
+    },
+}
+
+/// What a drawable geom belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum GeomRole {
+    /// Robot trunk, head, hips, thighs.
+    Robot,
+    /// A lower leg or a foot.
+    Leg,
+    /// The front-right foot (the pedipulating one).
+    FrFoot,
+    /// The rock (the object pushed), ground truth from the simulator.
+    Rock,
+}
+
+/// One drawable geom of the world model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GeomInfo {
+    /// Its name in the model (may be empty).
+    pub name: String,
+    /// Shape.
+    pub shape: Shape,
+    /// Colour, linear RGBA 0–1.
+    pub rgba: [f32; 4],
+    /// Role, for colouring and picking.
+    pub role: GeomRole,
+}
+
+/// The terrain: a plane through the world origin (`felis` scenarios).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Terrain {
+    /// Tilt, rad.
+    pub slope_rad: f32,
+    /// World azimuth of the steepest ascent, rad.
+    pub ascent_azimuth_rad: f32,
+}
+
+impl Terrain {
+    /// Terrain height at world (x, y), m.
+    pub fn height(&self, x: f32, y: f32) -> f32 {
+        self.slope_rad.tan() * (x * self.ascent_azimuth_rad.cos() + y * self.ascent_azimuth_rad.sin())
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Server → client.
+
+/// Sent once on connect and again after a scenario reset.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Hello {
+    /// `felis` version.
+    pub server_version: String,
+    /// Scenario name.
+    pub scenario: String,
+    /// World seed.
+    pub seed: u64,
+    /// Increments on every scenario reset (clients clear their traces when it changes).
+    pub world_revision: u32,
+    /// The terrain plane.
+    pub terrain: Terrain,
+    /// Drawable geoms, in the order of [`RobotState::geom_poses`].
+    pub geoms: Vec<GeomInfo>,
+    /// Nominal stream rates, Hz.
+    pub rates: Rates,
+    /// What of the pipeline runs on this server (e.g. "locomotion policy: none").
+    pub capabilities: Vec<String>,
+}
+
+/// Nominal stream rates, Hz.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Rates {
+    /// Control loop.
+    pub control_hz: f32,
+    /// [`Telemetry`].
+    pub telemetry_hz: f32,
+    /// [`PointCloud`].
+    pub cloud_hz: f32,
+    /// Perception + affordance runs on the live cloud.
+    pub perception_hz: f32,
+}
+
+/// The robot at one instant (sim ground truth for the pose; sensor values as the `LowState` gives them).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RobotState {
+    /// Base pose, world frame.
+    pub base: Pose,
+    /// Base linear velocity, base frame, m/s.
+    pub v_base_b: [f32; 3],
+    /// Base angular velocity, base frame, rad/s.
+    pub w_base_b: [f32; 3],
+    /// Velocity command in force (vx, vy base frame m/s, wz rad/s); zeros without one.
+    pub cmd_vel: [f32; 3],
+    /// Joint positions, SDK order, rad.
+    pub q: [f32; 12],
+    /// Joint velocities, SDK order, rad/s.
+    pub dq: [f32; 12],
+    /// Normal contact force per foot (FR, FL, RR, RL), N (`LowState.foot_force`).
+    pub foot_force: [f32; 4],
+    /// Contact force between the front-right lower leg / foot and the rock, N (the 25 N touch line).
+    pub fr_foot_force_n: f32,
+    /// Foot positions (FR, FL, RR, RL), world frame, m.
+    pub feet_w: [[f32; 3]; 4],
+    /// Commanded FR-foot target, world frame, m (pedipulation only; `None` otherwise).
+    pub fr_foot_target_w: Option<[f32; 3]>,
+    /// World pose of every drawable geom, in [`Hello::geoms`] order.
+    pub geom_poses: Vec<Pose>,
+}
+
+/// A recorded fault.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FaultInfo {
+    /// Controller time, s.
+    pub time_s: f64,
+    /// Human-readable cause.
+    pub cause: String,
+    /// Mode the FSM wanted.
+    pub from: Mode,
+    /// Safe mode entered.
+    pub to: Mode,
+}
+
+/// The FSM as the console needs it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ControlStatus {
+    /// Current mode.
+    pub mode: Mode,
+    /// Every request (priority order) with its verdict for an operator now.
+    pub allowed: Vec<RequestVerdict>,
+    /// The most recent fault.
+    pub last_fault: Option<FaultInfo>,
+    /// Posture: every joint within 0.3 rad of StandPos.
+    pub good_stand: bool,
+    /// The locomotion policy has a fresh, valid action.
+    pub walking_ready: bool,
+    /// The pedipulation policy has a fresh, valid action.
+    pub pedipulation_ready: bool,
+    /// Autonomy requests are accepted.
+    pub autonomy_armed: bool,
+}
+
+impl ControlStatus {
+    /// The verdict for `request`, if listed.
+    pub fn verdict(&self, request: Request) -> Option<&RequestVerdict> {
+        self.allowed.iter().find(|v| v.request == request)
+    }
+}
+
+/// Mission phase (issue 8's orchestrator). `Unavailable` while the server has no orchestrator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum MissionPhase {
+    /// No mission orchestrator on this server (placeholder until issue 8 lands).
+    Unavailable,
+    /// Ready to start.
+    Idle,
+    /// Standing up and scanning for the object.
+    Perceiving,
+    /// Walking to the base-pose goal (navigation policy).
+    Navigating,
+    /// At the goal, entering pedipulation.
+    Aligning,
+    /// Executing the push spline.
+    Pushing,
+    /// Finished.
+    Done,
+    /// Aborted by the operator.
+    Aborted,
+    /// Failed (see the last fault).
+    Failed,
+}
+
+impl MissionPhase {
+    /// Upper-case label for the console.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Unavailable => "NO MISSION",
+            Self::Idle => "READY",
+            Self::Perceiving => "PERCEIVING",
+            Self::Navigating => "NAVIGATING",
+            Self::Aligning => "ALIGNING",
+            Self::Pushing => "PUSHING",
+            Self::Done => "DONE",
+            Self::Aborted => "ABORTED",
+            Self::Failed => "FAILED",
+        }
+    }
+}
+
+/// Mission progress and measures, from what the server knows (sim truth where noted).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct MissionMetrics {
+    /// Horizontal distance base → base-pose goal, m (when a goal exists).
+    pub goal_distance_m: Option<f32>,
+    /// Heading error to the goal heading, rad (when a goal exists).
+    pub goal_heading_err_rad: Option<f32>,
+    /// Horizontal rock displacement since the world was reset, m (sim truth).
+    pub rock_displacement_m: Option<f32>,
+    /// Largest FR-foot / rock contact force since reset, N.
+    pub peak_fr_force_n: f32,
+    /// FR-foot distance to its commanded target, m (pedipulation only).
+    pub foot_target_err_m: Option<f32>,
+}
+
+/// The 50 Hz stream: robot, FSM, mission.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Telemetry {
+    /// Control tick index.
+    pub tick: u64,
+    /// Controller time, s.
+    pub time_s: f64,
+    /// Server wall clock when the frame was made, µs since the Unix epoch (latency measurement).
+    pub sent_unix_us: u64,
+    /// Robot.
+    pub robot: RobotState,
+    /// FSM.
+    pub control: ControlStatus,
+    /// Mission phase.
+    pub mission_phase: MissionPhase,
+    /// Mission measures.
+    pub metrics: MissionMetrics,
+}
+
+/// Per-point label from perception.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PointLabel {
+    /// Ground (normal close to the reference ground normal).
+    Ground,
+    /// Part of an object cluster.
+    Object,
+    /// Neither: DBSCAN noise, or too sparse.
+    Noise,
+    /// Not perceived yet (no perception result covers it).
+    Unlabelled,
+}
+
+/// Where a cloud's labels come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum LabelSource {
+    /// Perception ran on this very cloud.
+    Perceived,
+    /// Carried over from the latest perception run (nearest perceived point within 3 cm).
+    Carried,
+    /// No perception result yet.
+    None,
+}
+
+/// A LiDAR cloud, world frame, quantised to [`CLOUD_QUANTUM_M`] about `origin`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PointCloud {
+    /// Publication time, controller/sim time, s.
+    pub time_s: f64,
+    /// Quantisation origin, world frame, m.
+    pub origin: [f32; 3],
+    /// Points as integer millimetres from `origin`.
+    pub points_mm: Vec<[i16; 3]>,
+    /// One label per point.
+    pub labels: Vec<PointLabel>,
+    /// Where the labels come from.
+    pub label_source: LabelSource,
+    /// Points left out because they lay beyond ±32.767 m of `origin` or past [`MAX_CLOUD_POINTS`].
+    pub dropped: u32,
+}
+
+impl PointCloud {
+    /// Quantises world points about `origin` (points out of range or past the limit are dropped and counted).
+    pub fn quantise(time_s: f64, origin: [f32; 3], points: &[[f32; 3]], labels: &[PointLabel], label_source: LabelSource) -> Self {
+        let mut points_mm = Vec::with_capacity(points.len().min(MAX_CLOUD_POINTS));
+        let mut out_labels = Vec::with_capacity(points_mm.capacity());
+        let mut dropped = 0u32;
+        for (i, p) in points.iter().enumerate() {
+            let q = [0, 1, 2].map(|k| ((p[k] - origin[k]) / CLOUD_QUANTUM_M).round());
+            let ok = q.iter().all(|v| v.is_finite() && *v >= i16::MIN as f32 && *v <= i16::MAX as f32);
+            if !ok || points_mm.len() >= MAX_CLOUD_POINTS {
+                dropped = dropped.saturating_add(1);
+                continue;
+            }
+            points_mm.push(q.map(|v| v as i16));
+            out_labels.push(labels.get(i).copied().unwrap_or(PointLabel::Unlabelled));
+        }
+        Self { time_s, origin, points_mm, labels: out_labels, label_source, dropped }
+    }
+
+    /// Point `i` in the world frame, m.
+    pub fn point(&self, i: usize) -> [f32; 3] {
+        let p = self.points_mm[i];
+        [0, 1, 2].map(|k| self.origin[k] + p[k] as f32 * CLOUD_QUANTUM_M)
+    }
+}
+
+/// A perceived object.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ClusterBox {
+    /// Axis-aligned box, lower corner, m.
+    pub aabb_min: [f32; 3],
+    /// Axis-aligned box, upper corner, m.
+    pub aabb_max: [f32; 3],
+    /// Centroid, m.
+    pub centroid: [f32; 3],
+    /// Points in the cluster.
+    pub points: u32,
+    /// Height of its top above the local ground, m.
+    pub height_m: Option<f32>,
+    /// The target object (nearest to the robot).
+    pub is_target: bool,
+}
+
+/// The local terrain slope under the target (paper III-C).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SlopeArrow {
+    /// Arrow foot (the target's centroid projected onto its local ground), m.
+    pub origin: [f32; 3],
+    /// Unit ascent direction, world xy (`None` on level ground).
+    pub ascent_dir_xy: Option<[f32; 2]>,
+    /// Slope, rad.
+    pub slope_rad: f32,
+    /// Local ground normal, unit, world frame.
+    pub normal: [f32; 3],
+}
+
+/// The base-pose goal of Algorithm 1.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BaseGoal {
+    /// Goal base position, world frame, m (z: the base height above the local ground).
+    pub p_w: [f32; 3],
+    /// Goal heading (yaw), world frame, rad.
+    pub yaw_w: f32,
+    /// Pushing heading ψ, world frame, rad.
+    pub push_heading_w: f32,
+    /// Whether ψ came from the slope (true) or the bearing to the object (level ground).
+    pub from_slope: bool,
+}
+
+/// Contact-point strategy (paper IV, Figure 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Strategy {
+    /// Surface point closest to the base at the goal pose (paper V).
+    ClosestToBase,
+    /// Surface point closest to the front-right foot at home.
+    ClosestToFoot,
+    /// The object centroid.
+    Centre,
+}
+
+impl Strategy {
+    /// The name used in configs and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::ClosestToBase => "closest-to-base",
+            Self::ClosestToFoot => "closest-to-foot",
+            Self::Centre => "centre",
+        }
+    }
+}
+
+/// One contact point.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ContactPoint {
+    /// Strategy.
+    pub strategy: Strategy,
+    /// Point, world frame, m.
+    pub p_w: [f32; 3],
+}
+
+/// The push spline of Algorithm 2, placed in the world at the goal pose.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SplineView {
+    /// Samples evenly spaced over [0, T], world frame, m.
+    pub samples_w: Vec<[f32; 3]>,
+    /// WP0..WP3 (t = 0, T/3, 2T/3, T), world frame, m.
+    pub waypoints_w: [[f32; 3]; 4],
+    /// T, s.
+    pub duration_s: f32,
+}
+
+/// Everything perception and the affordance found on one cloud (sent when it changes).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Scene {
+    /// Increments with each perception run.
+    pub revision: u32,
+    /// Time of the cloud it was computed from, s.
+    pub cloud_time_s: f64,
+    /// Points in that cloud.
+    pub cloud_points: u32,
+    /// Objects, largest first.
+    pub clusters: Vec<ClusterBox>,
+    /// Slope under the target.
+    pub slope: Option<SlopeArrow>,
+    /// Base-pose goal.
+    pub goal: Option<BaseGoal>,
+    /// Contact point per strategy.
+    pub contacts: Vec<ContactPoint>,
+    /// The strategy feeding the spline.
+    pub chosen: Option<Strategy>,
+    /// The push spline.
+    pub spline: Option<SplineView>,
+    /// Wall time of the run, ms.
+    pub perception_ms: f32,
+    /// Why there is no plan, when there is none.
+    pub note: Option<String>,
+}
+
+/// A trace sample (foot trace, force trace).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TraceSample {
+    /// Controller time, s.
+    pub time_s: f64,
+    /// FR foot, world frame, m.
+    pub fr_foot_w: [f32; 3],
+    /// FR foot / rock contact force, N.
+    pub fr_force_n: f32,
+    /// FR-foot target error, m (pedipulation only).
+    pub foot_target_err_m: Option<f32>,
+    /// Base forward velocity and its command, m/s.
+    pub vx: [f32; 2],
+}
+
+/// Recent history, sent on connect so a late console shows traces at once (afterwards the console
+/// appends from [`Telemetry`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Traces {
+    /// Oldest first, at most [`MAX_LIST`].
+    pub samples: Vec<TraceSample>,
+}
+
+/// Per-client and server counters (1 Hz).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Stats {
+    /// Frames queued to this client.
+    pub frames_sent: u64,
+    /// Frames dropped for this client because its queue was full.
+    pub frames_dropped: u64,
+    /// Frames this client sent that were rejected.
+    pub frames_rejected: u64,
+    /// Connected clients.
+    pub clients: u32,
+    /// Control ticks run.
+    pub ticks: u64,
+    /// Control ticks that woke more than one period late (overruns).
+    pub overruns: u64,
+    /// Median / 99th percentile tick lateness over the last second, µs.
+    pub lateness_p50_us: f32,
+    /// See `lateness_p50_us`.
+    pub lateness_p99_us: f32,
+    /// Clouds the labeller skipped because it was busy.
+    pub clouds_skipped: u64,
+}
+
+/// The answer to a [`ClientMsg::Command`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Reply {
+    /// The command's id.
+    pub id: u32,
+    /// `Ok` with the mode after the command's tick, or the reason it was refused.
+    pub outcome: Outcome,
+}
+
+/// A command's outcome.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Outcome {
+    /// Applied; the mode after the tick it was applied in.
+    Accepted(Mode),
+    /// Refused, with the reason.
+    Refused(String),
+}
+
+/// Server → client.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[allow(clippy::large_enum_variant)]
+pub enum ServerMsg {
+    /// Connection / world info.
+    Hello(Hello),
+    /// 50 Hz state.
+    Telemetry(Telemetry),
+    /// 10 Hz cloud.
+    Cloud(PointCloud),
+    /// Perception / affordance result, on change.
+    Scene(Scene),
+    /// History on connect.
+    Traces(Traces),
+    /// Counters, 1 Hz.
+    Stats(Stats),
+    /// Answer to a command.
+    Reply(Reply),
+    /// Answer to [`ClientMsg::Ping`].
+    Pong {
+        /// The ping's client timestamp, echoed.
+        client_ms: f64,
+    },
+    /// A frame from this client was rejected (it stays connected).
+    Error {
+        /// What was wrong.
+        message: String,
+    },
+}
+
+// ---------------------------------------------------------------------------------------------
+// Client → server.
+
+/// What the console asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Command {
+    /// An FSM request, as an operator button press.
+    Request(Request),
+    /// Start the mission (issue 8).
+    MissionStart,
+    /// Abort the mission (issue 8).
+    MissionAbort,
+    /// Rebuild the world; `None` keeps the current seed.
+    ResetScenario {
+        /// New world seed.
+        seed: Option<u64>,
+    },
+    /// Operator velocity command (wireless-stick override), base frame, clamped to ±1 m/s, ±1 rad/s,
+    /// dropped after 0.5 s without a new one.
+    Velocity {
+        /// Forward, m/s.
+        vx: f32,
+        /// Left, m/s.
+        vy: f32,
+        /// Yaw rate, rad/s.
+        wz: f32,
+    },
+}
+
+/// Client → server.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum ClientMsg {
+    /// A command, answered with a [`Reply`] carrying the same id.
+    Command {
+        /// Client-chosen id.
+        id: u32,
+        /// The command.
+        cmd: Command,
+    },
+    /// Latency probe, answered with [`ServerMsg::Pong`].
+    Ping {
+        /// Client clock, ms.
+        client_ms: f64,
+    },
+}
+
+// ---------------------------------------------------------------------------------------------
+// Codec.
+
+fn encode<T: Serialize>(msg: &T) -> Result<Vec<u8>, ProtocolError> {
+    let mut out = Vec::with_capacity(64);
+    out.extend_from_slice(&MAGIC);
+    out = postcard::to_extend(&PROTOCOL_VERSION, out).map_err(|e| ProtocolError::Malformed(e.to_string()))?;
+    postcard::to_extend(msg, out).map_err(|e| ProtocolError::Malformed(e.to_string()))
+}
+
+fn decode<T: for<'de> Deserialize<'de>>(frame: &[u8], max: usize) -> Result<T, ProtocolError> {
+    if frame.len() > max {
+        return Err(ProtocolError::TooLarge { len: frame.len(), max });
+    }
+    let body = frame.strip_prefix(&MAGIC[..]).ok_or(ProtocolError::BadMagic)?;
+    let (got, body) = postcard::take_from_bytes::<u16>(body).map_err(|e| ProtocolError::Malformed(format!("version: {e}")))?;
+    if got != PROTOCOL_VERSION {
+        return Err(ProtocolError::VersionMismatch { got, expected: PROTOCOL_VERSION });
+    }
+    let (msg, rest) = postcard::take_from_bytes::<T>(body).map_err(|e| ProtocolError::Malformed(e.to_string()))?;
+    if !rest.is_empty() {
+        return Err(ProtocolError::TrailingBytes(rest.len()));
+    }
+    Ok(msg)
+}
+
+/// Encodes a server message into one frame; fails only if the frame would exceed
+/// [`MAX_SERVER_FRAME_BYTES`].
+pub fn encode_server(msg: &ServerMsg) -> Result<Vec<u8>, ProtocolError> {
+    let out = encode(msg)?;
+    if out.len() > MAX_SERVER_FRAME_BYTES {
+        return Err(ProtocolError::TooLarge { len: out.len(), max: MAX_SERVER_FRAME_BYTES });
+    }
+    Ok(out)
+}
+
+/// Encodes a client message into one frame.
+pub fn encode_client(msg: &ClientMsg) -> Result<Vec<u8>, ProtocolError> {
+    let out = encode(msg)?;
+    if out.len() > MAX_CLIENT_FRAME_BYTES {
+        return Err(ProtocolError::TooLarge { len: out.len(), max: MAX_CLIENT_FRAME_BYTES });
+    }
+    Ok(out)
+}
+
+/// Decodes and validates a server frame.
+pub fn decode_server(frame: &[u8]) -> Result<ServerMsg, ProtocolError> {
+    let msg: ServerMsg = decode(frame, MAX_SERVER_FRAME_BYTES)?;
+    validate_server(&msg)?;
+    Ok(msg)
+}
+
+/// Decodes and validates a client frame.
+pub fn decode_client(frame: &[u8]) -> Result<ClientMsg, ProtocolError> {
+    let msg: ClientMsg = decode(frame, MAX_CLIENT_FRAME_BYTES)?;
+    validate_client(&msg)?;
+    Ok(msg)
+}
+
+fn invalid(what: impl Into<String>) -> ProtocolError {
+    ProtocolError::Invalid(what.into())
+}
+
+fn finite(what: &str, v: &[f32]) -> Result<(), ProtocolError> {
+    if v.iter().all(|x| x.is_finite()) { Ok(()) } else { Err(invalid(format!("{what} is not finite"))) }
+}
+
+fn list(what: &str, len: usize, max: usize) -> Result<(), ProtocolError> {
+    if len <= max { Ok(()) } else { Err(invalid(format!("{what} has {len} entries, at most {max} allowed"))) }
+}
+
+fn validate_server(msg: &ServerMsg) -> Result<(), ProtocolError> {
+    match msg {
+        ServerMsg::Hello(h) => {
+            list("geoms", h.geoms.len(), MAX_LIST)?;
+            for g in &h.geoms {
+                if let Shape::Mesh { vertices, triangles } = &g.shape {
+                    list("mesh vertices", vertices.len(), u16::MAX as usize)?;
+                    list("mesh triangles", triangles.len(), MAX_LIST)?;
+                    if triangles.iter().flatten().any(|&i| i as usize >= vertices.len()) {
+                        return Err(invalid("mesh triangle index out of range"));
+                    }
+                }
+            }
+        }
+        ServerMsg::Telemetry(t) => {
+            finite("base pose", &t.robot.base.p)?;
+            finite("base orientation", &t.robot.base.q_wxyz)?;
+            list("geom poses", t.robot.geom_poses.len(), MAX_LIST)?;
+            list("verdicts", t.control.allowed.len(), Request::BY_PRIORITY.len())?;
+        }
+        ServerMsg::Cloud(c) => {
+            list("cloud", c.points_mm.len(), MAX_CLOUD_POINTS)?;
+            if c.labels.len() != c.points_mm.len() {
+                return Err(invalid(format!("cloud has {} points but {} labels", c.points_mm.len(), c.labels.len())));
+            }
+            finite("cloud origin", &c.origin)?;
+        }
+        ServerMsg::Scene(s) => {
+            list("clusters", s.clusters.len(), MAX_LIST)?;
+            list("contacts", s.contacts.len(), 16)?;
+            if let Some(sp) = &s.spline {
+                list("spline", sp.samples_w.len(), MAX_LIST)?;
+            }
+        }
+        ServerMsg::Traces(t) => list("traces", t.samples.len(), MAX_LIST)?,
+        ServerMsg::Stats(_) | ServerMsg::Reply(_) | ServerMsg::Pong { .. } | ServerMsg::Error { .. } => {}
+    }
+    Ok(())
+}
+
+fn validate_client(msg: &ClientMsg) -> Result<(), ProtocolError> {
+    match msg {
+        ClientMsg::Command { cmd: Command::Velocity { vx, vy, wz }, .. } => finite("velocity command", &[*vx, *vy, *wz]),
+        ClientMsg::Ping { client_ms } if !client_ms.is_finite() => Err(invalid("ping time is not finite")),
+        _ => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::modes::Refusal;
+
+    fn telemetry() -> Telemetry {
+        Telemetry {
+            tick: 42,
+            time_s: 0.21,
+            sent_unix_us: 1_700_000_000_000_000,
+            robot: RobotState {
+                base: Pose { p: [0.1, -0.2, 0.3], q_wxyz: [1.0, 0.0, 0.0, 0.0] },
+                v_base_b: [0.1, 0.0, 0.0],
+                w_base_b: [0.0; 3],
+                cmd_vel: [0.2, 0.0, 0.0],
+                q: [0.5; 12],
+                dq: [0.0; 12],
+                foot_force: [38.0, 37.0, 36.0, 35.0],
+                fr_foot_force_n: 12.5,
+                feet_w: [[0.2, -0.1, 0.02]; 4],
+                fr_foot_target_w: Some([0.3, -0.1, 0.05]),
+                geom_poses: vec![Pose::IDENTITY; 27],
+            },
+            control: ControlStatus {
+                mode: Mode::Standing,
+                allowed: Request::BY_PRIORITY
+                    .iter()
+                    .map(|&r| RequestVerdict { request: r, refusal: (r == Request::Start).then_some(Refusal::NotGoodStand) })
+                    .collect(),
+                last_fault: Some(FaultInfo { time_s: 1.0, cause: "base tilt".into(), from: Mode::Walking, to: Mode::Damping }),
+                good_stand: true,
+                walking_ready: false,
+                pedipulation_ready: false,
+                autonomy_armed: false,
+            },
+            mission_phase: MissionPhase::Unavailable,
+            metrics: MissionMetrics { goal_distance_m: Some(1.2), ..Default::default() },
+        }
+    }
+
+    fn scene() -> Scene {
+        Scene {
+            revision: 3,
+            cloud_time_s: 2.0,
+            cloud_points: 20_000,
+            clusters: vec![ClusterBox {
+                aabb_min: [0.0; 3],
+                aabb_max: [0.2; 3],
+                centroid: [0.1; 3],
+                points: 800,
+                height_m: Some(0.15),
+                is_target: true,
+            }],
+            slope: Some(SlopeArrow { origin: [0.1, 0.1, 0.0], ascent_dir_xy: Some([0.0, 1.0]), slope_rad: 0.14, normal: [0.0, -0.14, 0.99] }),
+            goal: Some(BaseGoal { p_w: [0.5, 0.5, 0.27], yaw_w: 1.0, push_heading_w: 1.0, from_slope: true }),
+            contacts: vec![
+                ContactPoint { strategy: Strategy::ClosestToBase, p_w: [0.1, 0.2, 0.05] },
+                ContactPoint { strategy: Strategy::Centre, p_w: [0.1, 0.1, 0.1] },
+            ],
+            chosen: Some(Strategy::ClosestToBase),
+            spline: Some(SplineView { samples_w: vec![[0.0; 3]; 41], waypoints_w: [[0.0; 3]; 4], duration_s: 4.0 }),
+            perception_ms: 45.0,
+            note: None,
+        }
+    }
+
+    fn all_server_msgs() -> Vec<ServerMsg> {
+        let pts: Vec<[f32; 3]> = (0..500).map(|i| [i as f32 * 0.01, -1.0, 0.5]).collect();
+        let labels: Vec<PointLabel> = (0..500).map(|i| if i % 3 == 0 { PointLabel::Object } else { PointLabel::Ground }).collect();
+        vec![
+            ServerMsg::Hello(Hello {
+                server_version: "0.1.0".into(),
+                scenario: "default".into(),
+                seed: 1,
+                world_revision: 0,
+                terrain: Terrain { slope_rad: 0.1, ascent_azimuth_rad: 2.0 },
+                geoms: vec![
+                    GeomInfo { name: "trunk".into(), shape: Shape::Box { half: [0.19, 0.05, 0.06] }, rgba: [0.7; 4], role: GeomRole::Robot },
+                    GeomInfo {
+                        name: "rock".into(),
+                        shape: Shape::Mesh { vertices: vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], triangles: vec![[0, 1, 2]] },
+                        rgba: [0.5; 4],
+                        role: GeomRole::Rock,
+                    },
+                ],
+                rates: Rates { control_hz: 200.0, telemetry_hz: 50.0, cloud_hz: 10.0, perception_hz: 2.0 },
+                capabilities: vec!["locomotion policy: none".into()],
+            }),
+            ServerMsg::Telemetry(telemetry()),
+            ServerMsg::Cloud(PointCloud::quantise(1.0, [0.0; 3], &pts, &labels, LabelSource::Perceived)),
+            ServerMsg::Scene(scene()),
+            ServerMsg::Traces(Traces {
+                samples: vec![TraceSample { time_s: 0.0, fr_foot_w: [0.0; 3], fr_force_n: 0.0, foot_target_err_m: None, vx: [0.0; 2] }; 10],
+            }),
+            ServerMsg::Stats(Stats { frames_sent: 10, frames_dropped: 2, ..Default::default() }),
+            ServerMsg::Reply(Reply { id: 7, outcome: Outcome::Refused("not a good stand yet".into()) }),
+            ServerMsg::Reply(Reply { id: 8, outcome: Outcome::Accepted(Mode::Standing) }),
+            ServerMsg::Pong { client_ms: 12.5 },
+            ServerMsg::Error { message: "bad".into() },
+        ]
+    }
+
+    #[test]
+    fn every_server_message_round_trips() {
+        for msg in all_server_msgs() {
+            let frame = encode_server(&msg).unwrap();
+            assert_eq!(&frame[..2], b"FL");
+            assert_eq!(decode_server(&frame).unwrap(), msg);
+        }
+    }
+
+    #[test]
+    fn every_client_message_round_trips() {
+        let mut msgs: Vec<ClientMsg> =
+            Request::BY_PRIORITY.iter().map(|&r| ClientMsg::Command { id: r.rank() as u32, cmd: Command::Request(r) }).collect();
+        msgs.extend([
+            ClientMsg::Command { id: 100, cmd: Command::MissionStart },
+            ClientMsg::Command { id: 101, cmd: Command::MissionAbort },
+            ClientMsg::Command { id: 102, cmd: Command::ResetScenario { seed: Some(9) } },
+            ClientMsg::Command { id: 103, cmd: Command::ResetScenario { seed: None } },
+            ClientMsg::Command { id: 104, cmd: Command::Velocity { vx: 0.5, vy: 0.0, wz: -0.2 } },
+            ClientMsg::Ping { client_ms: 3.25 },
+        ]);
+        for msg in msgs {
+            let frame = encode_client(&msg).unwrap();
+            assert!(frame.len() < 32, "{msg:?} is {} bytes", frame.len());
+            assert_eq!(decode_client(&frame).unwrap(), msg);
+        }
+    }
+
+    #[test]
+    fn version_mismatch_is_named() {
+        let mut frame = encode_client(&ClientMsg::Ping { client_ms: 1.0 }).unwrap();
+        frame[2] = 2; // the version varint (v1 is one byte)
+        let err = decode_client(&frame).unwrap_err();
+        assert_eq!(err, ProtocolError::VersionMismatch { got: 2, expected: PROTOCOL_VERSION });
+        assert!(err.to_string().contains("v2") && err.to_string().contains("v1"), "{err}");
+    }
+
+    #[test]
+    fn garbage_is_rejected_without_panicking() {
+        assert_eq!(decode_client(b""), Err(ProtocolError::BadMagic));
+        assert_eq!(decode_client(b"hello"), Err(ProtocolError::BadMagic));
+        assert!(matches!(decode_client(b"FL"), Err(ProtocolError::Malformed(_))));
+        assert!(matches!(decode_client(b"FL\x01"), Err(ProtocolError::Malformed(_))));
+        assert!(matches!(decode_client(b"FL\x01\xff\xff\xff"), Err(ProtocolError::Malformed(_))));
+        let mut frame = encode_client(&ClientMsg::Ping { client_ms: 1.0 }).unwrap();
+        frame.push(0);
+        assert_eq!(decode_client(&frame), Err(ProtocolError::TrailingBytes(1)));
+        // Every truncation of every message is an error, never a panic.
+        for msg in all_server_msgs() {
+            let frame = encode_server(&msg).unwrap();
+            for n in 0..frame.len() {
+                assert!(decode_server(&frame[..n]).is_err(), "{msg:?} cut at {n}");
+            }
+        }
+        // Pseudo-random bytes behind a valid header.
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        for len in 0..400 {
+            let mut frame = vec![b'F', b'L', 1];
+            for _ in 0..len {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                frame.push(x as u8);
+            }
+            let _ = decode_server(&frame);
+            let _ = decode_client(&frame);
+        }
+    }
+
+    #[test]
+    fn oversized_frames_are_rejected_before_decoding() {
+        let big = vec![0u8; MAX_CLIENT_FRAME_BYTES + 1];
+        assert_eq!(decode_client(&big), Err(ProtocolError::TooLarge { len: MAX_CLIENT_FRAME_BYTES + 1, max: MAX_CLIENT_FRAME_BYTES }));
+        let big = vec![0u8; MAX_SERVER_FRAME_BYTES + 1];
+        assert!(matches!(decode_server(&big), Err(ProtocolError::TooLarge { .. })));
+    }
+
+    #[test]
+    fn invariants_are_checked() {
+        let mut cloud = PointCloud::quantise(0.0, [0.0; 3], &[[1.0, 2.0, 3.0]], &[PointLabel::Ground], LabelSource::Carried);
+        cloud.labels.clear();
+        let frame = encode_server(&ServerMsg::Cloud(cloud)).unwrap();
+        assert!(matches!(decode_server(&frame), Err(ProtocolError::Invalid(_))));
+        let frame = encode_client(&ClientMsg::Command { id: 1, cmd: Command::Velocity { vx: f32::NAN, vy: 0.0, wz: 0.0 } }).unwrap();
+        assert!(matches!(decode_client(&frame), Err(ProtocolError::Invalid(_))));
+        let mut t = telemetry();
+        t.robot.base.p[0] = f32::INFINITY;
+        let frame = encode_server(&ServerMsg::Telemetry(t)).unwrap();
+        assert!(matches!(decode_server(&frame), Err(ProtocolError::Invalid(_))));
+    }
+
+    #[test]
+    fn cloud_quantisation_is_millimetric_and_drops_out_of_range() {
+        let origin = [10.0, -5.0, 0.0];
+        let pts = [[10.0012, -5.0, 0.5], [50.0, 0.0, 0.0], [f32::NAN, 0.0, 0.0], [9.0, -6.0, -0.25]];
+        let c = PointCloud::quantise(0.5, origin, &pts, &[PointLabel::Object, PointLabel::Ground, PointLabel::Ground, PointLabel::Noise], LabelSource::Perceived);
+        assert_eq!(c.points_mm.len(), 2);
+        assert_eq!(c.dropped, 2);
+        assert_eq!(c.points_mm[0], [1, 0, 500]);
+        assert_eq!(c.labels, vec![PointLabel::Object, PointLabel::Noise]);
+        let p = c.point(1);
+        assert!((p[0] - 9.0).abs() < 1e-3 && (p[2] + 0.25).abs() < 1e-3);
+    }
+
+    #[test]
+    fn a_full_cloud_fits_the_frame_limit() {
+        let pts: Vec<[f32; 3]> = (0..MAX_CLOUD_POINTS).map(|i| [(i % 300) as f32 * 0.1 - 15.0, (i / 300) as f32 * 0.1 - 10.0, 0.3]).collect();
+        let labels = vec![PointLabel::Ground; pts.len()];
+        let c = PointCloud::quantise(0.0, [0.0; 3], &pts, &labels, LabelSource::Perceived);
+        let frame = encode_server(&ServerMsg::Cloud(c)).unwrap();
+        assert!(frame.len() <= MAX_SERVER_FRAME_BYTES);
+        assert!(frame.len() < 8 * MAX_CLOUD_POINTS, "{} bytes", frame.len());
+    }
+
+    #[test]
+    fn telemetry_frame_is_compact() {
+        let frame = encode_server(&ServerMsg::Telemetry(telemetry())).unwrap();
+        assert!(frame.len() < 1500, "{} bytes", frame.len());
+    }
+
+    #[test]
+    fn terrain_height_matches_the_plane() {
+        let t = Terrain { slope_rad: 0.1, ascent_azimuth_rad: std::f32::consts::FRAC_PI_2 };
+        assert!((t.height(0.0, 1.0) - 0.1f32.tan()).abs() < 1e-6);
+        assert!(t.height(1.0, 0.0).abs() < 1e-6);
+    }
+}
