@@ -28,8 +28,14 @@ enum Command {
         #[command(subcommand)]
         target: cli::eval::EvalTarget,
     },
+    /// Plot columns of a training log (learning curves for the policy cards).
+    Plot(cli::plot::Args),
     /// Drive the simulated Go2 with any Isaac Lab Go2 locomotion export (sim-to-sim).
     RunPolicy(cli::run_policy::Args),
+    /// Read a recording back: channels, counts, time range and warnings, or one topic's messages.
+    Replay(cli::replay::Args),
+    /// Serve the operator console: simulator, control loop and pipeline live over HTTP + WebSocket.
+    Serve(felis_server::serve::Args),
     /// Benchmarks, each printed beside a baseline measured in the same run.
     Bench {
         #[command(subcommand)]
@@ -51,5 +57,8 @@ fn main() -> Result<()> {
         Command::Train { target } => cli::train::run(target),
         Command::Eval { target } => cli::eval::run(target),
         Command::RunPolicy(args) => cli::run_policy::run(args),
+        Command::Serve(args) => felis_server::serve::run(args),
+        Command::Replay(args) => cli::replay::run(args),
+        Command::Plot(args) => cli::plot::run(args),
     }
 }

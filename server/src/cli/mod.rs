@@ -3,11 +3,15 @@
 pub mod bench;
 pub mod bench_control;
 pub mod bench_perceive;
+pub mod bench_record;
 pub mod bench_sim;
 pub mod bench_train;
 pub mod eval;
 pub mod faults;
 pub mod run_policy;
 pub mod perceive;
+pub mod record;
+pub mod replay;
+pub mod plot;
 pub mod sim;
 pub mod train;

@@ -46,6 +46,9 @@ pub struct LocomotionEnvConfig {
     pub slopes_deg: Vec<f64>,
     /// Add Isaac Lab's uniform observation noise.
     pub obs_noise: bool,
+    /// Clip each step's total reward at zero (legged_gym's `only_positive_rewards`, used by Unitree's
+    /// own Go2 training): without it the penalties of the first, random policy make falling early pay.
+    pub only_positive_rewards: bool,
 }
 
 impl Default for LocomotionEnvConfig {
@@ -62,6 +65,7 @@ impl Default for LocomotionEnvConfig {
             standing_fraction: 0.02,
             slopes_deg: vec![0.0, 0.0, 4.0, 8.0, 12.0, 15.0],
             obs_noise: true,
+            only_positive_rewards: true,
         }
     }
 }
@@ -330,6 +334,9 @@ impl Task for LocomotionTask {
             let weighted = self.weights[k] * v * dt;
             terms[k] = weighted as f32;
             reward += weighted;
+        }
+        if self.cfg.env.only_positive_rewards {
+            reward = reward.max(0.0);
         }
         self.last_action = a;
         self.dq_prev = truth.dq;
