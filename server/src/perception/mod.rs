@@ -8,6 +8,7 @@ pub mod cloud;
 pub mod cluster;
 pub mod dbscan;
 pub mod io;
+pub mod knn;
 pub mod normals;
 pub mod pipeline;
 pub mod segment;

@@ -14,7 +14,6 @@ use super::normals::{self, NormalsConfig};
 use super::segment::{self, SegmentConfig};
 use super::slope::{self, LocalGround, SlopeConfig};
 use super::target::{self, TargetChoice};
-use super::tree::PointTree;
 
 /// All perception settings (TOML table `[perception]`).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -43,6 +42,11 @@ impl PerceptionConfig {
         }
         if self.normals.k < 3 {
             return bad("perception.normals.k", "a plane needs at least 3 neighbours");
+        }
+        if let Some(r) = self.normals.max_radius_m
+            && !(r.is_finite() && r > 0.0)
+        {
+            return bad("perception.normals.max_radius_m", "must be a positive radius in metres");
         }
         if !(-1.0..=1.0).contains(&self.segment.ground_cosine) {
             return bad("perception.segment.ground_cosine", "a cosine lies in [-1, 1]");
@@ -144,9 +148,7 @@ pub fn perceive(raw: &[Point3<f64>], p_robot: &Point3<f64>, cfg: &PerceptionConf
     let pts = &cloud.points;
 
     let t = Instant::now();
-    let tree = PointTree::new(pts);
-    let normals = normals::estimate_normals(pts, &tree, &cfg.normals);
-    drop(tree);
+    let normals = normals::estimate_normals(pts, &cfg.normals);
     timings.normals_ms = ms_since(t);
 
     let t = Instant::now();

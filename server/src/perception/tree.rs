@@ -1,5 +1,6 @@
-//! A k-d tree over a cloud (kiddo, paper V "a k-d tree algorithm"): k nearest neighbours for the
-//! normals, fixed-radius neighbours for DBSCAN. Built once per point set; queries reuse buffers.
+//! A k-d tree over a cloud (kiddo, paper V "a k-d tree algorithm"): fixed-radius neighbours for
+//! DBSCAN, and k nearest neighbours where the grid batching of `knn` cannot answer. Built once
+//! per point set; queries reuse buffers.
 
 use std::num::NonZero;
 
@@ -42,6 +43,15 @@ impl PointTree {
         out.extend(tree.nearest_n::<SquaredEuclidean>(&key(q), k).into_iter().map(|n| n.item as usize));
     }
 
+    /// Like [`Self::nearest`], but only points within `radius` of `q` count (fewer than `k` when the
+    /// neighbourhood is sparse); bounds the cost of queries from isolated points.
+    pub fn nearest_within(&self, q: &Point3<f64>, k: usize, radius: f64, out: &mut Vec<usize>) {
+        out.clear();
+        let (Some(tree), Some(k)) = (&self.tree, NonZero::new(k)) else { return };
+        let r2 = (radius * radius) as f32;
+        out.extend(tree.nearest_n_within::<SquaredEuclidean>(&key(q), r2, k, true).into_iter().map(|n| n.item as usize));
+    }
+
     /// Fills `out` with the indices of all points within `radius` of `q` (unordered).
     pub fn within(&self, q: &Point3<f64>, radius: f64, out: &mut Vec<usize>) {
         out.clear();
@@ -67,6 +77,8 @@ mod tests {
         assert_eq!(out, vec![4, 5, 6]);
         tree.nearest(&Point3::origin(), 50, &mut out);
         assert_eq!(out.len(), 10);
+        tree.nearest_within(&Point3::new(3.2, 0.0, 0.0), 5, 1.0, &mut out);
+        assert_eq!(out, vec![3, 4], "2 is 1.2 m away");
     }
 
     #[test]
