@@ -13,6 +13,7 @@ pub mod eval;
 pub mod go2;
 pub mod perception;
 pub mod policy;
+pub mod record;
 pub mod robot;
 pub mod sim;
 pub mod train;

@@ -14,6 +14,8 @@ pub enum BenchTarget {
     Train(super::bench_train::Args),
     /// FSM update and controller tick cost (ns), and 200 Hz loop jitter beside a bare wait loop.
     Control(super::bench_control::Args),
+    /// Recorder MB/s, messages/s and bytes per trial-second, and 200 Hz loop jitter with and without recording.
+    Record(super::bench_record::Args),
 }
 
 /// Runs one benchmark.
@@ -23,5 +25,6 @@ pub fn run(target: BenchTarget) -> Result<()> {
         BenchTarget::Train(args) => super::bench_train::run(args),
         BenchTarget::Perceive(args) => super::bench_perceive::run(args),
         BenchTarget::Control(args) => super::bench_control::run(args),
+        BenchTarget::Record(args) => super::bench_record::run(args),
     }
 }

@@ -1,12 +1,15 @@
 //! `felis sim`: stands the simulated Go2 (Standing gains, hold StandPos) in a scenario's world, steps
 //! it, scans with the LiDAR at its rate, and reports what happened (issue "Foundation").
 
+use std::path::PathBuf;
+
 use anyhow::{Context, Result};
 use serde::Serialize;
 
 use crate::go2;
 use crate::robot::{LowCmd, Robot};
-use crate::sim::{Scenario, SimRobot};
+use crate::sim::lidar::LidarScan;
+use crate::sim::{Scenario, SimRobot, Truth};
 
 /// Arguments of `felis sim`.
 #[derive(clap::Args)]
@@ -23,6 +26,19 @@ pub struct Args {
     /// Print one JSON object instead of a summary.
     #[arg(long)]
     pub json: bool,
+    /// Record the run into this folder: one MCAP file (Foxglove opens it) and a row of DIR/trials.csv
+    /// (docs/recording.md).
+    #[arg(long, value_name = "DIR")]
+    pub record: Option<PathBuf>,
+}
+
+/// What a stand run shows an observer (the recorder of `--record`): each tick's truth with the
+/// command in force, each published LiDAR cloud.
+pub trait StandObserver {
+    /// After each physics tick.
+    fn tick(&mut self, truth: &Truth, cmd: &LowCmd);
+    /// Each published cloud.
+    fn scan(&mut self, scan: &LidarScan);
 }
 
 /// The report of a run.
@@ -53,10 +69,18 @@ pub struct SimReport {
     pub sim_seconds: f64,
     /// Wall-clock seconds.
     pub wall_seconds: f64,
+    /// What `--record` did.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub recording: Option<super::record::RecordSummary>,
 }
 
 /// Stands the robot for `seconds` and measures.
 pub fn stand(scenario_name: &str, seed: u64, seconds: f64) -> Result<SimReport> {
+    stand_observed(scenario_name, seed, seconds, None)
+}
+
+/// [`stand`], showing every tick and cloud to `observer`.
+pub fn stand_observed(scenario_name: &str, seed: u64, seconds: f64, mut observer: Option<&mut dyn StandObserver>) -> Result<SimReport> {
     anyhow::ensure!(seconds.is_finite() && seconds > 0.0, "--seconds must be a positive number, got {seconds}");
     let scenario = Scenario::load(scenario_name)?;
     let mut robot = SimRobot::from_scenario(&scenario, seed).with_context(|| format!("building the world of scenario {scenario_name}"))?;
@@ -81,6 +105,9 @@ pub fn stand(scenario_name: &str, seed: u64, seconds: f64) -> Result<SimReport> 
             break;
         }
         let truth = robot.truth();
+        if let Some(o) = observer.as_deref_mut() {
+            o.tick(&truth, &hold);
+        }
         if tick + 1 == creep_from {
             p0 = truth.p_base_w;
         }
@@ -94,11 +121,21 @@ pub fn stand(scenario_name: &str, seed: u64, seconds: f64) -> Result<SimReport> 
             force_n += 1;
         }
         if (tick + 1) % lidar_every == 0 {
-            last_scan = Some(robot.lidar_scan());
+            let scan = robot.lidar_scan();
+            if let Some(o) = observer.as_deref_mut() {
+                o.scan(&scan);
+            }
+            last_scan = Some(scan);
         }
     }
     let p1 = robot.truth().p_base_w;
-    let scan = last_scan.unwrap_or_else(|| robot.lidar_scan());
+    let scan = last_scan.unwrap_or_else(|| {
+        let scan = robot.lidar_scan();
+        if let Some(o) = observer.as_deref_mut() {
+            o.scan(&scan);
+        }
+        scan
+    });
     Ok(SimReport {
         scenario: scenario_name.to_string(),
         seed,
@@ -112,12 +149,23 @@ pub fn stand(scenario_name: &str, seed: u64, seconds: f64) -> Result<SimReport> 
         base_drift_m: ((p1[0] - p0[0]).powi(2) + (p1[1] - p0[1]).powi(2)).sqrt(),
         sim_seconds: robot.world().time(),
         wall_seconds: started.elapsed().as_secs_f64(),
+        recording: None,
     })
 }
 
 /// Runs `felis sim`.
 pub fn run(args: Args) -> Result<()> {
-    let report = stand(&args.scenario, args.seed, args.seconds)?;
+    let report = match &args.record {
+        None => stand(&args.scenario, args.seed, args.seconds)?,
+        Some(dir) => {
+            // A simulated clock outruns the disk: wait for room rather than drop (deterministic files).
+            let opts = crate::record::RecorderOptions::blocking();
+            let mut rec = super::record::SimRecording::start(dir, &args.scenario, args.seed, opts);
+            let mut report = stand_observed(&args.scenario, args.seed, args.seconds, Some(&mut rec))?;
+            report.recording = Some(rec.finish());
+            report
+        }
+    };
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
@@ -139,6 +187,9 @@ pub fn run(args: Args) -> Result<()> {
             report.lidar_points,
             report.lidar_rock_points
         );
+        if let Some(r) = &report.recording {
+            println!("  {}", super::record::describe(r));
+        }
     }
     Ok(())
 }

@@ -1,0 +1,216 @@
+//! The trial index (paper I, contribution 4): `trials.csv` beside the recordings, one row per
+//! trial — scenario, seed, slope, object features, target and achieved base pose, strategy,
+//! contact point, waypoint errors, max force, displacement, efficiency, file — the table a paper
+//! table is built from. A field a run does not produce is left empty, never guessed.
+//!
+//! Plain CSV (RFC 4180 quoting), written by hand: no dependency. Parquet was left out: the `arrow`
+//! and `parquet` crates cost minutes of compile time for a table of a few hundred rows.
+
+use std::fs::OpenOptions;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use super::samples::TrialMetrics;
+use super::RecordError;
+
+/// The file name of the index inside a recording folder.
+pub const INDEX_FILE: &str = "trials.csv";
+
+/// The columns, in order.
+pub const COLUMNS: [&str; 31] = [
+    "file",
+    "recorded",
+    "dropped_samples",
+    "scenario",
+    "seed",
+    "duration_s",
+    "slope_deg",
+    "perceived_slope_deg",
+    "object_extent_x_m",
+    "object_extent_y_m",
+    "object_extent_z_m",
+    "object_centroid_x_m",
+    "object_centroid_y_m",
+    "object_centroid_z_m",
+    "object_points",
+    "target_base_x_m",
+    "target_base_y_m",
+    "target_base_yaw_rad",
+    "achieved_base_x_m",
+    "achieved_base_y_m",
+    "achieved_base_yaw_rad",
+    "strategy",
+    "contact_x_m",
+    "contact_y_m",
+    "contact_z_m",
+    "waypoint_errors_m",
+    "max_force_n",
+    "displacement_m",
+    "efficiency",
+    "unrecorded_reason",
+    "schema_version",
+];
+
+/// One trial's row.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TrialRow {
+    /// The recording's file name (relative to the index), empty when unrecorded from the start.
+    pub file: String,
+    /// The recording is complete.
+    pub recorded: bool,
+    /// Samples the recorder dropped.
+    pub dropped: u64,
+    /// Why the trial is unrecorded.
+    pub unrecorded_reason: Option<String>,
+    /// The metrics.
+    pub metrics: TrialMetrics,
+}
+
+fn num(v: Option<f64>) -> String {
+    v.map(|x| if x.is_finite() { x.to_string() } else { String::new() }).unwrap_or_default()
+}
+
+fn quote(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) { format!("\"{}\"", s.replace('"', "\"\"")) } else { s.to_string() }
+}
+
+impl TrialRow {
+    /// The row's fields, in [`COLUMNS`] order.
+    pub fn fields(&self) -> Vec<String> {
+        let m = &self.metrics;
+        let a3 = |v: Option<[f64; 3]>, k: usize| num(v.map(|a| a[k]));
+        vec![
+            self.file.clone(),
+            self.recorded.to_string(),
+            self.dropped.to_string(),
+            m.scenario.clone(),
+            m.seed.to_string(),
+            num(m.duration_s),
+            num(m.slope_deg),
+            num(m.perceived_slope_deg),
+            a3(m.object_extent_m, 0),
+            a3(m.object_extent_m, 1),
+            a3(m.object_extent_m, 2),
+            a3(m.object_centroid_w, 0),
+            a3(m.object_centroid_w, 1),
+            a3(m.object_centroid_w, 2),
+            m.object_points.map(|n| n.to_string()).unwrap_or_default(),
+            a3(m.target_base_pose, 0),
+            a3(m.target_base_pose, 1),
+            a3(m.target_base_pose, 2),
+            a3(m.achieved_base_pose, 0),
+            a3(m.achieved_base_pose, 1),
+            a3(m.achieved_base_pose, 2),
+            m.strategy.clone().unwrap_or_default(),
+            a3(m.contact_point_w, 0),
+            a3(m.contact_point_w, 1),
+            a3(m.contact_point_w, 2),
+            m.waypoint_errors_m.map(|w| w.map(|e| num(Some(e))).join(";")).unwrap_or_default(),
+            num(m.max_force_n),
+            num(m.displacement_m),
+            num(m.efficiency),
+            self.unrecorded_reason.clone().unwrap_or_default(),
+            super::SCHEMA_VERSION.to_string(),
+        ]
+    }
+
+    /// The row as one CSV line (with the newline).
+    pub fn to_csv_line(&self) -> String {
+        let mut line = self.fields().iter().map(|f| quote(f)).collect::<Vec<_>>().join(",");
+        line.push('\n');
+        line
+    }
+}
+
+/// The header line.
+pub fn header_line() -> String {
+    let mut h = COLUMNS.join(",");
+    h.push('\n');
+    h
+}
+
+/// `trials.csv` of a recording folder.
+#[derive(Debug, Clone)]
+pub struct TrialIndex {
+    path: PathBuf,
+}
+
+impl TrialIndex {
+    /// The index of folder `dir`.
+    pub fn in_dir(dir: &Path) -> Self {
+        Self { path: dir.join(INDEX_FILE) }
+    }
+
+    /// The file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Appends a row, writing the header first into a new file. A file whose header differs (an
+    /// older column set) is refused rather than mixed.
+    pub fn append(&self, row: &TrialRow) -> Result<(), RecordError> {
+        let io = |source| RecordError::Io { path: self.path.clone(), source };
+        if let Some(dir) = self.path.parent() {
+            std::fs::create_dir_all(dir).map_err(io)?;
+        }
+        let existing = match std::fs::read_to_string(&self.path) {
+            Ok(s) => Some(s),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+            Err(e) => return Err(io(e)),
+        };
+        let mut out = String::new();
+        match existing.as_deref() {
+            None | Some("") => out.push_str(&header_line()),
+            Some(text) => {
+                let first = text.lines().next().unwrap_or("");
+                if first != header_line().trim_end() {
+                    return Err(io(std::io::Error::other(format!(
+                        "its header is not this build's ({} columns expected): start a new folder or move the old index away",
+                        COLUMNS.len()
+                    ))));
+                }
+                if !text.ends_with('\n') {
+                    out.push('\n');
+                }
+            }
+        }
+        out.push_str(&row.to_csv_line());
+        // One write of a whole line into an append-only file.
+        let mut f = OpenOptions::new().create(true).append(true).open(&self.path).map_err(io)?;
+        f.write_all(out.as_bytes()).map_err(io)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_have_every_column_and_empty_unknowns() {
+        let row = TrialRow { file: "a,b.mcap".into(), recorded: true, metrics: TrialMetrics { scenario: "default".into(), seed: 4, max_force_n: Some(0.0), ..Default::default() }, ..Default::default() };
+        let f = row.fields();
+        assert_eq!(f.len(), COLUMNS.len());
+        let col = |name: &str| f[COLUMNS.iter().position(|c| *c == name).unwrap()].clone();
+        assert_eq!(col("seed"), "4");
+        assert_eq!(col("max_force_n"), "0");
+        assert_eq!(col("efficiency"), "");
+        assert_eq!(col("achieved_base_x_m"), "");
+        assert!(row.to_csv_line().starts_with("\"a,b.mcap\",true,0,default,4,"));
+    }
+
+    #[test]
+    fn append_writes_the_header_once_and_refuses_a_foreign_header() {
+        let dir = std::env::temp_dir().join(format!("felis-index-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let idx = TrialIndex::in_dir(&dir);
+        let row = TrialRow { file: "x.mcap".into(), ..Default::default() };
+        idx.append(&row).unwrap();
+        idx.append(&row).unwrap();
+        let text = std::fs::read_to_string(idx.path()).unwrap();
+        assert_eq!(text.lines().count(), 3);
+        assert_eq!(text.lines().next().unwrap(), COLUMNS.join(","));
+        std::fs::write(idx.path(), "a,b\n1,2\n").unwrap();
+        assert!(idx.append(&row).unwrap_err().to_string().contains("header"));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
