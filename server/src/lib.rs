@@ -15,5 +15,6 @@ pub mod perception;
 pub mod policy;
 pub mod record;
 pub mod robot;
+pub mod serve;
 pub mod sim;
 pub mod train;

@@ -36,6 +36,8 @@ enum Command {
     Replay(cli::replay::Args),
     /// Serve the operator console: simulator, control loop and pipeline live over HTTP + WebSocket.
     Serve(felis_server::serve::Args),
+    /// Serve the operator console: simulator, control loop and pipeline live over HTTP + WebSocket.
+    Serve(felis_server::serve::Args),
     /// Benchmarks, each printed beside a baseline measured in the same run.
     Bench {
         #[command(subcommand)]
@@ -57,6 +59,7 @@ fn main() -> Result<()> {
         Command::Train { target } => cli::train::run(target),
         Command::Eval { target } => cli::eval::run(target),
         Command::RunPolicy(args) => cli::run_policy::run(args),
+        Command::Serve(args) => felis_server::serve::run(args),
         Command::Serve(args) => felis_server::serve::run(args),
         Command::Replay(args) => cli::replay::run(args),
         Command::Plot(args) => cli::plot::run(args),

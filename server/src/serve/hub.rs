@@ -1,0 +1,296 @@
+//! The hub between the real-time threads and the WebSocket clients (issue 7: "the simulation and
+//! control loop never wait on a client").
+//!
+//! Streams (telemetry, clouds) go to each client through its own bounded queue with `try_send`: a
+//! full queue drops the frame for that client only and counts it; a closed one removes the client.
+//! Values where only the latest matters (hello, scene) sit in `watch` channels, so a slow client
+//! still ends up with the newest scene. Replies go through a second small per-client queue so a
+//! flooded stream never eats them. The publishing side never blocks: one short mutex over the
+//! client list, taken by the publisher and on connect/disconnect.
+
+use std::collections::VecDeque;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::mpsc::{Receiver, SyncSender, TrySendError};
+use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
+
+use axum::body::Bytes;
+use felis_shared::modes::{Mode, Request};
+use felis_shared::protocol::{self, BaseGoal, Command, FaultInfo, MissionPhase, ServerMsg, Stats, TraceSample};
+use serde::Serialize;
+use tokio::sync::{mpsc, watch};
+
+use super::ServeConfig;
+
+/// Trace history kept for late clients, samples (50 Hz → 20 s).
+pub const TRACE_HISTORY: usize = 1000;
+/// Replies / errors queued per client.
+const DIRECT_QUEUE: usize = 32;
+/// Commands queued for the control loop.
+const COMMAND_QUEUE: usize = 256;
+
+/// Locks a mutex, recovering the data if a holder panicked (the data here stays consistent: each
+/// holder only replaces values).
+pub fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+/// Per-client counters.
+#[derive(Debug, Default)]
+pub struct ClientCounters {
+    /// Stream frames queued.
+    pub sent: AtomicU64,
+    /// Stream frames dropped because the queue was full.
+    pub dropped: AtomicU64,
+    /// Frames from the client that were rejected.
+    pub rejected: AtomicU64,
+}
+
+struct ClientSlot {
+    id: u64,
+    stream: mpsc::Sender<Bytes>,
+    counters: Arc<ClientCounters>,
+}
+
+/// What a connection gets when it registers.
+pub struct ClientHandle {
+    /// Client id.
+    pub id: u64,
+    /// Stream frames.
+    pub stream: mpsc::Receiver<Bytes>,
+    /// Sender of replies and errors to this client.
+    pub direct_tx: mpsc::Sender<Bytes>,
+    /// Replies and errors.
+    pub direct: mpsc::Receiver<Bytes>,
+    /// Its counters.
+    pub counters: Arc<ClientCounters>,
+}
+
+/// A console command on its way to the control loop.
+#[derive(Debug)]
+pub struct PendingCommand {
+    /// The client's id for it.
+    pub id: u32,
+    /// The command.
+    pub cmd: Command,
+    /// Where the reply goes.
+    pub reply: mpsc::Sender<Bytes>,
+}
+
+/// Control-loop counters.
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct LoopStats {
+    /// Ticks run since start.
+    pub ticks: u64,
+    /// Ticks that woke more than one period late.
+    pub overruns: u64,
+    /// Median tick lateness over the last second, µs.
+    pub lateness_p50_us: f32,
+    /// 99th percentile tick lateness over the last second, µs.
+    pub lateness_p99_us: f32,
+    /// Longest tick body (sim step + controller + publishing) over the last second, µs.
+    pub busy_max_us: f32,
+}
+
+/// One request's verdict in `/api/state`.
+#[derive(Debug, Clone, Serialize)]
+pub struct ApiVerdict {
+    /// The request.
+    pub request: Request,
+    /// Allowed now.
+    pub allowed: bool,
+    /// Why not.
+    pub reason: Option<String>,
+}
+
+/// The robot pose in `/api/state`.
+#[derive(Debug, Clone, Serialize)]
+pub struct ApiPose {
+    /// Base position, world frame, m.
+    pub p: [f32; 3],
+    /// Base orientation (w, x, y, z).
+    pub q_wxyz: [f32; 4],
+    /// Yaw, rad.
+    pub yaw_rad: f32,
+}
+
+/// `/api/state`.
+#[derive(Debug, Clone, Serialize)]
+pub struct ApiState {
+    /// Scenario.
+    pub scenario: String,
+    /// World seed.
+    pub seed: u64,
+    /// Resets so far.
+    pub world_revision: u32,
+    /// Control tick.
+    pub tick: u64,
+    /// Controller time, s.
+    pub time_s: f64,
+    /// FSM mode.
+    pub mode: Mode,
+    /// Every request with its verdict for an operator now.
+    pub allowed_requests: Vec<ApiVerdict>,
+    /// Mission phase.
+    pub mission_phase: MissionPhase,
+    /// Robot pose.
+    pub robot_pose: ApiPose,
+    /// Last fault.
+    pub last_fault: Option<FaultInfo>,
+    /// Loop counters.
+    pub control_loop: LoopStats,
+    /// Connected clients.
+    pub clients: u32,
+}
+
+/// State shared by the threads and the handlers.
+pub struct Hub {
+    /// The server's configuration.
+    pub cfg: ServeConfig,
+    /// Set to stop the threads.
+    pub stop: AtomicBool,
+    clients: Mutex<Vec<ClientSlot>>,
+    next_client: AtomicU64,
+    /// Latest `Hello` frame.
+    pub hello: watch::Sender<Option<Bytes>>,
+    /// Latest `Scene` frame.
+    pub scene: watch::Sender<Option<Bytes>>,
+    commands_tx: SyncSender<PendingCommand>,
+    commands_rx: Mutex<Option<Receiver<PendingCommand>>>,
+    /// Latest `/api/state` (none before the first tick).
+    pub api_state: Mutex<Option<ApiState>>,
+    /// Recent trace samples.
+    pub traces: Mutex<VecDeque<TraceSample>>,
+    /// Control-loop counters.
+    pub loop_stats: Mutex<LoopStats>,
+    /// Latest base-pose goal (for the mission metrics).
+    pub goal: Mutex<Option<BaseGoal>>,
+    /// Clouds skipped because the labeller was busy.
+    pub clouds_skipped: AtomicU64,
+}
+
+impl Hub {
+    /// An empty hub.
+    pub fn new(cfg: ServeConfig) -> Self {
+        let (commands_tx, commands_rx) = std::sync::mpsc::sync_channel(COMMAND_QUEUE);
+        Self {
+            cfg,
+            stop: AtomicBool::new(false),
+            clients: Mutex::new(Vec::new()),
+            next_client: AtomicU64::new(1),
+            hello: watch::Sender::new(None),
+            scene: watch::Sender::new(None),
+            commands_tx,
+            commands_rx: Mutex::new(Some(commands_rx)),
+            api_state: Mutex::new(None),
+            traces: Mutex::new(VecDeque::with_capacity(TRACE_HISTORY)),
+            loop_stats: Mutex::new(LoopStats::default()),
+            goal: Mutex::new(None),
+            clouds_skipped: AtomicU64::new(0),
+        }
+    }
+
+    /// True once the server is stopping.
+    pub fn stopping(&self) -> bool {
+        self.stop.load(Ordering::Relaxed)
+    }
+
+    /// Registers a client with a stream queue of `cfg.client_queue` frames.
+    pub fn register(&self) -> ClientHandle {
+        let id = self.next_client.fetch_add(1, Ordering::Relaxed);
+        let (stream_tx, stream) = mpsc::channel(self.cfg.client_queue.max(1));
+        let (direct_tx, direct) = mpsc::channel(DIRECT_QUEUE);
+        let counters = Arc::new(ClientCounters::default());
+        lock(&self.clients).push(ClientSlot { id, stream: stream_tx, counters: counters.clone() });
+        tracing::info!(client = id, "console connected");
+        ClientHandle { id, stream, direct_tx, direct, counters }
+    }
+
+    /// Removes a client.
+    pub fn unregister(&self, id: u64) {
+        lock(&self.clients).retain(|c| c.id != id);
+        tracing::info!(client = id, "console disconnected");
+    }
+
+    /// Connected clients.
+    pub fn client_count(&self) -> usize {
+        lock(&self.clients).len()
+    }
+
+    /// Offers a stream frame to every client without waiting: full queues drop it (counted),
+    /// closed ones are removed.
+    pub fn publish(&self, frame: Bytes) {
+        let mut clients = lock(&self.clients);
+        clients.retain(|c| match c.stream.try_send(frame.clone()) {
+            Ok(()) => {
+                c.counters.sent.fetch_add(1, Ordering::Relaxed);
+                true
+            }
+            Err(mpsc::error::TrySendError::Full(_)) => {
+                c.counters.dropped.fetch_add(1, Ordering::Relaxed);
+                true
+            }
+            Err(mpsc::error::TrySendError::Closed(_)) => false,
+        });
+    }
+
+    /// Encodes and publishes a stream message; an encoding failure is logged and the frame skipped.
+    pub fn publish_msg(&self, msg: &ServerMsg) {
+        if let Some(frame) = encode(msg) {
+            self.publish(frame);
+        }
+    }
+
+    /// Queues a command for the control loop; `false` when the queue is full.
+    pub fn submit(&self, cmd: PendingCommand) -> bool {
+        match self.commands_tx.try_send(cmd) {
+            Ok(()) => true,
+            Err(TrySendError::Full(_) | TrySendError::Disconnected(_)) => false,
+        }
+    }
+
+    /// The command queue's receiving end (the control loop takes it once).
+    pub fn take_commands(&self) -> Option<Receiver<PendingCommand>> {
+        lock(&self.commands_rx).take()
+    }
+
+    /// Appends a trace sample.
+    pub fn push_trace(&self, s: TraceSample) {
+        let mut t = lock(&self.traces);
+        if t.len() >= TRACE_HISTORY {
+            t.pop_front();
+        }
+        t.push_back(s);
+    }
+
+    /// Stats for one client.
+    pub fn stats_for(&self, c: &ClientCounters) -> Stats {
+        let l = *lock(&self.loop_stats);
+        Stats {
+            frames_sent: c.sent.load(Ordering::Relaxed),
+            frames_dropped: c.dropped.load(Ordering::Relaxed),
+            frames_rejected: c.rejected.load(Ordering::Relaxed),
+            clients: self.client_count() as u32,
+            ticks: l.ticks,
+            overruns: l.overruns,
+            lateness_p50_us: l.lateness_p50_us,
+            lateness_p99_us: l.lateness_p99_us,
+            clouds_skipped: self.clouds_skipped.load(Ordering::Relaxed),
+        }
+    }
+
+    /// Frames dropped for each client (id, dropped), for tests and benchmarks.
+    pub fn dropped_per_client(&self) -> Vec<(u64, u64)> {
+        lock(&self.clients).iter().map(|c| (c.id, c.counters.dropped.load(Ordering::Relaxed))).collect()
+    }
+}
+
+/// Encodes a server message, logging (not panicking) on failure.
+pub fn encode(msg: &ServerMsg) -> Option<Bytes> {
+    match protocol::encode_server(msg) {
+        Ok(v) => Some(Bytes::from(v)),
+        Err(e) => {
+            tracing::error!(error = %e, "could not encode a frame; skipped");
+            None
+        }
+    }
+}

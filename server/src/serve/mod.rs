@@ -1,0 +1,170 @@
+//! `felis serve`: runs the simulator, the 200 Hz control loop and whatever of the pipeline exists in
+//! real time, and streams it to the operator console over a WebSocket (paper V "Sim-to-Real": the
+//! console's buttons replace the wireless controller's mode confirmations; paper III-C, V: the
+//! console draws the perception and affordance results live). Issue 7.
+//!
+//! Threads, none of which ever waits on a client:
+//! - `sim_loop`: the world, the controller and the LiDAR on a wall clock (5 ms ticks); it drains
+//!   console commands each tick, publishes telemetry at 50 Hz and hands each 10 Hz cloud on;
+//! - `scene`: labels each cloud from the latest perception run (10 Hz) and, at `--perception-hz`,
+//!   runs perception + the affordance on a low-priority thread; scene primitives go out on change;
+//! - tokio (`http`, `ws`): the HTTP routes and one task pair per WebSocket client, fed by [`hub`]'s
+//!   bounded per-client queues: a slow client drops frames (counted), a vanished one is removed.
+
+pub mod http;
+pub mod hub;
+pub mod model;
+pub mod scene;
+pub mod sim_loop;
+pub mod ws;
+
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::Ordering;
+use std::thread::JoinHandle;
+
+use anyhow::{Context, Result};
+
+pub use hub::Hub;
+
+/// Arguments of `felis serve`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct Args {
+    /// Address to listen on.
+    #[arg(long, default_value = "127.0.0.1:8480")]
+    pub bind: SocketAddr,
+    /// Scenario name (assets/scenarios/NAME.toml) or path to a .toml file.
+    #[arg(long, default_value = "default")]
+    pub scenario: String,
+    /// Seed of every random draw of the world.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Perception + affordance runs per second on the live cloud (0: off).
+    #[arg(long, default_value_t = 1.0)]
+    pub perception_hz: f64,
+    /// Locomotion policy (ONNX, 49-D layout); default assets/policies/locomotion.onnx when present.
+    #[arg(long)]
+    pub policy: Option<PathBuf>,
+    /// Folder of the console bundle.
+    #[arg(long)]
+    pub web_dir: Option<PathBuf>,
+}
+
+/// Everything a server needs, resolved.
+#[derive(Debug, Clone)]
+pub struct ServeConfig {
+    /// Scenario name or path.
+    pub scenario: String,
+    /// World seed.
+    pub seed: u64,
+    /// Perception runs per second (0: off).
+    pub perception_hz: f64,
+    /// Locomotion policy file, if any.
+    pub policy: Option<PathBuf>,
+    /// Console bundle folder.
+    pub web_dir: PathBuf,
+    /// Frames queued per client before frames are dropped for it.
+    pub client_queue: usize,
+}
+
+impl ServeConfig {
+    /// Defaults for `scenario` and `seed` (bundle in `web/`, the shipped policy when present).
+    pub fn new(scenario: &str, seed: u64) -> Self {
+        let default_policy = crate::sim::scenario::assets_dir().join("policies/locomotion.onnx");
+        Self {
+            scenario: scenario.to_string(),
+            seed,
+            perception_hz: 1.0,
+            policy: default_policy.exists().then_some(default_policy),
+            web_dir: default_web_dir(),
+            client_queue: 16,
+        }
+    }
+}
+
+/// The repository's `web/` folder.
+pub fn default_web_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../web")
+}
+
+/// A running server: its shared state and its threads. Dropping it stops the threads.
+pub struct Server {
+    /// Shared with every handler.
+    pub hub: Arc<Hub>,
+    threads: Vec<JoinHandle<()>>,
+}
+
+impl Server {
+    /// Builds the world and starts the simulation and scene threads.
+    pub fn start(cfg: ServeConfig) -> Result<Self> {
+        let scenario = crate::sim::Scenario::load(&cfg.scenario).with_context(|| format!("scenario {}", cfg.scenario))?;
+        let hub = Arc::new(Hub::new(cfg.clone()));
+        let (cloud_tx, cloud_rx) = std::sync::mpsc::sync_channel(1);
+        let sim = sim_loop::SimLoop::new(&cfg, scenario, hub.clone(), cloud_tx).context("building the simulation")?;
+        let mut threads = Vec::new();
+        threads.push(std::thread::Builder::new().name("felis-sim".into()).spawn(move || sim.run())?);
+        threads.extend(scene::spawn(hub.clone(), cloud_rx, cfg.perception_hz)?);
+        Ok(Self { hub, threads })
+    }
+
+    /// The HTTP + WebSocket routes.
+    pub fn router(&self) -> axum::Router {
+        http::router(self.hub.clone())
+    }
+
+    /// Stops the threads and waits for them.
+    pub fn stop(mut self) {
+        self.stop_threads();
+    }
+
+    fn stop_threads(&mut self) {
+        self.hub.stop.store(true, Ordering::SeqCst);
+        for t in self.threads.drain(..) {
+            if t.join().is_err() {
+                tracing::error!("a server thread panicked");
+            }
+        }
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        self.stop_threads();
+    }
+}
+
+/// `felis serve`.
+pub fn run(args: Args) -> Result<()> {
+    let mut cfg = ServeConfig::new(&args.scenario, args.seed);
+    cfg.perception_hz = args.perception_hz;
+    if args.policy.is_some() {
+        cfg.policy = args.policy;
+    }
+    if let Some(dir) = args.web_dir {
+        cfg.web_dir = dir;
+    }
+    let server = Server::start(cfg)?;
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .thread_name("felis-http")
+        .build()
+        .context("starting the async runtime")?;
+    let router = server.router();
+    rt.block_on(async move {
+        let listener = tokio::net::TcpListener::bind(args.bind).await.with_context(|| format!("binding {}", args.bind))?;
+        let addr = listener.local_addr()?;
+        eprintln!("felis serve: console at http://{addr}/  (scenario {}, seed {}; Ctrl-C stops)", args.scenario, args.seed);
+        axum::serve(listener, router)
+            .with_graceful_shutdown(async {
+                if tokio::signal::ctrl_c().await.is_err() {
+                    std::future::pending::<()>().await;
+                }
+            })
+            .await
+            .context("serving")
+    })?;
+    server.stop();
+    Ok(())
+}

@@ -1,0 +1,424 @@
+//! The real-time thread of `felis serve`: the simulated Go2, the controller and the LiDAR on a 5 ms
+//! wall clock (paper V "Sim-to-Real": 200 Hz control, the 8-mode FSM; go2-facts.md §1.3).
+//!
+//! Each tick: drain console commands (FSM requests are submitted as operator requests and judged by
+//! the same `fsm::check` as any other; their verdict is read from the tick's `Decision`), run the
+//! locomotion policy every 4th tick when one is loaded, run the controller tick, send the `LowCmd`,
+//! step the world; every 4th tick publish telemetry, every LiDAR period hand the cloud to the scene
+//! thread with `try_send`. Nothing here waits on a client or on perception.
+
+use std::sync::mpsc::{Receiver, SyncSender, TrySendError};
+use std::sync::Arc;
+use std::sync::atomic::Ordering;
+use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
+
+use anyhow::{Context, Result};
+use felis_shared::modes::{Mode, Request, RequestSource};
+use felis_shared::protocol::{
+    Command, ControlStatus, FaultInfo, Hello, MissionMetrics, MissionPhase, Outcome, Pose, Rates, Reply, RobotState, ServerMsg,
+    Telemetry, TraceSample, Traces,
+};
+
+use super::hub::{self, ApiPose, ApiState, ApiVerdict, Hub, LoopStats, PendingCommand, lock};
+use super::model::{self, DrawModel};
+use super::ServeConfig;
+use crate::control::actions::{Action, ActionError, ActionSource, NoPolicy};
+use crate::control::control_loop::{Clock, jitter_summary};
+use crate::control::controller::{Controller, TickReport};
+use crate::control::fsm;
+use crate::go2::{self, POLICY_DECIMATION};
+use crate::policy::driver::{LocomotionDriver, LocomotionLayout};
+use crate::policy::onnx::OnnxPolicy;
+use crate::robot::{LowState, Robot};
+use crate::sim::{Scenario, SimRobot};
+
+/// Telemetry every this many ticks (200 Hz / 4 = 50 Hz).
+pub const TELEMETRY_DECIMATION: u64 = 4;
+/// An operator velocity command lapses after this long without a new one, s (go2_rl_ws' mux).
+pub const VELOCITY_TIMEOUT_S: f64 = 0.5;
+/// Reason given for mission commands until the orchestrator exists.
+pub const NO_MISSION: &str = "no mission orchestrator on this server yet (issue 8): use the mode buttons";
+
+/// A cloud on its way to the scene thread.
+pub struct CloudJob {
+    /// Sim time of the scan, s.
+    pub time_s: f64,
+    /// Points, world frame, m.
+    pub points_w: Vec<[f32; 3]>,
+    /// Base position, world frame, m.
+    pub p_base_w: [f64; 3],
+    /// Base orientation (w, x, y, z).
+    pub q_base_w: [f64; 4],
+    /// World revision it belongs to.
+    pub world_revision: u32,
+}
+
+/// The locomotion policy's answer for the coming tick.
+#[derive(Default)]
+struct Prepared(Option<Result<Action, ActionError>>);
+
+impl ActionSource for Prepared {
+    fn poll(&mut self, _now_s: f64, _state: &LowState) -> Result<Option<Action>, ActionError> {
+        self.0.take().transpose()
+    }
+}
+
+/// A request waiting for the verdict of its tick.
+struct Waiting {
+    id: u32,
+    request: Request,
+    reply: tokio::sync::mpsc::Sender<axum::body::Bytes>,
+}
+
+/// The simulation thread's state.
+pub struct SimLoop {
+    hub: Arc<Hub>,
+    scenario: Scenario,
+    seed: u64,
+    robot: SimRobot,
+    controller: Controller,
+    draw: DrawModel,
+    policy: Option<OnnxPolicy>,
+    commands: Receiver<PendingCommand>,
+    clouds: SyncSender<CloudJob>,
+    world_revision: u32,
+    tick: u64,
+    cmd_vel: [f64; 3],
+    cmd_vel_until_s: f64,
+    last_scan_s: f64,
+    rock_start_w: Option<[f64; 3]>,
+    peak_fr_force_n: f64,
+}
+
+impl SimLoop {
+    /// Builds the world of `scenario` with `cfg.seed` and loads the policy when there is one.
+    pub fn new(cfg: &ServeConfig, scenario: Scenario, hub: Arc<Hub>, clouds: SyncSender<CloudJob>) -> Result<Self> {
+        let robot = SimRobot::from_scenario(&scenario, cfg.seed).context("building the world")?;
+        let policy = cfg.policy.as_ref().and_then(|p| match OnnxPolicy::load(p, LocomotionLayout::Locomotion.obs_dim(), 12) {
+            Ok(pol) => {
+                tracing::info!(path = %p.display(), "locomotion policy loaded");
+                Some(pol)
+            }
+            Err(e) => {
+                tracing::warn!(path = %p.display(), error = %e, "locomotion policy not loaded; Start stays unavailable");
+                None
+            }
+        });
+        let commands = hub.take_commands().context("the command queue was already taken")?;
+        let draw = DrawModel::of(robot.world());
+        let s = Self {
+            hub,
+            scenario,
+            seed: cfg.seed,
+            rock_start_w: robot.truth().p_rock_w,
+            robot,
+            controller: Controller::new(),
+            draw,
+            policy,
+            commands,
+            clouds,
+            world_revision: 0,
+            tick: 0,
+            cmd_vel: [0.0; 3],
+            cmd_vel_until_s: 0.0,
+            last_scan_s: f64::NEG_INFINITY,
+            peak_fr_force_n: 0.0,
+        };
+        s.publish_hello();
+        Ok(s)
+    }
+
+    fn capabilities(&self) -> Vec<String> {
+        let mut c = vec!["simulator: MuJoCo 3.17".to_string(), "control: 200 Hz FSM + supervisor".to_string()];
+        c.push(match &self.policy {
+            Some(p) => format!("locomotion policy: {}", p.path().display()),
+            None => "locomotion policy: none (Start unavailable)".to_string(),
+        });
+        c.push("pedipulation policy: none (Pedipulate unavailable)".to_string());
+        c.push("mission orchestrator: none (issue 8)".to_string());
+        c.push(format!("perception: {} Hz on the live cloud", self.hub.cfg.perception_hz));
+        c
+    }
+
+    fn publish_hello(&self) {
+        let lidar_hz = 1.0 / self.robot.lidar_period_s();
+        let hello = Hello {
+            server_version: env!("CARGO_PKG_VERSION").to_string(),
+            scenario: self.hub.cfg.scenario.clone(),
+            seed: self.seed,
+            world_revision: self.world_revision,
+            terrain: model::terrain(self.robot.world()),
+            geoms: self.draw.geoms.clone(),
+            rates: Rates {
+                control_hz: (1.0 / go2::PHYSICS_DT) as f32,
+                telemetry_hz: (1.0 / (go2::PHYSICS_DT * TELEMETRY_DECIMATION as f64)) as f32,
+                cloud_hz: lidar_hz as f32,
+                perception_hz: self.hub.cfg.perception_hz as f32,
+            },
+            capabilities: self.capabilities(),
+        };
+        if let Some(frame) = hub::encode(&ServerMsg::Hello(hello)) {
+            self.hub.hello.send_replace(Some(frame));
+        }
+    }
+
+    /// Rebuilds the world (same scenario) with `seed`.
+    fn reset(&mut self, seed: u64) -> Result<(), String> {
+        let robot = SimRobot::from_scenario(&self.scenario, seed).map_err(|e| e.to_string())?;
+        self.robot = robot;
+        self.seed = seed;
+        self.controller = Controller::new();
+        self.draw = DrawModel::of(self.robot.world());
+        self.world_revision = self.world_revision.wrapping_add(1);
+        self.tick = 0;
+        self.last_scan_s = f64::NEG_INFINITY;
+        self.rock_start_w = self.robot.truth().p_rock_w;
+        self.peak_fr_force_n = 0.0;
+        lock(&self.hub.traces).clear();
+        *lock(&self.hub.goal) = None;
+        self.hub.scene.send_replace(None);
+        self.publish_hello();
+        // Late clients get the (now empty) history; connected ones clear on the new revision.
+        self.hub.publish_msg(&ServerMsg::Traces(Traces { samples: Vec::new() }));
+        tracing::info!(seed, revision = self.world_revision, "world reset");
+        Ok(())
+    }
+
+    fn reply(to: &tokio::sync::mpsc::Sender<axum::body::Bytes>, id: u32, outcome: Outcome) {
+        if let Some(frame) = hub::encode(&ServerMsg::Reply(Reply { id, outcome })) {
+            // A client whose reply queue is full or gone loses the reply, never the loop's time.
+            to.try_send(frame).ok();
+        }
+    }
+
+    /// Takes the queued commands: requests go to the controller, the rest are handled here.
+    fn drain_commands(&mut self, now_s: f64) -> Vec<Waiting> {
+        let mut waiting = Vec::new();
+        while let Ok(PendingCommand { id, cmd, reply }) = self.commands.try_recv() {
+            match cmd {
+                Command::Request(request) => {
+                    self.controller.submit(request, RequestSource::Operator);
+                    waiting.push(Waiting { id, request, reply });
+                }
+                Command::MissionStart | Command::MissionAbort => Self::reply(&reply, id, Outcome::Refused(NO_MISSION.into())),
+                Command::ResetScenario { seed } => {
+                    let outcome = match self.reset(seed.unwrap_or(self.seed)) {
+                        Ok(()) => Outcome::Accepted(self.controller.mode()),
+                        Err(e) => Outcome::Refused(format!("reset failed: {e}")),
+                    };
+                    Self::reply(&reply, id, outcome);
+                }
+                Command::Velocity { vx, vy, wz } => {
+                    self.cmd_vel = [vx.clamp(-1.0, 1.0) as f64, vy.clamp(-1.0, 1.0) as f64, wz.clamp(-1.0, 1.0) as f64];
+                    self.cmd_vel_until_s = now_s + VELOCITY_TIMEOUT_S;
+                    Self::reply(&reply, id, Outcome::Accepted(self.controller.mode()));
+                }
+            }
+        }
+        waiting
+    }
+
+    /// Answers the requests of this tick from its decision (`refused` is in submission order).
+    fn answer(waiting: Vec<Waiting>, report: &TickReport) {
+        let mut applied = report.decision.applied;
+        let mut refused = report.decision.refused.iter();
+        for w in waiting {
+            let outcome = if applied.is_some_and(|a| a.request == w.request) {
+                applied = None;
+                Outcome::Accepted(report.mode)
+            } else {
+                match refused.next() {
+                    Some((_, why)) => Outcome::Refused(why.to_string()),
+                    None => Outcome::Refused("no verdict for this request".into()),
+                }
+            };
+            Self::reply(&w.reply, w.id, outcome);
+        }
+    }
+
+    /// The policy's action for this tick (every 4th tick, when a policy is loaded).
+    fn policy_step(&mut self, now_s: f64, source: &mut Prepared, driver: &mut Option<LocomotionDriver<'_>>) {
+        let Some(driver) = driver.as_mut() else { return };
+        if !self.tick.is_multiple_of(POLICY_DECIMATION as u64) {
+            return;
+        }
+        let cmd = if now_s <= self.cmd_vel_until_s { self.cmd_vel } else { [0.0; 3] };
+        source.0 = Some(
+            driver
+                .act(self.robot.world(), &cmd)
+                .map(|c| Action { time_s: now_s, targets: c.q.to_vec() })
+                .map_err(|e| ActionError::Inference(e.to_string())),
+        );
+    }
+
+    /// Runs until the hub says stop.
+    pub fn run(mut self) {
+        let policy = self.policy.take();
+        let mut driver = policy.as_ref().map(|p| LocomotionDriver::new(p, LocomotionLayout::Locomotion));
+        let mut source = Prepared::default();
+        let mut clock = Clock::wall(go2::PHYSICS_DT);
+        let mut lateness: Vec<f64> = Vec::with_capacity(256);
+        let mut busy_max = Duration::ZERO;
+        let mut stats = LoopStats::default();
+        let mut last_revision = self.world_revision;
+        while !self.hub.stopping() {
+            let started = Instant::now();
+            let now_s = clock.now_s();
+            let waiting = self.drain_commands(now_s);
+            if self.world_revision != last_revision {
+                last_revision = self.world_revision;
+                if let Some(d) = driver.as_mut() {
+                    d.reset();
+                }
+            }
+            self.policy_step(now_s, &mut source, &mut driver);
+            let report = self.controller.step(now_s, self.robot.low_state(), &mut source, &mut NoPolicy);
+            Self::answer(waiting, &report);
+            if let Err(e) = self.robot.send(&report.cmd) {
+                tracing::error!(error = %e, mode = ?report.mode, "LowCmd refused by the robot");
+            }
+            if let Err(e) = self.robot.advance() {
+                tracing::error!(error = %e, "simulation failed; resetting the world");
+                if let Err(e) = self.reset(self.seed) {
+                    tracing::error!(error = %e, "reset failed; stopping the simulation");
+                    return;
+                }
+                continue;
+            }
+            if self.tick.is_multiple_of(TELEMETRY_DECIMATION) {
+                self.publish_telemetry(&report, now_s);
+            }
+            self.maybe_scan();
+            self.tick += 1;
+            stats.ticks += 1;
+            busy_max = busy_max.max(started.elapsed());
+            if let Some(late) = clock.wait_next() {
+                if late > go2::PHYSICS_DT {
+                    stats.overruns += 1;
+                }
+                lateness.push(late);
+            }
+            if lateness.len() >= 200 {
+                if let Some(j) = jitter_summary(&lateness) {
+                    stats.lateness_p50_us = j.p50_us as f32;
+                    stats.lateness_p99_us = j.p99_us as f32;
+                }
+                stats.busy_max_us = busy_max.as_secs_f64() as f32 * 1e6;
+                busy_max = Duration::ZERO;
+                lateness.clear();
+                *lock(&self.hub.loop_stats) = stats;
+            } else {
+                lock(&self.hub.loop_stats).ticks = stats.ticks;
+            }
+        }
+        tracing::info!(ticks = stats.ticks, "simulation thread stopped");
+    }
+
+    fn maybe_scan(&mut self) {
+        let t = self.robot.world().time();
+        if t - self.last_scan_s < self.robot.lidar_period_s() - 1e-9 {
+            return;
+        }
+        self.last_scan_s = t;
+        let scan = self.robot.lidar_scan();
+        let truth = self.robot.truth();
+        let job = CloudJob {
+            time_s: scan.time_s,
+            points_w: scan.points_w,
+            p_base_w: truth.p_base_w,
+            q_base_w: truth.q_base_w,
+            world_revision: self.world_revision,
+        };
+        match self.clouds.try_send(job) {
+            Ok(()) => {}
+            Err(TrySendError::Full(_)) => {
+                self.hub.clouds_skipped.fetch_add(1, Ordering::Relaxed);
+            }
+            Err(TrySendError::Disconnected(_)) => {}
+        }
+    }
+
+    fn publish_telemetry(&mut self, report: &TickReport, now_s: f64) {
+        let truth = self.robot.truth();
+        let state = self.robot.low_state();
+        let arr3 = |a: &[f64; 3]| a.map(|v| v as f32);
+        let cmd_vel = if now_s <= self.cmd_vel_until_s { self.cmd_vel } else { [0.0; 3] };
+        self.peak_fr_force_n = self.peak_fr_force_n.max(truth.fr_rock_force_n);
+        let base = Pose { p: arr3(&truth.p_base_w), q_wxyz: truth.q_base_w.map(|v| v as f32) };
+        let robot = RobotState {
+            base,
+            v_base_b: arr3(&truth.v_base_b),
+            w_base_b: arr3(&truth.w_base_b),
+            cmd_vel: arr3(&cmd_vel),
+            q: state.q.map(|v| v as f32),
+            dq: state.dq.map(|v| v as f32),
+            foot_force: state.foot_force.map(|v| v as f32),
+            fr_foot_force_n: truth.fr_rock_force_n as f32,
+            feet_w: truth.p_feet_w.map(|p| arr3(&p)),
+            fr_foot_target_w: None,
+            geom_poses: self.draw.poses(self.robot.world()),
+        };
+        let allowed = fsm::allowed_requests(report.mode, &report.status, RequestSource::Operator);
+        let last_fault = self.controller.last_fault().map(|f| FaultInfo { time_s: f.time_s, cause: f.cause.to_string(), from: f.from, to: f.to });
+        let control = ControlStatus {
+            mode: report.mode,
+            allowed: allowed.clone(),
+            last_fault: last_fault.clone(),
+            good_stand: report.status.good_stand,
+            walking_ready: report.status.walking_ready,
+            pedipulation_ready: report.status.pedipulation_ready,
+            autonomy_armed: report.status.autonomy_armed,
+        };
+        let goal = *lock(&self.hub.goal);
+        let yaw = model::yaw_of(&truth.q_base_w);
+        let metrics = MissionMetrics {
+            goal_distance_m: goal.map(|g| ((g.p_w[0] as f64 - truth.p_base_w[0]).hypot(g.p_w[1] as f64 - truth.p_base_w[1])) as f32),
+            goal_heading_err_rad: goal.map(|g| crate::sim::scenario::wrap_angle(g.yaw_w as f64 - yaw) as f32),
+            rock_displacement_m: match (self.rock_start_w, truth.p_rock_w) {
+                (Some(a), Some(b)) => Some((a[0] - b[0]).hypot(a[1] - b[1]) as f32),
+                _ => None,
+            },
+            peak_fr_force_n: self.peak_fr_force_n as f32,
+            foot_target_err_m: None,
+        };
+        let sent_unix_us = SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_micros() as u64);
+        let telemetry = Telemetry {
+            tick: report.tick,
+            time_s: now_s,
+            sent_unix_us,
+            robot,
+            control,
+            mission_phase: MissionPhase::Unavailable,
+            metrics,
+        };
+        self.hub.publish_msg(&ServerMsg::Telemetry(telemetry));
+        self.hub.push_trace(TraceSample {
+            time_s: now_s,
+            fr_foot_w: arr3(&truth.p_feet_w[go2::FR_FOOT]),
+            fr_force_n: truth.fr_rock_force_n as f32,
+            foot_target_err_m: None,
+            vx: [truth.v_base_b[0] as f32, cmd_vel[0] as f32],
+        });
+        let api = ApiState {
+            scenario: self.hub.cfg.scenario.clone(),
+            seed: self.seed,
+            world_revision: self.world_revision,
+            tick: report.tick,
+            time_s: now_s,
+            mode: report.mode,
+            allowed_requests: allowed
+                .iter()
+                .map(|v| ApiVerdict { request: v.request, allowed: v.is_allowed(), reason: v.refusal.as_ref().map(|r| r.to_string()) })
+                .collect(),
+            mission_phase: MissionPhase::Unavailable,
+            robot_pose: ApiPose { p: base.p, q_wxyz: base.q_wxyz, yaw_rad: yaw as f32 },
+            last_fault,
+            control_loop: *lock(&self.hub.loop_stats),
+            clients: self.hub.client_count() as u32,
+        };
+        *lock(&self.hub.api_state) = Some(api);
+        if report.mode != report.prev_mode && report.mode == Mode::Killed {
+            tracing::warn!("robot killed from the console");
+        }
+    }
+}
