@@ -170,6 +170,22 @@ fn a_file_cut_at_random_bytes_opens_up_to_the_cut() {
     assert!(opened_some, "some cut kept messages");
 }
 
+#[test]
+fn corrupt_bytes_never_panic() {
+    let (a, _, _) = recordings();
+    let bytes = bytes_of(a);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+    for _ in 0..16 {
+        let mut b = bytes.clone();
+        for _ in 0..32 {
+            let i = rng.random_range(0..b.len());
+            b[i] = rng.random();
+        }
+        let s = Recording::from_bytes(b, "corrupt").unwrap().summary();
+        assert!(s.complete || !s.warnings.is_empty(), "a damaged file reads as complete without a warning");
+    }
+}
+
 /// Writes a small MCAP file with the mcap crate.
 fn write_mcap(path: &Path, channels: &[(&str, &str, &str, BTreeMap<String, String>)], felis_meta: bool) {
     let mut w = mcap::Writer::new(std::io::BufWriter::new(std::fs::File::create(path).unwrap())).unwrap();

@@ -9,7 +9,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use foxglove::messages as fg;
-use mcap::read::{ChunkFlattener, Options};
+use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use mcap::records::Record;
 use prost::Message as _;
 
@@ -38,6 +38,43 @@ pub enum ReadError {
 }
 
 const MAGIC: &[u8] = mcap::MAGIC;
+
+/// Every record of a file in order, chunks unpacked, with record lengths bounded by the file size
+/// (at least 64 MiB for records inside compressed chunks).
+struct Records<'a> {
+    buf: &'a [u8],
+    reader: LinearReader,
+}
+
+impl<'a> Records<'a> {
+    fn new(buf: &'a [u8]) -> Self {
+        let options = LinearReaderOptions::default()
+            .with_skip_end_magic(true)
+            .with_emit_chunks(false)
+            .with_record_length_limit(buf.len().max(64 << 20));
+        Self { buf, reader: LinearReader::new_with_options(options) }
+    }
+}
+
+impl Iterator for Records<'_> {
+    type Item = Result<Record<'static>, mcap::McapError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        while let Some(event) = self.reader.next_event() {
+            match event {
+                Ok(LinearReadEvent::ReadRequest(need)) => {
+                    let len = need.min(self.buf.len());
+                    self.reader.insert(len).copy_from_slice(&self.buf[..len]);
+                    self.reader.notify_read(len);
+                    self.buf = &self.buf[len..];
+                }
+                Ok(LinearReadEvent::Record { data, opcode }) => return Some(mcap::parse_record(opcode, data).map(|r| r.into_owned())),
+                Err(e) => return Some(Err(e)),
+            }
+        }
+        None
+    }
+}
 
 /// One message as stored.
 #[derive(Debug, Clone, PartialEq)]
@@ -247,7 +284,6 @@ impl Recording {
         let mut messages = Vec::new();
         let mut unknown_channel_msgs = 0u64;
         let mut saw_footer = false;
-        let mut error: Option<String> = None;
 
         let mut handle = |rec: Record<'_>, summary: &mut RecordingSummary, schemas: &mut BTreeMap<u16, (String, String)>, channels: &mut BTreeMap<u16, ChannelState>| {
             match rec {
@@ -327,21 +363,22 @@ impl Recording {
         };
 
         // Chunks are unpacked as they stream, so a file cut inside a chunk still gives every
-        // message before the cut (as the mcap crate's own MessageStream does).
-        match ChunkFlattener::new_with_options(&self.bytes, Options::IgnoreEndMagic.into()) {
-            Err(e) => error = Some(e.to_string()),
-            Ok(reader) => {
-                for rec in reader {
-                    match rec {
-                        Err(e) => {
-                            error = Some(e.to_string());
-                            break;
-                        }
-                        Ok(r) => handle(r, &mut summary, &mut schemas, &mut channels),
-                    }
+        // message before the cut (as the mcap crate's own MessageStream does). Record lengths are
+        // bounded, so garbage lengths are errors, not overflows; a panic inside the mcap crate on
+        // some other corruption is caught and becomes a warning.
+        let read = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            for rec in Records::new(&self.bytes) {
+                match rec {
+                    Err(e) => return Some(e.to_string()),
+                    Ok(r) => handle(r, &mut summary, &mut schemas, &mut channels),
                 }
             }
-        }
+            None
+        }));
+        let error = match read {
+            Ok(e) => e,
+            Err(_) => Some("the MCAP reader failed on corrupt data".into()),
+        };
         summary.complete = saw_footer && error.is_none() && self.bytes.ends_with(MAGIC);
         summary.channels = channels.into_values().map(|c| c.info).collect();
         summary.felis = summary.metadata.contains_key("felis.trial") || summary.channels.iter().any(|c| c.decoded);

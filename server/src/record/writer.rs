@@ -314,6 +314,18 @@ impl Drop for Recorder {
     }
 }
 
+/// An error with its sources ("I/O error ...: No space left on device").
+fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut src = e.source();
+    while let Some(c) = src {
+        s.push_str(": ");
+        s.push_str(&c.to_string());
+        src = c.source();
+    }
+    s
+}
+
 fn write_options(opts: &RecorderOptions) -> WriteOptions {
     WriteOptions::new()
         .compression(if opts.compress { Some(Compression::Lz4) } else { None })
@@ -371,9 +383,9 @@ fn writer_thread<W: Write + Seek>(
     let mut next_flush = flush_ns;
     let mut seq = [0u32; Topic::ALL.len()];
     let mut encoded: Vec<(Topic, Vec<u8>)> = Vec::new();
-    let fail = |out: &mut WriterOutcome, e: &dyn std::fmt::Display| {
+    let fail = |out: &mut WriterOutcome, e: &dyn std::error::Error| {
         if out.error.is_none() {
-            let reason = format!("write failed: {e}");
+            let reason = format!("write failed: {}", error_chain(e));
             tracing::error!(%reason, "recorder stopped; the trial goes on unrecorded");
             shared.failed.store(true, Ordering::Relaxed);
             if let Ok(mut g) = shared.error.lock() {
