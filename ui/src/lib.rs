@@ -1,1 +1,38 @@
-//! Felis operator console (work in progress: see issue "Console").
+//! Felis operator console (issue 7): the egui app that replaces the wireless controller's mode
+//! confirmations with buttons (paper V "Sim-to-Real") and shows the pipeline live (paper III-C, V:
+//! cloud, clusters, slope, base-pose goal, contact points, push spline, force traces).
+//!
+//! Without features the crate is the console's logic only — [`state`] (what the stream says),
+//! [`controls`] (buttons, their reasons, keys), [`camera`] and [`geometry`] (3D math) — so CI tests it
+//! cheaply. `--features gui` adds the eframe app (`app`, `panels`, `view3d`, `net`), the native
+//! binary and, on wasm32, the browser entry point (`web`).
+
+pub mod camera;
+pub mod controls;
+pub mod geometry;
+pub mod state;
+
+#[cfg(feature = "gui")]
+pub mod app;
+#[cfg(feature = "gui")]
+pub mod net;
+#[cfg(feature = "gui")]
+pub mod panels;
+#[cfg(feature = "gui")]
+pub mod view3d;
+#[cfg(all(feature = "gui", target_arch = "wasm32"))]
+pub mod web;
+
+/// The WebSocket URL of a server reachable at `host` (`host:port`).
+pub fn ws_url(host: &str, secure: bool) -> String {
+    format!("{}://{host}/ws", if secure { "wss" } else { "ws" })
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn ws_url_from_host() {
+        assert_eq!(super::ws_url("127.0.0.1:8480", false), "ws://127.0.0.1:8480/ws");
+        assert_eq!(super::ws_url("felis.example", true), "wss://felis.example/ws");
+    }
+}

@@ -1,0 +1,197 @@
+//! `FelisApp`: the console's egui app (issue 7). Runtime parts (connection, console state, camera)
+//! are kept apart from the few UI settings; panels return [`UiCommand`]s that `ui` applies at the
+//! end of the frame. Keyboard shortcuts follow go2_rl_ws' keyboard node (see `controls`); Kill (b or
+//! the button) asks for confirmation (Enter confirms, Escape cancels).
+
+use eframe::egui::{self, Color32, Key, RichText, Vec2};
+use felis_shared::modes::Request;
+use felis_shared::protocol::{ClientMsg, Command};
+
+use crate::controls;
+use crate::net::{Connection, Link};
+use crate::panels::{self, ButtonRects, UiCommand};
+use crate::state::ConsoleState;
+use crate::view3d::View3d;
+
+/// The console.
+pub struct FelisApp {
+    state: ConsoleState,
+    conn: Connection,
+    view: View3d,
+    /// Seed typed for "Reset world".
+    seed: u64,
+    confirm_kill: bool,
+    last_ping_s: f64,
+    /// Mode buttons of the last frame (for the browser test hook).
+    pub rects: ButtonRects,
+}
+
+/// Readable-at-a-distance dark theme.
+pub fn apply_theme(ctx: &egui::Context) {
+    ctx.set_visuals(egui::Visuals::dark());
+    ctx.all_styles_mut(|s| {
+        use egui::{FontFamily, FontId, TextStyle};
+        s.text_styles.insert(TextStyle::Body, FontId::new(17.0, FontFamily::Proportional));
+        s.text_styles.insert(TextStyle::Button, FontId::new(18.0, FontFamily::Proportional));
+        s.text_styles.insert(TextStyle::Heading, FontId::new(26.0, FontFamily::Proportional));
+        s.text_styles.insert(TextStyle::Small, FontId::new(13.0, FontFamily::Proportional));
+        s.spacing.item_spacing = Vec2::new(8.0, 6.0);
+        s.spacing.button_padding = Vec2::new(10.0, 6.0);
+    });
+}
+
+impl FelisApp {
+    /// A console talking to `url` (ws://host:port/ws).
+    pub fn new(cc: &eframe::CreationContext<'_>, url: String) -> Self {
+        apply_theme(&cc.egui_ctx);
+        let now = cc.egui_ctx.input(|i| i.time);
+        Self {
+            state: ConsoleState::default(),
+            conn: Connection::new(url, cc.egui_ctx.clone(), now),
+            view: View3d::default(),
+            seed: 1,
+            confirm_kill: false,
+            last_ping_s: 0.0,
+            rects: Vec::new(),
+        }
+    }
+
+    /// Mode label (for the browser test hook).
+    pub fn mode_label(&self) -> &'static str {
+        self.state.telemetry.as_ref().map_or("NONE", |t| t.control.mode.label())
+    }
+
+    /// Connected.
+    pub fn connected(&self) -> bool {
+        self.conn.link == Link::Open
+    }
+
+    /// Frames drawn by the 3D view.
+    pub fn frames(&self) -> u64 {
+        self.view.frames
+    }
+
+    /// Telemetry frames received.
+    pub fn telemetry_frames(&self) -> u64 {
+        self.state.telemetry_frames
+    }
+
+    fn keys(&self, ctx: &egui::Context) -> Vec<UiCommand> {
+        if ctx.egui_wants_keyboard_input() {
+            return Vec::new();
+        }
+        let table = [
+            (Key::U, 'u'),
+            (Key::D, 'd'),
+            (Key::E, 'e'),
+            (Key::S, 's'),
+            (Key::X, 'x'),
+            (Key::F, 'f'),
+            (Key::F1, 'f'),
+            (Key::A, 'a'),
+            (Key::B, 'b'),
+        ];
+        let mut out = Vec::new();
+        ctx.input(|i| {
+            for (key, c) in table {
+                if i.key_pressed(key)
+                    && let Some(r) = controls::request_for_key(c)
+                {
+                    out.push(if r == Request::Kill { UiCommand::AskKill } else { UiCommand::Send(Command::Request(r)) });
+                }
+            }
+        });
+        out
+    }
+
+    fn run(&mut self, cmds: Vec<UiCommand>, now_s: f64) {
+        for c in cmds {
+            match c {
+                UiCommand::Send(cmd) => match self.conn.command(cmd) {
+                    Some(id) => self.state.log(now_s, format!("#{id}: {}", describe(&cmd)), false),
+                    None => self.state.log(now_s, format!("not sent (not connected): {}", describe(&cmd)), true),
+                },
+                UiCommand::AskKill => self.confirm_kill = true,
+                UiCommand::Reconnect => self.conn.connect(now_s),
+            }
+        }
+    }
+
+    fn kill_dialog(&mut self, ctx: &egui::Context) -> Vec<UiCommand> {
+        let mut out = Vec::new();
+        if !self.confirm_kill {
+            return out;
+        }
+        let (enter, escape) = ctx.input(|i| (i.key_pressed(Key::Enter), i.key_pressed(Key::Escape)));
+        egui::Modal::new(egui::Id::unique("confirm_kill")).show(ctx, |ui| {
+            ui.label(RichText::new("Kill the motors?").size(28.0).strong().color(Color32::from_rgb(255, 90, 90)));
+            ui.label("Every motor goes limp: the robot collapses where it stands.\nOnly Stand or Sit re-engages them.");
+            ui.add_space(10.0);
+            ui.horizontal(|ui| {
+                let kill = egui::Button::new(RichText::new("KILL  [Enter]").size(22.0).strong().color(Color32::WHITE))
+                    .fill(Color32::from_rgb(170, 30, 30))
+                    .min_size(Vec2::new(180.0, 50.0));
+                if ui.add(kill).clicked() || enter {
+                    out.push(UiCommand::Send(Command::Request(Request::Kill)));
+                    self.confirm_kill = false;
+                }
+                if ui.add(egui::Button::new(RichText::new("Cancel  [Esc]").size(22.0)).min_size(Vec2::new(180.0, 50.0))).clicked() || escape {
+                    self.confirm_kill = false;
+                }
+            });
+        });
+        out
+    }
+}
+
+fn describe(cmd: &Command) -> String {
+    match cmd {
+        Command::Request(r) => format!("request {r:?}"),
+        Command::MissionStart => "mission start".into(),
+        Command::MissionAbort => "mission abort".into(),
+        Command::ResetScenario { seed } => format!("reset world (seed {seed:?})"),
+        Command::Velocity { vx, vy, wz } => format!("velocity {vx:.2} {vy:.2} {wz:.2}"),
+    }
+}
+
+impl eframe::App for FelisApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        let now_s = ctx.input(|i| i.time);
+        self.conn.poll(&mut self.state, now_s);
+        if self.connected() && now_s - self.last_ping_s > 1.0 {
+            self.last_ping_s = now_s;
+            self.conn.send(&ClientMsg::Ping { client_ms: now_s * 1e3 });
+        }
+        let mut cmds = Vec::new();
+        let connected = self.connected();
+        egui::Panel::top("top").show(ui, |ui| {
+            cmds.extend(panels::top_bar(ui, &self.state, &self.conn.link, &self.conn.url));
+        });
+        self.rects.clear();
+        egui::Panel::right("control").exact_size(400.0).resizable(false).show(ui, |ui| {
+            cmds.extend(panels::control_panel(ui, &self.state, connected, &mut self.seed, &mut self.rects));
+        });
+        egui::Panel::bottom("plots").resizable(true).default_size(230.0).min_size(160.0).show(ui, |ui| {
+            panels::plots(ui, &self.state);
+        });
+        egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
+            ui.horizontal(|ui| {
+                ui.checkbox(&mut self.view.follow, "follow robot");
+                ui.checkbox(&mut self.view.show_cloud, "point cloud");
+            });
+            self.view.ui(ui, &self.state);
+        });
+        cmds.extend(self.keys(&ctx));
+        cmds.extend(self.kill_dialog(&ctx));
+        self.run(cmds, now_s);
+        #[cfg(target_arch = "wasm32")]
+        crate::web::publish_status(self);
+        ctx.request_repaint_after(std::time::Duration::from_millis(33));
+    }
+
+    #[cfg(target_arch = "wasm32")]
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        Some(&mut *self)
+    }
+}

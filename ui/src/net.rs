@@ -1,0 +1,111 @@
+//! The console's WebSocket to `felis serve` (ewebsock: tungstenite natively, the browser's
+//! WebSocket on the web), with reconnect every 2 s while down.
+
+use felis_shared::protocol::{self, ClientMsg, Command};
+
+use crate::state::ConsoleState;
+
+/// Seconds between reconnect attempts.
+pub const RETRY_S: f64 = 2.0;
+
+/// Connection status for the top bar.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Link {
+    /// Connecting.
+    Connecting,
+    /// Open.
+    Open,
+    /// Down, with the reason.
+    Down(String),
+}
+
+/// A connection that reconnects.
+pub struct Connection {
+    /// ws:// URL.
+    pub url: String,
+    /// Status.
+    pub link: Link,
+    socket: Option<(ewebsock::WsSender, ewebsock::WsReceiver)>,
+    down_since_s: f64,
+    next_id: u32,
+    ctx: eframe::egui::Context,
+}
+
+impl Connection {
+    /// Connects to `url`; `ctx` is woken on every message.
+    pub fn new(url: String, ctx: eframe::egui::Context, now_s: f64) -> Self {
+        let mut c = Self { url, link: Link::Connecting, socket: None, down_since_s: now_s, next_id: 1, ctx };
+        c.connect(now_s);
+        c
+    }
+
+    /// (Re)connects now.
+    pub fn connect(&mut self, now_s: f64) {
+        let ctx = self.ctx.clone();
+        let options = ewebsock::Options { max_incoming_frame_size: protocol::MAX_SERVER_FRAME_BYTES, ..Default::default() };
+        match ewebsock::connect_with_wakeup(self.url.clone(), options, move || ctx.request_repaint()) {
+            Ok(s) => {
+                self.socket = Some(s);
+                self.link = Link::Connecting;
+            }
+            Err(e) => {
+                self.socket = None;
+                self.link = Link::Down(e.to_string());
+            }
+        }
+        self.down_since_s = now_s;
+    }
+
+    /// Applies everything received to `state`; reconnects when down for [`RETRY_S`].
+    pub fn poll(&mut self, state: &mut ConsoleState, now_s: f64) {
+        let mut events = Vec::new();
+        if let Some((_, rx)) = &self.socket {
+            while let Some(ev) = rx.try_recv() {
+                events.push(ev);
+            }
+        }
+        for ev in events {
+            match ev {
+                ewebsock::WsEvent::Opened => {
+                    self.link = Link::Open;
+                    state.log(now_s, format!("connected to {}", self.url), false);
+                }
+                ewebsock::WsEvent::Message(ewebsock::WsMessage::Binary(b)) => {
+                    state.apply_frame(&b, now_s).ok();
+                }
+                ewebsock::WsEvent::Message(_) => {}
+                ewebsock::WsEvent::Error(e) => self.down(state, e, now_s),
+                ewebsock::WsEvent::Closed => self.down(state, "closed by the server".into(), now_s),
+            }
+        }
+        if matches!(self.link, Link::Down(_)) && now_s - self.down_since_s >= RETRY_S {
+            self.connect(now_s);
+        }
+    }
+
+    fn down(&mut self, state: &mut ConsoleState, why: String, now_s: f64) {
+        if !matches!(self.link, Link::Down(_)) {
+            state.log(now_s, format!("connection lost: {why}"), true);
+        }
+        self.link = Link::Down(why);
+        self.socket = None;
+        self.down_since_s = now_s;
+    }
+
+    /// Sends a command; returns its id, or `None` when not connected.
+    pub fn command(&mut self, cmd: Command) -> Option<u32> {
+        let id = self.next_id;
+        self.next_id = self.next_id.wrapping_add(1);
+        self.send(&ClientMsg::Command { id, cmd }).then_some(id)
+    }
+
+    /// Sends a message; `false` when not connected.
+    pub fn send(&mut self, msg: &ClientMsg) -> bool {
+        if self.link != Link::Open {
+            return false;
+        }
+        let (Some((tx, _)), Ok(frame)) = (self.socket.as_mut(), protocol::encode_client(msg)) else { return false };
+        tx.send(ewebsock::WsMessage::Binary(frame));
+        true
+    }
+}

@@ -1,0 +1,207 @@
+//! The console's panels (issue 7): the top bar (connection, world, counters), the control panel
+//! (mode and mission phase in large letters, the mode buttons with their reasons, world reset,
+//! mission, last fault, event log) and the time plots (FR-foot force with the 25 N touch line,
+//! foot-target error, base velocity against its command). Each returns the commands it wants run;
+//! the app applies them at the end of the frame.
+
+use eframe::egui::{self, Color32, RichText, Ui, Vec2};
+use egui_plot::{HLine, Legend, Line, LineStyle, Plot};
+use felis_shared::modes::{Mode, Request};
+use felis_shared::protocol::{Command, MissionPhase};
+
+use crate::controls;
+use crate::net::Link;
+use crate::state::ConsoleState;
+
+/// FR-foot touch threshold drawn on the force plot, N (paper V: contact above 25 N).
+pub const TOUCH_N: f64 = 25.0;
+
+/// What a panel asks for.
+#[must_use]
+#[derive(Debug, Clone, PartialEq)]
+pub enum UiCommand {
+    /// Send a command to the server.
+    Send(Command),
+    /// Open the kill confirmation.
+    AskKill,
+    /// Reconnect now.
+    Reconnect,
+}
+
+/// Colour of a mode.
+pub fn mode_color(m: Mode) -> Color32 {
+    match m {
+        Mode::Idle => Color32::from_rgb(160, 165, 180),
+        Mode::Standing => Color32::from_rgb(90, 200, 255),
+        Mode::Sitting | Mode::EmergencySitting => Color32::from_rgb(240, 200, 80),
+        Mode::Walking => Color32::from_rgb(100, 230, 120),
+        Mode::Pedipulation => Color32::from_rgb(255, 120, 220),
+        Mode::Damping => Color32::from_rgb(255, 160, 60),
+        Mode::Killed => Color32::from_rgb(255, 70, 70),
+    }
+}
+
+/// Top bar.
+pub fn top_bar(ui: &mut Ui, state: &ConsoleState, link: &Link, url: &str) -> Vec<UiCommand> {
+    let mut out = Vec::new();
+    ui.horizontal(|ui| {
+        ui.label(RichText::new("FELIS").strong().size(24.0).color(Color32::from_rgb(255, 170, 60)));
+        ui.separator();
+        let (dot, text) = match link {
+            Link::Open => (Color32::from_rgb(90, 220, 110), "connected".to_string()),
+            Link::Connecting => (Color32::from_rgb(240, 200, 80), "connecting…".to_string()),
+            Link::Down(why) => (Color32::from_rgb(255, 80, 80), format!("disconnected ({why}); retrying")),
+        };
+        ui.label(RichText::new("●").color(dot).size(20.0));
+        ui.label(text).on_hover_text(url);
+        if ui.button("Reconnect").clicked() {
+            out.push(UiCommand::Reconnect);
+        }
+        ui.separator();
+        if let Some(h) = &state.hello {
+            ui.label(format!("scenario {} · seed {} · felis {}", h.scenario, h.seed, h.server_version))
+                .on_hover_text(h.capabilities.join("\n"));
+        }
+        if let Some(t) = &state.telemetry {
+            ui.separator();
+            ui.label(format!("t = {:.1} s", t.time_s));
+        }
+        if let Some(s) = &state.stats {
+            ui.separator();
+            let rtt = state.rtt_ms.map_or(String::new(), |r| format!(" · rtt {r:.0} ms"));
+            ui.label(format!("loop p99 {:.0} µs · dropped {} · clients {}{rtt}", s.lateness_p99_us, s.frames_dropped, s.clients))
+                .on_hover_text(format!(
+                    "control ticks {} (overruns {})\nframes to this console: {} sent, {} dropped (slow console)\nframes rejected from this console: {}\nclouds skipped by the labeller: {}",
+                    s.ticks, s.overruns, s.frames_sent, s.frames_dropped, s.frames_rejected, s.clouds_skipped
+                ));
+        }
+    });
+    out
+}
+
+/// Rectangle of each mode button drawn this frame (the browser test clicks them).
+pub type ButtonRects = Vec<(Request, egui::Rect, bool)>;
+
+/// The control panel.
+pub fn control_panel(ui: &mut Ui, state: &ConsoleState, connected: bool, seed: &mut u64, rects: &mut ButtonRects) -> Vec<UiCommand> {
+    let mut out = Vec::new();
+    let control = state.telemetry.as_ref().map(|t| &t.control).filter(|_| connected);
+    let mode = control.map(|c| c.mode);
+    ui.add_space(6.0);
+    ui.label(RichText::new("MODE").size(16.0).color(Color32::GRAY));
+    match mode {
+        Some(m) => ui.label(RichText::new(m.label()).size(44.0).strong().color(mode_color(m))),
+        None => ui.label(RichText::new("—").size(44.0).color(Color32::GRAY)),
+    };
+    let phase = state.mission_phase();
+    ui.label(RichText::new("MISSION").size(16.0).color(Color32::GRAY));
+    ui.label(RichText::new(phase.label()).size(30.0).strong().color(if phase == MissionPhase::Unavailable {
+        Color32::from_rgb(120, 125, 140)
+    } else {
+        Color32::from_rgb(230, 230, 240)
+    }));
+    ui.add_space(8.0);
+    ui.separator();
+
+    let buttons = controls::buttons(control);
+    let width = (ui.available_width() - 8.0) / 2.0;
+    egui::Grid::new("mode_buttons").num_columns(2).spacing(Vec2::new(8.0, 8.0)).show(ui, |ui| {
+        for (i, b) in buttons.iter().enumerate() {
+            let mut text = RichText::new(format!("{}  [{}]", b.label, b.key)).size(20.0);
+            let mut button = egui::Button::new(text.clone()).min_size(Vec2::new(width, 54.0));
+            if b.request == Request::Kill {
+                text = text.color(Color32::WHITE).strong();
+                button = egui::Button::new(text).min_size(Vec2::new(width, 54.0)).fill(Color32::from_rgb(150, 30, 30));
+            }
+            let r = ui.add_enabled(b.enabled, button).on_hover_text(&b.hover).on_disabled_hover_text(&b.hover);
+            rects.push((b.request, r.rect, b.enabled));
+            if r.clicked() {
+                out.push(if b.confirm { UiCommand::AskKill } else { UiCommand::Send(Command::Request(b.request)) });
+            }
+            if i % 2 == 1 {
+                ui.end_row();
+            }
+        }
+    });
+    ui.add_space(8.0);
+    ui.separator();
+
+    ui.horizontal(|ui| {
+        let available = phase != MissionPhase::Unavailable && connected;
+        let why = "no mission orchestrator on this server yet (issue 8)";
+        if ui.add_enabled(available, egui::Button::new(RichText::new("Start mission").size(18.0))).on_disabled_hover_text(why).clicked() {
+            out.push(UiCommand::Send(Command::MissionStart));
+        }
+        if ui.add_enabled(available, egui::Button::new(RichText::new("Abort mission").size(18.0))).on_disabled_hover_text(why).clicked() {
+            out.push(UiCommand::Send(Command::MissionAbort));
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.label("seed");
+        ui.add(egui::DragValue::new(seed).range(0..=u32::MAX as u64));
+        if ui.add_enabled(connected, egui::Button::new("Reset world")).on_hover_text("rebuild the scenario's world with this seed").clicked() {
+            out.push(UiCommand::Send(Command::ResetScenario { seed: Some(*seed) }));
+        }
+    });
+    if let Some(t) = &state.telemetry {
+        let m = &t.metrics;
+        let fmt = |v: Option<f32>, unit: &str, k: f32| v.map_or("—".to_string(), |v| format!("{:.2} {unit}", v * k));
+        egui::Grid::new("metrics").num_columns(2).show(ui, |ui| {
+            ui.label("goal distance");
+            ui.label(fmt(m.goal_distance_m, "m", 1.0));
+            ui.end_row();
+            ui.label("goal heading error");
+            ui.label(fmt(m.goal_heading_err_rad, "°", 57.2958));
+            ui.end_row();
+            ui.label("rock moved");
+            ui.label(fmt(m.rock_displacement_m, "m", 1.0));
+            ui.end_row();
+            ui.label("peak FR-foot force");
+            ui.label(format!("{:.1} N", m.peak_fr_force_n));
+            ui.end_row();
+        });
+    }
+    if let Some(f) = state.telemetry.as_ref().and_then(|t| t.control.last_fault.as_ref()) {
+        ui.separator();
+        ui.label(RichText::new(format!("last fault at {:.2} s → {}", f.time_s, f.to.label())).color(Color32::from_rgb(255, 150, 80)));
+        ui.label(RichText::new(&f.cause).color(Color32::from_rgb(255, 190, 150)));
+    }
+    ui.separator();
+    egui::ScrollArea::vertical().stick_to_bottom(true).show(ui, |ui| {
+        for l in &state.log {
+            let col = if l.bad { Color32::from_rgb(255, 140, 120) } else { Color32::from_rgb(175, 180, 195) };
+            ui.label(RichText::new(format!("{:6.1}  {}", l.at_s, l.text)).size(14.0).color(col));
+        }
+    });
+    out
+}
+
+/// The three time plots, side by side.
+pub fn plots(ui: &mut Ui, state: &ConsoleState) {
+    let force: Vec<[f64; 2]> = state.traces.iter().map(|s| [s.time_s, s.fr_force_n as f64]).collect();
+    let err: Vec<[f64; 2]> = state.traces.iter().filter_map(|s| s.foot_target_err_m.map(|e| [s.time_s, e as f64])).collect();
+    let vx: Vec<[f64; 2]> = state.traces.iter().map(|s| [s.time_s, s.vx[0] as f64]).collect();
+    let cmd: Vec<[f64; 2]> = state.traces.iter().map(|s| [s.time_s, s.vx[1] as f64]).collect();
+    let h = ui.available_height() - 24.0;
+    ui.columns(3, |cols| {
+        cols[0].label(RichText::new("FR-foot force on the object, N").strong());
+        Plot::new("force").height(h).include_y(0.0).include_y(TOUCH_N * 1.4).legend(Legend::default()).allow_scroll(false).show(&mut cols[0], |p| {
+            p.hline(HLine::new("touch 25 N", TOUCH_N).color(Color32::from_rgb(255, 90, 90)).style(LineStyle::dashed_loose()));
+            p.line(Line::new("force", force).color(Color32::from_rgb(255, 170, 60)).width(2.0));
+        });
+        cols[1].label(RichText::new("foot-target error, m").strong());
+        if err.is_empty() {
+            cols[1].label(RichText::new("no pedipulation target: no pedipulation policy on this server").color(Color32::GRAY));
+        }
+        Plot::new("err").height(h - if err.is_empty() { 20.0 } else { 0.0 }).include_y(0.0).include_y(0.05).allow_scroll(false).show(&mut cols[1], |p| {
+            p.line(Line::new("error", err).color(TRACE_COLOR).width(2.0));
+        });
+        cols[2].label(RichText::new("base forward velocity, m/s").strong());
+        Plot::new("vel").height(h).include_y(-0.2).include_y(0.6).legend(Legend::default()).allow_scroll(false).show(&mut cols[2], |p| {
+            p.line(Line::new("command", cmd).color(Color32::from_rgb(160, 160, 170)).style(LineStyle::dashed_dense()));
+            p.line(Line::new("measured", vx).color(Color32::from_rgb(100, 230, 120)).width(2.0));
+        });
+    });
+}
+
+const TRACE_COLOR: Color32 = Color32::from_rgb(120, 255, 230);

@@ -1,0 +1,191 @@
+//! What the console knows, built from the server's messages (issue 7; paper III-C and V are what
+//! the messages carry). No GUI code: the panels read this, the tests drive it with frames.
+
+use std::collections::VecDeque;
+
+use felis_shared::protocol::{
+    self, Hello, MissionPhase, Outcome, PointCloud, ProtocolError, Scene, ServerMsg, Stats, Telemetry, TraceSample,
+};
+
+/// Trace samples kept for the plots (50 Hz → 30 s).
+pub const TRACE_LEN: usize = 1500;
+/// Lines kept in the event log.
+pub const LOG_LEN: usize = 12;
+
+/// One line of the event log (replies, errors, faults).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LogLine {
+    /// Console time, s.
+    pub at_s: f64,
+    /// Text.
+    pub text: String,
+    /// True for refusals and errors.
+    pub bad: bool,
+}
+
+/// The console's picture of the server.
+#[derive(Debug, Default)]
+pub struct ConsoleState {
+    /// World and model info.
+    pub hello: Option<Hello>,
+    /// Latest telemetry.
+    pub telemetry: Option<Telemetry>,
+    /// Newest cloud of the current world.
+    pub cloud: Option<PointCloud>,
+    /// Latest scene.
+    pub scene: Option<Scene>,
+    /// Recent traces, oldest first.
+    pub traces: VecDeque<TraceSample>,
+    /// Latest counters.
+    pub stats: Option<Stats>,
+    /// Recent events, newest last.
+    pub log: VecDeque<LogLine>,
+    /// Frames that did not decode.
+    pub bad_frames: u64,
+    /// Telemetry frames received.
+    pub telemetry_frames: u64,
+    /// Last round-trip time, ms.
+    pub rtt_ms: Option<f64>,
+    /// Last fault time already logged.
+    last_fault_logged: Option<f64>,
+}
+
+impl ConsoleState {
+    /// Mission phase (unavailable before the first telemetry).
+    pub fn mission_phase(&self) -> MissionPhase {
+        self.telemetry.as_ref().map_or(MissionPhase::Unavailable, |t| t.mission_phase)
+    }
+
+    /// Adds a log line.
+    pub fn log(&mut self, at_s: f64, text: impl Into<String>, bad: bool) {
+        if self.log.len() >= LOG_LEN {
+            self.log.pop_front();
+        }
+        self.log.push_back(LogLine { at_s, text: text.into(), bad });
+    }
+
+    /// Decodes and applies one frame; a bad frame is counted and logged.
+    pub fn apply_frame(&mut self, frame: &[u8], now_s: f64) -> Result<(), ProtocolError> {
+        match protocol::decode_server(frame) {
+            Ok(msg) => {
+                self.apply(msg, now_s);
+                Ok(())
+            }
+            Err(e) => {
+                self.bad_frames += 1;
+                self.log(now_s, format!("bad frame from server: {e}"), true);
+                Err(e)
+            }
+        }
+    }
+
+    /// Applies one message.
+    pub fn apply(&mut self, msg: ServerMsg, now_s: f64) {
+        match msg {
+            ServerMsg::Hello(h) => {
+                let new_world = self.hello.as_ref().is_none_or(|old| old.world_revision != h.world_revision || old.seed != h.seed);
+                if new_world {
+                    self.cloud = None;
+                    self.scene = None;
+                    self.traces.clear();
+                    self.last_fault_logged = None;
+                }
+                self.log(now_s, format!("world: scenario {} seed {} (revision {})", h.scenario, h.seed, h.world_revision), false);
+                self.hello = Some(h);
+            }
+            ServerMsg::Telemetry(t) => {
+                self.telemetry_frames += 1;
+                if let Some(f) = &t.control.last_fault
+                    && self.last_fault_logged != Some(f.time_s)
+                {
+                    self.last_fault_logged = Some(f.time_s);
+                    let text = format!("fault at {:.2} s: {} → {}", f.time_s, f.cause, f.to.label());
+                    self.log(now_s, text, true);
+                }
+                let fr = t.robot.feet_w[0];
+                self.push_trace(TraceSample {
+                    time_s: t.time_s,
+                    fr_foot_w: fr,
+                    fr_force_n: t.robot.fr_foot_force_n,
+                    foot_target_err_m: t.metrics.foot_target_err_m,
+                    vx: [t.robot.v_base_b[0], t.robot.cmd_vel[0]],
+                });
+                self.telemetry = Some(t);
+            }
+            ServerMsg::Cloud(c) => {
+                // Perceived clouds may arrive after newer carried ones: keep the newest.
+                if self.cloud.as_ref().is_none_or(|old| c.time_s >= old.time_s) {
+                    self.cloud = Some(c);
+                }
+            }
+            ServerMsg::Scene(s) => self.scene = Some(s),
+            ServerMsg::Traces(t) => {
+                self.traces = t.samples.into_iter().collect();
+                while self.traces.len() > TRACE_LEN {
+                    self.traces.pop_front();
+                }
+            }
+            ServerMsg::Stats(s) => self.stats = Some(s),
+            ServerMsg::Reply(r) => match r.outcome {
+                Outcome::Accepted(mode) => self.log(now_s, format!("#{}: accepted → {}", r.id, mode.label()), false),
+                Outcome::Refused(why) => self.log(now_s, format!("#{}: refused: {why}", r.id), true),
+            },
+            ServerMsg::Pong { client_ms } => self.rtt_ms = Some(now_s * 1e3 - client_ms),
+            ServerMsg::Error { message } => self.log(now_s, format!("server rejected a frame: {message}"), true),
+        }
+    }
+
+    fn push_trace(&mut self, s: TraceSample) {
+        // Time going back means a reset we have not heard of yet: start over.
+        if self.traces.back().is_some_and(|b| s.time_s < b.time_s) {
+            self.traces.clear();
+        }
+        if self.traces.len() >= TRACE_LEN {
+            self.traces.pop_front();
+        }
+        self.traces.push_back(s);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use felis_shared::modes::Mode;
+    use felis_shared::protocol::{LabelSource, PointLabel, Reply, Traces};
+
+    fn cloud(t: f64) -> ServerMsg {
+        ServerMsg::Cloud(PointCloud::quantise(t, [0.0; 3], &[[1.0, 0.0, 0.0]], &[PointLabel::Ground], LabelSource::Carried))
+    }
+
+    #[test]
+    fn keeps_the_newest_cloud_and_logs_replies() {
+        let mut s = ConsoleState::default();
+        s.apply(cloud(2.0), 0.0);
+        s.apply(cloud(1.5), 0.0);
+        assert_eq!(s.cloud.as_ref().unwrap().time_s, 2.0);
+        s.apply(ServerMsg::Reply(Reply { id: 3, outcome: Outcome::Refused("not a good stand yet".into()) }), 1.0);
+        s.apply(ServerMsg::Reply(Reply { id: 4, outcome: Outcome::Accepted(Mode::Standing) }), 1.0);
+        assert!(s.log[0].bad && s.log[0].text.contains("not a good stand"));
+        assert!(!s.log[1].bad && s.log[1].text.contains("STANDING"));
+    }
+
+    #[test]
+    fn bad_frames_are_counted_not_fatal() {
+        let mut s = ConsoleState::default();
+        assert!(s.apply_frame(b"nonsense", 0.0).is_err());
+        assert_eq!(s.bad_frames, 1);
+        let frame = protocol::encode_server(&ServerMsg::Traces(Traces { samples: vec![] })).unwrap();
+        assert!(s.apply_frame(&frame, 0.0).is_ok());
+    }
+
+    #[test]
+    fn traces_are_bounded() {
+        let mut s = ConsoleState::default();
+        for i in 0..(TRACE_LEN + 10) {
+            s.push_trace(TraceSample { time_s: i as f64, fr_foot_w: [0.0; 3], fr_force_n: 0.0, foot_target_err_m: None, vx: [0.0; 2] });
+        }
+        assert_eq!(s.traces.len(), TRACE_LEN);
+        s.push_trace(TraceSample { time_s: 0.0, fr_foot_w: [0.0; 3], fr_force_n: 0.0, foot_target_err_m: None, vx: [0.0; 2] });
+        assert_eq!(s.traces.len(), 1);
+    }
+}

@@ -1,0 +1,54 @@
+//! The browser entry point (issue 7): starts the console on the page's `felis_canvas`, talking to
+//! the server that served the page (`ws://<host>/ws`), and publishes a small status object as
+//! `window.felis_status` each frame (connected, mode, frames drawn, mode-button rectangles in CSS
+//! pixels) for the end-to-end browser test.
+
+use eframe::wasm_bindgen::{self, JsCast, prelude::*};
+
+use crate::app::FelisApp;
+
+/// Called by the generated JS once the module is loaded.
+#[wasm_bindgen(start)]
+pub async fn start() -> Result<(), JsValue> {
+    let window = web_sys::window().ok_or("no window")?;
+    let location = window.location();
+    let host = location.host()?;
+    let secure = location.protocol()? == "https:";
+    let url = crate::ws_url(&host, secure);
+    let canvas = window
+        .document()
+        .ok_or("no document")?
+        .get_element_by_id("felis_canvas")
+        .ok_or("no #felis_canvas in the page")?
+        .dyn_into::<web_sys::HtmlCanvasElement>()?;
+    eframe::WebRunner::new()
+        .start(canvas, eframe::WebOptions::default(), Box::new(move |cc| Ok(Box::new(FelisApp::new(cc, url)))))
+        .await
+}
+
+/// Writes `window.felis_status` (a JSON string).
+pub fn publish_status(app: &FelisApp) {
+    let Some(window) = web_sys::window() else { return };
+    let buttons: Vec<String> = app
+        .rects
+        .iter()
+        .map(|(r, rect, enabled)| {
+            format!(
+                "\"{r:?}\":{{\"x\":{:.1},\"y\":{:.1},\"w\":{:.1},\"h\":{:.1},\"enabled\":{enabled}}}",
+                rect.min.x,
+                rect.min.y,
+                rect.width(),
+                rect.height()
+            )
+        })
+        .collect();
+    let status = format!(
+        "{{\"connected\":{},\"mode\":\"{}\",\"frames\":{},\"telemetry\":{},\"buttons\":{{{}}}}}",
+        app.connected(),
+        app.mode_label(),
+        app.frames(),
+        app.telemetry_frames(),
+        buttons.join(",")
+    );
+    js_sys::Reflect::set(&window, &JsValue::from_str("felis_status"), &JsValue::from_str(&status)).ok();
+}
