@@ -36,8 +36,6 @@ enum Command {
     Replay(cli::replay::Args),
     /// Serve the operator console: simulator, control loop and pipeline live over HTTP + WebSocket.
     Serve(felis_server::serve::Args),
-    /// Serve the operator console: simulator, control loop and pipeline live over HTTP + WebSocket.
-    Serve(felis_server::serve::Args),
     /// Benchmarks, each printed beside a baseline measured in the same run.
     Bench {
         #[command(subcommand)]
@@ -45,7 +43,18 @@ enum Command {
     },
 }
 
-fn main() -> Result<()> {
+/// Prints an error as one line (`error: what: why`) and exits non-zero: no backtrace, no panic.
+fn main() -> std::process::ExitCode {
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<()> {
     tracing_subscriber::fmt()
         .with_env_filter(tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "warn".into()))
         .with_writer(std::io::stderr)
@@ -59,7 +68,6 @@ fn main() -> Result<()> {
         Command::Train { target } => cli::train::run(target),
         Command::Eval { target } => cli::eval::run(target),
         Command::RunPolicy(args) => cli::run_policy::run(args),
-        Command::Serve(args) => felis_server::serve::run(args),
         Command::Serve(args) => felis_server::serve::run(args),
         Command::Replay(args) => cli::replay::run(args),
         Command::Plot(args) => cli::plot::run(args),
