@@ -1,0 +1,36 @@
+//! The shipped policies load with the contract of their layout and do their most basic job in the
+//! simulator (issue "Policies I": the locomotion policy keeps the robot standing for 5 s at zero
+//! command).
+
+use felis_server::go2;
+use felis_server::policy::driver::{LocomotionDriver, LocomotionLayout};
+use felis_server::policy::onnx::OnnxPolicy;
+use felis_server::sim::scenario::assets_dir;
+use felis_server::sim::{World, WorldSpec};
+
+#[test]
+fn shipped_locomotion_policy_stands_for_five_seconds_at_zero_command() {
+    let path = assets_dir().join("policies/locomotion.onnx");
+    let policy = OnnxPolicy::load(&path, 49, 12).expect("the shipped locomotion policy loads as 49 → 12");
+    assert_eq!((policy.input_name.as_str(), policy.output_name.as_str()), ("obs", "actions"));
+    for slope_deg in [0.0f64, 8.0] {
+        let mut spec = WorldSpec::flat();
+        spec.slope_rad = slope_deg.to_radians();
+        let mut world = World::new(spec).unwrap();
+        let mut driver = LocomotionDriver::new(&policy, LocomotionLayout::Locomotion);
+        let p0 = world.truth().p_base_w;
+        for _ in 0..(5.0 / go2::POLICY_DT) as usize {
+            let cmd = driver.act(&world, &[0.0, 0.0, 0.0]).expect("finite actions");
+            world.set_command(&cmd).unwrap();
+            for _ in 0..go2::POLICY_DECIMATION {
+                world.step();
+            }
+            assert!(!felis_server::eval::locomotion::has_fallen(&world), "fell on {slope_deg}° at t = {:.2} s", world.time());
+        }
+        let t = world.truth();
+        let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
+        assert!(t.p_base_w[2] - ground > 0.18, "trunk at {:.3} m on {slope_deg}°", t.p_base_w[2] - ground);
+        let drift = ((t.p_base_w[0] - p0[0]).powi(2) + (t.p_base_w[1] - p0[1]).powi(2)).sqrt();
+        assert!(drift < 0.5, "wandered {drift:.2} m at zero command on {slope_deg}°");
+    }
+}
