@@ -1,9 +1,13 @@
-//! End-to-end: `felis perceive` on cloud files written here, as a user runs it (issue 3): the JSON
-//! answer for a rock on a slope, and clear errors or a well-formed "no target" for bad input.
+//! End-to-end tests of perception and the pose affordance (issue 3): `felis perceive` on cloud
+//! files written here, as a user runs it (the JSON answer for a rock on a slope; clear errors or a
+//! well-formed "no target" for bad input), and the pipeline on the simulator's LiDAR cloud of the
+//! same kind of scene.
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
+use felis_server::affordance::RobotPose;
+use felis_server::affordance::pipeline::{self, PipelineConfig};
 use felis_server::perception::io::{pcd, ply};
 use felis_server::perception::synthetic::{self, SceneSpec};
 use nalgebra::Point3;
@@ -121,4 +125,52 @@ fn bad_files_are_clear_errors() {
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("/nonexistent/x.pcd"));
     let out = felis(&["perceive", "--cloud", "x.pcd", "--strategy", "sideways"]);
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("closest-to-foot"));
+}
+
+/// The scene of the tests above as the simulated L1 LiDAR sees it (1 s of returns, 1 cm range
+/// noise, dropouts, one side of the rock only, 50 to 270 returns on it): an 8° slope in a drawn
+/// direction with a drawn rock, ten worlds, the default config.
+#[test]
+fn the_simulators_lidar_scene() {
+    use felis_server::go2;
+    use felis_server::robot::{LowCmd, Robot};
+    use felis_server::sim::lidar::HitObject;
+    use felis_server::sim::{Scenario, SimRobot};
+    use nalgebra::{Quaternion, UnitQuaternion, Vector2};
+
+    let scenario = Scenario::load("slope8").expect("slope8 scenario");
+    for seed in 1..=10 {
+        let mut robot = SimRobot::from_scenario(&scenario, seed).expect("world");
+        robot.send(&LowCmd::pd(go2::STAND_POS, go2::GAINS_STAND)).expect("stand command");
+        for _ in 0..(1.0 / go2::PHYSICS_DT) as usize {
+            robot.advance().expect("step");
+        }
+        let scan = robot.lidar_scan();
+        let truth = robot.truth();
+        let spec = robot.world().spec.clone();
+        let raw: Vec<Point3<f64>> = scan.points_w.iter().map(|p| Point3::new(p[0].into(), p[1].into(), p[2].into())).collect();
+        let [w, x, y, z] = truth.q_base_w;
+        let pose = RobotPose { p_w: Point3::from(truth.p_base_w), q_w: UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z)) };
+        let run = pipeline::run(&raw, &pose, &PipelineConfig::default()).expect("pipeline");
+        let p = &run.perception;
+        let target = p.target_cluster().unwrap_or_else(|| panic!("seed {seed}: no target among {} clusters", p.clusters.len()));
+        let rock = truth.p_rock_w.expect("a rock");
+        // The centroid is the mean of the points seen on the rock (one side of it).
+        let seen: Vec<Point3<f64>> = raw.iter().zip(&scan.hits).filter(|(_, h)| **h == HitObject::Rock).map(|(p, _)| *p).collect();
+        let c_true = seen.iter().map(|p| p.coords).sum::<nalgebra::Vector3<f64>>() / seen.len() as f64;
+        let off = (target.features.centroid.coords - c_true).norm();
+        assert!(off < 0.03, "seed {seed}: target centroid {off:.3} m from the seen rock's");
+        assert_eq!(p.clusters.len(), 1, "seed {seed}: one rock, one cluster");
+        let g = target.ground.expect("ground around the rock");
+        let slope_err = (g.slope_rad() - spec.slope_rad).abs().to_degrees();
+        assert!(slope_err < 0.5, "seed {seed}: slope off by {slope_err:.2}°");
+        let up = Vector2::new(spec.slope_dir_rad.cos(), spec.slope_dir_rad.sin());
+        let dir_err = g.ascent_dir_xy().expect("a direction").dot(&up).clamp(-1.0, 1.0).acos().to_degrees();
+        assert!(dir_err < 5.0, "seed {seed}: ascent direction off by {dir_err:.2}°");
+        // Algorithm 1 sends the robot up-slope of the rock, facing down.
+        let plan = run.plan.expect("a plan");
+        assert!((plan.goal.p_goal_w.xy() - Vector2::new(rock[0], rock[1])).dot(&up) > 0.3, "seed {seed}: goal not up-slope");
+        let facing = Vector2::new(plan.goal.yaw_goal_w.cos(), plan.goal.yaw_goal_w.sin());
+        assert!(facing.dot(&-up) > 0.99, "seed {seed}: not facing down-slope");
+    }
 }

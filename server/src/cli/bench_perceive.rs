@@ -73,26 +73,31 @@ fn knn_baseline(points: &[Point3<f64>], k: usize) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
 }
 
-/// Runs the benchmark.
-pub fn run(args: Args) -> Result<()> {
-    let cfg = PipelineConfig::default();
-    let repeats = args.repeats.max(1);
+/// One measured size under one config.
+struct Row {
+    points: usize,
+    kept: usize,
+    median: f64,
+    fastest: f64,
+}
+
+/// Times the pipeline on clouds of each size under `cfg` and prints one row per size.
+fn measure(label: &str, cfg: &PipelineConfig, args: &Args, repeats: usize) -> Result<Vec<Row>> {
+    println!("{label}:");
     println!(
-        "felis bench perceive: rock on an 8° slope, {DENSITY_PER_M2:.0} points/m², 1 thread, {repeats} runs per size, ms (stages: median)"
+        "{:>7} {:>6} {:>6} {:>8} {:>8} {:>8} {:>6} {:>6} | {:>7} {:>7} {:>7} {:>6} | {:>9} {:>6}",
+        "points", "kept", "clean", "normals", "segment", "cluster", "slope", "afford", "total", "fastest", "on-cpu", "ns/pt", "kNN-tree", "target"
     );
-    println!(
-        "{:>7} {:>6} {:>8} {:>8} {:>8} {:>6} {:>6} | {:>7} {:>7} {:>7} {:>6} | {:>9} {:>6}",
-        "points", "clean", "normals", "segment", "cluster", "slope", "afford", "total", "fastest", "on-cpu", "ns/pt", "kNN-tree", "target"
-    );
-    let mut totals = Vec::new();
+    let mut rows = Vec::new();
     for &n in &args.points {
         let raw = synthetic::generate(&scene(n, 1)).points;
         let mut runs: Vec<Timings> = Vec::with_capacity(repeats);
-        let mut found = true;
+        let (mut found, mut kept) = (true, 0);
         let cpu_start = thread_cpu_ms();
         for _ in 0..repeats {
-            let r = pipeline::run(&raw, &RobotPose::default(), &cfg)?;
+            let r = pipeline::run(&raw, &RobotPose::default(), cfg)?;
             found &= r.plan.is_some();
+            kept = r.perception.cloud.points.len();
             runs.push(r.timings);
         }
         let cpu = cpu_start.zip(thread_cpu_ms()).map(|(a, b)| (b - a) / repeats as f64);
@@ -102,7 +107,7 @@ pub fn run(args: Args) -> Result<()> {
         let on_cpu = cpu.map_or("n/a".to_string(), |c| format!("{c:.2}"));
         let floor = median((0..repeats.min(5)).map(|_| knn_baseline(&raw, cfg.perception.normals.k)).collect());
         println!(
-            "{n:>7} {:>6.2} {:>8.2} {:>8.2} {:>8.2} {:>6.2} {:>6.2} | {total:>7.2} {fastest:>7.2} {on_cpu:>7} {:>6.0} | {floor:>9.2} {:>6}",
+            "{n:>7} {kept:>6} {:>6.2} {:>8.2} {:>8.2} {:>8.2} {:>6.2} {:>6.2} | {total:>7.2} {fastest:>7.2} {on_cpu:>7} {:>6.0} | {floor:>9.2} {:>6}",
             m(|t| t.clean),
             m(|t| t.normals),
             m(|t| t.segmentation),
@@ -112,22 +117,42 @@ pub fn run(args: Args) -> Result<()> {
             fastest * 1e6 / n as f64,
             if found { "found" } else { "MISSED" },
         );
-        totals.push((n, total, fastest));
+        rows.push(Row { points: n, kept, median: total, fastest });
     }
-    for w in totals.windows(2) {
-        let ((n0, t0, f0), (n1, t1, f1)) = (w[0], w[1]);
+    for w in rows.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
         println!(
-            "growth {n0} → {n1} points (×{:.1}): median time ×{:.2}, fastest ×{:.2} (linear: ×{:.1})",
-            n1 as f64 / n0 as f64,
-            t1 / t0,
-            f1 / f0,
-            n1 as f64 / n0 as f64
+            "  growth {} → {} points (×{:.1}): median time ×{:.2}, fastest ×{:.2}",
+            a.points,
+            b.points,
+            b.points as f64 / a.points as f64,
+            b.median / a.median,
+            b.fastest / a.fastest
         );
     }
-    if let Some(&(_, t, f)) = totals.iter().find(|(n, _, _)| *n == 20_000) {
-        let verdict = if f <= 10.0 { "met" } else { "NOT met" };
-        println!("target ≤ 10 ms for 20k points on one core: median {t:.2} ms, fastest {f:.2} ms: {verdict}");
+    if let Some(r) = rows.iter().find(|r| r.points == 20_000) {
+        let verdict = if r.fastest <= 10.0 { "met" } else { "NOT met" };
+        println!(
+            "  target ≤ 10 ms for 20k points on one core ({} after cleaning): median {:.2} ms, fastest {:.2} ms: {verdict}",
+            r.kept, r.median, r.fastest
+        );
     }
+    Ok(rows)
+}
+
+/// Runs the benchmark: the default config (3 cm voxel grid first), then every point through
+/// the pipeline (no voxel grid).
+pub fn run(args: Args) -> Result<()> {
+    let repeats = args.repeats.max(1);
+    println!(
+        "felis bench perceive: rock on an 8° slope, {DENSITY_PER_M2:.0} points/m², 1 thread, {repeats} runs per size, ms (stages: median); \
+         kNN-tree: one kiddo query per point, for comparison"
+    );
+    let cfg = PipelineConfig::default();
+    measure("default config (3 cm voxel grid)", &cfg, &args, repeats)?;
+    let mut every = cfg.clone();
+    every.perception.clean.voxel_m = None;
+    measure("every point (no voxel grid)", &every, &args, repeats)?;
     Ok(())
 }
 

@@ -47,6 +47,9 @@ pub struct Args {
     /// Smaller clusters are dropped.
     #[arg(long)]
     pub min_cluster_points: Option<usize>,
+    /// Clusters lower than this above their local ground are dropped, m.
+    #[arg(long)]
+    pub min_cluster_height: Option<f64>,
     /// Neighbours per normal.
     #[arg(long)]
     pub normals_k: Option<usize>,
@@ -97,6 +100,9 @@ impl Args {
         set(&mut p.slope.footprint_margin_m, self.footprint_margin);
         self.min_pts.into_iter().for_each(|v| p.dbscan.min_pts = v);
         self.min_cluster_points.into_iter().for_each(|v| p.dbscan.min_cluster_points = v);
+        if self.min_cluster_height.is_some() {
+            p.dbscan.min_cluster_height_m = self.min_cluster_height;
+        }
         self.normals_k.into_iter().for_each(|v| p.normals.k = v);
         if self.voxel.is_some() {
             p.clean.voxel_m = self.voxel;

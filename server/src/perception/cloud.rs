@@ -3,10 +3,10 @@
 //!
 //! The cloud is in the robot's base frame: x forward, y left, z up, metres.
 
-use std::collections::HashMap;
-
-use nalgebra::Point3;
+use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
+
+use super::hash::{KeyMap, floor_i64};
 
 /// An axis-aligned box, input frame, m.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -25,13 +25,21 @@ impl CropBox {
 }
 
 /// Cleaning settings.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CleanConfig {
     /// Keep only points inside this box (none: keep all).
     pub crop: Option<CropBox>,
-    /// Voxel edge for downsampling, m (none: no downsampling).
+    /// Voxel edge for downsampling, m (none: no downsampling). The default, 3 cm, averages the
+    /// L1's 1 cm range noise away where its returns crowd at the robot's feet; without it those
+    /// normals scatter past the ground test and DBSCAN chains the noise into one big object.
     pub voxel_m: Option<f64>,
+}
+
+impl Default for CleanConfig {
+    fn default() -> Self {
+        Self { crop: None, voxel_m: Some(0.03) }
+    }
 }
 
 /// A cleaned cloud and what cleaning removed.
@@ -64,16 +72,28 @@ pub fn clean(raw: &[Point3<f64>], cfg: &CleanConfig) -> CleanCloud {
 }
 
 /// One point per occupied voxel of edge `voxel_m`: the centroid of the points in it. Voxels come out
-/// in the order their first point appears, so the result is deterministic.
+/// in the order their first point appears, so the result is deterministic. Points too far out for a
+/// packed voxel key (beyond ±2²⁰ voxels) are kept as they are.
 pub fn voxel_downsample(points: &[Point3<f64>], voxel_m: f64) -> Vec<Point3<f64>> {
-    let mut slot_of: HashMap<[i64; 3], usize> = HashMap::with_capacity(points.len());
-    let mut sums: Vec<(nalgebra::Vector3<f64>, f64)> = Vec::new();
+    const BITS: u32 = 21;
+    const BIAS: i64 = 1 << (BITS - 1);
+    let pack = |p: &Point3<f64>| -> Option<u64> {
+        let c = [p.x, p.y, p.z].map(|v| floor_i64(v / voxel_m) + BIAS);
+        c.iter().all(|v| (0..1 << BITS).contains(v)).then(|| ((c[0] as u64) << (2 * BITS)) | ((c[1] as u64) << BITS) | c[2] as u64)
+    };
+    let mut slot_of: KeyMap<usize> = KeyMap::with_capacity_and_hasher(points.len() / 2, Default::default());
+    let mut sums: Vec<(Vector3<f64>, f64)> = Vec::with_capacity(points.len() / 2);
     for p in points {
-        let key = [0, 1, 2].map(|i| (p[i] / voxel_m).floor() as i64);
-        let slot = *slot_of.entry(key).or_insert_with(|| {
-            sums.push((nalgebra::Vector3::zeros(), 0.0));
-            sums.len() - 1
-        });
+        let slot = match pack(p) {
+            Some(key) => *slot_of.entry(key).or_insert_with(|| {
+                sums.push((Vector3::zeros(), 0.0));
+                sums.len() - 1
+            }),
+            None => {
+                sums.push((Vector3::zeros(), 0.0));
+                sums.len() - 1
+            }
+        };
         sums[slot].0 += p.coords;
         sums[slot].1 += 1.0;
     }
@@ -92,7 +112,7 @@ mod tests {
             Point3::new(0.0, f64::INFINITY, 0.0),
             Point3::new(1.0, 2.0, 3.0),
         ];
-        let c = clean(&raw, &CleanConfig::default());
+        let c = clean(&raw, &CleanConfig { voxel_m: None, ..CleanConfig::default() });
         assert_eq!((c.input_points, c.dropped_non_finite, c.points.len()), (4, 2, 2));
     }
 
@@ -118,6 +138,8 @@ mod tests {
         assert!((out[0] - Point3::new(0.02, 0.03, 0.0)).norm() < 1e-12);
         assert_eq!(out[1], raw[2]);
         assert_eq!(out[2], raw[3], "negative coordinates fall in their own voxel");
+        let far = [Point3::new(1e9, 0.0, 0.0), Point3::new(1e9, 0.0, 0.0)];
+        assert_eq!(voxel_downsample(&far, 0.1).len(), 2, "unpackable points are kept");
     }
 
     #[test]

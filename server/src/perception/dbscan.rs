@@ -20,11 +20,14 @@ pub struct DbscanConfig {
     pub min_pts: usize,
     /// Clusters with fewer points than this are dropped as clutter.
     pub min_cluster_points: usize,
+    /// Clusters whose highest point is lower than this above their local ground are dropped as
+    /// terrain roughness or range noise, m (none keeps them).
+    pub min_cluster_height_m: Option<f64>,
 }
 
 impl Default for DbscanConfig {
     fn default() -> Self {
-        Self { eps_m: 0.06, min_pts: 5, min_cluster_points: 30 }
+        Self { eps_m: 0.10, min_pts: 5, min_cluster_points: 10, min_cluster_height_m: Some(0.05) }
     }
 }
 

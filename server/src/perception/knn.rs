@@ -18,35 +18,13 @@
 //! the grid, and radii beyond a few rings go to the kiddo tree, built only if some point needs it.
 
 use std::cell::OnceCell;
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
 
 use nalgebra::{Point3, Vector3};
 
+use super::hash::{KeyMap, floor_i64, mix};
 use super::tree::PointTree;
 
-/// The splitmix64 finaliser as the hash of packed column keys: full avalanche in a few
-/// instructions (SipHash costs more than the distance tests here; a plain multiply leaves the
-/// top bits, which the table's tags use, blind to x).
-#[derive(Default)]
-struct ColumnHasher(u64);
-
-impl Hasher for ColumnHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        bytes.iter().for_each(|&b| self.write_u64(u64::from(b)));
-    }
-    fn write_u64(&mut self, v: u64) {
-        let mut x = self.0 ^ v;
-        x = (x ^ (x >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        x = (x ^ (x >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        self.0 = x ^ (x >> 31);
-    }
-}
-
-type ColumnMap<V> = HashMap<u64, V, BuildHasherDefault<ColumnHasher>>;
+type ColumnMap<V> = KeyMap<V>;
 
 /// Column edge over the k-th neighbour distance: larger columns mean more candidates per point,
 /// smaller ones more points that need wider rings (1.0 sent 27 % of the points on, 1.4 about 2 %).
@@ -58,13 +36,6 @@ const DEFAULT_RADIUS_CELLS: f64 = 2.0;
 /// A block with more candidates than this per wanted neighbour is left to the tree, which keeps
 /// the work linear.
 const MAX_CANDIDATES_PER_K: usize = 48;
-
-/// ⌊v⌋ as an integer without a libm call (x86-64 without SSE4.1 has no rounding instruction);
-/// saturates far out.
-fn floor_i64(v: f64) -> i64 {
-    let t = v as i64;
-    if (t as f64) > v { t - 1 } else { t }
-}
 
 /// Column of a point.
 fn column_of(p: &Point3<f64>, cell: f64) -> [i64; 2] {
@@ -78,12 +49,6 @@ const UNPACKED: u64 = u64::MAX;
 fn pack(c: [i64; 2]) -> Option<u64> {
     let bias = |v: i64| (v > i64::from(i32::MIN) && v < i64::from(i32::MAX)).then(|| (v - i64::from(i32::MIN)) as u64);
     Some((bias(c[0])? << 32) | bias(c[1])?)
-}
-
-fn hash_of(key: u64) -> u64 {
-    let mut h = ColumnHasher::default();
-    h.write_u64(key);
-    h.finish()
 }
 
 /// Points sorted by column, and where each column's run starts and ends.
@@ -144,7 +109,7 @@ fn estimate_cell(points: &[Point3<f64>], k: usize) -> f64 {
         counts.iter_mut().for_each(|c| *c = 0);
         for p in points.iter().step_by(stride) {
             if let Some(key) = pack(column_of(p, cell)) {
-                counts[(hash_of(key) >> 48) as usize] += 1;
+                counts[(mix(key) >> 48) as usize] += 1;
             }
         }
         let mut occupancy: Vec<u32> = counts.iter().copied().filter(|&c| c > 0).collect();
@@ -510,7 +475,6 @@ mod tests {
         assert!((ratio - 4.0).abs() < 0.6, "16× the density, a quarter of the spacing: {ratio}");
         // 20k points on 9 m²: kth ≈ √(10 / (π · 2222)) ≈ 3.8 cm, so the column is about 5.3 cm.
         assert!((cell(20000) - 0.053).abs() < 0.008, "{}", cell(20000));
-        assert_eq!((floor_i64(-0.5), floor_i64(2.0), floor_i64(-3.0), floor_i64(1e300)), (-1, 2, -3, i64::MAX));
         assert_ne!(pack([-1, -1]), Some(UNPACKED));
         assert_eq!(pack([i64::from(i32::MAX), 0]), None);
         assert!(pack([i64::from(i32::MAX) - 1, i64::from(i32::MAX) - 1]).unwrap() < UNPACKED);

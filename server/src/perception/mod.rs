@@ -7,6 +7,7 @@
 pub mod cloud;
 pub mod cluster;
 pub mod dbscan;
+pub mod hash;
 pub mod io;
 pub mod knn;
 pub mod normals;

@@ -54,6 +54,11 @@ impl PerceptionConfig {
         if !(self.dbscan.eps_m.is_finite() && self.dbscan.eps_m > 0.0) {
             return bad("perception.dbscan.eps_m", "must be a positive radius in metres");
         }
+        if let Some(h) = self.dbscan.min_cluster_height_m
+            && !h.is_finite()
+        {
+            return bad("perception.dbscan.min_cluster_height_m", "must be a finite height in metres");
+        }
         if self.dbscan.min_pts == 0 {
             return bad("perception.dbscan.min_pts", "a core point needs at least itself");
         }
@@ -69,6 +74,11 @@ impl PerceptionConfig {
             && !(b.is_finite() && b > 0.0)
         {
             return bad("perception.slope.ground_band_m", "must be a positive distance in metres");
+        }
+        if let Some(b) = self.slope.base_band_m
+            && !b.is_finite()
+        {
+            return bad("perception.slope.base_band_m", "must be a finite height in metres");
         }
         Ok(())
     }
@@ -177,6 +187,14 @@ pub fn perceive(raw: &[Point3<f64>], p_robot: &Point3<f64>, cfg: &PerceptionConf
                 indices.push(i);
             }
         }
+        // Its foot, lying on the local plane, is ground.
+        if let (Some(g), Some(band)) = (fg.ground, cfg.slope.base_band_m) {
+            indices.retain(|&i| {
+                let on_ground = g.height_of(&pts[i]) < band;
+                is_ground[i] |= on_ground;
+                !on_ground
+            });
+        }
         found.push((indices, fg.ground));
     }
     timings.slope_ms = ms_since(t);
@@ -188,7 +206,8 @@ pub fn perceive(raw: &[Point3<f64>], p_robot: &Point3<f64>, cfg: &PerceptionConf
             let points: Vec<Point3<f64>> = indices.iter().map(|&i| pts[i]).collect();
             let features = ClusterFeatures::of(&points)?;
             let height_m = ground.map(|g| points.iter().map(|p| g.height_of(p)).fold(f64::NEG_INFINITY, f64::max));
-            Some(Cluster { indices, features, ground, height_m })
+            let too_low = matches!((height_m, cfg.dbscan.min_cluster_height_m), (Some(h), Some(min)) if h < min);
+            (!too_low).then_some(Cluster { indices, features, ground, height_m })
         })
         .collect();
     let centroids: Vec<Point3<f64>> = clusters.iter().map(|c| c.features.centroid).collect();
@@ -210,40 +229,54 @@ mod tests {
         (scene, p)
     }
 
-    /// The paper's setting: one rock on an 8° slope rising toward 225°, noise and outliers.
+    /// Without the voxel grid every input point keeps its index, so the split can be scored per point.
+    fn per_point() -> PerceptionConfig {
+        let mut cfg = PerceptionConfig::default();
+        cfg.clean.voxel_m = None;
+        cfg
+    }
+
+    /// The paper's setting: one rock on an 8° slope rising toward 225°, noise and outliers; with
+    /// the default voxel grid and point by point.
     #[test]
     fn rock_on_slope_slope_direction_centroid_and_split() {
         for seed in [1, 2, 3, 4, 19, 23] {
             let spec = SceneSpec::rock_on_slope(20_000, seed);
-            let (scene, p) = run(&spec);
-            assert_eq!(p.clusters.len(), 1, "seed {seed}: {:?}", p.clusters.iter().map(|c| c.indices.len()).collect::<Vec<_>>());
-            let rock = &p.clusters[0];
-            let g = rock.ground.expect("ground around the rock");
-            let slope_err = (g.slope_rad() - spec.slope_rad).abs().to_degrees();
-            assert!(slope_err < 0.5, "seed {seed}: slope off by {slope_err}°");
-            let dir = g.ascent_dir_xy().unwrap();
-            let dir_err = dir.dot(&spec.ascent_dir()).clamp(-1.0, 1.0).acos().to_degrees();
-            assert!(dir_err < 5.0, "seed {seed}: ascent direction off by {dir_err}°");
+            let scene = synthetic::generate(&spec);
             let truth = scene.points_labelled(Label::Object(0));
             let c_true = Point3::from(truth.iter().map(|q| q.coords).sum::<Vector3<f64>>() / truth.len() as f64);
-            let c_err = (rock.features.centroid - c_true).norm();
-            assert!(c_err < 0.02, "seed {seed}: centroid off by {c_err} m");
-            // Split accuracy over the non-outlier points (cleaning keeps the order: no NaN here).
-            let (mut right, mut total) = (0, 0);
-            for (i, l) in scene.labels.iter().enumerate() {
-                match l {
-                    Label::Ground => right += usize::from(p.is_ground[i]),
-                    Label::Object(_) => right += usize::from(!p.is_ground[i]),
-                    Label::Outlier => continue,
+            for (name, cfg) in [("default", PerceptionConfig::default()), ("per point", per_point())] {
+                let p = perceive(&scene.points, &Point3::origin(), &cfg);
+                let sizes: Vec<usize> = p.clusters.iter().map(|c| c.indices.len()).collect();
+                assert_eq!(p.clusters.len(), 1, "seed {seed} {name}: {sizes:?}");
+                let rock = &p.clusters[0];
+                let g = rock.ground.expect("ground around the rock");
+                let slope_err = (g.slope_rad() - spec.slope_rad).abs().to_degrees();
+                assert!(slope_err < 0.5, "seed {seed} {name}: slope off by {slope_err}°");
+                let dir = g.ascent_dir_xy().unwrap();
+                let dir_err = dir.dot(&spec.ascent_dir()).clamp(-1.0, 1.0).acos().to_degrees();
+                assert!(dir_err < 5.0, "seed {seed} {name}: ascent direction off by {dir_err}°");
+                let c_err = (rock.features.centroid - c_true).norm();
+                assert!(c_err < 0.02, "seed {seed} {name}: centroid off by {c_err} m");
+                let h = rock.height_m.unwrap();
+                assert!(h > 0.12 && h < 0.2, "seed {seed} {name}: height {h}");
+                assert_eq!(p.target.unwrap().index, 0);
+                eprintln!("seed {seed} {name}: slope err {slope_err:.3}°, dir err {dir_err:.2}°, centroid err {c_err:.4} m, height {h:.3}");
+                if name == "per point" {
+                    // Split accuracy over the non-outlier points (no NaN, no voxel grid: same order).
+                    let (mut right, mut total) = (0, 0);
+                    for (i, l) in scene.labels.iter().enumerate() {
+                        match l {
+                            Label::Ground => right += usize::from(p.is_ground[i]),
+                            Label::Object(_) => right += usize::from(!p.is_ground[i]),
+                            Label::Outlier => continue,
+                        }
+                        total += 1;
+                    }
+                    let acc = right as f64 / total as f64;
+                    assert!(acc > 0.97, "seed {seed}: split accuracy {acc}");
                 }
-                total += 1;
             }
-            let acc = right as f64 / total as f64;
-            assert!(acc > 0.97, "seed {seed}: split accuracy {acc}");
-            let h = rock.height_m.unwrap();
-            assert!(h > 0.12 && h < 0.2, "seed {seed}: height {h}");
-            eprintln!("seed {seed}: slope err {slope_err:.3}°, dir err {dir_err:.2}°, centroid err {c_err:.4} m, split {acc:.4}, height {h:.3}");
-            assert_eq!(p.target.unwrap().index, 0);
         }
     }
 

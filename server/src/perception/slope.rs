@@ -13,6 +13,9 @@
 //! 20k-point test scene (8°, 5 mm noise, 30 seeds) the slope error was 0.23° rms (worst 0.63°) with
 //! `mean-normal` and 0.017° rms (worst 0.04°) with `plane-fit`; the tolerance is 0.5°.
 //!
+//! The same plane gives the object its foot back: object points within `base_band_m` of it are
+//! ground whose neighbourhoods reached up the object (the caller reassigns them).
+//!
 //! Steepest ascent: for a plane with upward unit normal n, the height gradient is −(nₓ, n_y)/n_z,
 //! so the unit ascent direction in xy is −(nₓ, n_y)/‖(nₓ, n_y)‖ and the slope angle is acos(n_z).
 
@@ -49,11 +52,15 @@ pub struct SlopeConfig {
     /// Footprint ground points farther than this from the first plane estimate (strays, outliers)
     /// are left out of the slope, m; none keeps them all.
     pub ground_band_m: Option<f64>,
+    /// Object points lower than this above the local plane are ground, m (none keeps them): at an
+    /// object's foot the ground's neighbourhoods reach up the object, their normals tilt past the
+    /// ground test, and DBSCAN would count that ring of ground as part of the object.
+    pub base_band_m: Option<f64>,
 }
 
 impl Default for SlopeConfig {
     fn default() -> Self {
-        Self { method: SlopeMethod::PlaneFit, footprint_margin_m: 0.3, min_ground_points: 10, cap_height_m: Some(0.03), ground_band_m: Some(0.05) }
+        Self { method: SlopeMethod::PlaneFit, footprint_margin_m: 0.3, min_ground_points: 10, cap_height_m: Some(0.03), ground_band_m: Some(0.05), base_band_m: Some(0.02) }
     }
 }
 
