@@ -28,10 +28,10 @@ pub struct Args {
     #[arg(long, default_value = "default")]
     pub scenario: String,
     /// Simulated seconds of samples for the throughput figures.
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, default_value_t = 20.0)]
     pub trial_seconds: f64,
     /// Wall-clock seconds of each jitter measurement (loop without, loop with recording, bare wait).
-    #[arg(long, default_value_t = 3.0)]
+    #[arg(long, default_value_t = 5.0)]
     pub seconds: f64,
     /// Folder for the benchmark's files (deleted afterwards).
     #[arg(long)]
@@ -61,9 +61,10 @@ struct Throughput {
 #[derive(Debug, Serialize)]
 struct LoopRun {
     jitter: Option<JitterSummary>,
-    record_call_p50_us: Option<f64>,
-    record_call_p99_us: Option<f64>,
-    record_call_max_us: Option<f64>,
+    /// Record calls of a tick without a cloud (joint states, foot forces, odometry, twist, 1 in 4 /tf).
+    record_state_tick: Option<JitterSummary>,
+    /// Record calls of a tick that also hands over a LiDAR cloud (1 tick in 20).
+    record_cloud_tick: Option<JitterSummary>,
     dropped: u64,
     messages: u64,
 }
@@ -144,32 +145,36 @@ fn stand_loop(scenario: &str, ticks: usize, dir: Option<&std::path::Path>) -> Re
     };
     let handle = rec.as_ref().map(Recorder::handle);
     let mut tap = SimTap::default();
-    let mut calls = Vec::with_capacity(if rec.is_some() { ticks } else { 0 });
+    let (mut state_calls, mut cloud_calls) = (Vec::new(), Vec::new());
     for tick in 0..ticks {
         let report = lp.tick(&mut robot, &mut walking, &mut pedi)?;
         let scan = ((tick + 1) % lidar_every == 0).then(|| robot.lidar_scan());
         if let Some(h) = &handle {
+            // The truth is the simulator's to compute (the real robot has none): only the record
+            // calls are timed.
+            let truth = robot.truth();
             let t = Instant::now();
             let control = ControlState::from_tick(&report, lp.controller.last_fault());
-            tap.tick(h, &robot.truth(), Some(&report.cmd), &control);
-            if let Some(s) = &scan {
-                tap.lidar(h, s);
+            tap.tick(h, &truth, Some(&report.cmd), &control);
+            match scan {
+                Some(s) => {
+                    tap.lidar_owned(h, s);
+                    cloud_calls.push(t.elapsed().as_secs_f64());
+                }
+                None => state_calls.push(t.elapsed().as_secs_f64()),
             }
-            calls.push(t.elapsed().as_secs_f64());
         }
     }
     let jitter = lp.jitter();
     let Some(rec) = rec else { return Ok((jitter, None)) };
     let r = rec.finish(None);
     let _ = std::fs::remove_file(&r.path);
-    let call = jitter_summary(&calls);
     Ok((
         jitter,
         Some(LoopRun {
             jitter,
-            record_call_p50_us: call.map(|c| c.p50_us),
-            record_call_p99_us: call.map(|c| c.p99_us),
-            record_call_max_us: call.map(|c| c.max_us),
+            record_state_tick: jitter_summary(&state_calls),
+            record_cloud_tick: jitter_summary(&cloud_calls),
             dropped: r.dropped,
             messages: r.messages,
         }),
@@ -222,12 +227,7 @@ fn print_report(r: &Report) {
     line("200 Hz loop lateness, recording:", &r.loop_with_recording.jitter);
     line("200 Hz bare wait lateness (baseline):", &r.bare_wait);
     let w = &r.loop_with_recording;
-    println!(
-        "record calls per tick: p50 {:.1} µs  p99 {:.1} µs  max {:.1} µs; {} messages written, {} samples dropped",
-        w.record_call_p50_us.unwrap_or(f64::NAN),
-        w.record_call_p99_us.unwrap_or(f64::NAN),
-        w.record_call_max_us.unwrap_or(f64::NAN),
-        w.messages,
-        w.dropped
-    );
+    line("record calls, tick without a cloud:", &w.record_state_tick);
+    line("record calls, tick with a LiDAR cloud:", &w.record_cloud_tick);
+    println!("recorded loop: {} messages written, {} samples dropped", w.messages, w.dropped);
 }

@@ -15,7 +15,7 @@ use super::sim::StandObserver;
 use crate::affordance::RobotPose;
 use crate::affordance::pipeline::{self, PipelineConfig};
 use crate::record::samples::{ControlState, PerceptionSnapshot};
-use crate::record::tap::SimTap;
+use crate::record::tap::{NullSink, SimTap};
 use crate::record::{RecordHandle, Recorder, RecorderOptions, RecordingReport, Sample, TrialIndex, TrialMeta, TrialMetrics, TrialRow};
 use crate::robot::LowCmd;
 use crate::sim::lidar::LidarScan;
@@ -140,8 +140,9 @@ impl SimRecording {
 
 impl StandObserver for SimRecording {
     fn tick(&mut self, truth: &Truth, cmd: &LowCmd) {
-        if let Some(h) = &self.handle {
-            self.tap.tick(h, truth, Some(cmd), &self.control);
+        match &self.handle {
+            Some(h) => self.tap.tick(h, truth, Some(cmd), &self.control),
+            None => self.tap.tick(&NullSink, truth, Some(cmd), &self.control),
         }
         self.last_truth = Some(truth.clone());
     }

@@ -4,7 +4,7 @@
 //! control state on change and once a second; LiDAR clouds as they are published. It also keeps
 //! the trial's measured figures (largest FR-leg/rock force, rock displacement) for the index.
 
-use super::samples::{BaseTwist, Cloud, ControlState, FootForces, Frames, JointStates, OdomSource, Sample, TrialMetrics, WorldPose};
+use super::samples::{hit_label, BaseTwist, Cloud, ControlState, FootForces, Frames, JointStates, OdomSource, Sample, TrialMetrics, WorldPose};
 use super::writer::RecordHandle;
 use crate::robot::LowCmd;
 use crate::sim::Truth;
@@ -26,6 +26,15 @@ impl SampleSink for std::cell::RefCell<Vec<(f64, Sample)>> {
     fn put(&self, t_s: f64, sample: Sample) -> bool {
         self.borrow_mut().push((t_s, sample));
         true
+    }
+}
+
+/// Takes nothing: a tap that only measures (an unrecorded run still gets its figures).
+pub struct NullSink;
+
+impl SampleSink for NullSink {
+    fn put(&self, _t_s: f64, _sample: Sample) -> bool {
+        false
     }
 }
 
@@ -104,6 +113,12 @@ impl SimTap {
     /// Records a published LiDAR cloud (world frame, truth hit labels).
     pub fn lidar(&mut self, rec: &impl SampleSink, scan: &LidarScan) {
         rec.put(scan.time_s, Sample::Lidar(Cloud::world_from_scan(scan)));
+    }
+
+    /// Records a published cloud the caller no longer needs (moved, not copied).
+    pub fn lidar_owned(&mut self, rec: &impl SampleSink, scan: LidarScan) {
+        let hits = scan.hits.iter().map(|h| hit_label(*h)).collect();
+        rec.put(scan.time_s, Sample::Lidar(Cloud { frame: "world".into(), points: scan.points_w, hits }));
     }
 
     /// Fills what the tap measured: duration, largest FR-leg/rock force, rock displacement.

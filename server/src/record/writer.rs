@@ -9,7 +9,7 @@ use std::fs::{File, OpenOptions};
 use std::io::{BufWriter, Seek, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::mpsc::{self, Receiver, SyncSender, TrySendError};
+use std::sync::mpsc::{self, Receiver, SyncSender, TryRecvError, TrySendError};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
@@ -115,6 +115,9 @@ impl Shared {
         self.dropped.iter().map(|d| d.load(Ordering::Relaxed)).sum()
     }
 }
+
+/// How long the writer sleeps when its channel is empty.
+const POLL: std::time::Duration = std::time::Duration::from_millis(2);
 
 enum Envelope {
     Sample(u64, Sample),
@@ -411,8 +414,17 @@ fn writer_thread<W: Write + Seek>(
         Ok(())
     };
     loop {
-        // All handles gone without a Finish: close the file anyway.
-        let env = rx.recv().unwrap_or(Envelope::Finish(None));
+        // Poll instead of blocking in recv(): a blocked receiver makes every send a futex wake-up
+        // (a syscall and often a context switch on the loop's thread); polling keeps a send to a
+        // lock and a copy. All handles gone without a Finish: close the file anyway.
+        let env = match rx.try_recv() {
+            Ok(env) => env,
+            Err(TryRecvError::Empty) => {
+                std::thread::sleep(POLL);
+                continue;
+            }
+            Err(TryRecvError::Disconnected) => Envelope::Finish(None),
+        };
         match env {
             Envelope::Sample(t_ns, sample) => {
                 if out.error.is_some() {
