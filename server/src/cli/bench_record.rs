@@ -11,7 +11,6 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 
 use crate::control::control_loop::{Clock, ControlLoop, JitterSummary, jitter_summary};
-use crate::control::controller::Controller;
 use crate::control::fault_cases::ScriptedPolicy;
 use crate::control::fsm::{Request, RequestSource};
 use crate::go2::{self, LOCOMOTION_DEFAULT_POS, PEDIPULATION_DEFAULT_POS, PHYSICS_DT};
@@ -30,7 +29,8 @@ pub struct Args {
     /// Simulated seconds of samples for the throughput figures.
     #[arg(long, default_value_t = 20.0)]
     pub trial_seconds: f64,
-    /// Wall-clock seconds of each jitter measurement (loop without, loop with recording, bare wait).
+    /// Wall-clock seconds of each jitter measurement (bare wait, loop without, loop with recording;
+    /// taking turns in 1 s blocks).
     #[arg(long, default_value_t = 5.0)]
     pub seconds: f64,
     /// Folder for the benchmark's files (deleted afterwards).
@@ -130,55 +130,76 @@ fn throughput(stream: &'static str, samples: &[(f64, Sample)], trial_s: f64, dir
     })
 }
 
-/// The wall-clock loop standing the simulated robot up; records when `dir` is given.
-fn stand_loop(scenario: &str, ticks: usize, dir: Option<&std::path::Path>) -> Result<(Option<JitterSummary>, Option<LoopRun>)> {
+/// What one interleaved jitter run measured.
+struct Interleaved {
+    without: Option<JitterSummary>,
+    with: LoopRun,
+    bare: Option<JitterSummary>,
+}
+
+/// The 200 Hz loop standing the simulated robot up on the wall clock, in 1 s blocks that take
+/// turns: a bare wait (no work), the loop without recording, the loop recording every tick. Taking
+/// turns within one run keeps the machine's load the same for the three (a shared machine's load
+/// drifts over seconds).
+fn interleaved_loop(scenario: &str, ticks_each: usize, dir: &std::path::Path) -> Result<Interleaved> {
+    const BLOCK: usize = 200;
     let sc = Scenario::load(scenario)?;
     let mut robot = SimRobot::from_scenario(&sc, 1)?;
     let lidar_every = (robot.lidar_period_s() / PHYSICS_DT).round().max(1.0) as usize;
     let mut walking = ScriptedPolicy::holding(LOCOMOTION_DEFAULT_POS);
     let mut pedi = ScriptedPolicy::holding(PEDIPULATION_DEFAULT_POS);
-    let mut lp = ControlLoop::new(Controller::new(), Clock::wall(PHYSICS_DT));
+    // The controller on a simulated clock; the pacing (sleep to each 5 ms deadline) is done here so
+    // each tick's lateness can be attributed to its block.
+    let mut lp = ControlLoop::simulated(&robot);
     lp.controller.submit(Request::Stand, RequestSource::Operator);
-    let rec = match dir {
-        Some(d) => Some(Recorder::start(d, meta(), RecorderOptions { overflow: Overflow::Drop, ..RecorderOptions::default() })?),
-        None => None,
-    };
-    let handle = rec.as_ref().map(Recorder::handle);
+    let rec = Recorder::start(dir, meta(), RecorderOptions { overflow: Overflow::Drop, ..RecorderOptions::default() })?;
+    let handle = rec.handle();
     let mut tap = SimTap::default();
+    let (mut bare, mut without, mut with) = (Vec::new(), Vec::new(), Vec::new());
     let (mut state_calls, mut cloud_calls) = (Vec::new(), Vec::new());
-    for tick in 0..ticks {
-        let report = lp.tick(&mut robot, &mut walking, &mut pedi)?;
-        let scan = ((tick + 1) % lidar_every == 0).then(|| robot.lidar_scan());
-        if let Some(h) = &handle {
-            // The truth is the simulator's to compute (the real robot has none): only the record
-            // calls are timed.
-            let truth = robot.truth();
-            let t = Instant::now();
-            let control = ControlState::from_tick(&report, lp.controller.last_fault());
-            tap.tick(h, &truth, Some(&report.cmd), &control);
-            match scan {
-                Some(s) => {
-                    tap.lidar_owned(h, s);
-                    cloud_calls.push(t.elapsed().as_secs_f64());
+    let mut clock = Clock::wall(PHYSICS_DT);
+    let mut sim_tick = 0usize;
+    for k in 0..3 * ticks_each {
+        let block = (k / BLOCK) % 3;
+        if block > 0 {
+            let report = lp.tick(&mut robot, &mut walking, &mut pedi)?;
+            sim_tick += 1;
+            let scan = (sim_tick % lidar_every == 0).then(|| robot.lidar_scan());
+            if block == 2 {
+                // The truth is the simulator's to compute (the real robot has none): only the
+                // record calls are timed.
+                let truth = robot.truth();
+                let t = Instant::now();
+                let control = ControlState::from_tick(&report, lp.controller.last_fault());
+                tap.tick(&handle, &truth, Some(&report.cmd), &control);
+                match scan {
+                    Some(s) => {
+                        tap.lidar_owned(&handle, s);
+                        cloud_calls.push(t.elapsed().as_secs_f64());
+                    }
+                    None => state_calls.push(t.elapsed().as_secs_f64()),
                 }
-                None => state_calls.push(t.elapsed().as_secs_f64()),
             }
         }
+        let late = clock.wait_next().unwrap_or(0.0);
+        // The first tick of a block pays for the previous block's last one: skip it.
+        if k % BLOCK != 0 {
+            [&mut bare, &mut without, &mut with][block].push(late);
+        }
     }
-    let jitter = lp.jitter();
-    let Some(rec) = rec else { return Ok((jitter, None)) };
     let r = rec.finish(None);
     let _ = std::fs::remove_file(&r.path);
-    Ok((
-        jitter,
-        Some(LoopRun {
-            jitter,
+    Ok(Interleaved {
+        without: jitter_summary(&without),
+        with: LoopRun {
+            jitter: jitter_summary(&with),
             record_state_tick: jitter_summary(&state_calls),
             record_cloud_tick: jitter_summary(&cloud_calls),
             dropped: r.dropped,
             messages: r.messages,
-        }),
-    ))
+        },
+        bare: jitter_summary(&bare),
+    })
 }
 
 /// Runs the benchmark.
@@ -192,16 +213,13 @@ pub fn run(args: Args) -> Result<()> {
         throughput("stand run, without LiDAR clouds", &no_clouds, args.trial_seconds, &dir)?,
     ];
     let ticks = (args.seconds / PHYSICS_DT).round().max(1.0) as usize;
-    let (without, _) = stand_loop(&args.scenario, ticks, None)?;
-    let (_, with) = stand_loop(&args.scenario, ticks, Some(&dir))?;
-    let mut clock = Clock::wall(PHYSICS_DT);
-    let bare: Vec<f64> = (0..ticks).filter_map(|_| clock.wait_next()).collect();
+    let loops = interleaved_loop(&args.scenario, ticks, &dir)?;
     let _ = std::fs::remove_dir(&dir);
     let report = Report {
         throughput,
-        loop_without_recording: without,
-        loop_with_recording: with.context("the recorded loop reports")?,
-        bare_wait: jitter_summary(&bare),
+        loop_without_recording: loops.without,
+        loop_with_recording: loops.with,
+        bare_wait: loops.bare,
         loop_ticks: ticks,
     };
     if args.json {

@@ -317,6 +317,19 @@ impl Drop for Recorder {
     }
 }
 
+/// Nice 10 for the writer thread (Linux; best effort): on a machine with few cores its encoding
+/// bursts (a LiDAR cloud is 250 kB) then yield to the control loop's thread.
+fn lower_thread_priority() {
+    #[cfg(target_os = "linux")]
+    // SAFETY: plain syscalls on the calling thread's own id; failure only leaves the priority as is.
+    unsafe {
+        let tid = libc::syscall(libc::SYS_gettid) as libc::id_t;
+        if libc::setpriority(libc::PRIO_PROCESS, tid, 10) != 0 {
+            tracing::debug!("could not lower the recorder thread's priority");
+        }
+    }
+}
+
 /// An error with its sources ("I/O error ...: No space left on device").
 fn error_chain(e: &dyn std::error::Error) -> String {
     let mut s = e.to_string();
@@ -370,6 +383,7 @@ fn writer_thread<W: Write + Seek>(
     shared: Arc<Shared>,
     init_tx: mpsc::Sender<Result<(), RecordError>>,
 ) -> WriterOutcome {
+    lower_thread_priority();
     let mut out = WriterOutcome { error: None, messages: 0, per_topic: [0; Topic::ALL.len()], payload_bytes: 0, time_range_ns: None };
     let (mut w, ids) = match open_writer(sink, &meta, &opts) {
         Ok(x) => {
