@@ -8,7 +8,6 @@ use std::time::Duration;
 
 use felis_shared::modes::{Mode, Request};
 use felis_shared::protocol::{self, ClientMsg, Command, Outcome, ServerMsg};
-use futures_util::SinkExt;
 use serve_common::{Console, TestServer, http_get};
 use tokio_tungstenite::tungstenite::Message;
 

@@ -24,6 +24,21 @@ pub struct FelisApp {
     last_ping_s: f64,
     /// Mode buttons of the last frame (for the browser test hook).
     pub rects: ButtonRects,
+    /// CPU time of the last `ui` call, ms (building the frame, not rendering it).
+    pub frame_ms: f64,
+}
+
+/// A monotonic clock, ms.
+pub fn now_ms() -> f64 {
+    #[cfg(target_arch = "wasm32")]
+    {
+        js_sys::Date::now()
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        static START: std::sync::OnceLock<std::time::Instant> = std::sync::OnceLock::new();
+        START.get_or_init(std::time::Instant::now).elapsed().as_secs_f64() * 1e3
+    }
 }
 
 /// Readable-at-a-distance dark theme.
@@ -47,7 +62,8 @@ impl FelisApp {
         let now = cc.egui_ctx.input(|i| i.time);
         Self {
             state: ConsoleState::default(),
-            conn: Connection::new(url, cc.egui_ctx.clone(), now),
+            conn: Connection::new(url, now),
+            frame_ms: 0.0,
             view: View3d::default(),
             seed: 1,
             confirm_kill: false,
@@ -156,6 +172,7 @@ fn describe(cmd: &Command) -> String {
 
 impl eframe::App for FelisApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let started_ms = now_ms();
         let ctx = ui.ctx().clone();
         let now_s = ctx.input(|i| i.time);
         self.conn.poll(&mut self.state, now_s);
@@ -166,13 +183,13 @@ impl eframe::App for FelisApp {
         let mut cmds = Vec::new();
         let connected = self.connected();
         egui::Panel::top("top").show(ui, |ui| {
-            cmds.extend(panels::top_bar(ui, &self.state, &self.conn.link, &self.conn.url));
+            cmds.extend(panels::top_bar(ui, &self.state, &self.conn.link, &self.conn.url, self.frame_ms));
         });
         self.rects.clear();
         egui::Panel::right("control").exact_size(400.0).resizable(false).show(ui, |ui| {
             cmds.extend(panels::control_panel(ui, &self.state, connected, &mut self.seed, &mut self.rects));
         });
-        egui::Panel::bottom("plots").resizable(true).default_size(230.0).min_size(160.0).show(ui, |ui| {
+        egui::Panel::bottom("plots").resizable(false).exact_size(250.0).show(ui, |ui| {
             panels::plots(ui, &self.state);
         });
         egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
@@ -185,6 +202,7 @@ impl eframe::App for FelisApp {
         cmds.extend(self.keys(&ctx));
         cmds.extend(self.kill_dialog(&ctx));
         self.run(cmds, now_s);
+        self.frame_ms = now_ms() - started_ms;
         #[cfg(target_arch = "wasm32")]
         crate::web::publish_status(self);
         ctx.request_repaint_after(std::time::Duration::from_millis(33));

@@ -28,22 +28,22 @@ pub struct Connection {
     socket: Option<(ewebsock::WsSender, ewebsock::WsReceiver)>,
     down_since_s: f64,
     next_id: u32,
-    ctx: eframe::egui::Context,
 }
 
 impl Connection {
-    /// Connects to `url`; `ctx` is woken on every message.
-    pub fn new(url: String, ctx: eframe::egui::Context, now_s: f64) -> Self {
-        let mut c = Self { url, link: Link::Connecting, socket: None, down_since_s: now_s, next_id: 1, ctx };
+    /// Connects to `url`.
+    pub fn new(url: String, now_s: f64) -> Self {
+        let mut c = Self { url, link: Link::Connecting, socket: None, down_since_s: now_s, next_id: 1 };
         c.connect(now_s);
         c
     }
 
     /// (Re)connects now.
     pub fn connect(&mut self, now_s: f64) {
-        let ctx = self.ctx.clone();
         let options = ewebsock::Options { max_incoming_frame_size: protocol::MAX_SERVER_FRAME_BYTES, ..Default::default() };
-        match ewebsock::connect_with_wakeup(self.url.clone(), options, move || ctx.request_repaint()) {
+        // No wake-up per message: the app repaints every 33 ms anyway, and waking on each of ~70
+        // messages a second would starve the browser's message tasks behind animation frames.
+        match ewebsock::connect(self.url.clone(), options) {
             Ok(s) => {
                 self.socket = Some(s);
                 self.link = Link::Connecting;

@@ -42,7 +42,7 @@ pub fn mode_color(m: Mode) -> Color32 {
 }
 
 /// Top bar.
-pub fn top_bar(ui: &mut Ui, state: &ConsoleState, link: &Link, url: &str) -> Vec<UiCommand> {
+pub fn top_bar(ui: &mut Ui, state: &ConsoleState, link: &Link, url: &str, frame_ms: f64) -> Vec<UiCommand> {
     let mut out = Vec::new();
     ui.horizontal(|ui| {
         ui.label(RichText::new("FELIS").strong().size(24.0).color(Color32::from_rgb(255, 170, 60)));
@@ -66,6 +66,8 @@ pub fn top_bar(ui: &mut Ui, state: &ConsoleState, link: &Link, url: &str) -> Vec
             ui.separator();
             ui.label(format!("t = {:.1} s", t.time_s));
         }
+        ui.separator();
+        ui.label(format!("frame {frame_ms:.1} ms")).on_hover_text("CPU time to build the last frame (projection, meshes, panels)");
         if let Some(s) = &state.stats {
             ui.separator();
             let rtt = state.rtt_ms.map_or(String::new(), |r| format!(" · rtt {r:.0} ms"));
@@ -178,11 +180,13 @@ pub fn control_panel(ui: &mut Ui, state: &ConsoleState, connected: bool, seed: &
 
 /// The three time plots, side by side.
 pub fn plots(ui: &mut Ui, state: &ConsoleState) {
-    let force: Vec<[f64; 2]> = state.traces.iter().map(|s| [s.time_s, s.fr_force_n as f64]).collect();
-    let err: Vec<[f64; 2]> = state.traces.iter().filter_map(|s| s.foot_target_err_m.map(|e| [s.time_s, e as f64])).collect();
-    let vx: Vec<[f64; 2]> = state.traces.iter().map(|s| [s.time_s, s.vx[0] as f64]).collect();
-    let cmd: Vec<[f64; 2]> = state.traces.iter().map(|s| [s.time_s, s.vx[1] as f64]).collect();
-    let h = ui.available_height() - 24.0;
+    // Every second sample (25 Hz over 30 s) is plenty on screen.
+    let samples = || state.traces.iter().step_by(2);
+    let force: Vec<[f64; 2]> = samples().map(|s| [s.time_s, s.fr_force_n as f64]).collect();
+    let err: Vec<[f64; 2]> = samples().filter_map(|s| s.foot_target_err_m.map(|e| [s.time_s, e as f64])).collect();
+    let vx: Vec<[f64; 2]> = samples().map(|s| [s.time_s, s.vx[0] as f64]).collect();
+    let cmd: Vec<[f64; 2]> = samples().map(|s| [s.time_s, s.vx[1] as f64]).collect();
+    let h = (ui.available_height() - 56.0).max(60.0);
     ui.columns(3, |cols| {
         cols[0].label(RichText::new("FR-foot force on the object, N").strong());
         Plot::new("force").height(h).include_y(0.0).include_y(TOUCH_N * 1.4).legend(Legend::default()).allow_scroll(false).show(&mut cols[0], |p| {

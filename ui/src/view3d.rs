@@ -8,6 +8,8 @@
 //! culled and depth-sorted per triangle (painter's algorithm, no depth buffer); overlays are drawn
 //! on top so they are never hidden. Drag: orbit; right/middle or shift-drag: pan; wheel/pinch: zoom.
 
+use std::sync::Arc;
+
 use eframe::egui::{self, Color32, Mesh, Pos2, Rect, Sense, Shape as EShape, Stroke, Ui, Vec2};
 use felis_shared::protocol::{GeomRole, PointLabel, Strategy};
 
@@ -48,21 +50,34 @@ pub struct View3d {
     pub show_cloud: bool,
     /// Frames drawn (the browser test reads it).
     pub frames: u64,
+    /// The cloud's mesh and what it was built for (cloud time, camera, view rectangle): rebuilt
+    /// only when one of them changes.
+    cloud_cache: Option<(CloudKey, Arc<Mesh>)>,
 }
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct CloudKey {
+    time_s: f64,
+    camera: OrbitCamera,
+    rect: Rect,
+}
+
+/// Most cloud points drawn (an even subsample beyond; software WebGL stays interactive).
+pub const MAX_DRAWN_POINTS: usize = 12_000;
 
 impl Default for View3d {
     fn default() -> Self {
-        Self { camera: OrbitCamera::default(), follow: true, show_cloud: true, frames: 0 }
+        Self { camera: OrbitCamera::default(), follow: true, show_cloud: true, frames: 0, cloud_cache: None }
     }
 }
 
-struct Ctx<'a> {
-    cam: &'a OrbitCamera,
+struct Ctx {
+    cam: OrbitCamera,
     rect: Rect,
     painter: egui::Painter,
 }
 
-impl Ctx<'_> {
+impl Ctx {
     fn project(&self, p: V3) -> Option<(Pos2, f32)> {
         let q = self.cam.project(p, self.rect.width(), self.rect.height())?;
         Some((self.rect.min + Vec2::new(q.x, q.y), q.depth))
@@ -150,12 +165,17 @@ impl View3d {
             && let Some(p) = base
         {
             // Ease toward the robot so the view does not jitter with the trunk.
-            let t = self.camera.target;
-            self.camera.target = add(t, scale(sub([p[0], p[1], p[2] - 0.1], t), 0.2));
+            let (t, goal) = (self.camera.target, [p[0], p[1], p[2] - 0.1]);
+            let d = sub(goal, t);
+            // Ease toward the robot; hold still within 5 mm so a standing robot does not keep the
+            // camera (and the cached cloud mesh) changing.
+            if dot(d, d) > 0.005 * 0.005 {
+                self.camera.target = add(t, scale(d, 0.2));
+            }
         }
         let painter = ui.painter_at(rect);
         painter.rect_filled(rect, 0.0, Color32::from_rgb(18, 20, 26));
-        let cx = Ctx { cam: &self.camera, rect, painter };
+        let cx = Ctx { cam: self.camera, rect, painter };
         self.grid(&cx, state, base.unwrap_or([0.0; 3]));
         if self.show_cloud {
             self.cloud(&cx, state);
@@ -166,7 +186,7 @@ impl View3d {
         self.frames += 1;
     }
 
-    fn grid(&self, cx: &Ctx<'_>, state: &ConsoleState, centre: V3) {
+    fn grid(&self, cx: &Ctx, state: &ConsoleState, centre: V3) {
         let Some(hello) = &state.hello else { return };
         let t = hello.terrain;
         let (step, half) = (0.5f32, 6.0f32);
@@ -189,12 +209,20 @@ impl View3d {
         }
     }
 
-    fn cloud(&self, cx: &Ctx<'_>, state: &ConsoleState) {
+    fn cloud(&mut self, cx: &Ctx, state: &ConsoleState) {
         let Some(c) = &state.cloud else { return };
+        let key = CloudKey { time_s: c.time_s, camera: cx.cam, rect: cx.rect };
+        if let Some((k, mesh)) = &self.cloud_cache
+            && *k == key
+        {
+            cx.painter.add(EShape::mesh(mesh.clone()));
+            return;
+        }
+        let stride = c.points_mm.len().div_ceil(MAX_DRAWN_POINTS).max(1);
         let mut mesh = Mesh::default();
-        mesh.reserve_vertices(c.points_mm.len() * 4);
-        mesh.reserve_triangles(c.points_mm.len() * 2);
-        for (i, label) in c.labels.iter().enumerate() {
+        mesh.reserve_vertices(c.points_mm.len() / stride * 4);
+        mesh.reserve_triangles(c.points_mm.len() / stride * 2);
+        for (i, label) in c.labels.iter().enumerate().step_by(stride) {
             let Some((p, depth)) = cx.project(c.point(i)) else { continue };
             if !cx.rect.contains(p) {
                 continue;
@@ -208,10 +236,12 @@ impl View3d {
             mesh.add_triangle(base, base + 1, base + 2);
             mesh.add_triangle(base, base + 2, base + 3);
         }
-        cx.painter.add(EShape::mesh(mesh));
+        let mesh = Arc::new(mesh);
+        cx.painter.add(EShape::mesh(mesh.clone()));
+        self.cloud_cache = Some((key, mesh));
     }
 
-    fn solids(&self, cx: &Ctx<'_>, state: &ConsoleState) {
+    fn solids(&self, cx: &Ctx, state: &ConsoleState) {
         let (Some(hello), Some(t)) = (&state.hello, &state.telemetry) else { return };
         let eye = cx.cam.eye();
         let light = normalize([0.35, 0.25, 0.9]);
@@ -244,7 +274,7 @@ impl View3d {
         cx.painter.add(EShape::mesh(mesh));
     }
 
-    fn overlays(&self, cx: &Ctx<'_>, state: &ConsoleState) {
+    fn overlays(&self, cx: &Ctx, state: &ConsoleState) {
         // Foot trace (last 10 s) and the FR-foot target.
         let pts: Vec<V3> = state.traces.iter().rev().take(500).map(|s| s.fr_foot_w).collect();
         cx.polyline(&pts, Stroke::new(2.0, TRACE.gamma_multiply(0.8)));
@@ -301,7 +331,7 @@ impl View3d {
         }
     }
 
-    fn legend(&self, cx: &Ctx<'_>, state: &ConsoleState) {
+    fn legend(&self, cx: &Ctx, state: &ConsoleState) {
         let mut lines: Vec<(String, Color32)> = Vec::new();
         let dim = Color32::from_rgb(170, 175, 190);
         match &state.cloud {

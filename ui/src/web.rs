@@ -3,13 +3,13 @@
 //! `window.felis_status` each frame (connected, mode, frames drawn, mode-button rectangles in CSS
 //! pixels) for the end-to-end browser test.
 
-use eframe::wasm_bindgen::{self, JsCast, prelude::*};
+use wasm_bindgen::{JsCast, prelude::*};
 
 use crate::app::FelisApp;
 
 /// Called by the generated JS once the module is loaded.
 #[wasm_bindgen(start)]
-pub async fn start() -> Result<(), JsValue> {
+pub fn start() -> Result<(), JsValue> {
     let window = web_sys::window().ok_or("no window")?;
     let location = window.location();
     let host = location.host()?;
@@ -21,9 +21,15 @@ pub async fn start() -> Result<(), JsValue> {
         .get_element_by_id("felis_canvas")
         .ok_or("no #felis_canvas in the page")?
         .dyn_into::<web_sys::HtmlCanvasElement>()?;
-    eframe::WebRunner::new()
-        .start(canvas, eframe::WebOptions::default(), Box::new(move |cc| Ok(Box::new(FelisApp::new(cc, url)))))
-        .await
+    wasm_bindgen_futures::spawn_local(async move {
+        let started = eframe::WebRunner::new()
+            .start(canvas, eframe::WebOptions::default(), Box::new(move |cc| Ok(Box::new(FelisApp::new(cc, url)))))
+            .await;
+        if let Err(e) = started {
+            web_sys::console::error_1(&e);
+        }
+    });
+    Ok(())
 }
 
 /// Writes `window.felis_status` (a JSON string).
@@ -43,11 +49,12 @@ pub fn publish_status(app: &FelisApp) {
         })
         .collect();
     let status = format!(
-        "{{\"connected\":{},\"mode\":\"{}\",\"frames\":{},\"telemetry\":{},\"buttons\":{{{}}}}}",
+        "{{\"connected\":{},\"mode\":\"{}\",\"frames\":{},\"telemetry\":{},\"frame_ms\":{:.2},\"buttons\":{{{}}}}}",
         app.connected(),
         app.mode_label(),
         app.frames(),
         app.telemetry_frames(),
+        app.frame_ms,
         buttons.join(",")
     );
     js_sys::Reflect::set(&window, &JsValue::from_str("felis_status"), &JsValue::from_str(&status)).ok();

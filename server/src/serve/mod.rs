@@ -134,6 +134,27 @@ impl Drop for Server {
     }
 }
 
+/// Kernel send buffer per client socket, bytes. Fixed (no autotuning to megabytes) so a slow
+/// client's backlog sits in its bounded hub queue, where frames are dropped and counted, instead
+/// of in the kernel, where it would only add seconds of latency.
+pub const SEND_BUFFER_BYTES: usize = 256 * 1024;
+
+/// Per-connection socket settings: no Nagle delay, a bounded send buffer.
+pub fn tune_socket(tcp: &mut tokio::net::TcpStream) {
+    if let Err(e) = tcp.set_nodelay(true) {
+        tracing::debug!(error = %e, "TCP_NODELAY not set");
+    }
+    if let Err(e) = socket2::SockRef::from(&*tcp).set_send_buffer_size(SEND_BUFFER_BYTES) {
+        tracing::debug!(error = %e, "SO_SNDBUF not set");
+    }
+}
+
+/// Serves `router` on `listener` with [`tune_socket`] applied to every connection.
+pub async fn serve_on(listener: tokio::net::TcpListener, router: axum::Router) -> std::io::Result<()> {
+    use axum::serve::ListenerExt;
+    axum::serve(listener.tap_io(tune_socket), router).await
+}
+
 /// `felis serve`.
 pub fn run(args: Args) -> Result<()> {
     let mut cfg = ServeConfig::new(&args.scenario, args.seed);
@@ -156,7 +177,8 @@ pub fn run(args: Args) -> Result<()> {
         let listener = tokio::net::TcpListener::bind(args.bind).await.with_context(|| format!("binding {}", args.bind))?;
         let addr = listener.local_addr()?;
         eprintln!("felis serve: console at http://{addr}/  (scenario {}, seed {}; Ctrl-C stops)", args.scenario, args.seed);
-        axum::serve(listener, router)
+        use axum::serve::ListenerExt;
+        axum::serve(listener.tap_io(tune_socket), router)
             .with_graceful_shutdown(async {
                 if tokio::signal::ctrl_c().await.is_err() {
                     std::future::pending::<()>().await;

@@ -32,7 +32,7 @@ impl TestServer {
         let addr = listener.local_addr().unwrap();
         let router = server.router();
         let task = tokio::spawn(async move {
-            axum::serve(listener, router).await.ok();
+            felis_server::serve::serve_on(listener, router).await.ok();
         });
         Self { server, addr, task }
     }

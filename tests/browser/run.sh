@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Runs the end-to-end browser test: builds felis, serves the committed bundle on a free port, drives
+# it with playwright-core in Debian's headless Chromium. Needs `apt-get install chromium` and npm;
+# not part of `cargo test` (Chromium is a large install), run it after rebuilding the bundle.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")"
+root=../..
+[[ -x /usr/bin/chromium ]] || { echo "needs /usr/bin/chromium (apt-get install chromium)" >&2; exit 2; }
+if [[ ! -d node_modules/playwright-core ]]; then
+    npm install --no-audit --no-fund --silent
+fi
+(cd "$root" && nice -n 19 cargo build -p felis-server --bin felis)
+port=$((20000 + RANDOM % 20000))
+"$root/target/debug/felis" serve --bind "127.0.0.1:$port" --perception-hz 0.5 > /tmp/felis-e2e-serve.log 2>&1 &
+pid=$!
+trap 'kill $pid 2>/dev/null || true' EXIT
+for _ in $(seq 1 100); do curl -sf "http://127.0.0.1:$port/api/health" > /dev/null && break; sleep 0.2; done
+node console.e2e.mjs "http://127.0.0.1:$port/" "${1:-/tmp/felis-e2e}"
