@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 
-use crate::eval::locomotion;
+use crate::eval::{locomotion, pedipulation};
 use crate::policy::driver::LocomotionLayout;
 use crate::policy::onnx::OnnxPolicy;
 use crate::sim::scenario::assets_dir;
@@ -14,6 +14,28 @@ use crate::sim::scenario::assets_dir;
 pub enum EvalTarget {
     /// Velocity tracking and falls on flat ground and an 8° slope.
     Locomotion(Args),
+    /// Foot tracking along Algorithm-2 splines and static targets, waypoint errors, falls, pushes.
+    Pedipulation(PedipulationArgs),
+}
+
+/// Options of the pedipulation evaluation.
+#[derive(clap::Args)]
+pub struct PedipulationArgs {
+    /// Policy file (default: the shipped one).
+    #[arg(long)]
+    pub onnx: Option<PathBuf>,
+    /// Training config whose spline, rock and reward constants the episodes use.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Episodes per terrain (every other one with a rock).
+    #[arg(long, default_value_t = 50)]
+    pub episodes: usize,
+    /// Seed of the targets, rocks and terrains.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Options of an evaluation.
@@ -39,6 +61,7 @@ pub struct Args {
 /// Runs `felis eval ...`.
 pub fn run(target: EvalTarget) -> Result<()> {
     match target {
+        EvalTarget::Pedipulation(args) => pedipulation(args),
         EvalTarget::Locomotion(args) => {
             let path = args.onnx.unwrap_or_else(|| assets_dir().join("policies/locomotion.onnx"));
             let policy = OnnxPolicy::load(&path, args.layout.obs_dim(), 12)?;
@@ -60,4 +83,30 @@ pub fn run(target: EvalTarget) -> Result<()> {
             Ok(())
         }
     }
+}
+
+fn pedipulation(args: PedipulationArgs) -> Result<()> {
+    let path = args.onnx.unwrap_or_else(|| assets_dir().join("policies/pedipulation.onnx"));
+    let policy = OnnxPolicy::load(&path, crate::policy::observation::PEDIPULATION_DIM, 12)?;
+    let config_path = args.config.unwrap_or_else(|| assets_dir().join("train/pedipulation.toml"));
+    let cfg: crate::train::pedipulation::PedipulationConfig = crate::train::config::load_toml(&config_path).map_err(anyhow::Error::msg)?;
+    let report = pedipulation::evaluate(&policy, &std::sync::Arc::new(cfg), args.episodes, args.seed)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        for (name, t) in [("all", &report.all), ("flat", &report.flat), ("slope 10°", &report.slope10)] {
+            let wp = t.waypoint_errors_m.map(|v| format!("{v:.3}")).join("/");
+            println!(
+                "{name:>9}: foot error {:.3} m, waypoints {wp} m, falls {:.1} % of {}, rock: peak force {:.1} N, displacement {:.3} m, touched {:.0} % of {}",
+                t.foot_error_m,
+                100.0 * t.fall_rate,
+                t.episodes,
+                t.max_force_n,
+                t.displacement_m,
+                100.0 * t.touch_rate,
+                t.rock_episodes
+            );
+        }
+    }
+    Ok(())
 }

@@ -1,4 +1,4 @@
-//! `felis train locomotion`: trains the locomotion policy in the background-friendly way (CSV log,
+//! `felis train locomotion|pedipulation`: trains a policy in the background-friendly way (CSV log,
 //! checkpoints, resume, a progress bar) and, with `--ship`, installs it as the shipped policy.
 
 use std::path::PathBuf;
@@ -8,9 +8,11 @@ use anyhow::{bail, Context, Result};
 use rand::SeedableRng;
 
 use crate::sim::scenario::assets_dir;
-use crate::train::config::load_toml;
-use crate::train::env::VecEnv;
+use crate::train::config::{load_toml, TrainSection};
+use crate::train::env::{Task, VecEnv};
 use crate::train::locomotion::{LocomotionConfig, LocomotionTask};
+use crate::train::pedipulation::{PedipulationConfig, PedipulationTask};
+use crate::train::ppo::PpoConfig;
 use crate::train::runner::{train, RunOptions};
 
 /// Which policy to train.
@@ -18,6 +20,8 @@ use crate::train::runner::{train, RunOptions};
 pub enum TrainTarget {
     /// The 49-D velocity-tracking locomotion policy (paper III-A).
     Locomotion(Args),
+    /// The 53-D front-right-foot target-tracking pedipulation policy (paper III-A).
+    Pedipulation(Args),
 }
 
 /// Options of a training run.
@@ -53,6 +57,7 @@ pub struct Args {
 pub fn run(target: TrainTarget) -> Result<()> {
     match target {
         TrainTarget::Locomotion(args) => locomotion(args),
+        TrainTarget::Pedipulation(args) => pedipulation(args),
     }
 }
 
@@ -63,40 +68,76 @@ fn locomotion(args: Args) -> Result<()> {
     if let Some(n) = args.num_envs {
         cfg.env.num_envs = n;
     }
-    if let Some(s) = args.seed {
-        cfg.train.seed = s;
-    }
-    let iterations = args.iterations.unwrap_or(cfg.train.iterations);
-    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("runs/locomotion"));
-    let resume = out.join("checkpoint.json");
-    if args.resume && !resume.exists() {
-        bail!("--resume: {} does not exist", resume.display());
-    }
-    if !args.resume && out.join("log.csv").exists() {
-        bail!("{} already holds a run; pass --resume to continue it or --out for a new folder", out.display());
-    }
-    std::fs::create_dir_all(&out)?;
-    std::fs::copy(&config_path, out.join("config.toml")).context("copying the config into the run folder")?;
     let cfg = Arc::new(cfg);
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(cfg.train.seed);
-    let tasks = LocomotionTask::make_all(&cfg, cfg.env.num_envs, &mut rng)?;
-    let mut env = VecEnv::new(tasks, cfg.train.seed);
-    let opts = RunOptions {
-        out_dir: out.clone(),
-        iterations,
-        steps_per_env: cfg.env.steps_per_env,
-        seed: cfg.train.seed,
-        save_every: cfg.train.save_every,
-        resume: args.resume.then_some(resume),
-        progress: !args.quiet,
-        doc: format!("Felis locomotion policy: obs 49 (paper layout) -> actions 12, Isaac Lab joint order; seed {}", cfg.train.seed),
-    };
-    let (_, summary) = train(&mut env, cfg.ppo.clone(), &opts)?;
-    println!("{}", serde_json::to_string_pretty(&summary)?);
-    if args.ship {
-        let dest = assets_dir().join("policies/locomotion.onnx");
-        std::fs::copy(out.join("policy.onnx"), &dest)?;
-        println!("installed {}", dest.display());
+    let doc = "Felis locomotion policy: obs 49 (paper layout) -> actions 12, Isaac Lab joint order";
+    let job = Job { name: "locomotion", config_path, train: cfg.train.clone(), ppo: cfg.ppo.clone(), steps_per_env: cfg.env.steps_per_env, doc };
+    job.run(&args, |seed| {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        LocomotionTask::make_all(&cfg, cfg.env.num_envs, &mut rng)
+    })
+}
+
+fn pedipulation(args: Args) -> Result<()> {
+    let config_path = args.config.clone().unwrap_or_else(|| assets_dir().join("train/pedipulation.toml"));
+    let mut cfg: PedipulationConfig = load_toml(&config_path).map_err(anyhow::Error::msg)?;
+    cfg.rewards.resolve(&crate::train::pedipulation::TERMS).map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
+    if let Some(n) = args.num_envs {
+        cfg.env.num_envs = n;
     }
-    Ok(())
+    let cfg = Arc::new(cfg);
+    let doc = "Felis pedipulation policy: obs 53 (paper layout, FR-foot target in the command frame) -> actions 12, Isaac Lab joint order";
+    let job = Job { name: "pedipulation", config_path, train: cfg.train.clone(), ppo: cfg.ppo.clone(), steps_per_env: cfg.env.steps_per_env, doc };
+    job.run(&args, |seed| {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        PedipulationTask::make_all(&cfg, cfg.env.num_envs, &mut rng)
+    })
+}
+
+/// What every training command shares: the run folder, resume, the config copy, the runner, --ship.
+struct Job {
+    name: &'static str,
+    config_path: PathBuf,
+    train: TrainSection,
+    ppo: PpoConfig,
+    steps_per_env: usize,
+    doc: &'static str,
+}
+
+impl Job {
+    fn run<T: Task>(mut self, args: &Args, make_tasks: impl FnOnce(u64) -> Result<Vec<T>, crate::sim::SimError>) -> Result<()> {
+        if let Some(s) = args.seed {
+            self.train.seed = s;
+        }
+        let iterations = args.iterations.unwrap_or(self.train.iterations);
+        let out = args.out.clone().unwrap_or_else(|| PathBuf::from(format!("runs/{}", self.name)));
+        let resume = out.join("checkpoint.json");
+        if args.resume && !resume.exists() {
+            bail!("--resume: {} does not exist", resume.display());
+        }
+        if !args.resume && out.join("log.csv").exists() {
+            bail!("{} already holds a run; pass --resume to continue it or --out for a new folder", out.display());
+        }
+        std::fs::create_dir_all(&out)?;
+        std::fs::copy(&self.config_path, out.join("config.toml")).context("copying the config into the run folder")?;
+        let seed = self.train.seed;
+        let mut env = VecEnv::new(make_tasks(seed)?, seed);
+        let opts = RunOptions {
+            out_dir: out.clone(),
+            iterations,
+            steps_per_env: self.steps_per_env,
+            seed,
+            save_every: self.train.save_every,
+            resume: args.resume.then_some(resume),
+            progress: !args.quiet,
+            doc: format!("{}; seed {seed}", self.doc),
+        };
+        let (_, summary) = train(&mut env, self.ppo, &opts)?;
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+        if args.ship {
+            let dest = assets_dir().join(format!("policies/{}.onnx", self.name));
+            std::fs::copy(out.join("policy.onnx"), &dest)?;
+            println!("installed {}", dest.display());
+        }
+        Ok(())
+    }
 }

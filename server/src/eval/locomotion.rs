@@ -54,9 +54,7 @@ struct EpisodeResult {
 
 /// A fall: a trunk/hip/thigh contact, the trunk below 12 cm or tilted past ~72°.
 pub fn has_fallen(world: &World) -> bool {
-    let t = world.truth();
-    let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
-    t.fallen_contact || !world.is_finite() || t.p_base_w[2] - ground < 0.12 || t.g_proj_b[2] > -0.3
+    crate::train::legged::fallen(world, &world.truth())
 }
 
 fn episode(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, seed: u64) -> Result<EpisodeResult, SimError> {

@@ -3,5 +3,6 @@
 
 pub mod action;
 pub mod driver;
+pub mod foot_target;
 pub mod observation;
 pub mod onnx;

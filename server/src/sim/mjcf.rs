@@ -24,14 +24,21 @@ pub fn terrain_quat(spec: &WorldSpec) -> [f64; 4] {
 /// World position of the rock's frame origin (its vertex centroid) so that it rests on the terrain.
 pub fn rock_spawn_pos(spec: &WorldSpec) -> Option<[f64; 3]> {
     let rock = spec.rock.as_ref()?;
+    Some(rock_rest_pos(spec, rock, [0.0, 0.0], rock.yaw))
+}
+
+/// Where the rock's origin goes so that, turned by `yaw` about world z and centred over world `xy`,
+/// its lowest vertex sits just above the terrain plane.
+pub fn rock_rest_pos(spec: &WorldSpec, rock: &super::rock::RockSpec, xy: [f64; 2], yaw: f64) -> [f64; 3] {
     let n = spec.ground_normal_w();
+    let (s, c) = yaw.sin_cos();
     let lowest = rock
-        .vertices_yawed()
+        .vertices
         .iter()
-        .map(|v| n[0] * v[0] + n[1] * v[1] + n[2] * v[2])
+        .map(|v| n[0] * (c * v[0] - s * v[1]) + n[1] * (s * v[0] + c * v[1]) + n[2] * v[2])
         .fold(f64::INFINITY, f64::min);
-    // The plane passes through the origin: n·(0, 0, z) + lowest = gap.
-    Some([0.0, 0.0, (ROCK_DROP_GAP - lowest) / n[2]])
+    // The plane through the origin: n·(x, y, z) + lowest = gap.
+    [xy[0], xy[1], (ROCK_DROP_GAP - lowest - n[0] * xy[0] - n[1] * xy[1]) / n[2]]
 }
 
 /// The full MJCF of a world.

@@ -288,6 +288,19 @@ impl World {
         self.data.forward();
     }
 
+    /// Moves the rock (if the world has one) to rest with its centroid at `p_rock_w` and yaw
+    /// `yaw` about world z, zero velocity. Returns false when there is no rock.
+    pub fn place_rock(&mut self, p_rock_w: &[f64; 3], yaw: f64) -> bool {
+        let Some(rock) = self.ids.rock else { return false };
+        let (s, c) = (0.5 * yaw).sin_cos();
+        let qpos = self.data.qpos_mut();
+        qpos[rock.qpos..rock.qpos + 3].copy_from_slice(p_rock_w);
+        qpos[rock.qpos + 3..rock.qpos + 7].copy_from_slice(&[c, 0.0, 0.0, s]);
+        self.data.qvel_mut()[rock.dof..rock.dof + 6].fill(0.0);
+        self.data.forward();
+        true
+    }
+
     /// Sets the motor command used from the next step on. A non-finite command is refused.
     pub fn set_command(&mut self, cmd: &LowCmd) -> Result<(), SimError> {
         if !cmd.is_finite() {

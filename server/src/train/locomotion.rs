@@ -10,12 +10,12 @@ use serde::Deserialize;
 
 use super::config::{RewardWeights, TrainSection};
 use super::env::{StepResult, Task};
+use super::legged;
 use super::ppo::PpoConfig;
 use super::rewards;
 use crate::go2::{self, NUM_JOINTS};
 use crate::policy::action;
-use crate::policy::observation::{self, Proprio};
-use crate::robot::LowCmd;
+use crate::policy::observation;
 use crate::sim::randomization::DomainRandomization;
 use crate::sim::scenario::{wrap_angle, WorldSpec};
 use crate::sim::{SimError, World};
@@ -109,8 +109,9 @@ pub struct LocomotionConfig {
     pub train: TrainSection,
 }
 
-/// The reward terms of R^l, in log order.
-pub const TERMS: [&str; 9] = [
+/// The reward terms of R^l, in log order, and `is_terminated` (not in the paper's R^l: a penalty on the
+/// step that ends in a fall, Isaac Lab's `mdp.is_terminated`; weight 0 gives the paper's sum exactly).
+pub const TERMS: [&str; 10] = [
     "track_lin_vel_xy_exp",
     "track_ang_vel_z_exp",
     "feet_air_time",
@@ -120,6 +121,7 @@ pub const TERMS: [&str; 9] = [
     "dof_acc_l2",
     "action_rate_l2",
     "flat_orientation_l2",
+    "is_terminated",
 ];
 
 /// Foot force above which a foot counts as in contact, N.
@@ -210,33 +212,9 @@ impl LocomotionTask {
         self.world.base_rotation().euler_angles().2
     }
 
-    fn proprio(&self, t: &crate::sim::Truth, rng: Option<&mut ChaCha8Rng>) -> Proprio {
-        let ground = self.world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
-        let mut p = Proprio {
-            v_base_b: t.v_base_b,
-            w_base_b: t.w_base_b,
-            base_height: t.p_base_w[2] - ground,
-            g_proj_b: t.g_proj_b,
-            q: t.q,
-            dq: t.dq,
-            last_action: self.last_action,
-        };
-        if let Some(rng) = rng {
-            // Isaac Lab's noise: lin vel ±0.1, ang vel ±0.2, gravity ±0.05, q ±0.01, dq ±1.5; height ±0.02.
-            let mut n = |b: f64| rng.random_range(-b..b);
-            p.v_base_b = p.v_base_b.map(|v| v + n(0.1));
-            p.w_base_b = p.w_base_b.map(|v| v + n(0.2));
-            p.g_proj_b = p.g_proj_b.map(|v| v + n(0.05));
-            p.base_height += n(0.02);
-            p.q = p.q.map(|v| v + n(0.01));
-            p.dq = p.dq.map(|v| v + n(1.5));
-        }
-        p
-    }
-
     fn refresh_obs(&mut self, truth: &crate::sim::Truth, rng: &mut ChaCha8Rng) {
         let noisy = self.cfg.env.obs_noise && !self.noiseless;
-        let p = self.proprio(truth, noisy.then_some(rng));
+        let p = legged::proprio(&self.world, truth, &self.last_action, noisy.then_some(rng));
         self.obs = observation::locomotion(&p, &self.cmd);
     }
 }
@@ -255,21 +233,10 @@ impl Task for LocomotionTask {
     }
 
     fn reset(&mut self, rng: &mut ChaCha8Rng) {
-        if self.randomize {
-            let dr = self.cfg.randomization.draw_body(rng);
-            if let Err(e) = self.world.set_body_randomization(dr) {
-                tracing::warn!("randomisation skipped: {e}");
-            }
-        }
-        let yaw = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
-        let (x, y) = (rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
-        // Clear the uphill feet too: they stand about 0.25 m from the base centre.
-        let z = self.world.spec.ground_height(x, y) + crate::sim::mjcf::SPAWN_HEIGHT + 0.25 * self.world.spec.slope_rad.tan();
-        let q: [f64; NUM_JOINTS] = std::array::from_fn(|j| go2::LOCOMOTION_DEFAULT_POS[j] + rng.random_range(-0.05..0.05));
-        self.world.reset_to(&[x, y, z], yaw, &q);
+        legged::reset_robot(&mut self.world, &self.cfg.randomization, self.randomize, &go2::LOCOMOTION_DEFAULT_POS, 0.05, rng);
         self.t = 0.0;
         self.last_action = [0.0; NUM_JOINTS];
-        self.dq_prev = q.map(|_| 0.0);
+        self.dq_prev = [0.0; NUM_JOINTS];
         self.air_time = [0.0; 4];
         self.sample_command(rng);
         let truth = self.world.truth();
@@ -285,23 +252,10 @@ impl Task for LocomotionTask {
         let Ok(targets) = action::joint_targets(raw, &go2::LOCOMOTION_DEFAULT_POS) else {
             return StepResult { reward: 0.0, terminated: true, timeout: false };
         };
-        let cmd = LowCmd::pd(targets, go2::GAINS_LOCO);
-        self.world.set_command(&cmd).ok();
-        if self.randomize
-            && let Some(push) = self.cfg.randomization.maybe_push(rng, dt)
-        {
-            self.world.push(push);
-        }
+        let dr = self.randomize.then_some(&self.cfg.randomization);
+        let tau_rms = legged::step_pd(&mut self.world, targets, go2::GAINS_LOCO, dr, rng);
         let mut air_time = [0.0; 4];
         let mut first_contact = [false; 4];
-        let mut tau_sq = [0.0; NUM_JOINTS];
-        for _ in 0..go2::POLICY_DECIMATION {
-            self.world.step();
-            let t = self.world.applied_torques();
-            for j in 0..NUM_JOINTS {
-                tau_sq[j] += t[j] * t[j] / go2::POLICY_DECIMATION as f64;
-            }
-        }
         let truth = self.world.truth();
         for leg in 0..4 {
             let contact = truth.foot_force[leg] > CONTACT_FORCE_N;
@@ -315,9 +269,9 @@ impl Task for LocomotionTask {
                 self.air_time[leg] += dt;
             }
         }
+        let terminated = legged::fallen(&self.world, &truth);
         let a: [f32; NUM_JOINTS] = std::array::from_fn(|i| raw[i]);
         let p = &self.cfg.reward_params;
-        let tau_rms = tau_sq.map(f64::sqrt);
         let values = [
             rewards::track_lin_vel_xy_exp(&truth.v_base_b, &self.cmd, p.tracking_sigma),
             rewards::track_ang_vel_z_exp(&truth.w_base_b, &self.cmd, p.tracking_sigma),
@@ -328,21 +282,15 @@ impl Task for LocomotionTask {
             rewards::dof_acc_l2(&truth.dq, &self.dq_prev, dt),
             rewards::action_rate_l2(&a, &self.last_action),
             rewards::flat_orientation_l2(&truth.g_proj_b),
+            rewards::is_terminated(terminated),
         ];
-        let mut reward = 0.0;
-        for (k, v) in values.iter().enumerate() {
-            let weighted = self.weights[k] * v * dt;
-            terms[k] = weighted as f32;
-            reward += weighted;
-        }
+        let mut reward = legged::weigh(&values, &self.weights, terms);
         if self.cfg.env.only_positive_rewards {
             reward = reward.max(0.0);
         }
         self.last_action = a;
         self.dq_prev = truth.dq;
         self.t += dt;
-        let ground = self.world.spec.ground_height(truth.p_base_w[0], truth.p_base_w[1]);
-        let terminated = truth.fallen_contact || !self.world.is_finite() || truth.p_base_w[2] - ground < 0.12 || truth.g_proj_b[2] > -0.3;
         let timeout = self.t >= self.cfg.env.episode_s - 1e-9;
         self.cmd_timer -= dt;
         if self.cmd_timer <= 0.0 {

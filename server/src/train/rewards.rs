@@ -62,6 +62,13 @@ pub fn flat_orientation_l2(g_proj_b: &[f64; 3]) -> f64 {
     g_proj_b[0] * g_proj_b[0] + g_proj_b[1] * g_proj_b[1]
 }
 
+/// 1 on the step that ends the episode by a failure (fall, base contact), else 0 (Isaac Lab
+/// `mdp.is_terminated`); with a negative weight, falling early stops paying while the penalties
+/// of a young policy outweigh its tracking reward.
+pub fn is_terminated(terminated: bool) -> f64 {
+    f64::from(u8::from(terminated))
+}
+
 /// Pedipulation R_ee^p: `1 / (1 + d) + (1 − tanh(d / σ_ee))`, d the foot–target distance. 2 at d = 0.
 pub fn foot_tracking(distance: f64, sigma_ee: f64) -> f64 {
     1.0 / (1.0 + distance) + (1.0 - (distance / sigma_ee).tanh())

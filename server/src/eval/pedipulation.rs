@@ -1,0 +1,202 @@
+//! Pedipulation evaluation (issue "Policies II", paper Table III): each episode holds home, follows
+//! an Algorithm-2 spline (home → random push point → offset → home, T = 4 s), returns home and holds
+//! a random static target, on flat ground and on a 10° slope; every other episode has a rock whose
+//! near side holds the push point, so the push moves it.
+//!
+//! Figures: `foot_error_m` is the mean foot–command distance, sampled through the spline and from
+//! 0.5 s into each static hold (the foot needs that long to cross to a new target);
+//! `waypoint_errors_m` is, for WP0..WP3 (the clamped waypoints the policy is commanded), the
+//! minimum distance the foot came to it during the spline, as the paper's Table III measures it;
+//! `max_force_n` and `displacement_m` are the peak FR-leg/rock force and the rock's planar travel
+//! from the start of the spline (after it settled) to the end of the episode.
+
+use std::sync::Arc;
+
+use nalgebra::Vector3;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::affordance::spline::PushSpline;
+use crate::go2;
+use crate::policy::foot_target::{self, COMMAND_BOX, PAPER_BOX};
+use crate::policy::onnx::OnnxPolicy;
+use crate::train::env::Task;
+use crate::train::pedipulation::{PedipulationConfig, PedipulationTask, Segment};
+
+/// What can stop an evaluation.
+#[derive(Debug, thiserror::Error)]
+pub enum EvalError {
+    /// The world could not be built.
+    #[error(transparent)]
+    Sim(#[from] crate::sim::SimError),
+    /// The policy failed to run.
+    #[error(transparent)]
+    Policy(#[from] crate::policy::onnx::PolicyError),
+    /// The spline was refused.
+    #[error(transparent)]
+    Spline(#[from] crate::affordance::spline::SplineError),
+}
+
+/// Home hold at the start, s.
+pub const START_HOLD_S: f64 = 1.0;
+/// Home hold after the spline, s.
+pub const RETURN_HOLD_S: f64 = 0.5;
+/// Static target hold, s.
+pub const STATIC_HOLD_S: f64 = 3.0;
+/// Settling time excluded at the start of each hold, s.
+pub const SETTLE_S: f64 = 0.5;
+/// Push-point height range, m (below the spline's δ_h cap).
+pub const PUSH_Z_M: [f64; 2] = [0.02, 0.075];
+
+/// Figures of one terrain (or of all).
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct TerrainEval {
+    /// Mean foot–command distance, m.
+    pub foot_error_m: f64,
+    /// Minimum foot distance to WP0..WP3 during the spline, mean over episodes, m.
+    pub waypoint_errors_m: [f64; 4],
+    /// Fraction of episodes that fell.
+    pub fall_rate: f64,
+    /// Peak FR-leg/rock force, mean over rock episodes, N.
+    pub max_force_n: f64,
+    /// Rock planar displacement, mean over rock episodes, m.
+    pub displacement_m: f64,
+    /// Share of rock episodes whose peak force passed the paper's 25 N touch threshold.
+    pub touch_rate: f64,
+    /// Episodes run (of them with a rock).
+    pub episodes: usize,
+    /// Episodes with a rock.
+    pub rock_episodes: usize,
+}
+
+/// The whole evaluation.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct PedipulationEval {
+    /// All episodes together.
+    #[serde(flatten)]
+    pub all: TerrainEval,
+    /// Flat ground.
+    pub flat: TerrainEval,
+    /// 10° slope, random direction per episode.
+    pub slope10: TerrainEval,
+}
+
+struct EpisodeResult {
+    err_sum: f64,
+    samples: usize,
+    wp_min: [f64; 4],
+    fell: bool,
+    rock: Option<(f64, f64)>,
+}
+
+fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt()
+}
+
+fn episode(policy: &OnnxPolicy, cfg: &Arc<PedipulationConfig>, slope_deg: f64, with_rock: bool, seed: u64) -> Result<EpisodeResult, EvalError> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let rock = with_rock.then(|| PedipulationTask::draw_rock(&cfg.env, &mut rng));
+    let rock_size = rock.as_ref().map_or(0.0, |r| {
+        let xs = r.vertices.iter().map(|v| v[0]);
+        xs.clone().fold(f64::MIN, f64::max) - xs.fold(f64::MAX, f64::min)
+    });
+    let slope_dir = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+    let mut task = PedipulationTask::new(cfg.clone(), slope_deg.to_radians(), slope_dir, rock)?;
+    task.randomize = false;
+    task.noiseless = true;
+    let s = &cfg.spline;
+    let mut push = PAPER_BOX.sample(&mut rng);
+    push[2] = rng.random_range(PUSH_Z_M[0]..PUSH_Z_M[1]);
+    let spline = PushSpline::new(&Vector3::from(s.home), &Vector3::from(push), &Vector3::from(s.offset), s.duration_s, s.z_cap_m)?;
+    let waypoints = spline.waypoints().map(|w| COMMAND_BOX.clamp(&w.into()).0);
+    let static_target = PAPER_BOX.sample(&mut rng);
+    task.set_schedule(vec![
+        Segment::Hold { target: s.home, duration_s: START_HOLD_S },
+        Segment::Spline(spline),
+        Segment::Hold { target: s.home, duration_s: RETURN_HOLD_S },
+        Segment::Hold { target: static_target, duration_s: STATIC_HOLD_S },
+    ]);
+    task.reset(&mut rng);
+    if with_rock {
+        // The rock's centre half its x-extent beyond the push point: the push point is on its near side.
+        let t = task.world().truth();
+        let yaw = task.world().base_rotation().euler_angles().2;
+        let c = foot_target::command_to_world(&[push[0] + 0.5 * rock_size, push[1], 0.0], &t.p_base_w, yaw, 0.0);
+        task.put_rock([c[0], c[1]], rng.random_range(-std::f64::consts::PI..std::f64::consts::PI));
+    }
+    let total_s = START_HOLD_S + s.duration_s + RETURN_HOLD_S + STATIC_HOLD_S;
+    let steps = (total_s / go2::POLICY_DT).round() as usize;
+    let mut obs = vec![0.0f32; task.obs_dim()];
+    let mut terms = vec![0.0f32; task.term_names().len()];
+    let mut r = EpisodeResult { err_sum: 0.0, samples: 0, wp_min: [f64::INFINITY; 4], fell: false, rock: None };
+    let mut max_force: f64 = 0.0;
+    let mut rock_start = None;
+    for _ in 0..steps {
+        task.observe(&mut obs);
+        let action = policy.run(&obs)?;
+        let step = task.step(&action, &mut rng, &mut terms);
+        if step.terminated {
+            r.fell = true;
+            break;
+        }
+        let truth = task.world().truth();
+        max_force = max_force.max(truth.fr_rock_force_n);
+        let foot = task.foot_c(&truth);
+        match task.segment() {
+            Some(Segment::Spline(_)) => {
+                // The rock has settled by now (it was dropped onto the terrain at the reset).
+                rock_start = rock_start.or(truth.p_rock_w);
+                for (m, w) in r.wp_min.iter_mut().zip(&waypoints) {
+                    *m = m.min(dist(&foot, w));
+                }
+                r.err_sum += dist(&foot, &task.target_c);
+                r.samples += 1;
+            }
+            Some(Segment::Hold { .. }) if task.segment_time() >= SETTLE_S => {
+                r.err_sum += dist(&foot, &task.target_c);
+                r.samples += 1;
+            }
+            _ => {}
+        }
+    }
+    if let (true, Some(start), Some(end)) = (with_rock, rock_start.or(task.rock_start_w), task.world().truth().p_rock_w) {
+        r.rock = Some((max_force, ((end[0] - start[0]).powi(2) + (end[1] - start[1]).powi(2)).sqrt()));
+    }
+    Ok(r)
+}
+
+fn summarise(results: &[EpisodeResult]) -> TerrainEval {
+    let samples = results.iter().map(|r| r.samples).sum::<usize>().max(1);
+    let reached: Vec<&EpisodeResult> = results.iter().filter(|r| r.wp_min.iter().all(|v| v.is_finite())).collect();
+    let n_reached = reached.len().max(1) as f64;
+    let rocks: Vec<(f64, f64)> = results.iter().filter_map(|r| r.rock).collect();
+    let n_rocks = rocks.len().max(1) as f64;
+    TerrainEval {
+        foot_error_m: results.iter().map(|r| r.err_sum).sum::<f64>() / samples as f64,
+        waypoint_errors_m: std::array::from_fn(|k| reached.iter().map(|r| r.wp_min[k]).sum::<f64>() / n_reached),
+        fall_rate: results.iter().filter(|r| r.fell).count() as f64 / results.len().max(1) as f64,
+        max_force_n: rocks.iter().map(|r| r.0).sum::<f64>() / n_rocks,
+        displacement_m: rocks.iter().map(|r| r.1).sum::<f64>() / n_rocks,
+        touch_rate: rocks.iter().filter(|r| r.0 >= 25.0).count() as f64 / n_rocks,
+        episodes: results.len(),
+        rock_episodes: rocks.len(),
+    }
+}
+
+fn terrain(policy: &OnnxPolicy, cfg: &Arc<PedipulationConfig>, slope_deg: f64, episodes: usize, seed: u64) -> Result<Vec<EpisodeResult>, EvalError> {
+    (0..episodes)
+        .into_par_iter()
+        .map(|i| episode(policy, cfg, slope_deg, i % 2 == 1, seed.wrapping_mul(1000).wrapping_add(i as u64)))
+        .collect()
+}
+
+/// Runs `episodes` episodes on each terrain.
+pub fn evaluate(policy: &OnnxPolicy, cfg: &Arc<PedipulationConfig>, episodes: usize, seed: u64) -> Result<PedipulationEval, EvalError> {
+    let flat = terrain(policy, cfg, 0.0, episodes, seed)?;
+    let slope = terrain(policy, cfg, 10.0, episodes, seed + 1)?;
+    let all: Vec<EpisodeResult> = flat.into_iter().chain(slope).collect();
+    let (f, s) = all.split_at(episodes);
+    Ok(PedipulationEval { all: summarise(&all), flat: summarise(f), slope10: summarise(s) })
+}

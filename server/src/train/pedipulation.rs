@@ -1,0 +1,520 @@
+//! The pedipulation task (paper III-A "Pedipulation Policy", IV-A; issue "Policies II"): the
+//! front-right foot follows a target given in the command frame (`policy::foot_target`) while the
+//! other three legs keep the base still, with the 53-D observation, 12 joint targets at 50 Hz, the
+//! reward R^p and the paper's randomisation.
+//!
+//! Targets come in segments: static targets drawn from the paper's box and held for a while, and
+//! moving targets along Algorithm-2 splines (home → push point → offset → home, as the executor
+//! runs them), both clamped into `COMMAND_BOX`. A share of the envs carries a rock that is put in
+//! front of the foot in part of the episodes, so the policy learns to push against contact.
+
+use std::sync::Arc;
+
+use nalgebra::Vector3;
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+use serde::Deserialize;
+
+use super::config::{RewardWeights, TrainSection};
+use super::env::{StepResult, Task};
+use super::legged;
+use super::ppo::PpoConfig;
+use super::rewards;
+use crate::affordance::spline::{PushSpline, PushSplineConfig};
+use crate::go2::{self, NUM_JOINTS};
+use crate::policy::action;
+use crate::policy::foot_target::{self, COMMAND_BOX, IDENTITY_QUAT, PAPER_BOX};
+use crate::policy::observation;
+use crate::sim::randomization::DomainRandomization;
+use crate::sim::rock::{RockShape, RockSpec};
+use crate::sim::scenario::WorldSpec;
+use crate::sim::{SimError, Truth, World};
+
+/// The env section of the pedipulation config.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PedipulationEnvConfig {
+    /// Parallel envs.
+    pub num_envs: usize,
+    /// Rollout steps per env per iteration.
+    pub steps_per_env: usize,
+    /// Episode length, s.
+    pub episode_s: f64,
+    /// How long a static target is held, s (uniform).
+    pub static_hold_s: [f64; 2],
+    /// Share of segments that follow an Algorithm-2 spline instead of a static target.
+    pub spline_fraction: f64,
+    /// Height range of the spline's push point above the terrain, m (the executor caps z at δ_h).
+    pub push_point_z_m: [f64; 2],
+    /// Home hold after a spline, s (uniform).
+    pub home_hold_s: [f64; 2],
+    /// Terrain slopes, degrees; env i gets `slopes_deg[i % len]` toward a random direction.
+    pub slopes_deg: Vec<f64>,
+    /// Share of envs that carry a rock.
+    pub rock_env_fraction: f64,
+    /// Share of a rock env's episodes with the rock in front of the foot (else it lies 6 m away).
+    pub rock_in_front_fraction: f64,
+    /// Largest rock extent, m.
+    pub rock_size_m: [f64; 2],
+    /// Rock mass, kg.
+    pub rock_mass_kg: [f64; 2],
+    /// Rock centre ahead of the base (heading frame x), m.
+    pub rock_ahead_m: [f64; 2],
+    /// Rock centre beside the base (heading frame y, right negative), m.
+    pub rock_side_m: [f64; 2],
+    /// Start from the pedipulation default pose (else the walking stand, as after locomotion).
+    pub start_from_default_fraction: f64,
+    /// Joint noise at reset, rad.
+    pub joint_noise_rad: f64,
+    /// Add Isaac Lab's uniform observation noise.
+    pub obs_noise: bool,
+}
+
+impl Default for PedipulationEnvConfig {
+    fn default() -> Self {
+        Self {
+            num_envs: 512,
+            steps_per_env: 24,
+            episode_s: 12.0,
+            static_hold_s: [1.5, 3.5],
+            spline_fraction: 0.5,
+            push_point_z_m: [0.0, 0.12],
+            home_hold_s: [0.3, 1.0],
+            slopes_deg: vec![0.0, 0.0, 4.0, 8.0, 10.0],
+            rock_env_fraction: 0.5,
+            rock_in_front_fraction: 0.6,
+            rock_size_m: [0.12, 0.25],
+            rock_mass_kg: [0.5, 3.0],
+            rock_ahead_m: [0.50, 0.70],
+            rock_side_m: [-0.32, -0.12],
+            start_from_default_fraction: 0.5,
+            joint_noise_rad: 0.1,
+            obs_noise: true,
+        }
+    }
+}
+
+/// Reward shape parameters of R^p.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PedipulationRewardParams {
+    /// δ_ee: bonus radius, m.
+    pub delta_ee_m: f64,
+    /// t_min: time inside δ_ee before the bonus pays, s.
+    pub t_min_s: f64,
+    /// σ_ee of R_ee, m.
+    pub sigma_ee_m: f64,
+}
+
+impl Default for PedipulationRewardParams {
+    fn default() -> Self {
+        Self { delta_ee_m: 0.04, t_min_s: 0.25, sigma_ee_m: 0.1 }
+    }
+}
+
+/// The whole pedipulation training config (`assets/train/pedipulation.toml`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PedipulationConfig {
+    /// Env.
+    #[serde(default)]
+    pub env: PedipulationEnvConfig,
+    /// Reward weights by term name.
+    pub rewards: RewardWeights,
+    /// Reward parameters.
+    #[serde(default)]
+    pub reward_params: PedipulationRewardParams,
+    /// Algorithm-2 constants (home, offset, T, δ_h).
+    #[serde(default)]
+    pub spline: PushSplineConfig,
+    /// Domain randomisation.
+    #[serde(default)]
+    pub randomization: DomainRandomization,
+    /// PPO.
+    #[serde(default)]
+    pub ppo: PpoConfig,
+    /// Iterations, seed, checkpoints.
+    #[serde(default)]
+    pub train: TrainSection,
+}
+
+/// The reward terms of R^p in log order, and `is_terminated` (see the locomotion task).
+pub const TERMS: [&str; 8] = [
+    "foot_bonus",
+    "foot_tracking",
+    "lin_vel_l2",
+    "ang_vel_l2",
+    "dof_torques_l2",
+    "dof_acc_l2",
+    "action_rate_l2",
+    "is_terminated",
+];
+
+/// A stretch of the command schedule.
+#[derive(Debug, Clone)]
+pub enum Segment {
+    /// Hold a fixed target (command frame) for `duration_s`.
+    Hold {
+        /// Target, command frame, m.
+        target: [f64; 3],
+        /// Duration, s.
+        duration_s: f64,
+    },
+    /// Follow an Algorithm-2 spline from its start.
+    Spline(PushSpline),
+}
+
+impl Segment {
+    fn duration_s(&self) -> f64 {
+        match self {
+            Segment::Hold { duration_s, .. } => *duration_s,
+            Segment::Spline(s) => s.duration_s(),
+        }
+    }
+
+    /// The raw target `t` seconds into the segment (before clamping).
+    fn target(&self, t: f64) -> [f64; 3] {
+        match self {
+            Segment::Hold { target, .. } => *target,
+            Segment::Spline(s) => s.at(t).into(),
+        }
+    }
+}
+
+/// One pedipulation env.
+pub struct PedipulationTask {
+    cfg: Arc<PedipulationConfig>,
+    weights: [f64; TERMS.len()],
+    world: World,
+    has_rock: bool,
+    t: f64,
+    /// Schedule of the episode; the front one runs.
+    schedule: std::collections::VecDeque<Segment>,
+    seg_t: f64,
+    /// Scripted schedules are not refilled at random (evaluation).
+    scripted: bool,
+    /// Command in force (command frame, clamped).
+    pub target_c: [f64; 3],
+    /// The command had to be clamped.
+    pub target_clamped: bool,
+    time_in_range: f64,
+    last_action: [f32; NUM_JOINTS],
+    dq_prev: [f64; NUM_JOINTS],
+    obs: Vec<f32>,
+    /// Rock centroid at the episode start, world frame.
+    pub rock_start_w: Option<[f64; 3]>,
+    /// Observations are noise-free (evaluation).
+    pub noiseless: bool,
+    /// Disable randomisation (evaluation).
+    pub randomize: bool,
+}
+
+impl PedipulationTask {
+    /// An env on `slope_rad` terrain ascending toward `slope_dir_rad`, with a rock when `rock` is given.
+    pub fn new(cfg: Arc<PedipulationConfig>, slope_rad: f64, slope_dir_rad: f64, rock: Option<RockSpec>) -> Result<Self, SimError> {
+        let weights = cfg.rewards.resolve(&TERMS).map_err(SimError::Model)?;
+        let mut spec = WorldSpec::flat();
+        spec.slope_rad = slope_rad;
+        spec.slope_dir_rad = slope_dir_rad;
+        let has_rock = rock.is_some();
+        spec.rock = rock;
+        let world = World::new(spec)?;
+        Ok(Self {
+            cfg,
+            weights,
+            world,
+            has_rock,
+            t: 0.0,
+            schedule: Default::default(),
+            seg_t: 0.0,
+            scripted: false,
+            target_c: foot_target::NEUTRAL,
+            target_clamped: false,
+            time_in_range: 0.0,
+            last_action: [0.0; NUM_JOINTS],
+            dq_prev: [0.0; NUM_JOINTS],
+            obs: vec![0.0; observation::PEDIPULATION_DIM],
+            rock_start_w: None,
+            noiseless: false,
+            randomize: true,
+        })
+    }
+
+    /// A rock drawn from the config's ranges.
+    pub fn draw_rock(cfg: &PedipulationEnvConfig, rng: &mut impl Rng) -> RockSpec {
+        let shape = if rng.random_bool(0.5) { RockShape::Hull } else { RockShape::Ellipsoid };
+        let size = rng.random_range(cfg.rock_size_m[0]..=cfg.rock_size_m[1]);
+        let aspect = [rng.random_range(0.6..1.0), rng.random_range(0.5..1.0)];
+        let mass = rng.random_range(cfg.rock_mass_kg[0]..=cfg.rock_mass_kg[1]);
+        RockSpec::generate(shape, size, aspect, mass, rng.random_range(0.4..0.8), 0.0, rng)
+    }
+
+    /// The envs of a training run: terrains from `env.slopes_deg` in turn, random directions, rocks in
+    /// `rock_env_fraction` of them.
+    pub fn make_all(cfg: &Arc<PedipulationConfig>, n: usize, rng: &mut impl Rng) -> Result<Vec<Self>, SimError> {
+        let every = if cfg.env.rock_env_fraction > 0.0 { (1.0 / cfg.env.rock_env_fraction).round().max(1.0) as usize } else { usize::MAX };
+        (0..n)
+            .map(|i| {
+                let slopes = &cfg.env.slopes_deg;
+                let slope = if slopes.is_empty() { 0.0 } else { slopes[i % slopes.len()] };
+                let rock = (i % every == 0).then(|| Self::draw_rock(&cfg.env, rng));
+                Self::new(cfg.clone(), slope.to_radians(), rng.random_range(-std::f64::consts::PI..std::f64::consts::PI), rock)
+            })
+            .collect()
+    }
+
+    /// The world (evaluation).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// Replaces the random schedule with a fixed one (evaluation); it restarts at the next reset
+    /// and the last segment is held once it ends.
+    pub fn set_schedule(&mut self, segments: Vec<Segment>) {
+        self.schedule = segments.into();
+        self.seg_t = 0.0;
+        self.scripted = true;
+    }
+
+    /// The segment running now.
+    pub fn segment(&self) -> Option<&Segment> {
+        self.schedule.front()
+    }
+
+    /// Seconds into the running segment.
+    pub fn segment_time(&self) -> f64 {
+        self.seg_t
+    }
+
+    /// Front-right foot centre in the command frame, m.
+    pub fn foot_c(&self, truth: &Truth) -> [f64; 3] {
+        let ground = self.world.spec.ground_height(truth.p_base_w[0], truth.p_base_w[1]);
+        foot_target::world_to_command(&truth.p_feet_w[go2::FR_FOOT], &truth.p_base_w, self.yaw(), ground)
+    }
+
+    fn yaw(&self) -> f64 {
+        self.world.base_rotation().euler_angles().2
+    }
+
+    fn random_segment(&self, rng: &mut ChaCha8Rng) -> Segment {
+        let e = &self.cfg.env;
+        if rng.random_bool(e.spline_fraction.clamp(0.0, 1.0)) {
+            let mut push = PAPER_BOX.sample(rng);
+            push[2] = rng.random_range(e.push_point_z_m[0]..=e.push_point_z_m[1]);
+            let s = &self.cfg.spline;
+            match PushSpline::new(&Vector3::from(s.home), &Vector3::from(push), &Vector3::from(s.offset), s.duration_s, s.z_cap_m) {
+                Ok(spline) => return Segment::Spline(spline),
+                Err(e) => tracing::warn!("spline refused ({e}); holding a static target"),
+            }
+        }
+        Segment::Hold { target: PAPER_BOX.sample(rng), duration_s: rng.random_range(e.static_hold_s[0]..=e.static_hold_s[1]) }
+    }
+
+    fn home_hold(&self, rng: &mut ChaCha8Rng) -> Segment {
+        let e = &self.cfg.env;
+        Segment::Hold { target: self.cfg.spline.home, duration_s: rng.random_range(e.home_hold_s[0]..=e.home_hold_s[1]) }
+    }
+
+    /// Advances the schedule by `dt` and sets the clamped command.
+    fn advance_command(&mut self, dt: f64, rng: &mut ChaCha8Rng) {
+        self.seg_t += dt;
+        while let Some(seg) = self.schedule.front() {
+            if self.seg_t < seg.duration_s() || (self.scripted && self.schedule.len() == 1) {
+                break;
+            }
+            self.seg_t -= seg.duration_s();
+            let was_spline = matches!(seg, Segment::Spline(_));
+            self.schedule.pop_front();
+            if !self.scripted && self.schedule.is_empty() {
+                let next = if was_spline { self.home_hold(rng) } else { self.random_segment(rng) };
+                self.schedule.push_back(next);
+            }
+        }
+        if self.schedule.is_empty() {
+            let next = self.random_segment(rng);
+            self.schedule.push_back(next);
+        }
+        let raw = self.schedule.front().map_or(foot_target::NEUTRAL, |s| s.target(self.seg_t));
+        (self.target_c, self.target_clamped) = COMMAND_BOX.clamp(&raw);
+    }
+
+    fn place_rock(&mut self, rng: &mut ChaCha8Rng) {
+        if !self.has_rock {
+            self.rock_start_w = None;
+            return;
+        }
+        let e = &self.cfg.env;
+        let truth = self.world.truth();
+        let yaw = self.yaw();
+        let xy = if rng.random_bool(e.rock_in_front_fraction.clamp(0.0, 1.0)) {
+            let ahead = rng.random_range(e.rock_ahead_m[0]..=e.rock_ahead_m[1]);
+            let side = rng.random_range(e.rock_side_m[0]..=e.rock_side_m[1]);
+            let p = foot_target::command_to_world(&[ahead, side, 0.0], &truth.p_base_w, yaw, 0.0);
+            [p[0], p[1]]
+        } else {
+            let a = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+            [truth.p_base_w[0] + 6.0 * a.cos(), truth.p_base_w[1] + 6.0 * a.sin()]
+        };
+        let rock_yaw = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+        let p = self.world.spec.rock.as_ref().map(|r| crate::sim::mjcf::rock_rest_pos(&self.world.spec, r, xy, rock_yaw));
+        if let Some(p) = p {
+            self.world.place_rock(&p, rock_yaw);
+        }
+        self.rock_start_w = self.world.truth().p_rock_w;
+    }
+
+    /// Puts the rock at `xy` (world) with `yaw`, resting on the terrain (evaluation).
+    pub fn put_rock(&mut self, xy: [f64; 2], yaw: f64) -> bool {
+        let Some(p) = self.world.spec.rock.as_ref().map(|r| crate::sim::mjcf::rock_rest_pos(&self.world.spec, r, xy, yaw)) else {
+            return false;
+        };
+        self.world.place_rock(&p, yaw);
+        self.rock_start_w = self.world.truth().p_rock_w;
+        true
+    }
+
+    fn refresh_obs(&mut self, truth: &Truth, rng: &mut ChaCha8Rng) {
+        let noisy = self.cfg.env.obs_noise && !self.noiseless;
+        let p = legged::proprio(&self.world, truth, &self.last_action, noisy.then_some(rng));
+        self.obs = observation::pedipulation(&p, &self.target_c, &IDENTITY_QUAT);
+    }
+}
+
+impl Task for PedipulationTask {
+    fn obs_dim(&self) -> usize {
+        observation::PEDIPULATION_DIM
+    }
+
+    fn act_dim(&self) -> usize {
+        NUM_JOINTS
+    }
+
+    fn term_names(&self) -> Vec<&'static str> {
+        TERMS.to_vec()
+    }
+
+    fn reset(&mut self, rng: &mut ChaCha8Rng) {
+        let e = &self.cfg.env;
+        let from_default = rng.random_bool(e.start_from_default_fraction.clamp(0.0, 1.0));
+        let pose = if from_default { go2::PEDIPULATION_DEFAULT_POS } else { go2::LOCOMOTION_DEFAULT_POS };
+        legged::reset_robot(&mut self.world, &self.cfg.randomization, self.randomize, &pose, e.joint_noise_rad, rng);
+        self.place_rock(rng);
+        self.t = 0.0;
+        self.last_action = [0.0; NUM_JOINTS];
+        self.dq_prev = [0.0; NUM_JOINTS];
+        self.time_in_range = 0.0;
+        self.seg_t = 0.0;
+        if !self.scripted {
+            self.schedule.clear();
+            let first = self.home_hold(rng);
+            self.schedule.push_back(first);
+        }
+        self.advance_command(0.0, rng);
+        let truth = self.world.truth();
+        self.refresh_obs(&truth, rng);
+    }
+
+    fn observe(&self, out: &mut [f32]) {
+        out.copy_from_slice(&self.obs);
+    }
+
+    fn step(&mut self, raw: &[f32], rng: &mut ChaCha8Rng, terms: &mut [f32]) -> StepResult {
+        let dt = go2::POLICY_DT;
+        let Ok(targets) = action::joint_targets(raw, &go2::PEDIPULATION_DEFAULT_POS) else {
+            return StepResult { reward: 0.0, terminated: true, timeout: false };
+        };
+        let dr = self.randomize.then_some(&self.cfg.randomization);
+        let tau_rms = legged::step_pd(&mut self.world, targets, go2::GAINS_LOCO, dr, rng);
+        let truth = self.world.truth();
+        let terminated = legged::fallen(&self.world, &truth);
+        let foot = self.foot_c(&truth);
+        let d = (0..3).map(|i| (foot[i] - self.target_c[i]).powi(2)).sum::<f64>().sqrt();
+        let p = &self.cfg.reward_params;
+        self.time_in_range = if d < p.delta_ee_m { self.time_in_range + dt } else { 0.0 };
+        let a: [f32; NUM_JOINTS] = std::array::from_fn(|i| raw[i]);
+        let values = [
+            rewards::foot_bonus(d, self.time_in_range, p.delta_ee_m, p.t_min_s),
+            rewards::foot_tracking(d, p.sigma_ee_m),
+            rewards::lin_vel_l2(&truth.v_base_b),
+            rewards::ang_vel_l2(&truth.w_base_b),
+            rewards::dof_torques_l2(&tau_rms),
+            rewards::dof_acc_l2(&truth.dq, &self.dq_prev, dt),
+            rewards::action_rate_l2(&a, &self.last_action),
+            rewards::is_terminated(terminated),
+        ];
+        let reward = legged::weigh(&values, &self.weights, terms);
+        self.last_action = a;
+        self.dq_prev = truth.dq;
+        self.t += dt;
+        let timeout = self.t >= self.cfg.env.episode_s - 1e-9;
+        self.advance_command(dt, rng);
+        if !terminated {
+            self.refresh_obs(&truth, rng);
+        }
+        StepResult { reward: reward as f32, terminated, timeout }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    fn config() -> Arc<PedipulationConfig> {
+        let path = crate::sim::scenario::assets_dir().join("train/pedipulation.toml");
+        Arc::new(crate::train::config::load_toml(&path).unwrap())
+    }
+
+    #[test]
+    fn shipped_config_parses_and_names_known_terms() {
+        let cfg = config();
+        let w = cfg.rewards.resolve(&TERMS).unwrap();
+        assert!(w[1] > 0.0, "foot tracking must pay");
+    }
+
+    #[test]
+    fn zero_action_stands_and_the_command_stays_in_the_box() {
+        let cfg = config();
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let rock = PedipulationTask::draw_rock(&cfg.env, &mut rng);
+        let mut task = PedipulationTask::new(cfg.clone(), 8f64.to_radians(), 0.4, Some(rock)).unwrap();
+        task.randomize = false;
+        task.reset(&mut rng);
+        let mut terms = vec![0.0f32; TERMS.len()];
+        let mut obs = vec![0.0f32; task.obs_dim()];
+        for k in 0..200 {
+            let r = task.step(&[0.0; 12], &mut rng, &mut terms);
+            task.observe(&mut obs);
+            assert!(r.reward.is_finite() && obs.iter().all(|v| v.is_finite()), "NaN at step {k}");
+            assert!(!r.terminated, "terminated at step {k}");
+            for i in 0..3 {
+                assert!((COMMAND_BOX.min[i]..=COMMAND_BOX.max[i]).contains(&task.target_c[i]), "{:?}", task.target_c);
+            }
+            // The pose command sits at [10..17]: the target, then the identity quaternion.
+            assert_eq!(&obs[10..13], &task.target_c.map(|v| v as f32));
+            assert_eq!(&obs[13..17], &[1.0, 0.0, 0.0, 0.0]);
+        }
+    }
+
+    #[test]
+    fn a_scripted_spline_is_followed_then_its_end_held() {
+        let cfg = config();
+        let s = &cfg.spline;
+        let spline = PushSpline::new(&Vector3::from(s.home), &Vector3::new(0.45, -0.2, 0.05), &Vector3::from(s.offset), 4.0, s.z_cap_m).unwrap();
+        let mut task = PedipulationTask::new(cfg.clone(), 0.0, 0.0, None).unwrap();
+        task.randomize = false;
+        task.set_schedule(vec![Segment::Hold { target: s.home, duration_s: 1.0 }, Segment::Spline(spline.clone())]);
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        task.reset(&mut rng);
+        let mut terms = vec![0.0f32; TERMS.len()];
+        let mut seen_push = false;
+        for _ in 0..(7.0 / go2::POLICY_DT) as usize {
+            task.step(&[0.0; 12], &mut rng, &mut terms);
+            let want = COMMAND_BOX.clamp(&spline.at(4.0 / 3.0).into()).0;
+            seen_push |= (0..3).all(|i| (task.target_c[i] - want[i]).abs() < 0.01);
+        }
+        assert!(seen_push, "the push waypoint was never commanded");
+        let home = COMMAND_BOX.clamp(&s.home).0;
+        assert!((0..3).all(|i| (task.target_c[i] - home[i]).abs() < 1e-9), "the spline's end (home) is held: {:?}", task.target_c);
+    }
+}
