@@ -1,6 +1,8 @@
 //! Pieces every legged training task shares (locomotion III-A, pedipulation III-A, IV-A): the
 //! proprioceptive reading with Isaac Lab's observation noise, one policy step of PD control at the
-//! physics rate (returning the RMS of the applied torques), the fall test, and the randomised reset.
+//! physics rate (returning the RMS of the applied torques), the fall test, the randomised reset, and
+//! `Body`, which holds a task's world with the memory every step needs (last action, last joint
+//! velocities, episode time).
 
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -68,6 +70,79 @@ pub fn reset_robot(world: &mut World, dr: &DomainRandomization, randomize: bool,
     let q: [f64; NUM_JOINTS] = std::array::from_fn(|j| default_pos[j] + if joint_noise > 0.0 { rng.random_range(-joint_noise..joint_noise) } else { 0.0 });
     world.reset_to(&[x, y, z], yaw, &q);
     yaw
+}
+
+/// A task's robot: the world and the per-episode memory of one policy step to the next.
+pub struct Body {
+    /// The simulated world.
+    pub world: World,
+    /// Raw action of the previous step, Isaac order.
+    pub last_action: [f32; NUM_JOINTS],
+    /// Joint velocities after the previous step, SDK order, rad/s.
+    pub dq_prev: [f64; NUM_JOINTS],
+    /// Time into the episode, s.
+    pub t: f64,
+}
+
+/// What one policy step of a [`Body`] produced.
+pub struct BodyStep {
+    /// Ground truth after the step.
+    pub truth: Truth,
+    /// RMS of the applied torques over the step, SDK order, N·m.
+    pub tau_rms: [f64; NUM_JOINTS],
+    /// The raw action applied, Isaac order.
+    pub action: [f32; NUM_JOINTS],
+    /// The episode ended by failure.
+    pub terminated: bool,
+}
+
+impl Body {
+    /// A body in `world`, memory cleared.
+    pub fn new(world: World) -> Self {
+        Self { world, last_action: [0.0; NUM_JOINTS], dq_prev: [0.0; NUM_JOINTS], t: 0.0 }
+    }
+
+    /// [`reset_robot`] and a cleared memory. Returns the yaw.
+    pub fn reset(&mut self, dr: &DomainRandomization, randomize: bool, default_pos: &[f64; NUM_JOINTS], joint_noise: f64, rng: &mut ChaCha8Rng) -> f64 {
+        let yaw = reset_robot(&mut self.world, dr, randomize, default_pos, joint_noise, rng);
+        self.last_action = [0.0; NUM_JOINTS];
+        self.dq_prev = [0.0; NUM_JOINTS];
+        self.t = 0.0;
+        yaw
+    }
+
+    /// Applies a raw action around `default_pos` with the walking gains for one policy step; `None`
+    /// when the action is refused (NaN, wrong length), which the task ends as a failure.
+    pub fn step(&mut self, raw: &[f32], default_pos: &[f64; NUM_JOINTS], dr: Option<&DomainRandomization>, rng: &mut ChaCha8Rng) -> Option<BodyStep> {
+        let targets = crate::policy::action::joint_targets(raw, default_pos).ok()?;
+        let tau_rms = step_pd(&mut self.world, targets, go2::GAINS_LOCO, dr, rng);
+        let truth = self.world.truth();
+        let terminated = fallen(&self.world, &truth);
+        Some(BodyStep { truth, tau_rms, action: std::array::from_fn(|i| raw[i]), terminated })
+    }
+
+    /// Proprioception of `truth` with this body's last action (noisy with `rng`).
+    pub fn proprio(&self, truth: &Truth, rng: Option<&mut ChaCha8Rng>) -> Proprio {
+        proprio(&self.world, truth, &self.last_action, rng)
+    }
+
+    /// The penalties both tasks share, unweighted: ‖τ‖², ‖q̈‖², ‖Δa‖².
+    pub fn effort_terms(&self, s: &BodyStep) -> [f64; 3] {
+        [
+            super::rewards::dof_torques_l2(&s.tau_rms),
+            super::rewards::dof_acc_l2(&s.truth.dq, &self.dq_prev, go2::POLICY_DT),
+            super::rewards::action_rate_l2(&s.action, &self.last_action),
+        ]
+    }
+
+    /// Ends the step: remembers the action and joint velocities, advances the episode clock.
+    /// Returns whether the episode of `episode_s` has run out.
+    pub fn finish(&mut self, s: &BodyStep, episode_s: f64) -> bool {
+        self.last_action = s.action;
+        self.dq_prev = s.truth.dq;
+        self.t += go2::POLICY_DT;
+        self.t >= episode_s - 1e-9
+    }
 }
 
 /// The step reward: each term times its signed weight times the policy dt (Isaac Lab's scaling),

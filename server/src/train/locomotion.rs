@@ -14,7 +14,6 @@ use super::legged;
 use super::ppo::PpoConfig;
 use super::rewards;
 use crate::go2::{self, NUM_JOINTS};
-use crate::policy::action;
 use crate::policy::observation;
 use crate::sim::randomization::DomainRandomization;
 use crate::sim::scenario::{wrap_angle, WorldSpec};
@@ -131,14 +130,11 @@ pub const CONTACT_FORCE_N: f64 = 1.0;
 pub struct LocomotionTask {
     cfg: Arc<LocomotionConfig>,
     weights: [f64; TERMS.len()],
-    world: World,
+    body: legged::Body,
     /// Velocity command (v_x, v_y, ω_z), base frame.
     pub cmd: [f64; 3],
     heading: Option<f64>,
     cmd_timer: f64,
-    t: f64,
-    last_action: [f32; NUM_JOINTS],
-    dq_prev: [f64; NUM_JOINTS],
     air_time: [f64; 4],
     obs: Vec<f32>,
     /// Observations are noise-free (evaluation).
@@ -158,13 +154,10 @@ impl LocomotionTask {
         Ok(Self {
             cfg,
             weights,
-            world,
+            body: legged::Body::new(world),
             cmd: [0.0; 3],
             heading: None,
             cmd_timer: 0.0,
-            t: 0.0,
-            last_action: [0.0; NUM_JOINTS],
-            dq_prev: [0.0; NUM_JOINTS],
             air_time: [0.0; 4],
             obs: vec![0.0; observation::LOCOMOTION_DIM],
             noiseless: false,
@@ -185,7 +178,7 @@ impl LocomotionTask {
 
     /// The world (evaluation).
     pub fn world(&self) -> &World {
-        &self.world
+        &self.body.world
     }
 
     /// Sets a fixed command (evaluation); `None` heading keeps ω_z as given.
@@ -209,12 +202,12 @@ impl LocomotionTask {
     }
 
     fn yaw(&self) -> f64 {
-        self.world.base_rotation().euler_angles().2
+        self.body.world.base_rotation().euler_angles().2
     }
 
     fn refresh_obs(&mut self, truth: &crate::sim::Truth, rng: &mut ChaCha8Rng) {
         let noisy = self.cfg.env.obs_noise && !self.noiseless;
-        let p = legged::proprio(&self.world, truth, &self.last_action, noisy.then_some(rng));
+        let p = self.body.proprio(truth, noisy.then_some(rng));
         self.obs = observation::locomotion(&p, &self.cmd);
     }
 }
@@ -233,13 +226,10 @@ impl Task for LocomotionTask {
     }
 
     fn reset(&mut self, rng: &mut ChaCha8Rng) {
-        legged::reset_robot(&mut self.world, &self.cfg.randomization, self.randomize, &go2::LOCOMOTION_DEFAULT_POS, 0.05, rng);
-        self.t = 0.0;
-        self.last_action = [0.0; NUM_JOINTS];
-        self.dq_prev = [0.0; NUM_JOINTS];
+        self.body.reset(&self.cfg.randomization, self.randomize, &go2::LOCOMOTION_DEFAULT_POS, 0.05, rng);
         self.air_time = [0.0; 4];
         self.sample_command(rng);
-        let truth = self.world.truth();
+        let truth = self.body.world.truth();
         self.refresh_obs(&truth, rng);
     }
 
@@ -249,14 +239,13 @@ impl Task for LocomotionTask {
 
     fn step(&mut self, raw: &[f32], rng: &mut ChaCha8Rng, terms: &mut [f32]) -> StepResult {
         let dt = go2::POLICY_DT;
-        let Ok(targets) = action::joint_targets(raw, &go2::LOCOMOTION_DEFAULT_POS) else {
+        let dr = self.randomize.then_some(&self.cfg.randomization);
+        let Some(s) = self.body.step(raw, &go2::LOCOMOTION_DEFAULT_POS, dr, rng) else {
             return StepResult { reward: 0.0, terminated: true, timeout: false };
         };
-        let dr = self.randomize.then_some(&self.cfg.randomization);
-        let tau_rms = legged::step_pd(&mut self.world, targets, go2::GAINS_LOCO, dr, rng);
+        let truth = &s.truth;
         let mut air_time = [0.0; 4];
         let mut first_contact = [false; 4];
-        let truth = self.world.truth();
         for leg in 0..4 {
             let contact = truth.foot_force[leg] > CONTACT_FORCE_N;
             if contact {
@@ -269,29 +258,25 @@ impl Task for LocomotionTask {
                 self.air_time[leg] += dt;
             }
         }
-        let terminated = legged::fallen(&self.world, &truth);
-        let a: [f32; NUM_JOINTS] = std::array::from_fn(|i| raw[i]);
         let p = &self.cfg.reward_params;
+        let [torques, acc, action_rate] = self.body.effort_terms(&s);
         let values = [
             rewards::track_lin_vel_xy_exp(&truth.v_base_b, &self.cmd, p.tracking_sigma),
             rewards::track_ang_vel_z_exp(&truth.w_base_b, &self.cmd, p.tracking_sigma),
             rewards::feet_air_time(&air_time, &first_contact, &self.cmd, p.air_time_threshold),
             rewards::lin_vel_z_l2(&truth.v_base_b),
             rewards::ang_vel_xy_l2(&truth.w_base_b),
-            rewards::dof_torques_l2(&tau_rms),
-            rewards::dof_acc_l2(&truth.dq, &self.dq_prev, dt),
-            rewards::action_rate_l2(&a, &self.last_action),
+            torques,
+            acc,
+            action_rate,
             rewards::flat_orientation_l2(&truth.g_proj_b),
-            rewards::is_terminated(terminated),
+            rewards::is_terminated(s.terminated),
         ];
         let mut reward = legged::weigh(&values, &self.weights, terms);
         if self.cfg.env.only_positive_rewards {
             reward = reward.max(0.0);
         }
-        self.last_action = a;
-        self.dq_prev = truth.dq;
-        self.t += dt;
-        let timeout = self.t >= self.cfg.env.episode_s - 1e-9;
+        let timeout = self.body.finish(&s, self.cfg.env.episode_s);
         self.cmd_timer -= dt;
         if self.cmd_timer <= 0.0 {
             self.sample_command(rng);
@@ -300,10 +285,10 @@ impl Task for LocomotionTask {
             let r = self.cfg.env.ang_vel_z;
             self.cmd[2] = (0.5 * wrap_angle(heading - self.yaw())).clamp(r[0], r[1]);
         }
-        if !terminated {
-            self.refresh_obs(&truth, rng);
+        if !s.terminated {
+            self.refresh_obs(&s.truth, rng);
         }
-        StepResult { reward: reward as f32, terminated, timeout }
+        StepResult { reward: reward as f32, terminated: s.terminated, timeout }
     }
 }
 

@@ -22,7 +22,6 @@ use super::ppo::PpoConfig;
 use super::rewards;
 use crate::affordance::spline::{PushSpline, PushSplineConfig};
 use crate::go2::{self, NUM_JOINTS};
-use crate::policy::action;
 use crate::policy::foot_target::{self, COMMAND_BOX, IDENTITY_QUAT, PAPER_BOX};
 use crate::policy::observation;
 use crate::sim::randomization::DomainRandomization;
@@ -185,9 +184,8 @@ impl Segment {
 pub struct PedipulationTask {
     cfg: Arc<PedipulationConfig>,
     weights: [f64; TERMS.len()],
-    world: World,
+    body: legged::Body,
     has_rock: bool,
-    t: f64,
     /// Schedule of the episode; the front one runs.
     schedule: std::collections::VecDeque<Segment>,
     seg_t: f64,
@@ -198,8 +196,6 @@ pub struct PedipulationTask {
     /// The command had to be clamped.
     pub target_clamped: bool,
     time_in_range: f64,
-    last_action: [f32; NUM_JOINTS],
-    dq_prev: [f64; NUM_JOINTS],
     obs: Vec<f32>,
     /// Rock centroid at the episode start, world frame.
     pub rock_start_w: Option<[f64; 3]>,
@@ -222,17 +218,14 @@ impl PedipulationTask {
         Ok(Self {
             cfg,
             weights,
-            world,
+            body: legged::Body::new(world),
             has_rock,
-            t: 0.0,
             schedule: Default::default(),
             seg_t: 0.0,
             scripted: false,
             target_c: foot_target::NEUTRAL,
             target_clamped: false,
             time_in_range: 0.0,
-            last_action: [0.0; NUM_JOINTS],
-            dq_prev: [0.0; NUM_JOINTS],
             obs: vec![0.0; observation::PEDIPULATION_DIM],
             rock_start_w: None,
             noiseless: false,
@@ -265,7 +258,7 @@ impl PedipulationTask {
 
     /// The world (evaluation).
     pub fn world(&self) -> &World {
-        &self.world
+        &self.body.world
     }
 
     /// Replaces the random schedule with a fixed one (evaluation); it restarts at the next reset
@@ -288,12 +281,12 @@ impl PedipulationTask {
 
     /// Front-right foot centre in the command frame, m.
     pub fn foot_c(&self, truth: &Truth) -> [f64; 3] {
-        let ground = self.world.spec.ground_height(truth.p_base_w[0], truth.p_base_w[1]);
+        let ground = self.body.world.spec.ground_height(truth.p_base_w[0], truth.p_base_w[1]);
         foot_target::world_to_command(&truth.p_feet_w[go2::FR_FOOT], &truth.p_base_w, self.yaw(), ground)
     }
 
     fn yaw(&self) -> f64 {
-        self.world.base_rotation().euler_angles().2
+        self.body.world.base_rotation().euler_angles().2
     }
 
     fn random_segment(&self, rng: &mut ChaCha8Rng) -> Segment {
@@ -344,7 +337,7 @@ impl PedipulationTask {
             return;
         }
         let e = &self.cfg.env;
-        let truth = self.world.truth();
+        let truth = self.body.world.truth();
         let yaw = self.yaw();
         let xy = if rng.random_bool(e.rock_in_front_fraction.clamp(0.0, 1.0)) {
             let ahead = rng.random_range(e.rock_ahead_m[0]..=e.rock_ahead_m[1]);
@@ -356,26 +349,26 @@ impl PedipulationTask {
             [truth.p_base_w[0] + 6.0 * a.cos(), truth.p_base_w[1] + 6.0 * a.sin()]
         };
         let rock_yaw = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
-        let p = self.world.spec.rock.as_ref().map(|r| crate::sim::mjcf::rock_rest_pos(&self.world.spec, r, xy, rock_yaw));
+        let p = self.body.world.spec.rock.as_ref().map(|r| crate::sim::mjcf::rock_rest_pos(&self.body.world.spec, r, xy, rock_yaw));
         if let Some(p) = p {
-            self.world.place_rock(&p, rock_yaw);
+            self.body.world.place_rock(&p, rock_yaw);
         }
-        self.rock_start_w = self.world.truth().p_rock_w;
+        self.rock_start_w = self.body.world.truth().p_rock_w;
     }
 
     /// Puts the rock at `xy` (world) with `yaw`, resting on the terrain (evaluation).
     pub fn put_rock(&mut self, xy: [f64; 2], yaw: f64) -> bool {
-        let Some(p) = self.world.spec.rock.as_ref().map(|r| crate::sim::mjcf::rock_rest_pos(&self.world.spec, r, xy, yaw)) else {
+        let Some(p) = self.body.world.spec.rock.as_ref().map(|r| crate::sim::mjcf::rock_rest_pos(&self.body.world.spec, r, xy, yaw)) else {
             return false;
         };
-        self.world.place_rock(&p, yaw);
-        self.rock_start_w = self.world.truth().p_rock_w;
+        self.body.world.place_rock(&p, yaw);
+        self.rock_start_w = self.body.world.truth().p_rock_w;
         true
     }
 
     fn refresh_obs(&mut self, truth: &Truth, rng: &mut ChaCha8Rng) {
         let noisy = self.cfg.env.obs_noise && !self.noiseless;
-        let p = legged::proprio(&self.world, truth, &self.last_action, noisy.then_some(rng));
+        let p = self.body.proprio(truth, noisy.then_some(rng));
         self.obs = observation::pedipulation(&p, &self.target_c, &IDENTITY_QUAT);
     }
 }
@@ -397,11 +390,8 @@ impl Task for PedipulationTask {
         let e = &self.cfg.env;
         let from_default = rng.random_bool(e.start_from_default_fraction.clamp(0.0, 1.0));
         let pose = if from_default { go2::PEDIPULATION_DEFAULT_POS } else { go2::LOCOMOTION_DEFAULT_POS };
-        legged::reset_robot(&mut self.world, &self.cfg.randomization, self.randomize, &pose, e.joint_noise_rad, rng);
+        self.body.reset(&self.cfg.randomization, self.randomize, &pose, e.joint_noise_rad, rng);
         self.place_rock(rng);
-        self.t = 0.0;
-        self.last_action = [0.0; NUM_JOINTS];
-        self.dq_prev = [0.0; NUM_JOINTS];
         self.time_in_range = 0.0;
         self.seg_t = 0.0;
         if !self.scripted {
@@ -410,7 +400,7 @@ impl Task for PedipulationTask {
             self.schedule.push_back(first);
         }
         self.advance_command(0.0, rng);
-        let truth = self.world.truth();
+        let truth = self.body.world.truth();
         self.refresh_obs(&truth, rng);
     }
 
@@ -420,38 +410,33 @@ impl Task for PedipulationTask {
 
     fn step(&mut self, raw: &[f32], rng: &mut ChaCha8Rng, terms: &mut [f32]) -> StepResult {
         let dt = go2::POLICY_DT;
-        let Ok(targets) = action::joint_targets(raw, &go2::PEDIPULATION_DEFAULT_POS) else {
+        let dr = self.randomize.then_some(&self.cfg.randomization);
+        let Some(s) = self.body.step(raw, &go2::PEDIPULATION_DEFAULT_POS, dr, rng) else {
             return StepResult { reward: 0.0, terminated: true, timeout: false };
         };
-        let dr = self.randomize.then_some(&self.cfg.randomization);
-        let tau_rms = legged::step_pd(&mut self.world, targets, go2::GAINS_LOCO, dr, rng);
-        let truth = self.world.truth();
-        let terminated = legged::fallen(&self.world, &truth);
-        let foot = self.foot_c(&truth);
+        let truth = &s.truth;
+        let foot = self.foot_c(truth);
         let d = (0..3).map(|i| (foot[i] - self.target_c[i]).powi(2)).sum::<f64>().sqrt();
         let p = &self.cfg.reward_params;
-        self.time_in_range = if d < p.delta_ee_m { self.time_in_range + dt } else { 0.0 };
-        let a: [f32; NUM_JOINTS] = std::array::from_fn(|i| raw[i]);
+        self.time_in_range = rewards::time_in_range(self.time_in_range, d, p.delta_ee_m, dt);
+        let [torques, acc, action_rate] = self.body.effort_terms(&s);
         let values = [
             rewards::foot_bonus(d, self.time_in_range, p.delta_ee_m, p.t_min_s),
             rewards::foot_tracking(d, p.sigma_ee_m),
             rewards::lin_vel_l2(&truth.v_base_b),
             rewards::ang_vel_l2(&truth.w_base_b),
-            rewards::dof_torques_l2(&tau_rms),
-            rewards::dof_acc_l2(&truth.dq, &self.dq_prev, dt),
-            rewards::action_rate_l2(&a, &self.last_action),
-            rewards::is_terminated(terminated),
+            torques,
+            acc,
+            action_rate,
+            rewards::is_terminated(s.terminated),
         ];
         let reward = legged::weigh(&values, &self.weights, terms);
-        self.last_action = a;
-        self.dq_prev = truth.dq;
-        self.t += dt;
-        let timeout = self.t >= self.cfg.env.episode_s - 1e-9;
+        let timeout = self.body.finish(&s, self.cfg.env.episode_s);
         self.advance_command(dt, rng);
-        if !terminated {
-            self.refresh_obs(&truth, rng);
+        if !s.terminated {
+            self.refresh_obs(&s.truth, rng);
         }
-        StepResult { reward: reward as f32, terminated, timeout }
+        StepResult { reward: reward as f32, terminated: s.terminated, timeout }
     }
 }
 

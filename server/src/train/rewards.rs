@@ -79,6 +79,11 @@ pub fn foot_bonus(distance: f64, time_in_range: f64, delta_ee: f64, t_min: f64) 
     if distance < delta_ee && time_in_range >= t_min { 1.0 } else { 0.0 }
 }
 
+/// The bonus timer t_r of R_b^p: time accumulated inside `delta_ee`, reset to 0 on leaving it.
+pub fn time_in_range(prev_s: f64, distance: f64, delta_ee: f64, dt: f64) -> f64 {
+    if distance < delta_ee { prev_s + dt } else { 0.0 }
+}
+
 /// Navigation R_t^n: `(1 − tanh(‖p‖/σ₁)) + (1 − tanh(‖p‖/σ₂))`, p the goal position in the base frame.
 pub fn position_tracking_tanh(goal_xy_b: &[f64; 2], sigma1: f64, sigma2: f64) -> f64 {
     let d = (goal_xy_b[0] * goal_xy_b[0] + goal_xy_b[1] * goal_xy_b[1]).sqrt();
@@ -130,6 +135,13 @@ mod tests {
         assert_eq!(foot_bonus(0.01, 0.5, 0.03, 0.3), 1.0);
         assert_eq!(foot_bonus(0.01, 0.1, 0.03, 0.3), 0.0);
         assert_eq!(foot_bonus(0.05, 1.0, 0.03, 0.3), 0.0);
+        // The timer: 15 steps of 0.02 s inside 3 cm pass t_min = 0.3 s; one step outside resets it.
+        let mut t = 0.0;
+        for _ in 0..15 {
+            t = time_in_range(t, 0.02, 0.03, 0.02);
+        }
+        assert!((t - 0.3).abs() < 1e-12 && foot_bonus(0.02, t, 0.03, 0.3) == 1.0, "{t}");
+        assert_eq!(time_in_range(t, 0.031, 0.03, 0.02), 0.0);
         assert!((position_tracking_tanh(&[0.0, 0.0], 2.0, 0.2) - 2.0).abs() < 1e-12);
         assert_eq!(yaw_command_l1(&[0.0, 0.0, -0.4]), 0.4);
     }
