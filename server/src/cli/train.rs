@@ -1,4 +1,4 @@
-//! `felis train locomotion|pedipulation`: trains a policy in the background-friendly way (CSV log,
+//! `felis train locomotion|pedipulation|navigation`: trains a policy in the background-friendly way (CSV log,
 //! checkpoints, resume, a progress bar) and, with `--ship`, installs it as the shipped policy.
 
 use std::path::PathBuf;
@@ -22,6 +22,8 @@ pub enum TrainTarget {
     Locomotion(Args),
     /// The 53-D front-right-foot target-tracking pedipulation policy (paper III-A).
     Pedipulation(Args),
+    /// The 10-D pose-reaching navigation policy over the frozen locomotion policy (paper III-A).
+    Navigation(Args),
 }
 
 /// Options of a training run.
@@ -58,6 +60,7 @@ pub fn run(target: TrainTarget) -> Result<()> {
     match target {
         TrainTarget::Locomotion(args) => locomotion(args),
         TrainTarget::Pedipulation(args) => pedipulation(args),
+        TrainTarget::Navigation(args) => navigation(args),
     }
 }
 
@@ -90,6 +93,23 @@ fn pedipulation(args: Args) -> Result<()> {
     job.run(&args, |seed| {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         PedipulationTask::make_all(&cfg, cfg.env.num_envs, &mut rng)
+    })
+}
+
+fn navigation(args: Args) -> Result<()> {
+    use crate::train::navigation::{NavigationConfig, NavigationTask};
+    let config_path = args.config.clone().unwrap_or_else(|| assets_dir().join("train/navigation.toml"));
+    let mut cfg: NavigationConfig = load_toml(&config_path).map_err(anyhow::Error::msg)?;
+    cfg.validate().map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
+    if let Some(n) = args.num_envs {
+        cfg.env.num_envs = n;
+    }
+    let cfg = Arc::new(cfg);
+    let doc = "Felis navigation policy: obs 10 (base lin vel, projected gravity, pose command x y z heading) -> actions 3 (velocity command = clip(0.25 a, +-1))";
+    let job = Job { name: "navigation", config_path, train: cfg.train.clone(), ppo: cfg.ppo.clone(), steps_per_env: cfg.env.steps_per_env, doc };
+    job.run(&args, |seed| {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        NavigationTask::make_all(&cfg, cfg.env.num_envs, &mut rng).map_err(|e| crate::sim::SimError::Model(e.to_string()))
     })
 }
 

@@ -8,6 +8,7 @@ pub mod gae;
 pub mod legged;
 pub mod locomotion;
 pub mod mlp;
+pub mod navigation;
 pub mod normalizer;
 pub mod pedipulation;
 pub mod ppo;

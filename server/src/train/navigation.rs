@@ -1,0 +1,579 @@
+//! The navigation task (paper III-A "Navigation Policy", IV-A; go2-facts.md §1.7): reach a planar
+//! base pose (goal x, y ∈ [−3, 3] m around the start, heading ∈ [−π, π)) with a FROZEN locomotion
+//! policy underneath. Observation 10-D (base lin vel 3 · projected gravity 3 · pose command 4 = goal
+//! x, y, z and heading in the base's heading frame); action 3 → velocity command `clip(0.25 · a, ±1)`
+//! as go2_rl_ws' `rl_nav_commands.py` sends it; 12.5 Hz (4 locomotion steps of 50 Hz per step, the
+//! deployed node runs at 12 Hz); reward R^n; falls end the episode (`train::legged`).
+//!
+//! # R^n
+//! R^n = c_t ((1 − tanh(‖p_g‖/σ₁)) + (1 − tanh(‖p_g‖/σ₂))) + c_o |ω^z_g|, the paper's eq. with the
+//! σ's in `[reward_params]` and the c's in `[rewards]` (`position_tracking_tanh`, `yaw_command_l1`).
+//! Two terms that are not in the printed R^n sit beside them, each with its own weight (0 gives the
+//! paper's sum exactly):
+//! * `heading_command_error_abs` = |ψ_g|, the heading part of the pose command. The paper calls
+//!   R_w^n "orientation tracking" but prints a penalty on the commanded yaw *rate*, which never
+//!   rewards reaching the goal heading; Isaac Lab's navigation env (whose two tanh σ's, 2.0 and
+//!   0.2, the paper's form matches) penalises |ψ_g| under that name. Kept apart so either reading
+//!   can be trained.
+//! * `is_terminated`: 1 on the step that ends in a fall (Isaac Lab's termination penalty).
+//!
+//! # The frozen locomotion policy
+//! Loaded once per run (`[locomotion] onnx`, the paper's 49-D layout) and shared by every env
+//! through an `Arc`; each env runs it on its own observation (`OnnxPolicy::run`, batch 1) inside the
+//! rayon step of `VecEnv`. `VecEnv` steps envs independently, so batching across envs would need a
+//! lock-step barrier in the middle of `Task::step`; `batched_inference_cost` below measures what
+//! batching would save (see the report in the module's test).
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+use serde::Deserialize;
+
+use super::config::{RewardWeights, TrainSection};
+use super::env::{StepResult, Task};
+use super::legged;
+use super::ppo::PpoConfig;
+use super::rewards;
+use crate::go2::{self, NUM_JOINTS};
+use crate::policy::action;
+use crate::policy::observation;
+use crate::policy::onnx::{OnnxPolicy, PolicyError};
+use crate::sim::randomization::DomainRandomization;
+use crate::sim::scenario::{assets_dir, wrap_angle, WorldSpec};
+use crate::sim::{SimError, Truth, World};
+
+/// Locomotion steps per navigation step (50 Hz / 4 = 12.5 Hz).
+pub const NAV_DECIMATION: usize = 4;
+/// Navigation step, s.
+pub const NAV_DT: f64 = go2::POLICY_DT * NAV_DECIMATION as f64;
+/// Width of the navigation action.
+pub const ACT_DIM: usize = 3;
+
+/// Errors of building a navigation env.
+#[derive(Debug, thiserror::Error)]
+pub enum NavigationError {
+    /// The world could not be built.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    /// The frozen locomotion policy could not be loaded.
+    #[error("frozen locomotion policy: {0}")]
+    Policy(#[from] PolicyError),
+    /// A config value is unusable.
+    #[error("navigation config: {0}")]
+    Config(String),
+}
+
+/// The env section of the navigation config.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NavigationEnvConfig {
+    /// Parallel envs.
+    pub num_envs: usize,
+    /// Rollout steps (navigation steps) per env per iteration.
+    pub steps_per_env: usize,
+    /// Episode length, s.
+    pub episode_s: f64,
+    /// Goal x offset from the start, world frame, m.
+    pub goal_x_m: [f64; 2],
+    /// Goal y offset from the start, world frame, m.
+    pub goal_y_m: [f64; 2],
+    /// Goal heading range, degrees.
+    pub goal_heading_deg: [f64; 2],
+    /// Terrain slopes, degrees; env i gets `slopes_deg[i % len]` toward a random direction.
+    pub slopes_deg: Vec<f64>,
+    /// Base height the goal's z is taken at above the terrain, m (Isaac Lab: the default root height).
+    pub nominal_height_m: f64,
+    /// Navigation output scale (go2_rl_ws `nav_output_scale`).
+    pub action_scale: f64,
+    /// Velocity command clip, per component.
+    pub action_clip: f64,
+    /// Add Isaac Lab's uniform noise to the navigation observation (lin vel ±0.1, gravity ±0.05).
+    pub obs_noise: bool,
+}
+
+impl Default for NavigationEnvConfig {
+    fn default() -> Self {
+        Self {
+            num_envs: 256,
+            steps_per_env: 24,
+            episode_s: 10.0,
+            goal_x_m: [-3.0, 3.0],
+            goal_y_m: [-3.0, 3.0],
+            goal_heading_deg: [-180.0, 180.0],
+            slopes_deg: vec![0.0, 0.0, 4.0, 8.0],
+            nominal_height_m: 0.30,
+            action_scale: 0.25,
+            action_clip: 1.0,
+            obs_noise: true,
+        }
+    }
+}
+
+/// σ's of R_t^n.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NavigationRewardParams {
+    /// σ₁ (coarse), m.
+    pub sigma1_m: f64,
+    /// σ₂ (fine), m.
+    pub sigma2_m: f64,
+}
+
+impl Default for NavigationRewardParams {
+    fn default() -> Self {
+        Self { sigma1_m: 2.0, sigma2_m: 0.2 }
+    }
+}
+
+/// `[locomotion]`: the frozen low-level policy.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FrozenLocomotion {
+    /// ONNX file (49-D paper layout); relative paths are from the repository root.
+    pub onnx: PathBuf,
+}
+
+impl Default for FrozenLocomotion {
+    fn default() -> Self {
+        Self { onnx: PathBuf::from("assets/policies/locomotion.onnx") }
+    }
+}
+
+impl FrozenLocomotion {
+    /// The file, resolved: absolute as given, else relative to the repository root.
+    pub fn path(&self) -> PathBuf {
+        if self.onnx.is_absolute() { self.onnx.clone() } else { assets_dir().join("..").join(&self.onnx) }
+    }
+
+    /// Loads and checks it (49 → 12).
+    pub fn load(&self) -> Result<OnnxPolicy, PolicyError> {
+        OnnxPolicy::load(&self.path(), observation::LOCOMOTION_DIM, NUM_JOINTS)
+    }
+}
+
+/// The whole navigation training config (`assets/train/navigation.toml`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NavigationConfig {
+    /// Env.
+    #[serde(default)]
+    pub env: NavigationEnvConfig,
+    /// Reward weights by term name.
+    pub rewards: RewardWeights,
+    /// σ's.
+    #[serde(default)]
+    pub reward_params: NavigationRewardParams,
+    /// The frozen locomotion policy.
+    #[serde(default)]
+    pub locomotion: FrozenLocomotion,
+    /// Domain randomisation (body, friction, pushes).
+    #[serde(default)]
+    pub randomization: DomainRandomization,
+    /// PPO.
+    #[serde(default)]
+    pub ppo: PpoConfig,
+    /// Iterations, seed, checkpoints.
+    #[serde(default)]
+    pub train: TrainSection,
+}
+
+impl NavigationConfig {
+    /// Checks the values a typo could make unusable.
+    pub fn validate(&self) -> Result<(), NavigationError> {
+        let e = &self.env;
+        let bad = |what: &str| Err(NavigationError::Config(what.to_string()));
+        if e.num_envs == 0 || e.steps_per_env == 0 {
+            return bad("env.num_envs and env.steps_per_env must be positive");
+        }
+        if !(e.episode_s.is_finite() && e.episode_s > NAV_DT) {
+            return bad("env.episode_s must be longer than one navigation step (0.08 s)");
+        }
+        for (k, r) in [("env.goal_x_m", e.goal_x_m), ("env.goal_y_m", e.goal_y_m), ("env.goal_heading_deg", e.goal_heading_deg)] {
+            if !(r[0].is_finite() && r[1].is_finite() && r[0] <= r[1]) {
+                return Err(NavigationError::Config(format!("{k} must be [min, max] with min ≤ max")));
+            }
+        }
+        if !(e.action_scale.is_finite() && e.action_scale > 0.0 && e.action_clip.is_finite() && e.action_clip > 0.0) {
+            return bad("env.action_scale and env.action_clip must be positive");
+        }
+        let p = &self.reward_params;
+        if !(p.sigma1_m > 0.0 && p.sigma2_m > 0.0) {
+            return bad("reward_params.sigma1_m and sigma2_m must be positive");
+        }
+        self.rewards.resolve(&TERMS).map_err(NavigationError::Config)?;
+        Ok(())
+    }
+}
+
+/// The reward terms in log order: R^n's two (`position_tracking_tanh` = the bracket of R_t^n,
+/// `yaw_command_l1` = |ω^z_g|), then `heading_command_error_abs` and `is_terminated` (see the module
+/// comment; weight 0 gives the paper's R^n).
+pub const TERMS: [&str; 4] = ["position_tracking_tanh", "yaw_command_l1", "heading_command_error_abs", "is_terminated"];
+
+/// |ψ_g|: the heading part of the pose command, rad (Isaac Lab `heading_command_error_abs`). Kept
+/// here, next to the only task that uses it.
+pub fn heading_command_error_abs(pose_command_b: &[f64; 4]) -> f64 {
+    pose_command_b[3].abs()
+}
+
+/// The velocity command from a raw navigation action: `clip(scale · a, ±clip)` per component
+/// (go2_rl_ws `rl_nav_commands.py`). A non-finite component becomes 0 (stand still).
+pub fn velocity_command(raw: &[f32], scale: f64, clip: f64) -> [f64; 3] {
+    std::array::from_fn(|i| {
+        let a = raw.get(i).copied().unwrap_or(0.0) as f64;
+        if a.is_finite() { (scale * a).clamp(-clip, clip) } else { 0.0 }
+    })
+}
+
+/// The 4-D pose command: the goal in the base's heading frame (x forward, y left, z up; roll and
+/// pitch removed, as Isaac Lab's `UniformPose2dCommand` does) and the heading error ψ_g in
+/// [−π, π). `p_goal_w` is the goal's world position with z at the nominal base height above the
+/// terrain there.
+pub fn pose_command_b(p_base_w: &[f64; 3], yaw: f64, p_goal_w: &[f64; 3], heading_goal_w: f64) -> [f64; 4] {
+    let (s, c) = yaw.sin_cos();
+    let (dx, dy, dz) = (p_goal_w[0] - p_base_w[0], p_goal_w[1] - p_base_w[1], p_goal_w[2] - p_base_w[2]);
+    [c * dx + s * dy, -s * dx + c * dy, dz, wrap_angle(heading_goal_w - yaw)]
+}
+
+/// The 10-D navigation observation from ground truth.
+pub fn observe(truth: &Truth, yaw: f64, p_goal_w: &[f64; 3], heading_goal_w: f64) -> Vec<f32> {
+    observation::navigation(&truth.v_base_b, &truth.g_proj_b, &pose_command_b(&truth.p_base_w, yaw, p_goal_w, heading_goal_w))
+}
+
+/// A frozen locomotion policy stepping one world: keeps its last action.
+#[derive(Debug, Clone)]
+pub struct FrozenWalker {
+    last_action: [f32; NUM_JOINTS],
+}
+
+impl Default for FrozenWalker {
+    fn default() -> Self {
+        Self { last_action: [0.0; NUM_JOINTS] }
+    }
+}
+
+impl FrozenWalker {
+    /// Forgets the last action (new episode).
+    pub fn reset(&mut self) {
+        self.last_action = [0.0; NUM_JOINTS];
+    }
+
+    /// The 49-D observation for velocity command `cmd` (noise-free).
+    pub fn observation(&self, world: &World, truth: &Truth, cmd: &[f64; 3]) -> Vec<f32> {
+        let p = crate::policy::driver::proprio_from_truth(world, truth, self.last_action);
+        observation::locomotion(&p, cmd)
+    }
+
+    /// Joint targets (SDK order) for a raw locomotion action, remembering it; `None` for an action
+    /// the checks refuse (non-finite, wrong length, absurd).
+    pub fn targets(&mut self, raw: &[f32]) -> Option<[f64; NUM_JOINTS]> {
+        let targets = action::joint_targets(raw, &go2::LOCOMOTION_DEFAULT_POS).ok()?;
+        self.last_action = std::array::from_fn(|i| raw[i]);
+        Some(targets)
+    }
+
+    /// One 50 Hz locomotion step under `cmd`: observation, inference, PD at the physics rate.
+    /// Returns false when the policy failed or gave an unusable action.
+    pub fn step(&mut self, policy: &OnnxPolicy, world: &mut World, cmd: &[f64; 3], dr: Option<&DomainRandomization>, rng: &mut ChaCha8Rng) -> bool {
+        let truth = world.truth();
+        let obs = self.observation(world, &truth, cmd);
+        let Ok(raw) = policy.run(&obs) else { return false };
+        let Some(targets) = self.targets(&raw) else { return false };
+        legged::step_pd(world, targets, go2::GAINS_LOCO, dr, rng);
+        true
+    }
+}
+
+/// One navigation env.
+pub struct NavigationTask {
+    cfg: Arc<NavigationConfig>,
+    weights: [f64; TERMS.len()],
+    policy: Arc<OnnxPolicy>,
+    world: World,
+    walker: FrozenWalker,
+    /// Goal, world frame (z at the nominal height above the terrain there), m.
+    pub p_goal_w: [f64; 3],
+    /// Goal heading, world frame, rad.
+    pub heading_goal_w: f64,
+    /// The velocity command in force, base frame.
+    pub cmd: [f64; 3],
+    t: f64,
+    obs: Vec<f32>,
+    /// Observations are noise-free (evaluation).
+    pub noiseless: bool,
+    /// Disable randomisation (evaluation).
+    pub randomize: bool,
+}
+
+impl NavigationTask {
+    /// An env on `slope_rad` terrain ascending toward `slope_dir_rad`, driving `policy`.
+    pub fn new(cfg: Arc<NavigationConfig>, policy: Arc<OnnxPolicy>, slope_rad: f64, slope_dir_rad: f64) -> Result<Self, NavigationError> {
+        let weights = cfg.rewards.resolve(&TERMS).map_err(NavigationError::Config)?;
+        let mut spec = WorldSpec::flat();
+        spec.slope_rad = slope_rad;
+        spec.slope_dir_rad = slope_dir_rad;
+        let world = World::new(spec)?;
+        Ok(Self {
+            cfg,
+            weights,
+            policy,
+            world,
+            walker: FrozenWalker::default(),
+            p_goal_w: [0.0; 3],
+            heading_goal_w: 0.0,
+            cmd: [0.0; 3],
+            t: 0.0,
+            obs: vec![0.0; observation::NAVIGATION_DIM],
+            noiseless: false,
+            randomize: true,
+        })
+    }
+
+    /// The envs of a training run: terrains from `env.slopes_deg` in turn, random directions, one
+    /// locomotion policy shared by all.
+    pub fn make_all(cfg: &Arc<NavigationConfig>, n: usize, rng: &mut impl Rng) -> Result<Vec<Self>, NavigationError> {
+        cfg.validate()?;
+        let policy = Arc::new(cfg.locomotion.load()?);
+        (0..n)
+            .map(|i| {
+                let slopes = &cfg.env.slopes_deg;
+                let slope = if slopes.is_empty() { 0.0 } else { slopes[i % slopes.len()] };
+                Self::new(cfg.clone(), policy.clone(), slope.to_radians(), rng.random_range(-std::f64::consts::PI..std::f64::consts::PI))
+            })
+            .collect()
+    }
+
+    /// The world (evaluation).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// Base yaw, rad.
+    pub fn yaw(&self) -> f64 {
+        self.world.base_rotation().euler_angles().2
+    }
+
+    /// Elapsed episode time, s.
+    pub fn time_s(&self) -> f64 {
+        self.t
+    }
+
+    /// Sets the goal to `xy_w` (world) with heading `heading_w` (evaluation, after a reset).
+    pub fn set_goal(&mut self, xy_w: [f64; 2], heading_w: f64) {
+        let z = self.world.spec.ground_height(xy_w[0], xy_w[1]) + self.cfg.env.nominal_height_m;
+        self.p_goal_w = [xy_w[0], xy_w[1], z];
+        self.heading_goal_w = wrap_angle(heading_w);
+        let truth = self.world.truth();
+        self.obs = observe(&truth, self.yaw(), &self.p_goal_w, self.heading_goal_w);
+    }
+
+    /// The pose command now (base heading frame).
+    pub fn pose_command(&self) -> [f64; 4] {
+        pose_command_b(&self.world.truth().p_base_w, self.yaw(), &self.p_goal_w, self.heading_goal_w)
+    }
+
+    fn refresh_obs(&mut self, truth: &Truth, rng: &mut ChaCha8Rng) {
+        let mut o = observe(truth, self.yaw(), &self.p_goal_w, self.heading_goal_w);
+        if self.cfg.env.obs_noise && !self.noiseless {
+            for (i, v) in o.iter_mut().take(6).enumerate() {
+                let b = if i < 3 { 0.1 } else { 0.05 };
+                *v += rng.random_range(-b..b) as f32;
+            }
+        }
+        self.obs = o;
+    }
+}
+
+impl Task for NavigationTask {
+    fn obs_dim(&self) -> usize {
+        observation::NAVIGATION_DIM
+    }
+
+    fn act_dim(&self) -> usize {
+        ACT_DIM
+    }
+
+    fn term_names(&self) -> Vec<&'static str> {
+        TERMS.to_vec()
+    }
+
+    fn reset(&mut self, rng: &mut ChaCha8Rng) {
+        legged::reset_robot(&mut self.world, &self.cfg.randomization, self.randomize, &go2::LOCOMOTION_DEFAULT_POS, 0.05, rng);
+        self.walker.reset();
+        self.t = 0.0;
+        self.cmd = [0.0; 3];
+        let e = &self.cfg.env;
+        let u = |rng: &mut ChaCha8Rng, r: [f64; 2]| if r[1] > r[0] { rng.random_range(r[0]..r[1]) } else { r[0] };
+        let p0 = self.world.truth().p_base_w;
+        let (gx, gy) = (p0[0] + u(rng, e.goal_x_m), p0[1] + u(rng, e.goal_y_m));
+        let heading = u(rng, e.goal_heading_deg).to_radians();
+        self.set_goal([gx, gy], heading);
+        let truth = self.world.truth();
+        self.refresh_obs(&truth, rng);
+    }
+
+    fn observe(&self, out: &mut [f32]) {
+        out.copy_from_slice(&self.obs);
+    }
+
+    fn step(&mut self, raw: &[f32], rng: &mut ChaCha8Rng, terms: &mut [f32]) -> StepResult {
+        let e = &self.cfg.env;
+        self.cmd = velocity_command(raw, e.action_scale, e.action_clip);
+        let dr = self.randomize.then_some(&self.cfg.randomization);
+        let mut ok = true;
+        let mut terminated = false;
+        let mut truth = self.world.truth();
+        for _ in 0..NAV_DECIMATION {
+            ok &= self.walker.step(&self.policy, &mut self.world, &self.cmd, dr, rng);
+            truth = self.world.truth();
+            if !ok || legged::fallen(&self.world, &truth) {
+                terminated = true;
+                break;
+            }
+        }
+        let pose = pose_command_b(&truth.p_base_w, self.yaw(), &self.p_goal_w, self.heading_goal_w);
+        let p = &self.cfg.reward_params;
+        let values = [
+            rewards::position_tracking_tanh(&[pose[0], pose[1]], p.sigma1_m, p.sigma2_m),
+            rewards::yaw_command_l1(&self.cmd),
+            heading_command_error_abs(&pose),
+            rewards::is_terminated(terminated),
+        ];
+        // Isaac Lab's scaling, by the navigation step (not the 50 Hz policy dt of `legged::weigh`).
+        let mut reward = 0.0;
+        for (k, (v, w)) in values.iter().zip(&self.weights).enumerate() {
+            let weighted = w * v * NAV_DT;
+            terms[k] = weighted as f32;
+            reward += weighted;
+        }
+        self.t += NAV_DT;
+        let timeout = self.t >= e.episode_s - 1e-9;
+        if !terminated {
+            self.refresh_obs(&truth, rng);
+        }
+        StepResult { reward: reward as f32, terminated, timeout }
+    }
+}
+
+/// Seconds per call of `policy` on `batch` observations at once and one at a time, each averaged
+/// over `reps` calls (what batching the frozen policy across envs would save).
+pub fn batched_inference_cost(policy: &OnnxPolicy, batch: usize, reps: usize) -> Result<(f64, f64), PolicyError> {
+    let obs = vec![0.05f32; batch * policy.obs_dim];
+    policy.run_batch(&obs, batch)?;
+    let t = std::time::Instant::now();
+    for _ in 0..reps {
+        std::hint::black_box(policy.run_batch(&obs, batch)?);
+    }
+    let batched = t.elapsed().as_secs_f64() / reps as f64;
+    let t = std::time::Instant::now();
+    for _ in 0..reps {
+        for row in obs.chunks_exact(policy.obs_dim) {
+            std::hint::black_box(policy.run(row)?);
+        }
+    }
+    Ok((batched, t.elapsed().as_secs_f64() / reps as f64))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    fn config() -> Arc<NavigationConfig> {
+        let path = assets_dir().join("train/navigation.toml");
+        Arc::new(crate::train::config::load_toml(&path).unwrap())
+    }
+
+    #[test]
+    fn shipped_config_parses_and_is_the_papers_reward() {
+        let cfg = config();
+        cfg.validate().unwrap();
+        let w = cfg.rewards.resolve(&TERMS).unwrap();
+        assert!(w[0] > 0.0, "position tracking must pay");
+        assert!(w[1] < 0.0, "the yaw command is a penalty");
+        assert_eq!((cfg.reward_params.sigma1_m, cfg.reward_params.sigma2_m), (2.0, 0.2));
+        assert_eq!(cfg.env.goal_x_m, [-3.0, 3.0]);
+    }
+
+    #[test]
+    fn velocity_command_scales_clips_and_zeroes_nan() {
+        assert_eq!(velocity_command(&[2.0, -8.0, f32::NAN], 0.25, 1.0), [0.5, -1.0, 0.0]);
+        assert_eq!(velocity_command(&[1.0], 0.25, 1.0), [0.25, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn pose_command_by_hand() {
+        // Base at (1, 1, 0.3) facing +y; goal at (1, 3, 0.3) facing −x: 2 m straight ahead, turn left 90°.
+        let c = pose_command_b(&[1.0, 1.0, 0.3], std::f64::consts::FRAC_PI_2, &[1.0, 3.0, 0.3], std::f64::consts::PI);
+        assert!((c[0] - 2.0).abs() < 1e-12 && c[1].abs() < 1e-12 && c[2].abs() < 1e-12, "{c:?}");
+        assert!((c[3] - std::f64::consts::FRAC_PI_2).abs() < 1e-12, "{c:?}");
+        // A goal to the right of a base facing +x.
+        let c = pose_command_b(&[0.0; 3], 0.0, &[0.0, -1.0, 0.1], -3.0);
+        assert!((c[1] + 1.0).abs() < 1e-12 && (c[2] - 0.1).abs() < 1e-12 && (c[3] + 3.0).abs() < 1e-12);
+        assert_eq!(heading_command_error_abs(&c), 3.0);
+    }
+
+    fn with_policy() -> Option<(Arc<NavigationConfig>, Arc<OnnxPolicy>)> {
+        let cfg = config();
+        match cfg.locomotion.load() {
+            Ok(p) => Some((cfg, Arc::new(p))),
+            Err(e) => {
+                eprintln!("skipped: {e}");
+                None
+            }
+        }
+    }
+
+    #[test]
+    fn zero_action_stands_still_and_the_reward_follows_the_distance() {
+        let Some((cfg, policy)) = with_policy() else { return };
+        let mut task = NavigationTask::new(cfg.clone(), policy, 4f64.to_radians(), 0.3).unwrap();
+        task.randomize = false;
+        task.noiseless = true;
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        task.reset(&mut rng);
+        let p0 = task.world().truth().p_base_w;
+        // A goal 0.5 m ahead pays more than one 2.5 m ahead, per step, with the same (zero) command.
+        let mut terms = vec![0.0f32; TERMS.len()];
+        let mut obs = vec![0.0f32; task.obs_dim()];
+        task.set_goal([p0[0] + 2.5 * task.yaw().cos(), p0[1] + 2.5 * task.yaw().sin()], task.yaw());
+        let far = task.step(&[0.0; 3], &mut rng, &mut terms);
+        let p = task.world().truth().p_base_w;
+        task.set_goal([p[0] + 0.5 * task.yaw().cos(), p[1] + 0.5 * task.yaw().sin()], task.yaw());
+        let near = task.step(&[0.0; 3], &mut rng, &mut terms);
+        assert!(near.reward > far.reward, "near {} far {}", near.reward, far.reward);
+        for k in 0..60 {
+            let r = task.step(&[0.0; 3], &mut rng, &mut terms);
+            task.observe(&mut obs);
+            assert!(r.reward.is_finite() && obs.iter().all(|v| v.is_finite()), "NaN at step {k}");
+            assert!(!r.terminated, "fell at step {k}");
+        }
+        // 62 steps of 0.08 s.
+        assert!((task.time_s() - 62.0 * NAV_DT).abs() < 1e-9);
+        // The observation's pose command is the task's, in the base heading frame.
+        let pc = task.pose_command();
+        assert!((obs[6] as f64 - pc[0]).abs() < 1e-5 && (obs[9] as f64 - pc[3]).abs() < 1e-5, "{obs:?} vs {pc:?}");
+        // The yaw-command penalty sees the command, and is zero for a zero action.
+        assert_eq!(terms[1], 0.0);
+        let r = task.step(&[0.0, 0.0, 4.0], &mut rng, &mut terms);
+        assert!(terms[1] < 0.0 && r.reward.is_finite(), "{terms:?}");
+    }
+
+    /// Prints what batching the frozen locomotion policy would save (run with --nocapture).
+    #[test]
+    fn batched_and_single_inference_agree_and_are_timed() {
+        let Some((_, policy)) = with_policy() else { return };
+        let (batched, single) = batched_inference_cost(&policy, 64, 5).unwrap();
+        eprintln!("locomotion policy, 64 observations: batched {:.1} µs, one at a time {:.1} µs", batched * 1e6, single * 1e6);
+        let obs: Vec<f32> = (0..3 * 49).map(|i| (i as f32 * 0.37).sin()).collect();
+        let b = policy.run_batch(&obs, 3).unwrap();
+        for r in 0..3 {
+            let one = policy.run(&obs[r * 49..(r + 1) * 49]).unwrap();
+            for j in 0..12 {
+                assert!((b[r * 12 + j] - one[j]).abs() < 1e-4);
+            }
+        }
+    }
+}
