@@ -16,6 +16,28 @@ pub enum EvalTarget {
     Locomotion(Args),
     /// Foot tracking along Algorithm-2 splines and static targets, waypoint errors, falls, pushes.
     Pedipulation(PedipulationArgs),
+    /// Reaching goal poses with the navigation policy over the frozen locomotion policy.
+    Navigation(NavigationArgs),
+}
+
+/// Options of the navigation evaluation.
+#[derive(clap::Args)]
+pub struct NavigationArgs {
+    /// Navigation policy file (default: the shipped one).
+    #[arg(long)]
+    pub onnx: Option<PathBuf>,
+    /// Training config whose goal ranges, episode length and frozen locomotion policy the episodes use.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Episodes per terrain (flat, 8° slope).
+    #[arg(long, default_value_t = 50)]
+    pub episodes: usize,
+    /// Seed of the goals and terrains.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Options of the pedipulation evaluation.
@@ -62,6 +84,7 @@ pub struct Args {
 pub fn run(target: EvalTarget) -> Result<()> {
     match target {
         EvalTarget::Pedipulation(args) => pedipulation(args),
+        EvalTarget::Navigation(args) => navigation(args),
         EvalTarget::Locomotion(args) => {
             let path = args.onnx.unwrap_or_else(|| assets_dir().join("policies/locomotion.onnx"));
             let policy = OnnxPolicy::load(&path, args.layout.obs_dim(), 12)?;
@@ -105,6 +128,33 @@ fn pedipulation(args: PedipulationArgs) -> Result<()> {
                 t.displacement_m,
                 100.0 * t.touch_rate,
                 t.rock_episodes
+            );
+        }
+    }
+    Ok(())
+}
+
+fn navigation(args: NavigationArgs) -> Result<()> {
+    anyhow::ensure!(args.episodes > 0, "--episodes must be at least 1");
+    let path = args.onnx.unwrap_or_else(|| assets_dir().join("policies/navigation.onnx"));
+    let policy = OnnxPolicy::load(&path, crate::policy::observation::NAVIGATION_DIM, crate::train::navigation::ACT_DIM)?;
+    let config_path = args.config.unwrap_or_else(|| assets_dir().join("train/navigation.toml"));
+    let cfg: crate::train::navigation::NavigationConfig = crate::train::config::load_toml(&config_path).map_err(anyhow::Error::msg)?;
+    cfg.validate().map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
+    let report = crate::eval::navigation::evaluate(&policy, &std::sync::Arc::new(cfg), args.episodes, args.seed)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        for (name, t) in [("all", &report.all), ("flat", &report.flat), ("slope 8°", &report.slope8)] {
+            println!(
+                "{name:>9}: success {:.1} % (0.10 m, 10°, stopped), position error {:.3} m, yaw error {:.2}°, time to goal {}, falls {:.1} % of {} (start distance {:.2} m)",
+                100.0 * t.success_rate,
+                t.position_error_m,
+                t.yaw_error_deg,
+                t.time_to_goal_s.map_or("-".to_string(), |s| format!("{s:.2} s")),
+                100.0 * t.fall_rate,
+                t.episodes,
+                t.start_distance_m
             );
         }
     }
