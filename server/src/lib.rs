@@ -11,6 +11,7 @@ pub mod cli;
 pub mod control;
 pub mod eval;
 pub mod go2;
+pub mod mission;
 pub mod perception;
 pub mod policy;
 pub mod record;

@@ -28,6 +28,8 @@ enum Command {
         #[command(subcommand)]
         target: cli::eval::EvalTarget,
     },
+    /// Run one whole trial in simulation (perceive, navigate, pedipulate, push) and print Table III's columns.
+    Mission(cli::mission::Args),
     /// Plot columns of a training log (learning curves for the policy cards).
     Plot(cli::plot::Args),
     /// Drive the simulated Go2 with any Isaac Lab Go2 locomotion export (sim-to-sim).
@@ -71,5 +73,6 @@ fn run() -> Result<()> {
         Command::Serve(args) => felis_server::serve::run(args),
         Command::Replay(args) => cli::replay::run(args),
         Command::Plot(args) => cli::plot::run(args),
+        Command::Mission(args) => cli::mission::run(args),
     }
 }

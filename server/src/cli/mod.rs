@@ -8,6 +8,7 @@ pub mod bench_sim;
 pub mod bench_train;
 pub mod eval;
 pub mod faults;
+pub mod mission;
 pub mod run_policy;
 pub mod perceive;
 pub mod record;

@@ -1,0 +1,140 @@
+//! `felis mission`: one whole trial in simulation, as fast as it runs (issue 8; paper Table III):
+//! perceive → base-pose goal → navigate → settle → pedipulate → push → return home, printing
+//! Table III's columns, the phases with their durations and the failure (null or its reason).
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+
+use crate::affordance::ContactStrategy;
+use crate::mission::{Mission, MissionConfig, MissionReport, NavigationMode, Policies};
+use crate::sim::Scenario;
+
+/// Arguments of `felis mission`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scenario name (assets/scenarios/NAME.toml) or path to a .toml file.
+    #[arg(long, default_value = "default")]
+    pub scenario: String,
+    /// Seed of every random draw of the world.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Contact-point strategy for the push (paper IV, Figure 5).
+    #[arg(long, value_enum)]
+    pub strategy: Option<StrategyArg>,
+    /// Give every confirmation (arm navigation, enter pedipulation, trigger push) automatically;
+    /// without it the mission waits for them and fails after the confirmation timeout.
+    #[arg(long)]
+    pub auto: bool,
+    /// How the base reaches the goal: the navigation policy, or placed there (push experiments only).
+    #[arg(long, value_enum, default_value = "policy")]
+    pub navigation: NavigationMode,
+    /// Navigation policy file (default assets/policies/navigation.onnx).
+    #[arg(long)]
+    pub navigation_onnx: Option<PathBuf>,
+    /// Locomotion policy file (default assets/policies/locomotion.onnx).
+    #[arg(long)]
+    pub locomotion_onnx: Option<PathBuf>,
+    /// Pedipulation policy file (default assets/policies/pedipulation.onnx).
+    #[arg(long)]
+    pub pedipulation_onnx: Option<PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// Also print the wall time and real-time factor (to stderr; they are not deterministic).
+    #[arg(long)]
+    pub timing: bool,
+}
+
+/// The strategies by their command-line names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum StrategyArg {
+    /// The surface point closest to the front-right foot's home (paper: most efficient).
+    ClosestToFoot,
+    /// The surface point closest to the base at the goal (paper V, real robot).
+    ClosestToBase,
+    /// The object centroid, no surface point.
+    Centre,
+}
+
+impl From<StrategyArg> for ContactStrategy {
+    fn from(s: StrategyArg) -> Self {
+        match s {
+            StrategyArg::ClosestToFoot => ContactStrategy::ClosestToFoot,
+            StrategyArg::ClosestToBase => ContactStrategy::ClosestToBase,
+            StrategyArg::Centre => ContactStrategy::Centre,
+        }
+    }
+}
+
+/// The mission config of the command line's options.
+pub fn config(args: &Args) -> MissionConfig {
+    let mut cfg = MissionConfig { auto_confirm: args.auto, ..MissionConfig::default() };
+    if let Some(s) = args.strategy {
+        cfg.pipeline.affordance.contact.strategy = s.into();
+    }
+    if let Some(p) = &args.navigation_onnx {
+        cfg.navigation_onnx = p.clone();
+    }
+    if let Some(p) = &args.locomotion_onnx {
+        cfg.locomotion_onnx = p.clone();
+    }
+    if let Some(p) = &args.pedipulation_onnx {
+        cfg.pedipulation_onnx = p.clone();
+    }
+    cfg
+}
+
+/// Runs one trial.
+pub fn trial(scenario_name: &str, seed: u64, cfg: MissionConfig, policies: Policies, nav: NavigationMode) -> Result<MissionReport> {
+    let scenario = Scenario::load(scenario_name)?;
+    let mut m = Mission::new(&scenario, scenario_name, seed, cfg, policies, nav)?;
+    Ok(m.run())
+}
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("-".to_string(), |x| format!("{x:.digits$}"))
+}
+
+/// Runs `felis mission`.
+pub fn run(args: Args) -> Result<()> {
+    let cfg = config(&args);
+    let policies = Policies::load(&cfg);
+    let started = std::time::Instant::now();
+    let report = trial(&args.scenario, args.seed, cfg, policies, args.navigation)?;
+    let wall = started.elapsed().as_secs_f64();
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        let t = &report.table;
+        println!(
+            "scenario {} seed {} ({}, {:?} navigation): slope {}° (true {:.2}°)\n  pos error {} m, yaw error {}°, touch {}, waypoints {} m, max force {} N, displacement {} m, efficiency {}",
+            report.scenario,
+            report.seed,
+            report.strategy,
+            report.navigation,
+            opt(report.slope_deg, 2),
+            report.slope_true_deg,
+            opt(t.position_error_m, 3),
+            opt(t.yaw_error_deg, 2),
+            if t.touch { "YES" } else { "NO" },
+            t.waypoint_errors_m.map_or("-".to_string(), |w| w.map(|v| format!("{v:.3}")).join("/")),
+            opt(t.max_force_n, 1),
+            opt(t.displacement_m, 3),
+            opt(t.efficiency, 3),
+        );
+        let phases: Vec<String> = report.phases.iter().map(|p| format!("{:?} {:.2} s", p.phase, p.duration_s)).collect();
+        println!("  phases: {}", phases.join(" → "));
+        match &report.failure {
+            None => println!("  done, controller in {}", report.final_mode),
+            Some(f) => println!("  FAILED in {:?}: {} (controller in {})", f.phase, f.reason, report.final_mode),
+        }
+    }
+    if args.timing {
+        eprintln!("{:.1} sim s in {wall:.2} wall s: {:.1}× real time", report.sim_s, report.sim_s / wall.max(1e-9));
+    }
+    if let Some(f) = &report.failure {
+        anyhow::bail!("mission failed in {:?}: {}", f.phase, f.reason);
+    }
+    Ok(())
+}

@@ -1,0 +1,125 @@
+//! Mission settings (paper IV/V): reach thresholds, timings, the perception/affordance pipeline and
+//! the policy files. Defaults follow the paper and go2_rl_ws where they give a number.
+
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+use crate::affordance::{ContactStrategy, PipelineConfig};
+use crate::sim::scenario::assets_dir;
+
+/// Every setting of a mission.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MissionConfig {
+    /// Perception and pose affordance (contact strategy included).
+    pub pipeline: PipelineConfig,
+    /// Navigation policy (10 → 3).
+    pub navigation_onnx: PathBuf,
+    /// Locomotion policy (49 → 12, paper layout).
+    pub locomotion_onnx: PathBuf,
+    /// Pedipulation policy (53 → 12).
+    pub pedipulation_onnx: PathBuf,
+    /// Confirmations are given automatically (`--auto`).
+    pub auto_confirm: bool,
+    /// A confirmation not given within this long fails the mission, s.
+    pub confirm_timeout_s: f64,
+    /// Scanning before the first perception (the cloud holds the last second), s.
+    pub perceive_after_s: f64,
+    /// No object after this long of scanning fails the mission, s.
+    pub perceive_timeout_s: f64,
+    /// The push executor's rule: exactly one object in view (go2-facts §1.7).
+    pub require_single_object: bool,
+    /// Goals farther than this fail as out of reach (navigation goals are trained to ±3 m), m.
+    pub max_goal_distance_m: f64,
+    /// Navigation ends within this distance of the goal, m.
+    pub reach_position_m: f64,
+    /// ... and this heading error, degrees.
+    pub reach_yaw_deg: f64,
+    /// Navigation not done after this long fails, s.
+    pub navigate_timeout_s: f64,
+    /// Re-perceive this often while approaching, s.
+    pub reperceive_every_s: f64,
+    /// Re-plan the goal when the object's centre moved more than this since the plan, m.
+    pub replan_shift_m: f64,
+    /// Zero velocity command at the goal at least this long, s.
+    pub settle_s: f64,
+    /// Settled once the planar speed is below this, m/s.
+    pub settled_speed_mps: f64,
+    /// Not settled after this long fails, s.
+    pub settle_timeout_s: f64,
+    /// Foot held at home after entering Pedipulation, s.
+    pub pedipulate_hold_s: f64,
+    /// Foot held at home after the spline, s.
+    pub return_hold_s: f64,
+    /// The whole mission's limit, sim s.
+    pub max_mission_s: f64,
+    /// Navigation policy period, locomotion steps (4 × 20 ms = 12.5 Hz).
+    pub nav_decimation: usize,
+}
+
+impl Default for MissionConfig {
+    fn default() -> Self {
+        let policies = assets_dir().join("policies");
+        Self {
+            pipeline: PipelineConfig::default(),
+            navigation_onnx: policies.join("navigation.onnx"),
+            locomotion_onnx: policies.join("locomotion.onnx"),
+            pedipulation_onnx: policies.join("pedipulation.onnx"),
+            auto_confirm: false,
+            confirm_timeout_s: 30.0,
+            perceive_after_s: 1.0,
+            perceive_timeout_s: 3.0,
+            require_single_object: true,
+            max_goal_distance_m: 3.0,
+            reach_position_m: 0.10,
+            reach_yaw_deg: 10.0,
+            navigate_timeout_s: 25.0,
+            reperceive_every_s: 1.0,
+            replan_shift_m: 0.15,
+            settle_s: 0.5,
+            settled_speed_mps: 0.10,
+            settle_timeout_s: 3.0,
+            pedipulate_hold_s: 1.0,
+            return_hold_s: 1.0,
+            max_mission_s: 90.0,
+            nav_decimation: crate::train::navigation::NAV_DECIMATION,
+        }
+    }
+}
+
+impl MissionConfig {
+    /// The contact strategy whose point feeds the spline.
+    pub fn strategy(&self) -> ContactStrategy {
+        self.pipeline.affordance.contact.strategy
+    }
+
+    /// Checks the values, naming the first bad one.
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = [
+            ("confirm_timeout_s", self.confirm_timeout_s),
+            ("perceive_timeout_s", self.perceive_timeout_s),
+            ("max_goal_distance_m", self.max_goal_distance_m),
+            ("reach_position_m", self.reach_position_m),
+            ("reach_yaw_deg", self.reach_yaw_deg),
+            ("navigate_timeout_s", self.navigate_timeout_s),
+            ("reperceive_every_s", self.reperceive_every_s),
+            ("settle_timeout_s", self.settle_timeout_s),
+            ("max_mission_s", self.max_mission_s),
+        ];
+        for (k, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("mission.{k} = {v} must be a positive number"));
+            }
+        }
+        for (k, v) in [("perceive_after_s", self.perceive_after_s), ("settle_s", self.settle_s), ("pedipulate_hold_s", self.pedipulate_hold_s), ("return_hold_s", self.return_hold_s)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("mission.{k} = {v} must be ≥ 0"));
+            }
+        }
+        if self.nav_decimation == 0 {
+            return Err("mission.nav_decimation must be at least 1".into());
+        }
+        self.pipeline.validate().map_err(|e| e.to_string())
+    }
+}

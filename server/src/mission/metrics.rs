@@ -1,0 +1,212 @@
+//! Table III's columns from a mission trace (paper V "Testing", IV "Testing"): pure functions over
+//! recorded samples, so they can be checked on a hand-made trace.
+//!
+//! * `position_error_m`, `yaw_error_deg`: the base against the base-pose goal at the last sample
+//!   before pedipulation (end of Settle, or of Navigate when there was no Settle).
+//! * `waypoint_errors_m`: for each of the spline's four waypoints (as commanded, clamped, command
+//!   frame), the minimum distance the FR foot came to it during Push (the paper: "the minimum
+//!   distance between the end effector and each intermediate waypoint during a full execution
+//!   cycle").
+//! * `max_force_n`: the peak FR-foot/rock contact force during Push and ReturnHome; `touch`: that
+//!   peak above [`TOUCH_FORCE_N`] (25 N, paper V).
+//! * `displacement_m`: planar travel of the rock centre from the push's start to the last sample.
+//! * `efficiency`: 100 · displacement / max force (paper IV), only for a touch (the paper prints "-"
+//!   otherwise).
+
+use serde::Serialize;
+
+use super::phase::Phase;
+use crate::sim::scenario::wrap_angle;
+
+/// The interaction threshold force, N (paper V).
+pub const TOUCH_FORCE_N: f64 = 25.0;
+
+/// One recorded instant (50 Hz).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TraceSample {
+    /// Sim time, s.
+    pub t_s: f64,
+    /// Phase at that time.
+    pub phase: Phase,
+    /// Base position, world, m.
+    pub p_base_w: [f64; 3],
+    /// Base yaw, rad.
+    pub yaw: f64,
+    /// FR foot in the command frame (`policy::foot_target`), m.
+    pub foot_c: [f64; 3],
+    /// The foot command in force, command frame, m (Pedipulate, Push, ReturnHome).
+    pub foot_cmd_c: Option<[f64; 3]>,
+    /// FR-foot / rock contact force, N.
+    pub fr_rock_force_n: f64,
+    /// Rock centre, world, m.
+    pub p_rock_w: Option<[f64; 3]>,
+}
+
+/// What the metrics compare the trace against.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct Targets {
+    /// Base-pose goal: world xy, m, and yaw, rad.
+    pub goal_w: Option<([f64; 2], f64)>,
+    /// The spline's waypoints as commanded (clamped), command frame, m.
+    pub waypoints_c: Option<[[f64; 3]; 4]>,
+}
+
+/// Table III's columns (those that come from the trace).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TableRow {
+    /// Base to goal at the switch to pedipulation, m.
+    pub position_error_m: Option<f64>,
+    /// |heading error| at the switch, degrees.
+    pub yaw_error_deg: Option<f64>,
+    /// Peak force above 25 N.
+    pub touch: bool,
+    /// Minimum foot distance to WP0..WP3 during the push, m.
+    pub waypoint_errors_m: Option<[f64; 4]>,
+    /// Peak FR-foot / rock force during Push and ReturnHome, N.
+    pub max_force_n: Option<f64>,
+    /// Rock centre's planar travel from the push's start, m.
+    pub displacement_m: Option<f64>,
+    /// 100 · displacement / max force, only for a touch.
+    pub efficiency: Option<f64>,
+}
+
+fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt()
+}
+
+/// Position and heading error of a sample against a goal.
+pub fn pose_error(s: &TraceSample, goal_xy_w: [f64; 2], goal_yaw: f64) -> (f64, f64) {
+    ((s.p_base_w[0] - goal_xy_w[0]).hypot(s.p_base_w[1] - goal_xy_w[1]), wrap_angle(goal_yaw - s.yaw).abs())
+}
+
+/// The last sample before pedipulation: the end of Settle, else of Navigate.
+pub fn arrival_sample(trace: &[TraceSample]) -> Option<&TraceSample> {
+    trace.iter().rev().find(|s| s.phase == Phase::Settle).or_else(|| trace.iter().rev().find(|s| s.phase == Phase::Navigate))
+}
+
+/// Minimum foot distance to each waypoint over the Push samples.
+pub fn waypoint_errors(trace: &[TraceSample], waypoints_c: &[[f64; 3]; 4]) -> Option<[f64; 4]> {
+    let push: Vec<&TraceSample> = trace.iter().filter(|s| s.phase == Phase::Push).collect();
+    if push.is_empty() {
+        return None;
+    }
+    Some(std::array::from_fn(|k| push.iter().map(|s| dist(&s.foot_c, &waypoints_c[k])).fold(f64::INFINITY, f64::min)))
+}
+
+/// Peak force over Push and ReturnHome.
+pub fn max_force(trace: &[TraceSample]) -> Option<f64> {
+    let v: Vec<f64> = trace.iter().filter(|s| matches!(s.phase, Phase::Push | Phase::ReturnHome)).map(|s| s.fr_rock_force_n).collect();
+    (!v.is_empty()).then(|| v.iter().copied().fold(0.0, f64::max))
+}
+
+/// Rock travel from the first Push sample to the last sample, planar, m.
+pub fn displacement(trace: &[TraceSample]) -> Option<f64> {
+    let start = trace.iter().find(|s| s.phase == Phase::Push)?.p_rock_w?;
+    let end = trace.last()?.p_rock_w?;
+    Some((end[0] - start[0]).hypot(end[1] - start[1]))
+}
+
+/// 100 · displacement / max force (m/N × 100, paper IV); `None` without a touch.
+pub fn efficiency(displacement_m: f64, max_force_n: f64) -> Option<f64> {
+    (max_force_n > TOUCH_FORCE_N).then(|| 100.0 * displacement_m / max_force_n)
+}
+
+/// All of Table III's trace columns.
+pub fn table_row(trace: &[TraceSample], targets: &Targets) -> TableRow {
+    let (position_error_m, yaw_error_deg) = match (targets.goal_w, arrival_sample(trace)) {
+        (Some((xy, yaw)), Some(s)) => {
+            let (d, y) = pose_error(s, xy, yaw);
+            (Some(d), Some(y.to_degrees()))
+        }
+        _ => (None, None),
+    };
+    let max_force_n = max_force(trace);
+    let displacement_m = displacement(trace);
+    let touch = max_force_n.is_some_and(|f| f > TOUCH_FORCE_N);
+    TableRow {
+        position_error_m,
+        yaw_error_deg,
+        touch,
+        waypoint_errors_m: targets.waypoints_c.as_ref().and_then(|w| waypoint_errors(trace, w)),
+        max_force_n,
+        displacement_m,
+        efficiency: match (displacement_m, max_force_n) {
+            (Some(d), Some(f)) => efficiency(d, f),
+            _ => None,
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn s(t: f64, phase: Phase, base: [f64; 2], yaw_deg: f64, foot: [f64; 3], force: f64, rock: [f64; 2]) -> TraceSample {
+        TraceSample {
+            t_s: t,
+            phase,
+            p_base_w: [base[0], base[1], 0.3],
+            yaw: yaw_deg.to_radians(),
+            foot_c: foot,
+            foot_cmd_c: None,
+            fr_rock_force_n: force,
+            p_rock_w: Some([rock[0], rock[1], 0.1]),
+        }
+    }
+
+    /// A hand-made trial: arrives 0.03/0.04 m off (0.05 m) and 5° off, pushes the rock 0.3/0.4 m
+    /// (0.5 m) with a 40 N peak; the foot passes 0.01 m from WP1 and exactly through the others.
+    fn trace() -> (Vec<TraceSample>, Targets) {
+        let home = [0.20, -0.30, 0.0];
+        let push = [0.40, -0.20, 0.05];
+        let off = [0.55, -0.35, 0.05];
+        let wp = [home, push, off, home];
+        let rock0 = [1.0, 0.0];
+        let t = vec![
+            s(0.0, Phase::Perceive, [0.0, 0.0], 0.0, home, 0.0, rock0),
+            s(1.0, Phase::Navigate, [0.5, 0.0], 0.0, home, 0.0, rock0),
+            s(2.0, Phase::Navigate, [0.9, 0.1], 10.0, home, 0.0, rock0),
+            s(3.0, Phase::Settle, [1.03, 0.04], 95.0, home, 0.0, rock0),
+            s(4.0, Phase::Pedipulate, [1.03, 0.04], 95.0, home, 3.0, rock0),
+            s(5.0, Phase::Push, [1.03, 0.04], 95.0, home, 0.0, rock0),
+            s(6.0, Phase::Push, [1.03, 0.04], 95.0, [0.41, -0.20, 0.05], 40.0, [1.1, 0.1]),
+            s(7.0, Phase::Push, [1.03, 0.04], 95.0, off, 20.0, [1.3, 0.4]),
+            s(8.0, Phase::Push, [1.03, 0.04], 95.0, home, 0.0, [1.3, 0.4]),
+            s(9.0, Phase::ReturnHome, [1.03, 0.04], 95.0, home, 10.0, [1.3, 0.4]),
+        ];
+        (t, Targets { goal_w: Some(([1.0, 0.0], 100f64.to_radians())), waypoints_c: Some(wp) })
+    }
+
+    #[test]
+    fn table_row_of_a_hand_made_trace() {
+        let (t, targets) = trace();
+        let row = table_row(&t, &targets);
+        assert!((row.position_error_m.unwrap() - 0.05).abs() < 1e-12, "{row:?}");
+        assert!((row.yaw_error_deg.unwrap() - 5.0).abs() < 1e-9);
+        let wp = row.waypoint_errors_m.unwrap();
+        assert!(wp[0].abs() < 1e-12 && (wp[1] - 0.01).abs() < 1e-12 && wp[2].abs() < 1e-12 && wp[3].abs() < 1e-12, "{wp:?}");
+        assert_eq!(row.max_force_n, Some(40.0), "the 3 N in Pedipulate does not count; the push's 40 N does");
+        assert!(row.touch);
+        assert!((row.displacement_m.unwrap() - 0.5).abs() < 1e-12);
+        assert!((row.efficiency.unwrap() - 100.0 * 0.5 / 40.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn no_touch_no_efficiency_and_an_aborted_trial_has_no_push_columns() {
+        let (mut t, targets) = trace();
+        for x in t.iter_mut() {
+            x.fr_rock_force_n = x.fr_rock_force_n.min(20.0);
+        }
+        let row = table_row(&t, &targets);
+        assert!(!row.touch);
+        assert_eq!(row.max_force_n, Some(20.0));
+        assert_eq!(row.efficiency, None);
+        // A trial that failed while navigating: pose error from the last Navigate sample, nothing else.
+        let row = table_row(&t[..3], &targets);
+        let (d, _) = pose_error(&t[2], [1.0, 0.0], 100f64.to_radians());
+        assert_eq!(row.position_error_m, Some(d));
+        assert!((row.yaw_error_deg.unwrap() - 90.0).abs() < 1e-9);
+        assert_eq!((row.waypoint_errors_m, row.max_force_n, row.displacement_m, row.touch), (None, None, None, false));
+        assert_eq!(table_row(&t[..1], &Targets::default()).position_error_m, None);
+    }
+}

@@ -1,0 +1,16 @@
+//! The mission (paper III-C, IV "Testing", V): one whole trial — perceive the rock, plan the
+//! afforded base pose (Algorithm 1), walk there under the navigation and locomotion policies,
+//! switch to pedipulation and push along the Algorithm-2 spline — with Table III's measures.
+//!
+//! `phase` (phases, confirmations, failures), `config` (thresholds, timings, policy files),
+//! `orchestrator` (the trial on the simulator through the Robot / ControlLoop / FSM stack),
+//! `metrics` (Table III's columns as pure functions of the trace).
+
+pub mod config;
+pub mod metrics;
+pub mod orchestrator;
+pub mod phase;
+
+pub use config::MissionConfig;
+pub use orchestrator::{Actor, InjectedFault, Mission, MissionError, MissionReport, NavigationMode, Policies};
+pub use phase::{Confirmation, Failure, Phase};

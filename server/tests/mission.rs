@@ -1,0 +1,144 @@
+//! The mission orchestrator end to end on the simulator (issue 8): phase transitions with
+//! confirmations, the failure paths (no rock, rock out of reach, a missing policy, a confirmation
+//! that never comes, a fault mid-push) and determinism. Two rocks cannot be put in one simulated
+//! world; that path is tested on a synthetic cloud in `mission::orchestrator`'s unit tests.
+//!
+//! Push tests use `NavigationMode::Teleport` and a scripted pedipulation actor that holds the
+//! default pose (all-zero actions): they test the orchestration, not the policies, so they run
+//! without trained navigation or pedipulation files and in a few seconds of sim time.
+
+use std::sync::Arc;
+
+use felis_server::mission::{Actor, Confirmation, Failure, InjectedFault, Mission, MissionConfig, NavigationMode, Phase, Policies};
+use felis_server::sim::Scenario;
+use felis_shared::modes::Mode;
+
+/// All-zero actions of a fixed width: the policy's default pose.
+struct Zeros(usize);
+
+impl Actor for Zeros {
+    fn act(&self, _obs: &[f32]) -> Result<Vec<f32>, String> {
+        Ok(vec![0.0; self.0])
+    }
+}
+
+fn scripted() -> Policies {
+    Policies { locomotion: Err("not used".into()), navigation: Err("not used".into()), pedipulation: Ok(Arc::new(Zeros(12))) }
+}
+
+fn quick() -> MissionConfig {
+    let mut cfg = MissionConfig { auto_confirm: true, pedipulate_hold_s: 0.3, return_hold_s: 0.3, ..MissionConfig::default() };
+    cfg.pipeline.affordance.spline.duration_s = 1.5;
+    cfg
+}
+
+fn mission(scenario: &Scenario, seed: u64, cfg: MissionConfig, policies: Policies, nav: NavigationMode) -> Mission {
+    Mission::new(scenario, "test", seed, cfg, policies, nav).unwrap()
+}
+
+fn default_scenario() -> Scenario {
+    Scenario::load("flat").unwrap()
+}
+
+#[test]
+fn a_confirmed_trial_goes_through_every_phase_and_waits_for_each_confirmation() {
+    let s = default_scenario();
+    let cfg = MissionConfig { auto_confirm: false, ..quick() };
+    let mut m = mission(&s, 3, cfg, scripted(), NavigationMode::Teleport);
+    let mut asked = Vec::new();
+    while !m.finished() && m.now_s() < 30.0 {
+        m.tick();
+        if let Some(c) = m.awaiting() {
+            if asked.last() != Some(&c) {
+                asked.push(c);
+                // Nothing moves on while a confirmation is awaited.
+                let phase = m.phase();
+                for _ in 0..40 {
+                    m.tick();
+                }
+                assert_eq!(m.phase(), phase, "{c:?} was not awaited");
+            }
+            m.confirm(c);
+        }
+    }
+    let r = m.report();
+    assert_eq!(r.failure, None, "{:?}", r.failure);
+    assert_eq!(asked, vec![Confirmation::ArmNavigation, Confirmation::EnterPedipulation, Confirmation::TriggerPush]);
+    let phases: Vec<Phase> = r.phases.iter().map(|p| p.phase).collect();
+    assert_eq!(phases, vec![Phase::Perceive, Phase::PlanBase, Phase::Settle, Phase::Pedipulate, Phase::Push, Phase::ReturnHome, Phase::Done]);
+    assert_eq!(r.final_mode, "STANDING");
+    let push = r.phases.iter().find(|p| p.phase == Phase::Push).unwrap();
+    assert!((push.duration_s - 1.5).abs() < 0.011, "push lasted {}", push.duration_s);
+    // Teleported to the goal: the pose error is the settling drift only, and the waypoints were measured.
+    assert!(r.table.position_error_m.unwrap() < 0.05, "{:?}", r.table);
+    assert!(r.table.waypoint_errors_m.is_some() && r.push_point_c.is_some());
+    assert!(r.slope_deg.unwrap() < 1.5, "flat scenario perceived as {:?}°", r.slope_deg);
+}
+
+#[test]
+fn no_rock_fails_after_scanning_and_stays_standing() {
+    let text = std::fs::read_to_string(felis_server::sim::scenario::assets_dir().join("scenarios/flat.toml")).unwrap();
+    let start = text.find("[rock]").unwrap();
+    let end = text.find("[spawn]").unwrap();
+    let s = Scenario::parse(&format!("{}{}", &text[..start], &text[end..])).unwrap();
+    let r = mission(&s, 1, quick(), scripted(), NavigationMode::Teleport).run();
+    let f = r.failure.expect("no rock must fail");
+    assert_eq!(f.phase, Phase::Perceive);
+    assert!(matches!(f.detail, Failure::NoObject { .. }), "{f:?}");
+    assert_eq!(r.final_mode, "STANDING");
+    assert!(r.goal.is_none() && r.table.touch == false);
+}
+
+#[test]
+fn a_goal_beyond_the_navigation_range_is_out_of_reach() {
+    let cfg = MissionConfig { max_goal_distance_m: 0.2, ..quick() };
+    let r = mission(&default_scenario(), 2, cfg, scripted(), NavigationMode::Teleport).run();
+    let f = r.failure.expect("out of reach");
+    assert_eq!(f.phase, Phase::PlanBase);
+    assert!(matches!(f.detail, Failure::OutOfReach { limit_m, .. } if limit_m == 0.2), "{f:?}");
+    assert!(f.reason.contains("out of reach"));
+}
+
+#[test]
+fn a_missing_navigation_policy_fails_with_its_path_before_moving_and_is_deterministic() {
+    let cfg = MissionConfig { navigation_onnx: "/no/such/navigation.onnx".into(), ..quick() };
+    let policies = || Policies { navigation: Err(felis_server::policy::onnx::OnnxPolicy::load(std::path::Path::new("/no/such/navigation.onnx"), 10, 3).unwrap_err().to_string()), ..scripted() };
+    let mut policies_a = policies();
+    // The locomotion slot is fine here: the navigation one is what is missing.
+    policies_a.locomotion = Ok(Arc::new(Zeros(12)));
+    let mut policies_b = policies();
+    policies_b.locomotion = Ok(Arc::new(Zeros(12)));
+    let a = mission(&default_scenario(), 5, cfg.clone(), policies_a, NavigationMode::Policy).run();
+    let f = a.failure.clone().expect("must fail");
+    assert_eq!(f.phase, Phase::PlanBase);
+    assert!(f.reason.contains("navigation") && f.reason.contains("/no/such/navigation.onnx"), "{}", f.reason);
+    assert_eq!(a.final_mode, "STANDING");
+    let b = mission(&default_scenario(), 5, cfg, policies_b, NavigationMode::Policy).run();
+    assert_eq!(serde_json::to_string(&a).unwrap(), serde_json::to_string(&b).unwrap(), "same seed, same report");
+}
+
+#[test]
+fn an_unconfirmed_step_times_out() {
+    let cfg = MissionConfig { auto_confirm: false, confirm_timeout_s: 0.5, ..quick() };
+    let r = mission(&default_scenario(), 4, cfg, scripted(), NavigationMode::Teleport).run();
+    let f = r.failure.expect("must time out");
+    assert!(matches!(f.detail, Failure::ConfirmationTimeout { what: Confirmation::ArmNavigation, .. }), "{f:?}");
+}
+
+#[test]
+fn a_fault_mid_push_ends_in_damping() {
+    let mut m = mission(&default_scenario(), 6, quick(), scripted(), NavigationMode::Teleport);
+    while m.phase() != Phase::Push && !m.finished() {
+        m.tick();
+    }
+    assert_eq!(m.phase(), Phase::Push, "{:?}", m.report().failure);
+    for _ in 0..60 {
+        m.tick();
+    }
+    m.inject(InjectedFault::PedipulationSilent);
+    let r = m.run();
+    let f = r.failure.expect("the fault must fail the mission");
+    assert_eq!(f.phase, Phase::Push);
+    assert!(matches!(&f.detail, Failure::Fault { mode, .. } if mode == "DAMPING"), "{f:?}");
+    assert_eq!(m.mode(), Mode::Damping);
+}
