@@ -30,6 +30,11 @@ enum Command {
     },
     /// Run one whole trial in simulation (perceive, navigate, pedipulate, push) and print Table III's columns.
     Mission(cli::mission::Args),
+    /// Run many missions (Table III trials, Table I approach headings, Figure 5 contact points): CSV, Markdown, PNG.
+    Experiment {
+        #[command(subcommand)]
+        target: cli::experiment::ExperimentTarget,
+    },
     /// Plot columns of a training log (learning curves for the policy cards).
     Plot(cli::plot::Args),
     /// Drive the simulated Go2 with any Isaac Lab Go2 locomotion export (sim-to-sim).
@@ -74,5 +79,6 @@ fn run() -> Result<()> {
         Command::Replay(args) => cli::replay::run(args),
         Command::Plot(args) => cli::plot::run(args),
         Command::Mission(args) => cli::mission::run(args),
+        Command::Experiment { target } => cli::experiment::run(target),
     }
 }

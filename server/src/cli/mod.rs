@@ -7,6 +7,7 @@ pub mod bench_record;
 pub mod bench_sim;
 pub mod bench_train;
 pub mod eval;
+pub mod experiment;
 pub mod faults;
 pub mod mission;
 pub mod run_policy;

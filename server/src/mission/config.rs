@@ -56,6 +56,9 @@ pub struct MissionConfig {
     pub max_mission_s: f64,
     /// Navigation policy period, locomotion steps (4 × 20 ms = 12.5 Hz).
     pub nav_decimation: usize,
+    /// Replace the afforded pushing heading ψ by this world heading, degrees (Table I's baseline:
+    /// goal poses given directly; Algorithm 1 then places the base for this ψ).
+    pub push_heading_deg: Option<f64>,
 }
 
 impl Default for MissionConfig {
@@ -84,6 +87,7 @@ impl Default for MissionConfig {
             return_hold_s: 1.0,
             max_mission_s: 90.0,
             nav_decimation: crate::train::navigation::NAV_DECIMATION,
+            push_heading_deg: None,
         }
     }
 }
@@ -116,6 +120,9 @@ impl MissionConfig {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(format!("mission.{k} = {v} must be ≥ 0"));
             }
+        }
+        if self.push_heading_deg.is_some_and(|h| !h.is_finite()) {
+            return Err("mission.push_heading_deg must be finite".into());
         }
         if self.nav_decimation == 0 {
             return Err("mission.nav_decimation must be at least 1".into());

@@ -212,6 +212,31 @@ pub fn decide_target(run: &PipelineRun, require_single_object: bool) -> Result<O
     }
 }
 
+/// The plan of `plan::plan` for the same target with the pushing heading forced to `psi` (world,
+/// rad): Algorithm 1 for ψ, the contact points at that goal, the spline of the chosen one.
+pub fn plan_with_heading(run: &PipelineRun, robot: &RobotPose, cfg: &crate::affordance::AffordanceConfig, psi: f64) -> Option<Plan> {
+    use crate::affordance::contact::{self, ContactQueries};
+    let base = run.plan.as_ref()?;
+    let cluster = &run.perception.clusters[base.target];
+    let points = cluster.points(&run.perception.cloud.points);
+    let o_w = cluster.features.centroid;
+    let psi = wrap_angle(psi);
+    let goal = crate::affordance::base_pose_goal(psi, &robot.p_w, &robot.q_w, &o_w, &cfg.base_pose.p_ee_d_b(), &cfg.base_pose.q_ee());
+    let floor_z = cluster.features.aabb.min.z;
+    let ground_z = |x: f64, y: f64| cluster.ground.map_or(floor_z, |g| g.z_at(x, y));
+    let height = |p: &Point3<f64>| cluster.ground.map_or(p.z - floor_z, |g| g.height_of(p));
+    let queries = ContactQueries::at_goal(&goal.p_goal_w.xy(), goal.yaw_goal_w, ground_z, cfg.contact.base_height_m, &Vector3::from(cfg.spline.home));
+    let contacts: Vec<_> = crate::affordance::ContactStrategy::ALL
+        .into_iter()
+        .filter_map(|s| contact::contact_point(s, &points, &o_w, &queries).map(|p| (s, p)))
+        .collect();
+    let c = contacts.iter().find(|(s, _)| *s == cfg.contact.strategy)?.1;
+    let xy_b = nalgebra::Rotation2::new(-goal.yaw_goal_w) * (c.coords.xy() - goal.p_goal_w.xy());
+    let p_push_b = spline::clamp_push_point(&Vector3::new(xy_b.x, xy_b.y, height(&c)), &cfg.spline);
+    let spline = PushSpline::from_config(&p_push_b, &cfg.spline).ok()?;
+    Some(Plan { target: base.target, push_heading_w: psi, heading_source: base.heading_source, goal, contacts, strategy: cfg.contact.strategy, p_push_b, spline })
+}
+
 /// A running mission.
 pub struct Mission {
     cfg: MissionConfig,
@@ -607,6 +632,15 @@ impl Mission {
 
     /// The goal of `plan`, and its distance from the base.
     fn adopt_plan(&mut self, plan: Plan, run: &PipelineRun) {
+        let plan = match self.cfg.push_heading_deg {
+            Some(deg) => {
+                let t = self.robot.truth();
+                let q = t.q_base_w;
+                let robot = RobotPose { p_w: Point3::from(t.p_base_w), q_w: UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3])) };
+                plan_with_heading(run, &robot, &self.cfg.pipeline.affordance, deg.to_radians()).unwrap_or(plan)
+            }
+            None => plan,
+        };
         let g = plan.goal;
         let t = self.robot.truth();
         let z = self.robot.world().spec.ground_height(g.p_goal_w.x, g.p_goal_w.y) + 0.30;
@@ -721,6 +755,7 @@ impl Mission {
                 if self.awaiting.is_none() && self.last_perception_s < self.phase_start_s {
                     // The contact point from the goal pose: the cloud seen from here.
                     if let Some(Ok(run)) = self.perceive()
+                        && self.cfg.push_heading_deg.is_none()
                         && let Some(plan) = &run.plan
                         && let Some(c) = plan.contact(plan.strategy)
                     {
@@ -898,6 +933,18 @@ mod tests {
         assert_eq!(decide_target(&run, true), Err(Failure::SeveralObjects { count: 2 }));
         // Without the executor's rule the nearest one is planned for.
         assert!(matches!(decide_target(&run, false), Ok(Some(_))));
+        // Forcing the pushing heading: the plan's own ψ gives the plan back; another ψ moves the goal
+        // around the object at the same distance from its centre.
+        let run = run_on(&one);
+        let plan = run.plan.clone().unwrap();
+        let cfg = crate::affordance::AffordanceConfig::default();
+        let same = plan_with_heading(&run, &RobotPose::default(), &cfg, plan.push_heading_w).unwrap();
+        assert!((same.goal.p_goal_w - plan.goal.p_goal_w).norm() < 1e-9 && same.p_push_b == plan.p_push_b);
+        let turned = plan_with_heading(&run, &RobotPose::default(), &cfg, plan.push_heading_w + 1.0).unwrap();
+        let o = run.perception.clusters[plan.target].features.centroid.coords.xy();
+        let r = |g: &crate::affordance::BasePoseGoal| (g.p_goal_w.xy() - o).norm();
+        assert!((r(&turned.goal) - r(&plan.goal)).abs() < 1e-9 && (turned.goal.p_goal_w - plan.goal.p_goal_w).norm() > 0.2);
+        assert!((wrap_angle(turned.goal.yaw_goal_w - plan.goal.yaw_goal_w) - 1.0).abs() < 1e-9);
         let mut none = one.clone();
         none.obstacles.clear();
         assert_eq!(decide_target(&run_on(&none), true), Ok(None));

@@ -1,0 +1,419 @@
+//! `felis experiment trials|approach|contact-point` (issue 8; paper IV "Testing", V Table III): many
+//! missions, deterministic per seed, in parallel (`--jobs`), written as a CSV of every trial, a
+//! Markdown table of the means with the paper's numbers beside them, and a PNG bar chart.
+//!
+//! * `trials`: Table III in simulation — random slopes 4–10° and rocks (scenario `default`).
+//! * `approach`: Table I — slope rising toward 225°, the pushing heading forced into 45° buckets
+//!   (the affordance heading is reported beside them), closest-to-base contact, efficiency per bucket.
+//! * `contact-point`: Figure 5 — flat ground, each contact strategy on the same worlds.
+//!
+//! Failed trials are counted and their reasons tallied; their columns stay empty, they are never
+//! averaged in as zeros.
+
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use plotters::prelude::*;
+use rayon::prelude::*;
+
+use crate::affordance::ContactStrategy;
+use crate::mission::{Mission, MissionConfig, MissionReport, NavigationMode, Policies};
+use crate::sim::scenario::assets_dir;
+use crate::sim::Scenario;
+
+/// Which experiment.
+#[derive(clap::Subcommand)]
+pub enum ExperimentTarget {
+    /// Table III in simulation: random slopes 4–10° and rocks, full pipeline.
+    Trials(Common),
+    /// Table I: efficiency by pushing heading in 45° buckets on a slope rising toward 225°.
+    Approach(Common),
+    /// Figure 5: efficiency per contact-point strategy on flat ground.
+    ContactPoint(Common),
+}
+
+/// Options every experiment has.
+#[derive(clap::Args, Clone)]
+pub struct Common {
+    /// Trials (per strategy for contact-point; in all for approach, spread over the 8 buckets).
+    #[arg(long)]
+    pub trials: Option<usize>,
+    /// First world seed; trial i uses seed + i.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Parallel trials (default: all cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Output folder for the CSV, Markdown and PNG (default experiments/NAME).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// How the base reaches the goal (teleport: push experiments without navigation).
+    #[arg(long, value_enum, default_value = "policy")]
+    pub navigation: NavigationMode,
+    /// Navigation policy file.
+    #[arg(long)]
+    pub navigation_onnx: Option<PathBuf>,
+    /// Locomotion policy file.
+    #[arg(long)]
+    pub locomotion_onnx: Option<PathBuf>,
+    /// Pedipulation policy file.
+    #[arg(long)]
+    pub pedipulation_onnx: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// One trial to run.
+#[derive(Clone)]
+struct Spec {
+    group: String,
+    scenario: String,
+    seed: u64,
+    cfg: MissionConfig,
+}
+
+/// One trial's row.
+struct Row {
+    group: String,
+    report: MissionReport,
+}
+
+fn base_config(c: &Common) -> MissionConfig {
+    let mut cfg = MissionConfig { auto_confirm: true, ..MissionConfig::default() };
+    if let Some(p) = &c.navigation_onnx {
+        cfg.navigation_onnx = p.clone();
+    }
+    if let Some(p) = &c.locomotion_onnx {
+        cfg.locomotion_onnx = p.clone();
+    }
+    if let Some(p) = &c.pedipulation_onnx {
+        cfg.pedipulation_onnx = p.clone();
+    }
+    cfg
+}
+
+/// The approach experiment's world: the default scenario with the slope rising toward 225°.
+fn approach_scenario() -> Result<Scenario> {
+    let text = std::fs::read_to_string(assets_dir().join("scenarios/default.toml"))?;
+    let fixed = text.replace("slope_dir_deg = [0.0, 360.0]", "slope_dir_deg = 225.0");
+    anyhow::ensure!(fixed != text, "scenarios/default.toml no longer has slope_dir_deg = [0.0, 360.0]");
+    Scenario::parse(&fixed).map_err(anyhow::Error::msg)
+}
+
+const BUCKETS: usize = 8;
+
+fn bucket_name(b: usize) -> String {
+    format!("{:03}-{:03}", 45 * b, 45 * (b + 1))
+}
+
+/// The paper's numbers per group, (max force N, displacement m, efficiency), where it gives them.
+fn paper(name: &str, group: &str) -> Option<(f64, f64, f64)> {
+    match name {
+        // Table I (slope 225°, inward).
+        "approach" => {
+            let t = [
+                (63.46, 0.0991, 0.1561),
+                (57.49, 0.1035, 0.1802),
+                (53.15, 0.0968, 0.1822),
+                (61.44, 0.1998, 0.3251),
+                (56.73, 0.2035, 0.3587),
+                (41.23, 0.2020, 0.4894),
+                (56.88, 0.1557, 0.2738),
+                (68.56, 0.1442, 0.2103),
+            ];
+            (0..BUCKETS).find(|&b| bucket_name(b) == group).map(|b| t[b])
+        }
+        // Table III means over the 14 real trials (the 12 touches for displacement and efficiency).
+        "trials" => Some((33.0, 0.17, 0.51)),
+        _ => None,
+    }
+}
+
+fn specs(name: &str, c: &Common) -> Result<(Vec<Spec>, Option<Scenario>)> {
+    let base = base_config(c);
+    Ok(match name {
+        "trials" => {
+            let n = c.trials.unwrap_or(20);
+            ((0..n).map(|i| Spec { group: "all".into(), scenario: "default".into(), seed: c.seed + i as u64, cfg: base.clone() }).collect(), None)
+        }
+        "contact-point" => {
+            let n = c.trials.unwrap_or(50);
+            let mut v = Vec::new();
+            for s in [ContactStrategy::ClosestToFoot, ContactStrategy::ClosestToBase, ContactStrategy::Centre] {
+                for i in 0..n {
+                    let mut cfg = base.clone();
+                    cfg.pipeline.affordance.contact.strategy = s;
+                    v.push(Spec { group: s.name().into(), scenario: "flat".into(), seed: c.seed + i as u64, cfg });
+                }
+            }
+            (v, None)
+        }
+        "approach" => {
+            let n = c.trials.unwrap_or(8 * 28);
+            let mut v = Vec::new();
+            for i in 0..n {
+                let b = i % BUCKETS;
+                // Spread inside the bucket deterministically by the trial index.
+                let frac = ((i / BUCKETS) as f64 * 0.618_034).fract();
+                let mut cfg = base.clone();
+                cfg.pipeline.affordance.contact.strategy = ContactStrategy::ClosestToBase;
+                cfg.push_heading_deg = Some(45.0 * b as f64 + 45.0 * frac);
+                v.push(Spec { group: bucket_name(b), scenario: "default-225".into(), seed: c.seed + i as u64, cfg });
+            }
+            (v, Some(approach_scenario()?))
+        }
+        other => anyhow::bail!("unknown experiment {other}"),
+    })
+}
+
+fn mean(v: &[f64]) -> Option<f64> {
+    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+}
+
+fn std(v: &[f64]) -> Option<f64> {
+    let m = mean(v)?;
+    Some((v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt())
+}
+
+fn fmt(v: Option<f64>, d: usize) -> String {
+    v.map_or("-".into(), |x| format!("{x:.d$}"))
+}
+
+/// Means of one group.
+struct Summary {
+    group: String,
+    n: usize,
+    done: usize,
+    touch: usize,
+    pos: Option<f64>,
+    yaw: Option<f64>,
+    force: Option<f64>,
+    disp: Option<f64>,
+    eff: Option<f64>,
+    eff_std: Option<f64>,
+    wp: [Option<f64>; 4],
+    failures: BTreeMap<String, usize>,
+}
+
+fn summarise(group: &str, rows: &[&Row]) -> Summary {
+    let col = |f: &dyn Fn(&MissionReport) -> Option<f64>| rows.iter().filter_map(|r| f(&r.report)).collect::<Vec<f64>>();
+    let effs = col(&|r| r.table.efficiency);
+    let mut failures = BTreeMap::new();
+    for r in rows {
+        if let Some(f) = &r.report.failure {
+            let kind = serde_json::to_value(&f.detail).ok().and_then(|v| v["kind"].as_str().map(String::from)).unwrap_or_default();
+            *failures.entry(format!("{kind} in {:?}", f.phase)).or_insert(0) += 1;
+        }
+    }
+    Summary {
+        group: group.to_string(),
+        n: rows.len(),
+        done: rows.iter().filter(|r| r.report.failure.is_none()).count(),
+        touch: rows.iter().filter(|r| r.report.table.touch).count(),
+        pos: mean(&col(&|r| r.table.position_error_m)),
+        yaw: mean(&col(&|r| r.table.yaw_error_deg)),
+        force: mean(&col(&|r| r.table.max_force_n)),
+        disp: mean(&col(&|r| r.table.displacement_m)),
+        eff: mean(&effs),
+        eff_std: std(&effs),
+        wp: std::array::from_fn(|k| mean(&col(&|r| r.table.waypoint_errors_m.map(|w| w[k])))),
+        failures,
+    }
+}
+
+fn write_csv(path: &Path, rows: &[Row]) -> Result<()> {
+    let mut f = std::io::BufWriter::new(std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?);
+    writeln!(f, "group,scenario,seed,strategy,navigation,slope_deg,slope_true_deg,position_error_m,yaw_error_deg,touch,wp0_m,wp1_m,wp2_m,wp3_m,max_force_n,displacement_m,efficiency,sim_s,failure_phase,failure")?;
+    for r in rows {
+        let m = &r.report;
+        let t = &m.table;
+        let wp = t.waypoint_errors_m.map_or(["".to_string(), "".into(), "".into(), "".into()], |w| w.map(|v| format!("{v:.4}")));
+        let o = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.4}"));
+        let (fp, fr) = m.failure.as_ref().map_or((String::new(), String::new()), |f| (format!("{:?}", f.phase), format!("\"{}\"", f.reason.replace('"', "'"))));
+        writeln!(
+            f,
+            "{},{},{},{},{:?},{},{:.3},{},{},{},{},{},{},{},{},{},{},{:.2},{},{}",
+            r.group, m.scenario, m.seed, m.strategy, m.navigation, o(m.slope_deg), m.slope_true_deg, o(t.position_error_m), o(t.yaw_error_deg), t.touch, wp[0], wp[1], wp[2], wp[3], o(t.max_force_n), o(t.displacement_m), o(t.efficiency), m.sim_s, fp, fr
+        )?;
+    }
+    Ok(())
+}
+
+fn write_markdown(path: &Path, name: &str, sums: &[Summary], navigation: NavigationMode, note: &str) -> Result<()> {
+    let mut s = format!("# felis experiment {name}\n\nNavigation: {navigation:?}. {note}\n\n");
+    s.push_str("| group | trials | done | touch | pos err (m) | yaw err (°) | WP0–3 (m) | max force (N) | disp (m) | efficiency (±sd) | paper force / disp / eff |\n");
+    s.push_str("|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for m in sums {
+        let wp = m.wp.iter().map(|v| fmt(*v, 3)).collect::<Vec<_>>().join(" / ");
+        let p = paper(name, &m.group).map_or("-".to_string(), |(f, d, e)| format!("{f:.2} / {d:.4} / {e:.4}"));
+        s.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} ± {} | {} |\n",
+            m.group, m.n, m.done, m.touch, fmt(m.pos, 3), fmt(m.yaw, 2), wp, fmt(m.force, 1), fmt(m.disp, 3), fmt(m.eff, 3), fmt(m.eff_std, 3), p
+        ));
+    }
+    s.push_str("\nFailures (kind in phase: count):\n\n");
+    for m in sums {
+        for (k, v) in &m.failures {
+            s.push_str(&format!("- {}: {k}: {v}\n", m.group));
+        }
+    }
+    if name == "trials" {
+        s.push_str("\nPaper (Table III, 14 real trials): pos err 0.12 m, yaw err 16.37°, touch 12/14 (86 %), WP 0.04 / 0.10 / 0.06 / 0.04 m, max force 33 N, displacement 0.17 m, efficiency 0.51.\n");
+    }
+    if name == "contact-point" {
+        s.push_str("\nPaper (Figure 5, 50 trials each): efficiency ordering closest-to-foot > closest-to-base > centre (numbers only in the figure).\n");
+    }
+    std::fs::write(path, s).with_context(|| format!("writing {}", path.display()))
+}
+
+const FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
+
+fn write_png(path: &Path, name: &str, sums: &[Summary]) -> Result<()> {
+    plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).map_err(|_| anyhow::anyhow!("font"))?;
+    let root = BitMapBackend::new(path, (900, 500)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let ours: Vec<f64> = sums.iter().map(|m| m.eff.unwrap_or(0.0)).collect();
+    let theirs: Vec<Option<f64>> = sums.iter().map(|m| paper(name, &m.group).map(|p| p.2)).collect();
+    let top = ours.iter().chain(theirs.iter().flatten()).copied().fold(0.1f64, f64::max) * 1.25;
+    let n = sums.len();
+    let mut chart = ChartBuilder::on(&root)
+        .margin(15)
+        .caption(format!("felis experiment {name}: efficiency (100 · displacement / max force), blue ours, grey paper"), ("sans-serif", 18))
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0f64..n as f64, 0f64..top)?;
+    let labels: Vec<String> = sums.iter().map(|m| m.group.clone()).collect();
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(n)
+        .x_label_formatter(&|x| labels.get(x.floor() as usize).cloned().unwrap_or_default())
+        .y_desc("efficiency")
+        .draw()?;
+    for (i, m) in sums.iter().enumerate() {
+        let x = i as f64;
+        chart.draw_series(std::iter::once(Rectangle::new([(x + 0.15, 0.0), (x + 0.5, ours[i])], BLUE.filled())))?;
+        if let (Some(e), Some(sd)) = (m.eff, m.eff_std) {
+            chart.draw_series(std::iter::once(PathElement::new(vec![(x + 0.325, (e - sd).max(0.0)), (x + 0.325, e + sd)], BLACK)))?;
+        }
+        if let Some(p) = theirs[i] {
+            chart.draw_series(std::iter::once(Rectangle::new([(x + 0.5, 0.0), (x + 0.85, p)], RGBColor(160, 160, 160).filled())))?;
+        }
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// Runs `felis experiment ...`.
+pub fn run(target: ExperimentTarget) -> Result<()> {
+    let (name, c) = match target {
+        ExperimentTarget::Trials(c) => ("trials", c),
+        ExperimentTarget::Approach(c) => ("approach", c),
+        ExperimentTarget::ContactPoint(c) => ("contact-point", c),
+    };
+    anyhow::ensure!(c.trials != Some(0), "--trials must be at least 1");
+    let (specs, custom) = specs(name, &c)?;
+    let policies = Policies::load(&specs[0].cfg);
+    let scenarios: BTreeMap<String, Scenario> = {
+        let mut m = BTreeMap::new();
+        for s in &specs {
+            if !m.contains_key(&s.scenario) {
+                let sc = match (&custom, s.scenario.as_str()) {
+                    (Some(sc), "default-225") => sc.clone(),
+                    _ => Scenario::load(&s.scenario)?,
+                };
+                m.insert(s.scenario.clone(), sc);
+            }
+        }
+        m
+    };
+    let out = c.out.clone().unwrap_or_else(|| PathBuf::from(format!("experiments/{name}")));
+    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(c.jobs.unwrap_or(0)).build()?;
+    let bar = (!c.quiet).then(|| {
+        let b = indicatif::ProgressBar::new(specs.len() as u64);
+        b.set_style(indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} trials").expect("valid template"));
+        b
+    });
+    let started = std::time::Instant::now();
+    let rows: Vec<Row> = pool.install(|| {
+        specs
+            .par_iter()
+            .map(|s| -> Result<Row> {
+                let mut m = Mission::new(&scenarios[&s.scenario], &s.scenario, s.seed, s.cfg.clone(), policies.clone(), c.navigation)?;
+                let report = m.run();
+                if let Some(b) = &bar {
+                    b.inc(1);
+                }
+                Ok(Row { group: s.group.clone(), report })
+            })
+            .collect::<Result<Vec<Row>>>()
+    })?;
+    if let Some(b) = bar {
+        b.finish();
+    }
+    let wall = started.elapsed().as_secs_f64();
+    let sim: f64 = rows.iter().map(|r| r.report.sim_s).sum();
+    let mut groups: Vec<String> = Vec::new();
+    for r in &rows {
+        if !groups.contains(&r.group) {
+            groups.push(r.group.clone());
+        }
+    }
+    groups.sort();
+    let sums: Vec<Summary> = groups.iter().map(|g| summarise(g, &rows.iter().filter(|r| &r.group == g).collect::<Vec<_>>())).collect();
+    write_csv(&out.join(format!("{name}.csv")), &rows)?;
+    let note = match name {
+        "approach" => "Slope rising toward 225°, pushing heading forced into each 45° bucket (world frame), closest-to-base contact.",
+        "contact-point" => "Flat ground, the same worlds for each strategy.",
+        _ => "Scenario default: slopes 4–10°, random rocks.",
+    };
+    write_markdown(&out.join(format!("{name}.md")), name, &sums, c.navigation, note)?;
+    write_png(&out.join(format!("{name}.png")), name, &sums)?;
+    for m in &sums {
+        println!("{:>16}: {}/{} done, {} touches, efficiency {} (paper {})", m.group, m.done, m.n, m.touch, fmt(m.eff, 3), paper(name, &m.group).map_or("-".into(), |p| format!("{:.4}", p.2)));
+    }
+    println!("{} trials, {sim:.0} sim s in {wall:.1} wall s ({:.1}× real time); wrote {}", rows.len(), sim / wall.max(1e-9), out.display());
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn buckets_and_the_papers_table_line_up() {
+        assert_eq!(bucket_name(0), "000-045");
+        assert_eq!(bucket_name(7), "315-360");
+        assert_eq!(paper("approach", "225-270"), Some((41.23, 0.2020, 0.4894)));
+        assert_eq!(paper("approach", "all"), None);
+        assert_eq!(paper("contact-point", "centre"), None);
+    }
+
+    #[test]
+    fn approach_specs_force_each_bucket_and_the_scenario_slope_direction() {
+        let c = Common { trials: Some(16), seed: 3, jobs: None, out: None, navigation: NavigationMode::Teleport, navigation_onnx: None, locomotion_onnx: None, pedipulation_onnx: None, quiet: true };
+        let (v, scenario) = specs("approach", &c).unwrap();
+        assert_eq!(v.len(), 16);
+        for (i, s) in v.iter().enumerate() {
+            let h = s.cfg.push_heading_deg.unwrap();
+            let b = i % BUCKETS;
+            assert!(h >= 45.0 * b as f64 && h < 45.0 * (b + 1) as f64, "trial {i}: {h}° not in {}", s.group);
+            assert_eq!(s.seed, 3 + i as u64);
+        }
+        let w = scenario.unwrap().draw(1);
+        assert!((w.slope_dir_rad.to_degrees() - 225.0).abs() < 1e-9);
+        assert!(specs("nonsense", &c).is_err());
+    }
+
+    #[test]
+    fn the_mean_of_a_column_skips_failed_trials_instead_of_counting_zeros() {
+        assert_eq!(mean(&[]), None);
+        assert_eq!(mean(&[1.0, 3.0]), Some(2.0));
+        assert_eq!(std(&[1.0, 3.0]), Some(1.0));
+        assert_eq!(fmt(None, 2), "-");
+    }
+}
