@@ -209,7 +209,18 @@ fn bad_files_give_clear_errors_or_warnings() {
     let dir = temp_dir("bad");
     std::fs::create_dir_all(&dir).unwrap();
     let replay = |p: &Path, summary: bool| {
-        felis_server::cli::replay::run(felis_server::cli::replay::Args { file: p.to_path_buf(), summary, topic: None, limit: 5, json: false })
+        felis_server::cli::replay::run(felis_server::cli::replay::Args {
+            file: p.to_path_buf(),
+            summary,
+            topic: None,
+            limit: 5,
+            json: false,
+            bind: None,
+            paused: false,
+            speed: 1.0,
+            repeat: false,
+            web_dir: None,
+        })
     };
 
     let empty = dir.join("empty.mcap");

@@ -41,6 +41,16 @@ async fn console_session_stand_garbage_and_http() {
     assert_eq!(t.control.mode, Mode::Standing);
     assert!(!t.control.verdict(Request::Stand).unwrap().is_allowed(), "Stand while standing must be refused (AlreadyIn)");
 
+    // Velocity commands go through the same check as the console's pad: Walking only, bounded;
+    // replay controls are refused on a live server.
+    let Outcome::Refused(why) = ws.command(30, Command::Velocity { vx: 0.3, vy: 0.0, wz: 0.0 }).await else { panic!("velocity accepted in Standing") };
+    assert!(why.contains("Walking only"), "{why}");
+    let Outcome::Refused(why) = ws.command(31, Command::Velocity { vx: 3.0, vy: 0.0, wz: 0.0 }).await else { panic!("vx = 3 m/s accepted") };
+    assert!(why.contains("beyond"), "{why}");
+    let Outcome::Refused(why) = ws.command(32, Command::Replay(felis_shared::protocol::ReplayControl::Pause)).await else { panic!() };
+    assert!(why.contains("live"), "{why}");
+    assert_eq!(ws.telemetry().await.robot.cmd_vel, [0.0; 3], "a refused velocity command is not in force");
+
     // Garbage, text, a wrong version, an oversized-for-the-protocol frame: each answered with an
     // error, the connection stays.
     ws.send_raw(Message::Binary(b"garbage".to_vec().into())).await;

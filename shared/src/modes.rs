@@ -157,6 +157,9 @@ pub enum Refusal {
     /// Push (F1) only acts in Pedipulation.
     #[error("push only acts in Pedipulation (now {0:?})")]
     PushOnlyInPedipulation(Mode),
+    /// The server replays a recording (`felis replay FILE --bind`): there is no robot to command.
+    #[error("replay of a recording: robot commands are disabled")]
+    Replay,
 }
 
 /// Whether a request is allowed now, and if not, why (the console enables buttons from this).

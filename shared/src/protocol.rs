@@ -16,8 +16,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::modes::{Mode, Request, RequestVerdict};
 
-/// Protocol version; bump on any change to a message's shape.
-pub const PROTOCOL_VERSION: u16 = 1;
+/// Protocol version; bump on any change to a message's shape (v2: replay control and status,
+/// truth-labelled clouds).
+pub const PROTOCOL_VERSION: u16 = 2;
 /// First two bytes of every frame.
 pub const MAGIC: [u8; 2] = *b"FL";
 /// Largest server → client frame, bytes (a full cloud is about 0.2 MB).
@@ -30,6 +31,13 @@ pub const MAX_CLOUD_POINTS: usize = 65_536;
 pub const MAX_LIST: usize = 8_192;
 /// Cloud quantisation step, m (1 mm).
 pub const CLOUD_QUANTUM_M: f32 = 0.001;
+/// Most warnings in one [`ReplayStatus`].
+pub const MAX_WARNINGS: usize = 64;
+/// Bounds of an operator velocity command: |vx| m/s, |vy| m/s, |wz| rad/s (the ranges the
+/// locomotion policy was trained on: Isaac Lab `UniformVelocityCommandCfg`, go2-facts §1.7).
+pub const MAX_VELOCITY: [f32; 3] = [1.0, 1.0, 1.0];
+/// Replay speeds accepted, × real time.
+pub const REPLAY_SPEED_RANGE: (f32, f32) = (0.05, 20.0);
 
 /// Why a frame was rejected.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -358,6 +366,8 @@ pub enum LabelSource {
     Carried,
     /// No perception result yet.
     None,
+    /// The simulator's truth labels (terrain / rock / other), from a recording's `/lidar/points`.
+    Truth,
 }
 
 /// A LiDAR cloud, world frame, quantised to [`CLOUD_QUANTUM_M`] about `origin`.
@@ -579,6 +589,28 @@ pub enum Outcome {
     Refused(String),
 }
 
+/// Where a replay stands (`felis replay FILE --bind`): sent on connect, on every change and at
+/// 5 Hz while playing. A console that has one is showing a recording: robot commands are off.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReplayStatus {
+    /// The recording's file name.
+    pub file: String,
+    /// First and last message time of the recording, s (the run's clock).
+    pub start_s: f64,
+    /// See `start_s`.
+    pub end_s: f64,
+    /// Playhead, s.
+    pub position_s: f64,
+    /// Playing (false: paused, or stopped at the end).
+    pub playing: bool,
+    /// Speed, × real time.
+    pub speed: f32,
+    /// The file was closed properly (false: a cut or crashed recording, replayed up to the cut).
+    pub complete: bool,
+    /// What the reader found odd (missing channels, a cut file, undecodable messages).
+    pub warnings: Vec<String>,
+}
+
 /// Server → client.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[allow(clippy::large_enum_variant)]
@@ -607,6 +639,8 @@ pub enum ServerMsg {
         /// What was wrong.
         message: String,
     },
+    /// This server replays a recording; where the replay stands.
+    Replay(ReplayStatus),
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -626,8 +660,9 @@ pub enum Command {
         /// New world seed.
         seed: Option<u64>,
     },
-    /// Operator velocity command (wireless-stick override), base frame, clamped to ±1 m/s, ±1 rad/s,
-    /// dropped after 0.5 s without a new one.
+    /// Operator velocity command (wireless-stick override), base frame, within [`MAX_VELOCITY`]
+    /// (larger values are refused, not clamped), accepted in Walking only, dropped after 0.5 s
+    /// without a new one.
     Velocity {
         /// Forward, m/s.
         vx: f32,
@@ -636,6 +671,46 @@ pub enum Command {
         /// Yaw rate, rad/s.
         wz: f32,
     },
+    /// Replay transport (only a replay server accepts it).
+    Replay(ReplayControl),
+}
+
+/// Replay transport commands.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum ReplayControl {
+    /// Play from the playhead (from the start when at the end).
+    Play,
+    /// Pause.
+    Pause,
+    /// Move the playhead to this time of the run's clock, s (clamped to the recording).
+    Seek {
+        /// Target time, s.
+        t_s: f64,
+    },
+    /// Playback speed, × real time, within [`REPLAY_SPEED_RANGE`].
+    Speed {
+        /// Speed factor.
+        x: f32,
+    },
+}
+
+/// Why a velocity command is refused, if it is: the same check on the server (authoritative)
+/// and in the console (to disable its controls with the reason).
+pub fn velocity_refusal(mode: Mode, v: [f32; 3]) -> Option<String> {
+    if !v.iter().all(|x| x.is_finite()) {
+        return Some("velocity command is not finite".into());
+    }
+    let names = ["vx", "vy", "wz"];
+    for k in 0..3 {
+        if v[k].abs() > MAX_VELOCITY[k] {
+            let unit = if k == 2 { "rad/s" } else { "m/s" };
+            return Some(format!("{} = {:.2} {unit} is beyond ±{:.1} {unit}", names[k], v[k], MAX_VELOCITY[k]));
+        }
+    }
+    if mode != Mode::Walking {
+        return Some(format!("velocity commands act in Walking only (now {})", mode.label()));
+    }
+    None
 }
 
 /// Client → server.
@@ -761,6 +836,12 @@ fn validate_server(msg: &ServerMsg) -> Result<(), ProtocolError> {
             }
         }
         ServerMsg::Traces(t) => list("traces", t.samples.len(), MAX_LIST)?,
+        ServerMsg::Replay(r) => {
+            list("replay warnings", r.warnings.len(), MAX_WARNINGS)?;
+            if !(r.start_s.is_finite() && r.end_s.is_finite() && r.position_s.is_finite() && r.speed.is_finite()) {
+                return Err(invalid("replay times are not finite"));
+            }
+        }
         ServerMsg::Stats(_) | ServerMsg::Reply(_) | ServerMsg::Pong { .. } | ServerMsg::Error { .. } => {}
     }
     Ok(())
@@ -769,6 +850,8 @@ fn validate_server(msg: &ServerMsg) -> Result<(), ProtocolError> {
 fn validate_client(msg: &ClientMsg) -> Result<(), ProtocolError> {
     match msg {
         ClientMsg::Command { cmd: Command::Velocity { vx, vy, wz }, .. } => finite("velocity command", &[*vx, *vy, *wz]),
+        ClientMsg::Command { cmd: Command::Replay(ReplayControl::Seek { t_s }), .. } if !t_s.is_finite() => Err(invalid("seek time is not finite")),
+        ClientMsg::Command { cmd: Command::Replay(ReplayControl::Speed { x }), .. } if !x.is_finite() => Err(invalid("replay speed is not finite")),
         ClientMsg::Ping { client_ms } if !client_ms.is_finite() => Err(invalid("ping time is not finite")),
         _ => Ok(()),
     }
@@ -873,6 +956,17 @@ mod tests {
             ServerMsg::Reply(Reply { id: 8, outcome: Outcome::Accepted(Mode::Standing) }),
             ServerMsg::Pong { client_ms: 12.5 },
             ServerMsg::Error { message: "bad".into() },
+            ServerMsg::Replay(ReplayStatus {
+                file: "default_seed1_001.mcap".into(),
+                start_s: 0.0,
+                end_s: 10.0,
+                position_s: 2.5,
+                playing: true,
+                speed: 2.0,
+                complete: false,
+                warnings: vec!["the file was not closed properly".into()],
+            }),
+            ServerMsg::Cloud(PointCloud::quantise(1.0, [0.0; 3], &pts, &labels, LabelSource::Truth)),
         ]
     }
 
@@ -895,6 +989,10 @@ mod tests {
             ClientMsg::Command { id: 102, cmd: Command::ResetScenario { seed: Some(9) } },
             ClientMsg::Command { id: 103, cmd: Command::ResetScenario { seed: None } },
             ClientMsg::Command { id: 104, cmd: Command::Velocity { vx: 0.5, vy: 0.0, wz: -0.2 } },
+            ClientMsg::Command { id: 105, cmd: Command::Replay(ReplayControl::Play) },
+            ClientMsg::Command { id: 106, cmd: Command::Replay(ReplayControl::Pause) },
+            ClientMsg::Command { id: 107, cmd: Command::Replay(ReplayControl::Seek { t_s: 3.5 }) },
+            ClientMsg::Command { id: 108, cmd: Command::Replay(ReplayControl::Speed { x: 0.5 }) },
             ClientMsg::Ping { client_ms: 3.25 },
         ]);
         for msg in msgs {
@@ -907,10 +1005,10 @@ mod tests {
     #[test]
     fn version_mismatch_is_named() {
         let mut frame = encode_client(&ClientMsg::Ping { client_ms: 1.0 }).unwrap();
-        frame[2] = 2; // the version varint (v1 is one byte)
+        frame[2] = 1; // the version varint (one byte below 128): a v1 console meets this v2 build
         let err = decode_client(&frame).unwrap_err();
-        assert_eq!(err, ProtocolError::VersionMismatch { got: 2, expected: PROTOCOL_VERSION });
-        assert!(err.to_string().contains("v2") && err.to_string().contains("v1"), "{err}");
+        assert_eq!(err, ProtocolError::VersionMismatch { got: 1, expected: PROTOCOL_VERSION });
+        assert!(err.to_string().contains("v1") && err.to_string().contains(&format!("v{PROTOCOL_VERSION}")), "{err}");
     }
 
     #[test]
@@ -918,8 +1016,8 @@ mod tests {
         assert_eq!(decode_client(b""), Err(ProtocolError::BadMagic));
         assert_eq!(decode_client(b"hello"), Err(ProtocolError::BadMagic));
         assert!(matches!(decode_client(b"FL"), Err(ProtocolError::Malformed(_))));
-        assert!(matches!(decode_client(b"FL\x01"), Err(ProtocolError::Malformed(_))));
-        assert!(matches!(decode_client(b"FL\x01\xff\xff\xff"), Err(ProtocolError::Malformed(_))));
+        assert!(matches!(decode_client(b"FL\x02"), Err(ProtocolError::Malformed(_))));
+        assert!(matches!(decode_client(b"FL\x02\xff\xff\xff"), Err(ProtocolError::Malformed(_))));
         let mut frame = encode_client(&ClientMsg::Ping { client_ms: 1.0 }).unwrap();
         frame.push(0);
         assert_eq!(decode_client(&frame), Err(ProtocolError::TrailingBytes(1)));
@@ -933,7 +1031,7 @@ mod tests {
         // Pseudo-random bytes behind a valid header.
         let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
         for len in 0..400 {
-            let mut frame = vec![b'F', b'L', 1];
+            let mut frame = vec![b'F', b'L', PROTOCOL_VERSION as u8];
             for _ in 0..len {
                 x ^= x << 13;
                 x ^= x >> 7;
@@ -961,6 +1059,11 @@ mod tests {
         assert!(matches!(decode_server(&frame), Err(ProtocolError::Invalid(_))));
         let frame = encode_client(&ClientMsg::Command { id: 1, cmd: Command::Velocity { vx: f32::NAN, vy: 0.0, wz: 0.0 } }).unwrap();
         assert!(matches!(decode_client(&frame), Err(ProtocolError::Invalid(_))));
+        let frame = encode_client(&ClientMsg::Command { id: 2, cmd: Command::Replay(ReplayControl::Seek { t_s: f64::NAN }) }).unwrap();
+        assert!(matches!(decode_client(&frame), Err(ProtocolError::Invalid(_))));
+        let warnings = vec![String::from("w"); MAX_WARNINGS + 1];
+        let r = ReplayStatus { file: "f".into(), start_s: 0.0, end_s: 1.0, position_s: 0.0, playing: false, speed: 1.0, complete: true, warnings };
+        assert!(matches!(decode_server(&encode_server(&ServerMsg::Replay(r)).unwrap()), Err(ProtocolError::Invalid(_))));
         let mut t = telemetry();
         t.robot.base.p[0] = f32::INFINITY;
         let frame = encode_server(&ServerMsg::Telemetry(t)).unwrap();
@@ -994,6 +1097,18 @@ mod tests {
     fn telemetry_frame_is_compact() {
         let frame = encode_server(&ServerMsg::Telemetry(telemetry())).unwrap();
         assert!(frame.len() < 1500, "{} bytes", frame.len());
+    }
+
+    #[test]
+    fn velocity_commands_are_bounded_and_walking_only() {
+        assert_eq!(velocity_refusal(Mode::Walking, [0.5, -0.3, 0.8]), None);
+        assert_eq!(velocity_refusal(Mode::Walking, [-1.0, 1.0, -1.0]), None, "the bounds themselves are allowed");
+        let why = velocity_refusal(Mode::Walking, [1.5, 0.0, 0.0]).unwrap();
+        assert!(why.contains("vx") && why.contains("1.50"), "{why}");
+        assert!(velocity_refusal(Mode::Walking, [0.0, 0.0, -1.01]).unwrap().contains("wz"));
+        assert!(velocity_refusal(Mode::Walking, [f32::NAN, 0.0, 0.0]).unwrap().contains("not finite"));
+        let why = velocity_refusal(Mode::Standing, [0.2, 0.0, 0.0]).unwrap();
+        assert!(why.contains("Walking only") && why.contains("STANDING"), "{why}");
     }
 
     #[test]

@@ -1,13 +1,14 @@
 //! `FelisApp`: the console's egui app (issue 7). Runtime parts (connection, console state, camera)
 //! are kept apart from the few UI settings; panels return [`UiCommand`]s that `ui` applies at the
 //! end of the frame. Keyboard shortcuts follow go2_rl_ws' keyboard node (see `controls`); Kill (b or
-//! the button) asks for confirmation (Enter confirms, Escape cancels).
+//! the button) asks for confirmation (Enter confirms, Escape cancels); the arrow keys and the
+//! velocity pad drive [`Teleop`] (Walking only). A replay server adds the replay bar.
 
 use eframe::egui::{self, Color32, Key, RichText, Vec2};
 use felis_shared::modes::Request;
-use felis_shared::protocol::{ClientMsg, Command};
+use felis_shared::protocol::{ClientMsg, Command, velocity_refusal};
 
-use crate::controls;
+use crate::controls::{self, Teleop, VelocityKeys};
 use crate::net::{Connection, Link};
 use crate::panels::{self, ButtonRects, UiCommand};
 use crate::state::ConsoleState;
@@ -22,6 +23,9 @@ pub struct FelisApp {
     seed: u64,
     confirm_kill: bool,
     last_ping_s: f64,
+    teleop: Teleop,
+    /// Replay slider value while dragged.
+    seek_drag: Option<f64>,
     /// Mode buttons of the last frame (for the browser test hook).
     pub rects: ButtonRects,
     /// CPU time of the last `ui` call, ms (building the frame, not rendering it).
@@ -68,6 +72,8 @@ impl FelisApp {
             seed: 1,
             confirm_kill: false,
             last_ping_s: 0.0,
+            teleop: Teleop::default(),
+            seek_drag: None,
             rects: Vec::new(),
         }
     }
@@ -120,6 +126,50 @@ impl FelisApp {
         out
     }
 
+    /// Arrow keys held now (none while a text field has the keyboard); Space stops.
+    fn velocity_keys(&self, ctx: &egui::Context) -> (VelocityKeys, bool) {
+        if ctx.egui_wants_keyboard_input() {
+            return (VelocityKeys::default(), false);
+        }
+        ctx.input(|i| {
+            let keys = VelocityKeys {
+                forward: i.key_down(Key::ArrowUp),
+                back: i.key_down(Key::ArrowDown),
+                left: i.key_down(Key::ArrowLeft),
+                right: i.key_down(Key::ArrowRight),
+                sidestep: i.modifiers.shift,
+            };
+            (keys, i.key_pressed(Key::Space))
+        })
+    }
+
+    /// Why the server would refuse a velocity command now, if it would.
+    fn velocity_refusal(&self) -> Option<String> {
+        if self.state.is_replay() {
+            return Some("replay of a recording: robot commands are disabled".into());
+        }
+        match self.state.telemetry.as_ref().filter(|_| self.connected()) {
+            None => Some("not connected to the server".into()),
+            Some(t) => velocity_refusal(t.control.mode, [0.0; 3]),
+        }
+    }
+
+    fn teleop(&mut self, keys: VelocityKeys, pad: VelocityKeys, stop: bool, now_s: f64) -> Vec<UiCommand> {
+        let held = VelocityKeys {
+            forward: keys.forward || pad.forward,
+            back: keys.back || pad.back,
+            left: keys.left || pad.left,
+            right: keys.right || pad.right,
+            sidestep: keys.sidestep,
+        };
+        let v = if stop { [0.0; 3] } else { self.teleop.command(&held) };
+        let mode = if self.state.is_replay() { None } else { self.state.telemetry.as_ref().filter(|_| self.connected()).map(|t| t.control.mode) };
+        match self.teleop.tick(now_s, v, mode) {
+            Ok(Some([vx, vy, wz])) => vec![UiCommand::Velocity(Command::Velocity { vx, vy, wz })],
+            _ => Vec::new(),
+        }
+    }
+
     fn run(&mut self, cmds: Vec<UiCommand>, now_s: f64) {
         for c in cmds {
             match c {
@@ -127,6 +177,10 @@ impl FelisApp {
                     Some(id) => self.state.log(now_s, format!("#{id}: {}", describe(&cmd)), false),
                     None => self.state.log(now_s, format!("not sent (not connected): {}", describe(&cmd)), true),
                 },
+                // Velocity commands go out at 10 Hz while held: not logged one by one.
+                UiCommand::Velocity(cmd) => {
+                    self.conn.command(cmd);
+                }
                 UiCommand::AskKill => self.confirm_kill = true,
                 UiCommand::Reconnect => self.conn.connect(now_s),
             }
@@ -167,6 +221,7 @@ fn describe(cmd: &Command) -> String {
         Command::MissionAbort => "mission abort".into(),
         Command::ResetScenario { seed } => format!("reset world (seed {seed:?})"),
         Command::Velocity { vx, vy, wz } => format!("velocity {vx:.2} {vy:.2} {wz:.2}"),
+        Command::Replay(c) => format!("replay {c:?}"),
     }
 }
 
@@ -185,9 +240,16 @@ impl eframe::App for FelisApp {
         egui::Panel::top("top").show(ui, |ui| {
             cmds.extend(panels::top_bar(ui, &self.state, &self.conn.link, &self.conn.url, self.frame_ms));
         });
+        if self.state.is_replay() {
+            egui::Panel::top("replay").show(ui, |ui| {
+                cmds.extend(panels::replay_bar(ui, &self.state, connected, &mut self.seek_drag));
+            });
+        }
         self.rects.clear();
+        let refusal = self.velocity_refusal();
+        let mut pad = VelocityKeys::default();
         egui::Panel::right("control").exact_size(400.0).resizable(false).show(ui, |ui| {
-            cmds.extend(panels::control_panel(ui, &self.state, connected, &mut self.seed, &mut self.rects));
+            cmds.extend(panels::control_panel(ui, &self.state, connected, &mut self.seed, &mut self.rects, &mut self.teleop, refusal.as_deref(), &mut pad));
         });
         egui::Panel::bottom("plots").resizable(false).exact_size(250.0).show(ui, |ui| {
             panels::plots(ui, &self.state);
@@ -200,6 +262,8 @@ impl eframe::App for FelisApp {
             self.view.ui(ui, &self.state);
         });
         cmds.extend(self.keys(&ctx));
+        let (keys, stop) = self.velocity_keys(&ctx);
+        cmds.extend(self.teleop(keys, pad, stop, now_s));
         cmds.extend(self.kill_dialog(&ctx));
         self.run(cmds, now_s);
         self.frame_ms = now_ms() - started_ms;

@@ -3,9 +3,17 @@
 //! now, with the refusal as hover text; keyboard keys as go2_rl_ws' `keyboard_buttons.py`
 //! (u = UP/stand, d = DOWN/sit, e = emergency sit, s = START, x = SELECT/pedipulate, a = A/soft
 //! abort, b = B/kill), plus f = F1 (push), which that node has no key for.
+//!
+//! Velocity (the wireless remote's sticks; issue 7): that keyboard node has no velocity keys (the
+//! deployed stack takes velocity from the joystick), so the console uses the arrow keys — ↑/↓
+//! forward/back (vx), ←/→ turn (wz), Shift+←/→ sidestep (vy), Space stop — at a per-axis speed the
+//! operator sets, within the protocol's bounds ([`MAX_VELOCITY`]). [`Teleop`] turns held keys
+//! into commands: re-sent every [`TELEOP_RESEND_S`] while held (the server drops a command after
+//! 0.5 s), one zero command on release, nothing while the server would refuse it
+//! ([`velocity_refusal`]: Walking only; the server checks again).
 
-use felis_shared::modes::{Request, RequestVerdict};
-use felis_shared::protocol::ControlStatus;
+use felis_shared::modes::{Mode, Request, RequestVerdict};
+use felis_shared::protocol::{ControlStatus, MAX_VELOCITY, velocity_refusal};
 
 /// One mode button.
 #[derive(Debug, Clone, PartialEq)]
@@ -67,6 +75,87 @@ pub fn buttons(status: Option<&ControlStatus>) -> Vec<ButtonSpec> {
         .collect()
 }
 
+/// Seconds between repeats of a held velocity command (the server's timeout is 0.5 s).
+pub const TELEOP_RESEND_S: f64 = 0.1;
+
+/// The velocity keys held now.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct VelocityKeys {
+    /// ↑: forward.
+    pub forward: bool,
+    /// ↓: back.
+    pub back: bool,
+    /// ←: turn left (with Shift: step left).
+    pub left: bool,
+    /// →: turn right (with Shift: step right).
+    pub right: bool,
+    /// Shift: ←/→ sidestep instead of turning.
+    pub sidestep: bool,
+}
+
+/// Keyboard / on-screen teleoperation state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Teleop {
+    /// Speed per axis the keys command: vx m/s, vy m/s, wz rad/s (kept within [`MAX_VELOCITY`]).
+    pub speed: [f32; 3],
+    last_sent: [f32; 3],
+    last_sent_s: f64,
+}
+
+impl Default for Teleop {
+    fn default() -> Self {
+        Self { speed: [0.5, 0.3, 0.6], last_sent: [0.0; 3], last_sent_s: f64::NEG_INFINITY }
+    }
+}
+
+impl Teleop {
+    /// Clamps the speed settings into the protocol's bounds (NaN → 0).
+    pub fn clamp_speed(&mut self) {
+        for k in 0..3 {
+            let v = if self.speed[k].is_finite() { self.speed[k].abs() } else { 0.0 };
+            self.speed[k] = v.min(MAX_VELOCITY[k]);
+        }
+    }
+
+    /// The command of the held keys (base frame: vx forward, vy left, wz counter-clockwise).
+    pub fn command(&self, k: &VelocityKeys) -> [f32; 3] {
+        let axis = |plus: bool, minus: bool| (plus as i8 - minus as i8) as f32;
+        let turn = axis(k.left, k.right);
+        let mut v = [self.speed[0] * axis(k.forward, k.back), 0.0, 0.0];
+        if k.sidestep {
+            v[1] = self.speed[1] * turn;
+        } else {
+            v[2] = self.speed[2] * turn;
+        }
+        for (i, x) in v.iter_mut().enumerate() {
+            *x = x.clamp(-MAX_VELOCITY[i], MAX_VELOCITY[i]);
+        }
+        v
+    }
+
+    /// What to send this frame, if anything, for command `v` in `mode` (`None` mode: not
+    /// connected). A refused command is not sent; `Err` carries the reason for the panel.
+    pub fn tick(&mut self, now_s: f64, v: [f32; 3], mode: Option<Mode>) -> Result<Option<[f32; 3]>, String> {
+        let Some(mode) = mode else {
+            self.last_sent = [0.0; 3];
+            return Err("not connected to the server".into());
+        };
+        if let Some(why) = velocity_refusal(mode, v) {
+            self.last_sent = [0.0; 3];
+            return Err(why);
+        }
+        let moving = v.iter().any(|x| *x != 0.0);
+        let was_moving = self.last_sent.iter().any(|x| *x != 0.0);
+        let due = v != self.last_sent || now_s - self.last_sent_s >= TELEOP_RESEND_S;
+        if (moving && due) || (!moving && was_moving) {
+            self.last_sent = v;
+            self.last_sent_s = now_s;
+            return Ok(Some(v));
+        }
+        Ok(None)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -114,6 +203,35 @@ mod tests {
         let sit = b.iter().find(|b| b.request == Request::Sit).unwrap();
         assert!(sit.enabled && !sit.hover.contains("unavailable"));
         assert!(b.iter().find(|b| b.request == Request::Kill).unwrap().confirm);
+    }
+
+    #[test]
+    fn held_keys_become_bounded_velocity_commands() {
+        let mut t = Teleop { speed: [5.0, f32::NAN, -0.4], ..Teleop::default() };
+        t.clamp_speed();
+        assert_eq!(t.speed, [MAX_VELOCITY[0], 0.0, 0.4]);
+        let t = Teleop::default();
+        let fwd_left = VelocityKeys { forward: true, left: true, ..Default::default() };
+        assert_eq!(t.command(&fwd_left), [0.5, 0.0, 0.6]);
+        let step_right = VelocityKeys { right: true, sidestep: true, back: true, ..Default::default() };
+        assert_eq!(t.command(&step_right), [-0.5, -0.3, 0.0]);
+        assert_eq!(t.command(&VelocityKeys { forward: true, back: true, ..Default::default() }), [0.0; 3]);
+    }
+
+    #[test]
+    fn teleop_sends_while_held_stops_once_and_never_outside_walking() {
+        let mut t = Teleop::default();
+        let v = [0.5, 0.0, 0.0];
+        assert_eq!(t.tick(0.0, v, Some(Mode::Walking)), Ok(Some(v)));
+        assert_eq!(t.tick(0.05, v, Some(Mode::Walking)), Ok(None), "not due yet");
+        assert_eq!(t.tick(0.11, v, Some(Mode::Walking)), Ok(Some(v)), "held: re-sent before the server's 0.5 s timeout");
+        assert_eq!(t.tick(0.12, [0.5, 0.0, 0.6], Some(Mode::Walking)), Ok(Some([0.5, 0.0, 0.6])), "a change goes at once");
+        assert_eq!(t.tick(0.13, [0.0; 3], Some(Mode::Walking)), Ok(Some([0.0; 3])), "release: one stop command");
+        assert_eq!(t.tick(0.5, [0.0; 3], Some(Mode::Walking)), Ok(None), "then silence");
+        let why = t.tick(0.6, v, Some(Mode::Standing)).unwrap_err();
+        assert!(why.contains("Walking only"), "{why}");
+        assert!(t.tick(0.7, v, None).unwrap_err().contains("not connected"));
+        assert!(t.tick(0.8, [2.0, 0.0, 0.0], Some(Mode::Walking)).unwrap_err().contains("beyond"));
     }
 
     #[test]

@@ -1,15 +1,17 @@
 //! The console's panels (issue 7): the top bar (connection, world, counters), the control panel
 //! (mode and mission phase in large letters, the mode buttons with their reasons, world reset,
 //! mission, last fault, event log) and the time plots (FR-foot force with the 25 N touch line,
-//! foot-target error, base velocity against its command). Each returns the commands it wants run;
-//! the app applies them at the end of the frame.
+//! foot-target error, base velocity against its command), the velocity pad (Walking only) and,
+//! when the server replays a recording, the replay bar (REPLAY in large letters, play/pause, seek,
+//! speed, the reader's warnings; issue 9). Each returns the commands it wants run; the app applies
+//! them at the end of the frame.
 
 use eframe::egui::{self, Color32, RichText, Ui, Vec2};
 use egui_plot::{HLine, Legend, Line, LineStyle, Plot};
 use felis_shared::modes::{Mode, Request};
-use felis_shared::protocol::{Command, MissionPhase};
+use felis_shared::protocol::{Command, MAX_VELOCITY, MissionPhase, ReplayControl};
 
-use crate::controls;
+use crate::controls::{self, Teleop, VelocityKeys};
 use crate::net::Link;
 use crate::state::ConsoleState;
 
@@ -22,6 +24,8 @@ pub const TOUCH_N: f64 = 25.0;
 pub enum UiCommand {
     /// Send a command to the server.
     Send(Command),
+    /// Send a velocity command (10 Hz while held; not logged).
+    Velocity(Command),
     /// Open the kill confirmation.
     AskKill,
     /// Reconnect now.
@@ -39,6 +43,96 @@ pub fn mode_color(m: Mode) -> Color32 {
         Mode::Damping => Color32::from_rgb(255, 160, 60),
         Mode::Killed => Color32::from_rgb(255, 70, 70),
     }
+}
+
+/// Replay speeds offered.
+pub const REPLAY_SPEEDS: [f32; 7] = [0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0];
+/// Colour of the REPLAY banner.
+pub const REPLAY_COLOR: Color32 = Color32::from_rgb(255, 170, 40);
+
+/// The replay bar (only when the server replays a recording). `seek` holds the slider's value
+/// while it is dragged.
+pub fn replay_bar(ui: &mut Ui, state: &ConsoleState, connected: bool, seek: &mut Option<f64>) -> Vec<UiCommand> {
+    let mut out = Vec::new();
+    let Some(r) = &state.replay else { return out };
+    ui.horizontal(|ui| {
+        ui.label(RichText::new("REPLAY").size(30.0).strong().color(Color32::BLACK).background_color(REPLAY_COLOR))
+            .on_hover_text("this console shows a recording, not a robot: robot commands are disabled");
+        ui.label(RichText::new(&r.file).size(18.0).strong());
+        if !r.complete {
+            ui.label(RichText::new("(cut / unfinished file)").color(Color32::from_rgb(255, 140, 120)));
+        }
+        ui.separator();
+        let (caption, cmd) = if r.playing { ("⏸ Pause", ReplayControl::Pause) } else { ("▶ Play", ReplayControl::Play) };
+        if ui.add_enabled(connected, egui::Button::new(RichText::new(caption).size(20.0)).min_size(Vec2::new(110.0, 36.0))).clicked() {
+            out.push(UiCommand::Send(Command::Replay(cmd)));
+        }
+        let mut v = seek.unwrap_or(r.position_s);
+        let width = (ui.available_width() - 330.0).max(120.0);
+        ui.spacing_mut().slider_width = width;
+        let resp = ui.add_enabled(connected, egui::Slider::new(&mut v, r.start_s..=r.end_s.max(r.start_s)).show_value(false));
+        if resp.dragged() {
+            *seek = Some(v);
+        }
+        if resp.drag_stopped() || (resp.changed() && !resp.dragged()) {
+            *seek = None;
+            out.push(UiCommand::Send(Command::Replay(ReplayControl::Seek { t_s: v })));
+        }
+        ui.label(RichText::new(format!("{:6.2} / {:.2} s", v, r.end_s)).monospace().size(17.0));
+        egui::ComboBox::from_id_salt("replay_speed").selected_text(format!("{}×", r.speed)).width(70.0).show_ui(ui, |ui| {
+            for x in REPLAY_SPEEDS {
+                if ui.selectable_label(r.speed == x, format!("{x}×")).clicked() {
+                    out.push(UiCommand::Send(Command::Replay(ReplayControl::Speed { x })));
+                }
+            }
+        });
+        if !r.warnings.is_empty() {
+            ui.label(RichText::new(format!("⚠ {}", r.warnings.len())).color(Color32::from_rgb(255, 140, 120)).size(18.0))
+                .on_hover_text(r.warnings.join("\n"));
+        }
+    });
+    out
+}
+
+/// The velocity pad: speed per axis, hold-to-move arrows; returns the arrows held this frame.
+/// `refusal` is why the server would refuse a command now (shown, and the pad greyed).
+pub fn velocity_pad(ui: &mut Ui, teleop: &mut Teleop, refusal: Option<&str>) -> VelocityKeys {
+    let mut held = VelocityKeys::default();
+    ui.label(RichText::new("VELOCITY  ↑↓ ←→ · Shift+←→ sidestep · Space stop").size(15.0).color(Color32::GRAY))
+        .on_hover_text("the wireless remote's sticks: commands go to the locomotion policy in Walking; the server checks mode and bounds again");
+    let enabled = refusal.is_none();
+    ui.horizontal(|ui| {
+        let pad = Vec2::new(44.0, 36.0);
+        let arrow = |ui: &mut Ui, text: &str| ui.add_enabled(enabled, egui::Button::new(RichText::new(text).size(20.0)).min_size(pad)).is_pointer_button_down_on();
+        egui::Grid::new("vel_pad").spacing(Vec2::new(4.0, 4.0)).show(ui, |ui| {
+            ui.label("");
+            held.forward = arrow(ui, "▲");
+            ui.label("");
+            ui.end_row();
+            held.left = arrow(ui, "⟲");
+            ui.label("");
+            held.right = arrow(ui, "⟳");
+            ui.end_row();
+            ui.label("");
+            held.back = arrow(ui, "▼");
+            ui.label("");
+            ui.end_row();
+        });
+        ui.vertical(|ui| {
+            let axes = [("vx", "m/s"), ("vy", "m/s"), ("wz", "rad/s")];
+            for (k, (name, unit)) in axes.iter().enumerate() {
+                ui.horizontal(|ui| {
+                    ui.label(format!("{name} speed"));
+                    ui.add(egui::DragValue::new(&mut teleop.speed[k]).range(0.0..=MAX_VELOCITY[k]).speed(0.01).suffix(format!(" {unit}")));
+                });
+            }
+        });
+    });
+    teleop.clamp_speed();
+    if let Some(why) = refusal {
+        ui.label(RichText::new(why).size(14.0).color(Color32::from_rgb(150, 155, 170)));
+    }
+    held
 }
 
 /// Top bar.
@@ -85,7 +179,16 @@ pub fn top_bar(ui: &mut Ui, state: &ConsoleState, link: &Link, url: &str, frame_
 pub type ButtonRects = Vec<(Request, egui::Rect, bool)>;
 
 /// The control panel.
-pub fn control_panel(ui: &mut Ui, state: &ConsoleState, connected: bool, seed: &mut u64, rects: &mut ButtonRects) -> Vec<UiCommand> {
+pub fn control_panel(
+    ui: &mut Ui,
+    state: &ConsoleState,
+    connected: bool,
+    seed: &mut u64,
+    rects: &mut ButtonRects,
+    teleop: &mut Teleop,
+    velocity_refusal: Option<&str>,
+    pad: &mut VelocityKeys,
+) -> Vec<UiCommand> {
     let mut out = Vec::new();
     let control = state.telemetry.as_ref().map(|t| &t.control).filter(|_| connected);
     let mode = control.map(|c| c.mode);
@@ -127,9 +230,11 @@ pub fn control_panel(ui: &mut Ui, state: &ConsoleState, connected: bool, seed: &
     });
     ui.add_space(8.0);
     ui.separator();
+    *pad = velocity_pad(ui, teleop, velocity_refusal);
+    ui.separator();
 
     ui.horizontal(|ui| {
-        let available = phase != MissionPhase::Unavailable && connected;
+        let available = phase != MissionPhase::Unavailable && connected && !state.is_replay();
         let why = "no mission orchestrator on this server yet (issue 8)";
         if ui.add_enabled(available, egui::Button::new(RichText::new("Start mission").size(18.0))).on_disabled_hover_text(why).clicked() {
             out.push(UiCommand::Send(Command::MissionStart));
@@ -141,7 +246,8 @@ pub fn control_panel(ui: &mut Ui, state: &ConsoleState, connected: bool, seed: &
     ui.horizontal(|ui| {
         ui.label("seed");
         ui.add(egui::DragValue::new(seed).range(0..=u32::MAX as u64));
-        if ui.add_enabled(connected, egui::Button::new("Reset world")).on_hover_text("rebuild the scenario's world with this seed").clicked() {
+        let can_reset = connected && !state.is_replay();
+        if ui.add_enabled(can_reset, egui::Button::new("Reset world")).on_hover_text("rebuild the scenario's world with this seed").on_disabled_hover_text("not connected, or a replay").clicked() {
             out.push(UiCommand::Send(Command::ResetScenario { seed: Some(*seed) }));
         }
     });

@@ -4,7 +4,7 @@
 use std::collections::VecDeque;
 
 use felis_shared::protocol::{
-    self, Hello, MissionPhase, Outcome, PointCloud, ProtocolError, Scene, ServerMsg, Stats, Telemetry, TraceSample,
+    self, Hello, MissionPhase, Outcome, PointCloud, ProtocolError, ReplayStatus, Scene, ServerMsg, Stats, Telemetry, TraceSample,
 };
 
 /// Trace samples kept for the plots (50 Hz → 30 s).
@@ -46,11 +46,18 @@ pub struct ConsoleState {
     pub telemetry_frames: u64,
     /// Last round-trip time, ms.
     pub rtt_ms: Option<f64>,
+    /// Set when the server replays a recording (robot commands are then off).
+    pub replay: Option<ReplayStatus>,
     /// Last fault time already logged.
     last_fault_logged: Option<f64>,
 }
 
 impl ConsoleState {
+    /// True when the server replays a recording.
+    pub fn is_replay(&self) -> bool {
+        self.replay.is_some()
+    }
+
     /// Mission phase (unavailable before the first telemetry).
     pub fn mission_phase(&self) -> MissionPhase {
         self.telemetry.as_ref().map_or(MissionPhase::Unavailable, |t| t.mission_phase)
@@ -132,6 +139,19 @@ impl ConsoleState {
             },
             ServerMsg::Pong { client_ms } => self.rtt_ms = Some(now_s * 1e3 - client_ms),
             ServerMsg::Error { message } => self.log(now_s, format!("server rejected a frame: {message}"), true),
+            ServerMsg::Replay(r) => {
+                if self.replay.is_none() {
+                    self.log(now_s, format!("REPLAY of {}: robot commands are disabled", r.file), false);
+                    for w in r.warnings.iter().take(4) {
+                        self.log(now_s, format!("replay warning: {w}"), true);
+                    }
+                }
+                // A seek backwards: the plots start over from the new playhead.
+                if self.replay.as_ref().is_some_and(|old| r.position_s < old.position_s) {
+                    self.traces.clear();
+                }
+                self.replay = Some(r);
+            }
         }
     }
 
@@ -176,6 +196,28 @@ mod tests {
         assert_eq!(s.bad_frames, 1);
         let frame = protocol::encode_server(&ServerMsg::Traces(Traces { samples: vec![] })).unwrap();
         assert!(s.apply_frame(&frame, 0.0).is_ok());
+    }
+
+    #[test]
+    fn a_replay_status_marks_the_console_as_replay() {
+        let mut s = ConsoleState::default();
+        assert!(!s.is_replay());
+        let st = ReplayStatus {
+            file: "a.mcap".into(),
+            start_s: 0.0,
+            end_s: 4.0,
+            position_s: 2.0,
+            playing: true,
+            speed: 1.0,
+            complete: false,
+            warnings: vec!["cut".into()],
+        };
+        s.apply(ServerMsg::Replay(st.clone()), 0.0);
+        assert!(s.is_replay());
+        assert!(s.log.iter().any(|l| l.text.contains("REPLAY of a.mcap")) && s.log.iter().any(|l| l.bad && l.text.contains("cut")));
+        s.push_trace(TraceSample { time_s: 2.0, fr_foot_w: [0.0; 3], fr_force_n: 0.0, foot_target_err_m: None, vx: [0.0; 2] });
+        s.apply(ServerMsg::Replay(ReplayStatus { position_s: 0.5, ..st }), 0.1);
+        assert!(s.traces.is_empty(), "a seek back clears the plots");
     }
 
     #[test]

@@ -1,9 +1,8 @@
 //! `felis replay FILE.mcap` (issue 9): reads a recording back with the `mcap` crate and prints its
 //! channels, message counts, rates, time range and every warning (a file cut short, foreign, a
-//! missing channel, an unknown schema version), or the messages of one topic as JSON lines.
-//! Serving a replay to the console (play, pause, seek, speed, robot commands disabled) needs
-//! `felis serve` (issue 7), which this build does not have yet: `record::reader::Player` is the
-//! clock it will drive.
+//! missing channel, an unknown schema version), or the messages of one topic as JSON lines; with
+//! `--bind ADDR:PORT` it serves the operator console from the recording (`serve::replay`: play,
+//! pause, seek, speed; robot commands refused).
 
 use std::path::PathBuf;
 
@@ -29,10 +28,28 @@ pub struct Args {
     /// Print the summary as one JSON object.
     #[arg(long)]
     pub json: bool,
+    /// Serve the console from the recording at this address (e.g. 127.0.0.1:8480).
+    #[arg(long)]
+    pub bind: Option<std::net::SocketAddr>,
+    /// With --bind: start paused (the console's Play starts it).
+    #[arg(long)]
+    pub paused: bool,
+    /// With --bind: playback speed, × real time (0.05–20).
+    #[arg(long, default_value_t = 1.0)]
+    pub speed: f64,
+    /// With --bind: start over at the end.
+    #[arg(long = "loop")]
+    pub repeat: bool,
+    /// With --bind: folder of the console bundle (default: the repository's web/).
+    #[arg(long)]
+    pub web_dir: Option<PathBuf>,
 }
 
 /// Runs `felis replay`.
 pub fn run(args: Args) -> Result<()> {
+    if let Some(bind) = args.bind {
+        return serve(&args, bind);
+    }
     let rec = Recording::open(&args.file)?;
     if let Some(topic) = &args.topic {
         let scan = rec.scan(true);
@@ -60,8 +77,24 @@ pub fn run(args: Args) -> Result<()> {
     } else {
         print!("{}", reader::format_summary(&summary));
         if !args.summary {
-            println!("(console replay needs `felis serve` (issue 7), not in this build: printed the summary instead)");
+            println!("(to watch it in the console: felis replay {} --bind 127.0.0.1:8480)", args.file.display());
         }
     }
     Ok(())
+}
+
+fn serve(args: &Args, bind: std::net::SocketAddr) -> Result<()> {
+    use crate::serve::replay::{ReplayOptions, ReplaySource};
+    let (lo, hi) = felis_shared::protocol::REPLAY_SPEED_RANGE;
+    if !(args.speed.is_finite() && (lo as f64..=hi as f64).contains(&args.speed)) {
+        bail!("--speed {} is outside {lo}–{hi}× real time", args.speed);
+    }
+    let src = ReplaySource::load(&args.file)?;
+    for w in &src.warnings {
+        eprintln!("warning: {w}");
+    }
+    let banner = format!("REPLAY of {} ({} messages)", args.file.display(), src.messages.len());
+    let opts = ReplayOptions { play: !args.paused, speed: args.speed, repeat: args.repeat };
+    let server = crate::serve::Server::replay(src, opts, args.web_dir.clone(), 16)?;
+    crate::serve::serve_until_ctrl_c(server, bind, &banner)
 }

@@ -200,18 +200,9 @@ impl Cloud {
     }
 }
 
-/// A fault as recorded.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct FaultInfo {
-    /// Controller time of detection, s.
-    pub time_s: f64,
-    /// What happened (the cause's message).
-    pub cause: String,
-    /// Mode the FSM wanted.
-    pub from: Mode,
-    /// Mode entered.
-    pub to: Mode,
-}
+/// A fault as recorded: the console protocol's type (same fields, same JSON), so a recorded
+/// fault and a streamed one are one thing.
+pub use felis_shared::protocol::FaultInfo;
 
 impl From<&Fault> for FaultInfo {
     fn from(f: &Fault) -> Self {

@@ -15,7 +15,7 @@ use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 
 use axum::body::Bytes;
 use felis_shared::modes::{Mode, Request};
-use felis_shared::protocol::{self, BaseGoal, Command, FaultInfo, MissionPhase, ServerMsg, Stats, TraceSample};
+use felis_shared::protocol::{self, BaseGoal, Command, FaultInfo, MissionPhase, ReplayStatus, ServerMsg, Stats, TraceSample};
 use serde::Serialize;
 use tokio::sync::{mpsc, watch};
 
@@ -140,6 +140,27 @@ pub struct ApiState {
     pub control_loop: LoopStats,
     /// Connected clients.
     pub clients: u32,
+    /// Where the replay stands (`felis replay --bind` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub replay: Option<ReplayStatus>,
+    /// The session recording (`felis serve --record DIR` only): the file, or why there is none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub recording: Option<RecordingState>,
+}
+
+/// The live session's recording, in `/api/state`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RecordingState {
+    /// The file being written (none when the recorder could not start).
+    pub file: Option<String>,
+    /// Recording now (false: unrecorded, see `reason`).
+    pub recording: bool,
+    /// Why the session is unrecorded.
+    pub reason: Option<String>,
+    /// Samples dropped so far in this file (the loop never waits on the recorder).
+    pub dropped: u64,
+    /// Files finished so far (one per world: a reset starts a new one).
+    pub files_done: u32,
 }
 
 /// State shared by the threads and the handlers.
@@ -154,6 +175,12 @@ pub struct Hub {
     pub hello: watch::Sender<Option<Bytes>>,
     /// Latest `Scene` frame.
     pub scene: watch::Sender<Option<Bytes>>,
+    /// Latest `Replay` frame (replay servers only).
+    pub replay: watch::Sender<Option<Bytes>>,
+    /// The session recording's state (`--record` only).
+    pub recording: Mutex<Option<RecordingState>>,
+    /// Where the scene thread records perception runs (`--record` only).
+    pub perception_tap: Mutex<super::session_record::PerceptionTap>,
     commands_tx: SyncSender<PendingCommand>,
     commands_rx: Mutex<Option<Receiver<PendingCommand>>>,
     /// Latest `/api/state` (none before the first tick).
@@ -179,6 +206,9 @@ impl Hub {
             next_client: AtomicU64::new(1),
             hello: watch::Sender::new(None),
             scene: watch::Sender::new(None),
+            replay: watch::Sender::new(None),
+            recording: Mutex::new(None),
+            perception_tap: Mutex::new(Default::default()),
             commands_tx,
             commands_rx: Mutex::new(Some(commands_rx)),
             api_state: Mutex::new(None),

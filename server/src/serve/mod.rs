@@ -14,7 +14,9 @@
 pub mod http;
 pub mod hub;
 pub mod model;
+pub mod replay;
 pub mod scene;
+pub mod session_record;
 pub mod sim_loop;
 pub mod ws;
 
@@ -49,6 +51,9 @@ pub struct Args {
     /// Folder of the console bundle.
     #[arg(long)]
     pub web_dir: Option<PathBuf>,
+    /// Record the session as MCAP into this folder (one file per world, rows in DIR/trials.csv).
+    #[arg(long)]
+    pub record: Option<PathBuf>,
 }
 
 /// Everything a server needs, resolved.
@@ -66,6 +71,8 @@ pub struct ServeConfig {
     pub web_dir: PathBuf,
     /// Frames queued per client before frames are dropped for it.
     pub client_queue: usize,
+    /// Record the session into this folder (`--record`).
+    pub record: Option<PathBuf>,
 }
 
 impl ServeConfig {
@@ -79,6 +86,7 @@ impl ServeConfig {
             policy: default_policy.exists().then_some(default_policy),
             web_dir: default_web_dir(),
             client_queue: 16,
+            record: None,
         }
     }
 }
@@ -106,6 +114,20 @@ impl Server {
         threads.push(std::thread::Builder::new().name("felis-sim".into()).spawn(move || sim.run())?);
         threads.extend(scene::spawn(hub.clone(), cloud_rx, cfg.perception_hz)?);
         Ok(Self { hub, threads })
+    }
+
+    /// A server that replays a recording instead of running the simulator (`felis replay --bind`).
+    pub fn replay(src: replay::ReplaySource, opts: replay::ReplayOptions, web_dir: Option<PathBuf>, client_queue: usize) -> Result<Self> {
+        let mut cfg = ServeConfig::new(&src.scenario, src.seed);
+        cfg.perception_hz = 0.0;
+        cfg.policy = None;
+        cfg.client_queue = client_queue;
+        if let Some(d) = web_dir {
+            cfg.web_dir = d;
+        }
+        let hub = Arc::new(Hub::new(cfg));
+        let thread = replay::spawn(hub.clone(), src, opts)?;
+        Ok(Self { hub, threads: vec![thread] })
     }
 
     /// The HTTP + WebSocket routes.
@@ -165,7 +187,14 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(dir) = args.web_dir {
         cfg.web_dir = dir;
     }
+    cfg.record = args.record;
     let server = Server::start(cfg)?;
+    let banner = format!("scenario {}, seed {}", args.scenario, args.seed);
+    serve_until_ctrl_c(server, args.bind, &banner)
+}
+
+/// Serves `server` on `bind` until Ctrl-C, then stops its threads.
+pub fn serve_until_ctrl_c(server: Server, bind: SocketAddr, banner: &str) -> Result<()> {
     let rt = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .enable_all()
@@ -174,9 +203,9 @@ pub fn run(args: Args) -> Result<()> {
         .context("starting the async runtime")?;
     let router = server.router();
     rt.block_on(async move {
-        let listener = tokio::net::TcpListener::bind(args.bind).await.with_context(|| format!("binding {}", args.bind))?;
+        let listener = tokio::net::TcpListener::bind(bind).await.with_context(|| format!("binding {bind}"))?;
         let addr = listener.local_addr()?;
-        eprintln!("felis serve: console at http://{addr}/  (scenario {}, seed {}; Ctrl-C stops)", args.scenario, args.seed);
+        eprintln!("felis: console at http://{addr}/  ({banner}; Ctrl-C stops)");
         use axum::serve::ListenerExt;
         axum::serve(listener.tap_io(tune_socket), router)
             .with_graceful_shutdown(async {

@@ -268,6 +268,13 @@ fn perceiver(hub: Arc<Hub>, jobs: Receiver<CloudJob>, model: SharedModel) {
         *lock(&model) = Some(Arc::new(LabelModel::new(job.world_revision, &points, &labels)));
         let origin = job.p_base_w.map(|v| v as f32);
         hub.publish_msg(&ServerMsg::Cloud(PointCloud::quantise(job.time_s, origin, &points, &labels, LabelSource::Perceived)));
+        {
+            // `felis serve --record`: the run goes into the session's file (same world only).
+            let mut tap = lock(&hub.perception_tap);
+            if tap.handle.is_some() {
+                tap.record(job.world_revision, job.time_s, crate::record::samples::PerceptionSnapshot::from_run(&run, "world"));
+            }
+        }
         let scene = scene_of(&run, &cfg, revision, job.time_s, ms);
         tracing::debug!(ms, clusters = scene.clusters.len(), goal = scene.goal.is_some(), "perceived");
         *lock(&hub.goal) = scene.goal;

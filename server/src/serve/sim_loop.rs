@@ -15,7 +15,7 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 use anyhow::{Context, Result};
 use felis_shared::modes::{Mode, Request, RequestSource};
 use felis_shared::protocol::{
-    Command, ControlStatus, FaultInfo, Hello, MissionMetrics, MissionPhase, Outcome, Pose, Rates, Reply, RobotState, ServerMsg,
+    self, Command, ControlStatus, FaultInfo, Hello, MissionMetrics, MissionPhase, Outcome, Pose, Rates, Reply, RobotState, ServerMsg,
     Telemetry, TraceSample, Traces,
 };
 
@@ -36,6 +36,8 @@ use crate::sim::{Scenario, SimRobot};
 pub const TELEMETRY_DECIMATION: u64 = 4;
 /// An operator velocity command lapses after this long without a new one, s (go2_rl_ws' mux).
 pub const VELOCITY_TIMEOUT_S: f64 = 0.5;
+/// Reason given for replay controls on a live server.
+pub const NOT_A_REPLAY: &str = "this server runs live (felis serve): replay controls need `felis replay FILE.mcap --bind ADDR`";
 /// Reason given for mission commands until the orchestrator exists.
 pub const NO_MISSION: &str = "no mission orchestrator on this server yet (issue 8): use the mode buttons";
 
@@ -88,6 +90,7 @@ pub struct SimLoop {
     last_scan_s: f64,
     rock_start_w: Option<[f64; 3]>,
     peak_fr_force_n: f64,
+    record: Option<super::session_record::SessionRecorder>,
 }
 
 impl SimLoop {
@@ -106,6 +109,13 @@ impl SimLoop {
         });
         let commands = hub.take_commands().context("the command queue was already taken")?;
         let draw = DrawModel::of(robot.world());
+        let record = cfg.record.as_ref().and_then(|dir| match super::session_record::SessionRecorder::start(hub.clone(), dir, &cfg.scenario, cfg.seed) {
+            Ok(r) => Some(r),
+            Err(e) => {
+                tracing::error!(error = %e, "session recorder thread did not start; the session goes on unrecorded");
+                None
+            }
+        });
         let s = Self {
             hub,
             scenario,
@@ -123,6 +133,7 @@ impl SimLoop {
             cmd_vel_until_s: 0.0,
             last_scan_s: f64::NEG_INFINITY,
             peak_fr_force_n: 0.0,
+            record,
         };
         s.publish_hello();
         Ok(s)
@@ -137,6 +148,9 @@ impl SimLoop {
         c.push("pedipulation policy: none (Pedipulate unavailable)".to_string());
         c.push("mission orchestrator: none (issue 8)".to_string());
         c.push(format!("perception: {} Hz on the live cloud", self.hub.cfg.perception_hz));
+        if let Some(r) = &self.record {
+            c.push(format!("recording to {} (state in /api/state)", r.dir().display()));
+        }
         c
     }
 
@@ -174,6 +188,9 @@ impl SimLoop {
         self.last_scan_s = f64::NEG_INFINITY;
         self.rock_start_w = self.robot.truth().p_rock_w;
         self.peak_fr_force_n = 0.0;
+        if let Some(r) = &mut self.record {
+            r.rotate(&self.hub.cfg.scenario, seed, self.world_revision);
+        }
         lock(&self.hub.traces).clear();
         *lock(&self.hub.goal) = None;
         self.hub.scene.send_replace(None);
@@ -209,10 +226,18 @@ impl SimLoop {
                     Self::reply(&reply, id, outcome);
                 }
                 Command::Velocity { vx, vy, wz } => {
-                    self.cmd_vel = [vx.clamp(-1.0, 1.0) as f64, vy.clamp(-1.0, 1.0) as f64, wz.clamp(-1.0, 1.0) as f64];
-                    self.cmd_vel_until_s = now_s + VELOCITY_TIMEOUT_S;
-                    Self::reply(&reply, id, Outcome::Accepted(self.controller.mode()));
+                    // The same bounds and mode check the console shows (felis_shared::protocol).
+                    let mode = self.controller.mode();
+                    match protocol::velocity_refusal(mode, [vx, vy, wz]) {
+                        Some(why) => Self::reply(&reply, id, Outcome::Refused(why)),
+                        None => {
+                            self.cmd_vel = [vx as f64, vy as f64, wz as f64];
+                            self.cmd_vel_until_s = now_s + VELOCITY_TIMEOUT_S;
+                            Self::reply(&reply, id, Outcome::Accepted(mode));
+                        }
+                    }
                 }
+                Command::Replay(_) => Self::reply(&reply, id, Outcome::Refused(NOT_A_REPLAY.into())),
             }
         }
         waiting
@@ -274,6 +299,10 @@ impl SimLoop {
             self.policy_step(now_s, &mut source, &mut driver);
             let report = self.controller.step(now_s, self.robot.low_state(), &mut source, &mut NoPolicy);
             Self::answer(waiting, &report);
+            if report.mode != Mode::Walking {
+                // A velocity command never outlives Walking (it would start the next walk moving).
+                self.cmd_vel_until_s = f64::NEG_INFINITY;
+            }
             if let Err(e) = self.robot.send(&report.cmd) {
                 tracing::error!(error = %e, mode = ?report.mode, "LowCmd refused by the robot");
             }
@@ -284,6 +313,9 @@ impl SimLoop {
                     return;
                 }
                 continue;
+            }
+            if let Some(r) = &mut self.record {
+                r.tick(&self.robot.truth(), &report, self.controller.last_fault());
             }
             if self.tick.is_multiple_of(TELEMETRY_DECIMATION) {
                 self.publish_telemetry(&report, now_s);
@@ -321,6 +353,9 @@ impl SimLoop {
         }
         self.last_scan_s = t;
         let scan = self.robot.lidar_scan();
+        if let Some(r) = &mut self.record {
+            r.lidar(&scan);
+        }
         let truth = self.robot.truth();
         let job = CloudJob {
             time_s: scan.time_s,
@@ -359,7 +394,7 @@ impl SimLoop {
             geom_poses: self.draw.poses(self.robot.world()),
         };
         let allowed = fsm::allowed_requests(report.mode, &report.status, RequestSource::Operator);
-        let last_fault = self.controller.last_fault().map(|f| FaultInfo { time_s: f.time_s, cause: f.cause.to_string(), from: f.from, to: f.to });
+        let last_fault = self.controller.last_fault().map(FaultInfo::from);
         let control = ControlStatus {
             mode: report.mode,
             allowed: allowed.clone(),
@@ -415,6 +450,8 @@ impl SimLoop {
             last_fault,
             control_loop: *lock(&self.hub.loop_stats),
             clients: self.hub.client_count() as u32,
+            replay: None,
+            recording: lock(&self.hub.recording).clone(),
         };
         *lock(&self.hub.api_state) = Some(api);
         if report.mode != report.prev_mode && report.mode == Mode::Killed {

@@ -60,8 +60,10 @@ where
 {
     let mut hello = hub.hello.subscribe();
     let mut scene = hub.scene.subscribe();
+    let mut replay = hub.replay.subscribe();
     let mut first: Vec<Bytes> = Vec::new();
     first.extend(hello.borrow_and_update().clone());
+    first.extend(replay.borrow_and_update().clone());
     let traces = Traces { samples: lock(&hub.traces).iter().copied().collect() };
     first.extend(hub::encode(&ServerMsg::Traces(traces)));
     first.extend(scene.borrow_and_update().clone());
@@ -81,6 +83,10 @@ where
             },
             r = scene.changed() => match r {
                 Ok(()) => match scene.borrow_and_update().clone() { Some(f) => f, None => continue },
+                Err(_) => break,
+            },
+            r = replay.changed() => match r {
+                Ok(()) => match replay.borrow_and_update().clone() { Some(f) => f, None => continue },
                 Err(_) => break,
             },
             _ = stats.tick() => {

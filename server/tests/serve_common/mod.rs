@@ -23,10 +23,20 @@ pub struct TestServer {
 impl TestServer {
     /// The default scenario, seed 1, perception at 1 Hz, `queue` frames per client.
     pub async fn start(queue: usize) -> Self {
+        Self::start_with(Self::config(queue)).await
+    }
+
+    /// The configuration `start` uses.
+    pub fn config(queue: usize) -> ServeConfig {
         let mut cfg = ServeConfig::new("default", 1);
         cfg.perception_hz = 1.0;
         cfg.client_queue = queue;
         cfg.policy = None;
+        cfg
+    }
+
+    /// A server with this configuration.
+    pub async fn start_with(cfg: ServeConfig) -> Self {
         let server = Server::start(cfg).expect("server starts");
         let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
         let addr = listener.local_addr().unwrap();
