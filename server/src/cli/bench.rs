@@ -16,6 +16,9 @@ pub enum BenchTarget {
     Control(super::bench_control::Args),
     /// Recorder MB/s, messages/s and bytes per trial-second, and 200 Hz loop jitter with and without recording.
     Record(super::bench_record::Args),
+    /// Console stream: telemetry latency p50/p99, bytes/s per console, frames dropped for a slow
+    /// console, server CPU with 1 and 10 consoles, beside the server with none.
+    Console(super::bench_console::Args),
 }
 
 /// Runs one benchmark.
@@ -26,5 +29,6 @@ pub fn run(target: BenchTarget) -> Result<()> {
         BenchTarget::Perceive(args) => super::bench_perceive::run(args),
         BenchTarget::Control(args) => super::bench_control::run(args),
         BenchTarget::Record(args) => super::bench_record::run(args),
+        BenchTarget::Console(args) => super::bench_console::run(args),
     }
 }

@@ -1,6 +1,7 @@
 //! The `felis` command line: one module per subcommand; `main.rs` only parses and dispatches.
 
 pub mod bench;
+pub mod bench_console;
 pub mod bench_control;
 pub mod bench_perceive;
 pub mod bench_record;
