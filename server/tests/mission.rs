@@ -142,3 +142,34 @@ fn a_fault_mid_push_ends_in_damping() {
     assert!(matches!(&f.detail, Failure::Fault { mode, .. } if mode == "DAMPING"), "{f:?}");
     assert_eq!(m.mode(), Mode::Damping);
 }
+
+/// Always the same raw action.
+struct Constant(Vec<f32>);
+
+impl Actor for Constant {
+    fn act(&self, _obs: &[f32]) -> Result<Vec<f32>, String> {
+        Ok(self.0.clone())
+    }
+}
+
+#[test]
+fn a_navigation_that_never_arrives_times_out_and_stops_in_standing() {
+    // The "locomotion" holds the default pose, so a full-speed forward command goes nowhere: the
+    // mission walks (FSM Walking), waits out the navigation timeout and ends with a Stand.
+    let policies = Policies { locomotion: Ok(Arc::new(Zeros(12))), navigation: Ok(Arc::new(Constant(vec![4.0, 0.0, 0.0]))), ..scripted() };
+    let cfg = MissionConfig { navigate_timeout_s: 1.0, ..quick() };
+    let mut m = mission(&default_scenario(), 7, cfg, policies, NavigationMode::Policy);
+    let mut walked = false;
+    while !m.finished() {
+        m.tick();
+        walked |= m.mode() == Mode::Walking;
+    }
+    let r = m.report();
+    assert!(walked, "the FSM never entered Walking: {:?}", r.failure);
+    let f = r.failure.expect("must time out");
+    assert_eq!(f.phase, Phase::Navigate);
+    assert!(matches!(f.detail, Failure::NavigationTimeout { timeout_s, distance_m, .. } if timeout_s == 1.0 && distance_m > 0.1), "{f:?}");
+    assert_eq!(r.final_mode, "STANDING");
+    let nav = r.phases.iter().find(|p| p.phase == Phase::Navigate).unwrap();
+    assert!((nav.duration_s - 1.0).abs() < 0.05, "{nav:?}");
+}

@@ -30,6 +30,9 @@ pub struct MissionConfig {
     pub perceive_timeout_s: f64,
     /// The push executor's rule: exactly one object in view (go2-facts §1.7).
     pub require_single_object: bool,
+    /// Clusters whose centroid is this close to the target's are fragments of it, m (a rock is at
+    /// most 0.40 m across).
+    pub same_object_within_m: f64,
     /// Goals farther than this fail as out of reach (navigation goals are trained to ±3 m), m.
     pub max_goal_distance_m: f64,
     /// Navigation ends within this distance of the goal, m.
@@ -74,6 +77,7 @@ impl Default for MissionConfig {
             perceive_after_s: 1.0,
             perceive_timeout_s: 3.0,
             require_single_object: true,
+            same_object_within_m: 0.4,
             max_goal_distance_m: 3.0,
             reach_position_m: 0.10,
             reach_yaw_deg: 10.0,
@@ -104,6 +108,7 @@ impl MissionConfig {
             ("confirm_timeout_s", self.confirm_timeout_s),
             ("perceive_timeout_s", self.perceive_timeout_s),
             ("max_goal_distance_m", self.max_goal_distance_m),
+            ("same_object_within_m", self.same_object_within_m),
             ("reach_position_m", self.reach_position_m),
             ("reach_yaw_deg", self.reach_yaw_deg),
             ("navigate_timeout_s", self.navigate_timeout_s),

@@ -198,10 +198,20 @@ pub enum MissionError {
     Config(String),
 }
 
+/// Objects in view: the clusters, counting those whose centroid lies within `same_object_within_m`
+/// of the target's as part of it (DBSCAN splits a sparsely hit rock into fragments; seen on the
+/// simulator's LiDAR, e.g. scenario `flat` seed 4: 31 + 10 points of one rock).
+pub fn objects_in_view(run: &PipelineRun, same_object_within_m: f64) -> usize {
+    let clusters = &run.perception.clusters;
+    let Some(target) = run.perception.target_cluster() else { return clusters.len() };
+    let c = target.features.centroid.xy();
+    1 + clusters.iter().filter(|k| (k.features.centroid.xy() - c).norm() > same_object_within_m).count()
+}
+
 /// What one perception run means for the mission: a plan, nothing yet (keep scanning), or a
 /// failure (several objects when exactly one is required, an object without a contact point).
-pub fn decide_target(run: &PipelineRun, require_single_object: bool) -> Result<Option<Plan>, Failure> {
-    let count = run.perception.clusters.len();
+pub fn decide_target(run: &PipelineRun, require_single_object: bool, same_object_within_m: f64) -> Result<Option<Plan>, Failure> {
+    let count = objects_in_view(run, same_object_within_m);
     if count > 1 && require_single_object {
         return Err(Failure::SeveralObjects { count });
     }
@@ -660,7 +670,8 @@ impl Mission {
         let now = self.now_s();
         match self.phase {
             Phase::Perceive => {
-                let stood = r.mode == Mode::Standing && r.status.ramp_done && r.status.good_stand;
+                // The report's status is the previous mode's: the first Standing tick still carries Idle's.
+                let stood = r.prev_mode == Mode::Standing && r.mode == Mode::Standing && r.status.ramp_done && r.status.good_stand;
                 if stood && self.stood_since_s.is_none() {
                     self.stood_since_s = Some(now);
                 }
@@ -676,7 +687,7 @@ impl Mission {
                 match self.perceive() {
                     None => {}
                     Some(Err(e)) => self.fail(Failure::NoPlan { reason: e }),
-                    Some(Ok(run)) => match decide_target(&run, self.cfg.require_single_object) {
+                    Some(Ok(run)) => match decide_target(&run, self.cfg.require_single_object, self.cfg.same_object_within_m) {
                         Ok(Some(plan)) => {
                             self.adopt_plan(plan, &run);
                             self.enter(Phase::PlanBase);
@@ -829,7 +840,7 @@ impl Mission {
     fn reperceive(&mut self) {
         let Some(Ok(run)) = self.perceive() else { return };
         let Some(new) = run.plan.clone() else { return };
-        if run.perception.clusters.len() > 1 && self.cfg.require_single_object {
+        if objects_in_view(&run, self.cfg.same_object_within_m) > 1 && self.cfg.require_single_object {
             return; // A spurious second cluster in a moving cloud does not stop a planned approach.
         }
         let Some(old) = &self.plan else { return };
@@ -925,14 +936,16 @@ mod tests {
     #[test]
     fn one_rock_plans_two_rocks_fail_none_keeps_scanning() {
         let one = SceneSpec::rock_on_slope(12_000, 3);
-        assert!(matches!(decide_target(&run_on(&one), true), Ok(Some(_))));
+        assert!(matches!(decide_target(&run_on(&one), true, 0.4), Ok(Some(_))));
         let mut two = one.clone();
         two.obstacles.push(Obstacle { centre_xy: Vector2::new(2.4, -0.9), shape: Shape::Ellipsoid { semi_axes: Vector3::new(0.2, 0.15, 0.12) }, yaw_rad: 0.0 });
         let run = run_on(&two);
         assert_eq!(run.perception.clusters.len(), 2, "the synthetic scene has two rocks");
-        assert_eq!(decide_target(&run, true), Err(Failure::SeveralObjects { count: 2 }));
+        assert_eq!(decide_target(&run, true, 0.4), Err(Failure::SeveralObjects { count: 2 }));
+        // Fragments within the merge radius count as one object.
+        assert_eq!(objects_in_view(&run, 2.0), 1);
         // Without the executor's rule the nearest one is planned for.
-        assert!(matches!(decide_target(&run, false), Ok(Some(_))));
+        assert!(matches!(decide_target(&run, false, 0.4), Ok(Some(_))));
         // Forcing the pushing heading: the plan's own ψ gives the plan back; another ψ moves the goal
         // around the object at the same distance from its centre.
         let run = run_on(&one);
@@ -947,6 +960,6 @@ mod tests {
         assert!((wrap_angle(turned.goal.yaw_goal_w - plan.goal.yaw_goal_w) - 1.0).abs() < 1e-9);
         let mut none = one.clone();
         none.obstacles.clear();
-        assert_eq!(decide_target(&run_on(&none), true), Ok(None));
+        assert_eq!(decide_target(&run_on(&none), true, 0.4), Ok(None));
     }
 }
