@@ -18,7 +18,7 @@ use felis_server::serve::replay::{ReplayError, ReplayOptions, ReplaySource};
 use felis_server::serve::Server;
 use felis_shared::modes::{Mode, Refusal, Request};
 use felis_shared::protocol::{Command, LabelSource, Outcome, ReplayControl, ReplayStatus, ServerMsg, Telemetry};
-use serve_common::{Console, http_get};
+use serve_common::{Console, TestServer, http_get};
 
 fn temp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("felis-replay-test-{}-{name}", std::process::id()));
@@ -35,21 +35,8 @@ fn recorded(dir: &Path) -> PathBuf {
     s.file.expect("a file")
 }
 
-struct ReplayServer {
-    server: Server,
-    addr: std::net::SocketAddr,
-    task: tokio::task::JoinHandle<()>,
-}
-
-async fn serve(src: ReplaySource, opts: ReplayOptions) -> ReplayServer {
-    let server = Server::replay(src, opts, None, 16).expect("replay server starts");
-    let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
-    let addr = listener.local_addr().unwrap();
-    let router = server.router();
-    let task = tokio::spawn(async move {
-        felis_server::serve::serve_on(listener, router).await.ok();
-    });
-    ReplayServer { server, addr, task }
+async fn serve(src: ReplaySource, opts: ReplayOptions) -> TestServer {
+    TestServer::serve(Server::replay(src, opts, None, 16).expect("replay server starts")).await
 }
 
 async fn status(ws: &mut Console, pred: impl Fn(&ReplayStatus) -> bool) -> ReplayStatus {
@@ -159,8 +146,7 @@ async fn a_replay_drives_the_console_protocol() {
     assert_eq!(v["replay"]["file"], st.file);
     assert_eq!(v["allowed_requests"][0]["allowed"], false);
 
-    server.task.abort();
-    server.server.stop();
+    server.stop();
     std::fs::remove_dir_all(&dir).ok();
 }
 

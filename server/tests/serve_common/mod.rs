@@ -37,7 +37,11 @@ impl TestServer {
 
     /// A server with this configuration.
     pub async fn start_with(cfg: ServeConfig) -> Self {
-        let server = Server::start(cfg).expect("server starts");
+        Self::serve(Server::start(cfg).expect("server starts")).await
+    }
+
+    /// Serves an already started server (a live one or a replay) on port 0.
+    pub async fn serve(server: Server) -> Self {
         let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
         let addr = listener.local_addr().unwrap();
         let router = server.router();

@@ -39,6 +39,26 @@ pub enum ReadError {
     Truncated { expected: usize, got: usize },
 }
 
+/// The non-blank lines of an ASCII body (PCD `DATA ascii`, PLY `format ascii`); `Err` when the
+/// body is not text.
+pub(crate) fn ascii_lines(body: &[u8]) -> Result<impl Iterator<Item = &str>, String> {
+    let text = std::str::from_utf8(body).map_err(|_| "ascii body is not text".to_string())?;
+    Ok(text.lines().filter(|l| !l.trim().is_empty()))
+}
+
+/// The point of one ASCII line, shared by the PCD and PLY readers: `cols` are the value indices
+/// of x, y, z; a line with fewer than `min_values` values (or too few for `cols`) or a value that
+/// is not a number is an error naming `what` (point / vertex) and its index `i`.
+pub(crate) fn ascii_xyz(line: &str, cols: [usize; 3], min_values: usize, what: &str, i: usize) -> Result<Point3<f64>, String> {
+    let words: Vec<&str> = line.split_whitespace().collect();
+    let need = min_values.max(cols.iter().max().map_or(0, |c| c + 1));
+    if words.len() < need {
+        return Err(format!("{what} {i}: {} values, expected {need}", words.len()));
+    }
+    let value = |c: usize| words[c].parse::<f64>().map_err(|_| format!("{what} {i}: `{}` is not a number", words[c]));
+    Ok(Point3::new(value(cols[0])?, value(cols[1])?, value(cols[2])?))
+}
+
 /// A cloud file format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CloudFormat {
@@ -75,6 +95,17 @@ pub fn read_cloud(path: &Path) -> Result<Vec<Point3<f64>>, ReadError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ascii_lines_give_points_or_named_errors() {
+        let lines: Vec<&str> = ascii_lines(b"1 2 3\n\n  \n4 5 6 7\n").unwrap().collect();
+        assert_eq!(lines, ["1 2 3", "4 5 6 7"]);
+        assert!(ascii_lines(&[0xff, 0xfe]).err().is_some_and(|e| e.contains("not text")));
+        assert_eq!(ascii_xyz("4 5 6 7", [1, 2, 3], 4, "point", 0).unwrap(), Point3::new(5.0, 6.0, 7.0));
+        assert_eq!(ascii_xyz("1 2", [0, 1, 2], 0, "vertex", 3).unwrap_err(), "vertex 3: 2 values, expected 3");
+        assert_eq!(ascii_xyz("1 2 3", [0, 1, 2], 4, "point", 1).unwrap_err(), "point 1: 3 values, expected 4");
+        assert!(ascii_xyz("1 2 x", [0, 1, 2], 3, "point", 2).unwrap_err().contains("`x` is not a number"));
+    }
 
     #[test]
     fn sniffs_by_content() {

@@ -156,7 +156,6 @@ pub fn parse(bytes: &[u8]) -> Result<Vec<Point3<f64>>, ReadError> {
 }
 
 fn parse_ascii(header: &Header, xyz: [usize; 3], body: &[u8]) -> Result<Vec<Point3<f64>>, ReadError> {
-    let text = std::str::from_utf8(body).map_err(|_| bad("ascii body is not text"))?;
     // Token index of the first element of each field.
     let mut starts = Vec::with_capacity(header.fields.len());
     let mut acc = 0;
@@ -167,15 +166,8 @@ fn parse_ascii(header: &Header, xyz: [usize; 3], body: &[u8]) -> Result<Vec<Poin
     let tokens_per_point = acc;
     let cols = xyz.map(|i| starts[i]);
     let mut out = Vec::with_capacity(header.points.min(body.len() / 2 + 1));
-    for (line_no, line) in text.lines().filter(|l| !l.trim().is_empty()).take(header.points).enumerate() {
-        let words: Vec<&str> = line.split_whitespace().collect();
-        if words.len() < tokens_per_point {
-            return Err(bad(format!("point {line_no}: {} values, expected {tokens_per_point}", words.len())));
-        }
-        let value = |c: usize| -> Result<f64, ReadError> {
-            words[c].parse::<f64>().map_err(|_| bad(format!("point {line_no}: `{}` is not a number", words[c])))
-        };
-        out.push(Point3::new(value(cols[0])?, value(cols[1])?, value(cols[2])?));
+    for (line_no, line) in super::ascii_lines(body).map_err(bad)?.take(header.points).enumerate() {
+        out.push(super::ascii_xyz(line, cols, tokens_per_point, "point", line_no).map_err(bad)?);
     }
     if out.len() < header.points {
         return Err(ReadError::Truncated { expected: header.points, got: out.len() });

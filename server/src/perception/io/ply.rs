@@ -115,20 +115,14 @@ pub fn parse(bytes: &[u8]) -> Result<Vec<Point3<f64>>, ReadError> {
 }
 
 fn parse_ascii(before: &[Element], vertex: &Element, xyz: [usize; 3], body: &[u8]) -> Result<Vec<Point3<f64>>, ReadError> {
-    let text = std::str::from_utf8(body).map_err(|_| bad("ascii body is not text"))?;
     let skip: usize = before.iter().map(|e| e.count).sum();
-    let mut lines = text.lines().filter(|l| !l.trim().is_empty()).skip(skip);
+    let mut lines = super::ascii_lines(body).map_err(bad)?.skip(skip);
     let mut out = Vec::with_capacity(vertex.count.min(body.len() / 2 + 1));
     for i in 0..vertex.count {
         let Some(line) = lines.next() else {
             return Err(ReadError::Truncated { expected: vertex.count, got: i });
         };
-        let words: Vec<&str> = line.split_whitespace().collect();
-        let value = |c: usize| -> Result<f64, ReadError> {
-            let w = words.get(c).ok_or_else(|| bad(format!("vertex {i}: too few values")))?;
-            w.parse::<f64>().map_err(|_| bad(format!("vertex {i}: `{w}` is not a number")))
-        };
-        out.push(Point3::new(value(xyz[0])?, value(xyz[1])?, value(xyz[2])?));
+        out.push(super::ascii_xyz(line, xyz, 0, "vertex", i).map_err(bad)?);
     }
     Ok(out)
 }
