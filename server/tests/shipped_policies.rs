@@ -34,3 +34,39 @@ fn shipped_locomotion_policy_stands_for_five_seconds_at_zero_command() {
         assert!(drift < 0.5, "wandered {drift:.2} m at zero command on {slope_deg}°");
     }
 }
+
+#[test]
+fn shipped_pedipulation_policy_stands_on_three_legs_holding_home_for_five_seconds() {
+    use felis_server::train::env::Task;
+    use felis_server::train::pedipulation::{PedipulationConfig, PedipulationTask, Segment};
+    use rand::SeedableRng;
+    let path = assets_dir().join("policies/pedipulation.onnx");
+    let policy = OnnxPolicy::load(&path, 53, 12).expect("the shipped pedipulation policy loads as 53 → 12");
+    assert_eq!((policy.input_name.as_str(), policy.output_name.as_str()), ("obs", "actions"));
+    let cfg: PedipulationConfig = felis_server::train::config::load_toml(&assets_dir().join("train/pedipulation.toml")).unwrap();
+    let home = cfg.spline.home;
+    let cfg = std::sync::Arc::new(cfg);
+    for slope_deg in [0.0f64, 8.0] {
+        let mut task = PedipulationTask::new(cfg.clone(), slope_deg.to_radians(), 1.0, None).unwrap();
+        task.randomize = false;
+        task.noiseless = true;
+        task.set_schedule(vec![Segment::Hold { target: home, duration_s: 5.0 }]);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        task.reset(&mut rng);
+        let p0 = task.world().truth().p_base_w;
+        let (mut obs, mut terms) = (vec![0.0f32; 53], vec![0.0f32; task.term_names().len()]);
+        for k in 0..(5.0 / go2::POLICY_DT) as usize {
+            task.observe(&mut obs);
+            let a = policy.run(&obs).expect("finite actions");
+            assert!(!task.step(&a, &mut rng, &mut terms).terminated, "fell on {slope_deg}° at step {k}");
+        }
+        let t = task.world().truth();
+        let ground = task.world().spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
+        assert!(t.p_base_w[2] - ground > 0.18, "trunk at {:.3} m on {slope_deg}°", t.p_base_w[2] - ground);
+        let drift = ((t.p_base_w[0] - p0[0]).powi(2) + (t.p_base_w[1] - p0[1]).powi(2)).sqrt();
+        assert!(drift < 0.3, "wandered {drift:.2} m holding home on {slope_deg}°");
+        let foot = task.foot_c(&t);
+        let err = (0..3).map(|i| (foot[i] - home[i]).powi(2)).sum::<f64>().sqrt();
+        assert!(err < 0.10, "foot {err:.3} m from home on {slope_deg}°");
+    }
+}

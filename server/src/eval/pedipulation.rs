@@ -1,7 +1,8 @@
 //! Pedipulation evaluation (issue "Policies II", paper Table III): each episode holds home, follows
 //! an Algorithm-2 spline (home → random push point → offset → home, T = 4 s), returns home and holds
-//! a random static target, on flat ground and on a 10° slope; every other episode has a rock whose
-//! near side holds the push point, so the push moves it.
+//! a random static target, on flat ground and on a 10° slope; every other episode has a rock in front
+//! of the foot, and there the push point is the rock's surface facing the foot once the base has
+//! settled on three legs (the contact point as the mission takes it), so the push meets the rock.
 //!
 //! Figures: `foot_error_m` is the mean foot–command distance, sampled through the spline and from
 //! 0.5 s into each static hold (the foot needs that long to cross to a new target);
@@ -109,28 +110,44 @@ fn episode(policy: &OnnxPolicy, cfg: &Arc<PedipulationConfig>, slope_deg: f64, w
     let s = &cfg.spline;
     let mut push = PAPER_BOX.sample(&mut rng);
     push[2] = rng.random_range(PUSH_Z_M[0]..PUSH_Z_M[1]);
+    let static_target = PAPER_BOX.sample(&mut rng);
+    let rock_yaw = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+    task.set_schedule(vec![Segment::Hold { target: s.home, duration_s: START_HOLD_S }]);
+    task.reset(&mut rng);
+    if with_rock {
+        // The rock's centre half its x-extent beyond the drawn push point, as seen from the start pose.
+        let t = task.world().truth();
+        let yaw = task.world().base_rotation().euler_angles().2;
+        let c = foot_target::command_to_world(&[push[0] + 0.5 * rock_size, push[1], 0.0], &t.p_base_w, yaw, 0.0);
+        task.put_rock([c[0], c[1]], rock_yaw);
+    }
+    let mut obs = vec![0.0f32; task.obs_dim()];
+    let mut terms = vec![0.0f32; task.term_names().len()];
+    let mut r = EpisodeResult { err_sum: 0.0, samples: 0, wp_min: [f64::INFINITY; 4], fell: false, rock: None };
+    // The start hold: the base settles on three legs (it moves while it does).
+    for _ in 0..(START_HOLD_S / go2::POLICY_DT).round() as usize {
+        task.observe(&mut obs);
+        let action = policy.run(&obs)?;
+        if task.step(&action, &mut rng, &mut terms).terminated {
+            r.fell = true;
+            return Ok(r);
+        }
+    }
+    if with_rock {
+        // The contact point as the mission takes it: the rock's surface toward the foot, now.
+        let t = task.world().truth();
+        if let Some(p) = rock_surface_toward(task.world(), &t, &task.foot_c(&t), push[2]) {
+            push = p;
+        }
+    }
     let spline = PushSpline::new(&Vector3::from(s.home), &Vector3::from(push), &Vector3::from(s.offset), s.duration_s, s.z_cap_m)?;
     let waypoints = spline.waypoints().map(|w| COMMAND_BOX.clamp(&w.into()).0);
-    let static_target = PAPER_BOX.sample(&mut rng);
     task.set_schedule(vec![
-        Segment::Hold { target: s.home, duration_s: START_HOLD_S },
         Segment::Spline(spline),
         Segment::Hold { target: s.home, duration_s: RETURN_HOLD_S },
         Segment::Hold { target: static_target, duration_s: STATIC_HOLD_S },
     ]);
-    task.reset(&mut rng);
-    if with_rock {
-        // The rock's centre half its x-extent beyond the push point: the push point is on its near side.
-        let t = task.world().truth();
-        let yaw = task.world().base_rotation().euler_angles().2;
-        let c = foot_target::command_to_world(&[push[0] + 0.5 * rock_size, push[1], 0.0], &t.p_base_w, yaw, 0.0);
-        task.put_rock([c[0], c[1]], rng.random_range(-std::f64::consts::PI..std::f64::consts::PI));
-    }
-    let total_s = START_HOLD_S + s.duration_s + RETURN_HOLD_S + STATIC_HOLD_S;
-    let steps = (total_s / go2::POLICY_DT).round() as usize;
-    let mut obs = vec![0.0f32; task.obs_dim()];
-    let mut terms = vec![0.0f32; task.term_names().len()];
-    let mut r = EpisodeResult { err_sum: 0.0, samples: 0, wp_min: [f64::INFINITY; 4], fell: false, rock: None };
+    let steps = ((s.duration_s + RETURN_HOLD_S + STATIC_HOLD_S) / go2::POLICY_DT).round() as usize;
     let mut max_force: f64 = 0.0;
     let mut rock_start = None;
     for _ in 0..steps {
@@ -165,6 +182,27 @@ fn episode(policy: &OnnxPolicy, cfg: &Arc<PedipulationConfig>, slope_deg: f64, w
         r.rock = Some((max_force, ((end[0] - start[0]).powi(2) + (end[1] - start[1]).powi(2)).sqrt()));
     }
     Ok(r)
+}
+
+/// The point of the rock's surface that faces the foot (the support point of its hull in the
+/// direction from the rock's centre to the foot, in the horizontal plane), in the command frame, at
+/// height `z` above the terrain and clamped into the executor's push ranges.
+fn rock_surface_toward(world: &crate::sim::World, t: &crate::sim::Truth, foot_c: &[f64; 3], z: f64) -> Option<[f64; 3]> {
+    let (p_rock_w, q_rock_w) = (t.p_rock_w?, t.q_rock_w?);
+    let rock = world.spec.rock.as_ref()?;
+    let yaw = world.base_rotation().euler_angles().2;
+    let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
+    let c = foot_target::world_to_command(&p_rock_w, &t.p_base_w, yaw, ground);
+    let (dx, dy) = (foot_c[0] - c[0], foot_c[1] - c[1]);
+    let n = (dx * dx + dy * dy).sqrt().max(1e-9);
+    let u_c = [dx / n, dy / n];
+    // The same direction in the world frame, and the hull's support distance along it.
+    let (sy, cy) = yaw.sin_cos();
+    let u_w = Vector3::new(cy * u_c[0] - sy * u_c[1], sy * u_c[0] + cy * u_c[1], 0.0);
+    let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q_rock_w[0], q_rock_w[1], q_rock_w[2], q_rock_w[3]));
+    let reach = rock.vertices.iter().map(|v| (q * Vector3::from(*v)).dot(&u_w)).fold(f64::MIN, f64::max);
+    let p = Vector3::new(c[0] + reach * u_c[0], c[1] + reach * u_c[1], z);
+    Some(crate::affordance::spline::clamp_push_point(&p, &crate::affordance::spline::PushSplineConfig::default()).into())
 }
 
 fn summarise(results: &[EpisodeResult]) -> TerrainEval {
