@@ -20,64 +20,51 @@ pub enum EvalTarget {
     Navigation(NavigationArgs),
 }
 
-/// Options of the navigation evaluation.
+/// What every evaluation takes.
 #[derive(clap::Args)]
-pub struct NavigationArgs {
-    /// Navigation policy file (default: the shipped one).
-    #[arg(long)]
-    pub onnx: Option<PathBuf>,
-    /// Training config whose goal ranges, episode length and frozen locomotion policy the episodes use.
-    #[arg(long)]
-    pub config: Option<PathBuf>,
-    /// Episodes per terrain (flat, 8° slope).
-    #[arg(long, default_value_t = 50)]
-    pub episodes: usize,
-    /// Seed of the goals and terrains.
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
-    /// Print JSON.
-    #[arg(long)]
-    pub json: bool,
-}
-
-/// Options of the pedipulation evaluation.
-#[derive(clap::Args)]
-pub struct PedipulationArgs {
+pub struct Common {
     /// Policy file (default: the shipped one).
     #[arg(long)]
     pub onnx: Option<PathBuf>,
-    /// Training config whose spline, rock and reward constants the episodes use.
-    #[arg(long)]
-    pub config: Option<PathBuf>,
-    /// Episodes per terrain (every other one with a rock).
-    #[arg(long, default_value_t = 50)]
-    pub episodes: usize,
-    /// Seed of the targets, rocks and terrains.
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
-    /// Print JSON.
-    #[arg(long)]
-    pub json: bool,
-}
-
-/// Options of an evaluation.
-#[derive(clap::Args)]
-pub struct Args {
-    /// Policy file (default: the shipped one).
-    #[arg(long)]
-    pub onnx: Option<PathBuf>,
-    /// Observation layout of the file.
-    #[arg(long, value_enum, default_value = "locomotion")]
-    pub layout: LocomotionLayout,
     /// Episodes per terrain.
     #[arg(long, default_value_t = 50)]
     pub episodes: usize,
-    /// Seed of the commands and terrains.
+    /// Seed of the episodes' draws (commands, targets, goals, rocks, terrains).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
+}
+
+/// Options of the navigation evaluation (flat and an 8° slope).
+#[derive(clap::Args)]
+pub struct NavigationArgs {
+    #[command(flatten)]
+    pub common: Common,
+    /// Training config whose goal ranges, episode length and frozen locomotion policy the episodes use.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+}
+
+/// Options of the pedipulation evaluation (every other episode with a rock).
+#[derive(clap::Args)]
+pub struct PedipulationArgs {
+    #[command(flatten)]
+    pub common: Common,
+    /// Training config whose spline, rock and reward constants the episodes use.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+}
+
+/// Options of the locomotion evaluation.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    pub common: Common,
+    /// Observation layout of the file.
+    #[arg(long, value_enum, default_value = "locomotion")]
+    pub layout: LocomotionLayout,
 }
 
 /// Runs `felis eval ...`.
@@ -86,10 +73,10 @@ pub fn run(target: EvalTarget) -> Result<()> {
         EvalTarget::Pedipulation(args) => pedipulation(args),
         EvalTarget::Navigation(args) => navigation(args),
         EvalTarget::Locomotion(args) => {
-            let path = args.onnx.unwrap_or_else(|| assets_dir().join("policies/locomotion.onnx"));
+            let path = args.common.onnx.unwrap_or_else(|| assets_dir().join("policies/locomotion.onnx"));
             let policy = OnnxPolicy::load(&path, args.layout.obs_dim(), 12)?;
-            let report = locomotion::evaluate(&policy, args.layout, args.episodes, args.seed)?;
-            if args.json {
+            let report = locomotion::evaluate(&policy, args.layout, args.common.episodes, args.common.seed)?;
+            if args.common.json {
                 println!("{}", serde_json::to_string_pretty(&report)?);
             } else {
                 for (name, t) in [("flat", &report.flat), ("slope 8°", &report.slope8)] {
@@ -109,12 +96,12 @@ pub fn run(target: EvalTarget) -> Result<()> {
 }
 
 fn pedipulation(args: PedipulationArgs) -> Result<()> {
-    let path = args.onnx.unwrap_or_else(|| assets_dir().join("policies/pedipulation.onnx"));
+    let path = args.common.onnx.unwrap_or_else(|| assets_dir().join("policies/pedipulation.onnx"));
     let policy = OnnxPolicy::load(&path, crate::policy::observation::PEDIPULATION_DIM, 12)?;
     let config_path = args.config.unwrap_or_else(|| assets_dir().join("train/pedipulation.toml"));
     let cfg: crate::train::pedipulation::PedipulationConfig = crate::train::config::load_toml(&config_path).map_err(anyhow::Error::msg)?;
-    let report = pedipulation::evaluate(&policy, &std::sync::Arc::new(cfg), args.episodes, args.seed)?;
-    if args.json {
+    let report = pedipulation::evaluate(&policy, &std::sync::Arc::new(cfg), args.common.episodes, args.common.seed)?;
+    if args.common.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
         for (name, t) in [("all", &report.all), ("flat", &report.flat), ("slope 10°", &report.slope10)] {
@@ -135,14 +122,14 @@ fn pedipulation(args: PedipulationArgs) -> Result<()> {
 }
 
 fn navigation(args: NavigationArgs) -> Result<()> {
-    anyhow::ensure!(args.episodes > 0, "--episodes must be at least 1");
-    let path = args.onnx.unwrap_or_else(|| assets_dir().join("policies/navigation.onnx"));
+    anyhow::ensure!(args.common.episodes > 0, "--episodes must be at least 1");
+    let path = args.common.onnx.unwrap_or_else(|| assets_dir().join("policies/navigation.onnx"));
     let policy = OnnxPolicy::load(&path, crate::policy::observation::NAVIGATION_DIM, crate::train::navigation::ACT_DIM)?;
     let config_path = args.config.unwrap_or_else(|| assets_dir().join("train/navigation.toml"));
     let cfg: crate::train::navigation::NavigationConfig = crate::train::config::load_toml(&config_path).map_err(anyhow::Error::msg)?;
     cfg.validate().map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
-    let report = crate::eval::navigation::evaluate(&policy, &std::sync::Arc::new(cfg), args.episodes, args.seed)?;
-    if args.json {
+    let report = crate::eval::navigation::evaluate(&policy, &std::sync::Arc::new(cfg), args.common.episodes, args.common.seed)?;
+    if args.common.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
         for (name, t) in [("all", &report.all), ("flat", &report.flat), ("slope 8°", &report.slope8)] {
