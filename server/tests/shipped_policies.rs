@@ -70,3 +70,19 @@ fn shipped_pedipulation_policy_stands_on_three_legs_holding_home_for_five_second
         assert!(err < 0.10, "foot {err:.3} m from home on {slope_deg}°");
     }
 }
+
+#[test]
+fn shipped_navigation_policy_reaches_flat_goals_over_the_shipped_locomotion_policy() {
+    use felis_server::eval::navigation::episode;
+    use felis_server::train::navigation::NavigationConfig;
+    let nav = OnnxPolicy::load(&assets_dir().join("policies/navigation.onnx"), 10, 3).expect("the shipped navigation policy loads as 10 → 3");
+    assert_eq!((nav.input_name.as_str(), nav.output_name.as_str()), ("obs", "actions"));
+    let cfg: NavigationConfig = felis_server::train::config::load_toml(&assets_dir().join("train/navigation.toml")).unwrap();
+    let loco = std::sync::Arc::new(cfg.locomotion.load().unwrap());
+    let cfg = std::sync::Arc::new(cfg);
+    // Three goals drawn from the training ranges (±3 m, any heading), flat ground, 10 s each.
+    for seed in [11u64, 12, 13] {
+        let out = episode(&nav, &loco, &cfg, 0.0, seed).unwrap();
+        assert!(out.success(), "seed {seed}: {out:?} (start {:.2} m away)", out.start_distance_m);
+    }
+}

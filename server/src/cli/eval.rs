@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 
 use crate::eval::{locomotion, pedipulation};
 use crate::policy::driver::LocomotionLayout;
@@ -55,6 +55,10 @@ pub struct PedipulationArgs {
     /// Training config whose spline, rock and reward constants the episodes use.
     #[arg(long)]
     pub config: Option<PathBuf>,
+    /// Write every policy step of every episode (command, foot, rock in the command frame, force,
+    /// base height) to this CSV file.
+    #[arg(long)]
+    pub trace: Option<PathBuf>,
 }
 
 /// Options of the locomotion evaluation.
@@ -100,16 +104,25 @@ fn pedipulation(args: PedipulationArgs) -> Result<()> {
     let policy = OnnxPolicy::load(&path, crate::policy::observation::PEDIPULATION_DIM, 12)?;
     let config_path = args.config.unwrap_or_else(|| assets_dir().join("train/pedipulation.toml"));
     let cfg: crate::train::pedipulation::PedipulationConfig = crate::train::config::load_toml(&config_path).map_err(anyhow::Error::msg)?;
-    let report = pedipulation::evaluate(&policy, &std::sync::Arc::new(cfg), args.common.episodes, args.common.seed)?;
+    let (report, rows) = pedipulation::evaluate_traced(&policy, &std::sync::Arc::new(cfg), args.common.episodes, args.common.seed, args.trace.is_some())?;
+    if let Some(file) = &args.trace {
+        let mut w = csv::Writer::from_path(file).with_context(|| format!("writing {}", file.display()))?;
+        for row in &rows {
+            w.serialize(row)?;
+        }
+        w.flush()?;
+        tracing::info!("{} steps traced into {}", rows.len(), file.display());
+    }
     if args.common.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
         for (name, t) in [("all", &report.all), ("flat", &report.flat), ("slope 10°", &report.slope10)] {
             let wp = t.waypoint_errors_m.map(|v| format!("{v:.3}")).join("/");
             println!(
-                "{name:>9}: foot error {:.3} m, waypoints {wp} m, falls {:.1} % of {}, rock: peak force {:.1} N, displacement {:.3} m, touched {:.0} % of {}",
+                "{name:>9}: foot error {:.3} m, waypoints {wp} m, falls {:.1} %, joint-limit stops {:.1} % of {}, rock: peak force {:.1} N, displacement {:.3} m, touched {:.0} % of {}",
                 t.foot_error_m,
                 100.0 * t.fall_rate,
+                100.0 * t.joint_limit_rate,
                 t.episodes,
                 t.max_force_n,
                 t.displacement_m,

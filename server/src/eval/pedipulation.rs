@@ -60,6 +60,9 @@ pub struct TerrainEval {
     pub waypoint_errors_m: [f64; 4],
     /// Fraction of episodes that fell.
     pub fall_rate: f64,
+    /// Fraction of episodes in which a joint left the robot's monitor limits (the deployed
+    /// controller would have gone to EmergencySitting; the episode ends there).
+    pub joint_limit_rate: f64,
     /// Peak FR-leg/rock force, mean over rock episodes, N.
     pub max_force_n: f64,
     /// Rock planar displacement, mean over rock episodes, m.
@@ -84,19 +87,99 @@ pub struct PedipulationEval {
     pub slope10: TerrainEval,
 }
 
+/// One policy step of an episode, for `--trace` (the command frame of `policy::foot_target`).
+#[derive(Debug, Clone, Serialize)]
+pub struct TraceRow {
+    /// Terrain slope, degrees.
+    pub slope_deg: f64,
+    /// Episode index within its terrain.
+    pub episode: usize,
+    /// The episode has a rock.
+    pub rock: bool,
+    /// Time since the episode start, s.
+    pub t_s: f64,
+    /// Segment running: "start", "spline", "home", "static".
+    pub segment: &'static str,
+    /// Command (clamped), m.
+    pub target_x: f64,
+    pub target_y: f64,
+    pub target_z: f64,
+    /// Front-right foot centre, m.
+    pub foot_x: f64,
+    pub foot_y: f64,
+    pub foot_z: f64,
+    /// Rock centroid (NaN without a rock), m.
+    pub rock_x: f64,
+    pub rock_y: f64,
+    pub rock_z: f64,
+    /// FR lower leg / rock contact force, N.
+    pub fr_rock_force_n: f64,
+    /// Base height over the terrain under it, m.
+    pub base_height_m: f64,
+}
+
 struct EpisodeResult {
+    trace: Vec<TraceRow>,
     err_sum: f64,
     samples: usize,
     wp_min: [f64; 4],
     fell: bool,
+    limit: bool,
     rock: Option<(f64, f64)>,
+}
+
+/// The step ended the episode: a joint left the monitor limits (`limit`), or the robot fell.
+fn ended(task: &PedipulationTask, terminated: bool, r: &mut EpisodeResult) -> bool {
+    let t = task.world().truth();
+    if crate::control::posture::check_joint_limits(&t.q, &t.dq).hard_violation.is_some() {
+        r.limit = true;
+    } else if terminated {
+        r.fell = true;
+    }
+    r.limit || r.fell
 }
 
 fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt()
 }
 
-fn episode(policy: &OnnxPolicy, cfg: &Arc<PedipulationConfig>, slope_deg: f64, with_rock: bool, seed: u64) -> Result<EpisodeResult, EvalError> {
+fn trace_row(task: &PedipulationTask, slope_deg: f64, episode: usize, with_rock: bool, segment: &'static str) -> TraceRow {
+    let world = task.world();
+    let t = world.truth();
+    let foot = task.foot_c(&t);
+    let yaw = world.base_rotation().euler_angles().2;
+    let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
+    let rock = t.p_rock_w.filter(|_| with_rock).map_or([f64::NAN; 3], |p| foot_target::world_to_command(&p, &t.p_base_w, yaw, ground));
+    TraceRow {
+        slope_deg,
+        episode,
+        rock: with_rock,
+        t_s: t.time_s,
+        segment,
+        target_x: task.target_c[0],
+        target_y: task.target_c[1],
+        target_z: task.target_c[2],
+        foot_x: foot[0],
+        foot_y: foot[1],
+        foot_z: foot[2],
+        rock_x: rock[0],
+        rock_y: rock[1],
+        rock_z: rock[2],
+        fr_rock_force_n: t.fr_rock_force_n,
+        base_height_m: t.p_base_w[2] - ground,
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn episode(
+    policy: &OnnxPolicy,
+    cfg: &Arc<PedipulationConfig>,
+    slope_deg: f64,
+    with_rock: bool,
+    seed: u64,
+    index: usize,
+    trace: bool,
+) -> Result<EpisodeResult, EvalError> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let rock = with_rock.then(|| PedipulationTask::draw_rock(&cfg.env, &mut rng));
     let rock_size = rock.as_ref().map_or(0.0, |r| {
@@ -123,20 +206,22 @@ fn episode(policy: &OnnxPolicy, cfg: &Arc<PedipulationConfig>, slope_deg: f64, w
     }
     let mut obs = vec![0.0f32; task.obs_dim()];
     let mut terms = vec![0.0f32; task.term_names().len()];
-    let mut r = EpisodeResult { err_sum: 0.0, samples: 0, wp_min: [f64::INFINITY; 4], fell: false, rock: None };
+    let mut r = EpisodeResult { trace: Vec::new(), err_sum: 0.0, samples: 0, wp_min: [f64::INFINITY; 4], fell: false, limit: false, rock: None };
     // The start hold: the base settles on three legs (it moves while it does).
     for _ in 0..(START_HOLD_S / go2::POLICY_DT).round() as usize {
         task.observe(&mut obs);
         let action = policy.run(&obs)?;
-        if task.step(&action, &mut rng, &mut terms).terminated {
-            r.fell = true;
+        let terminated = task.step(&action, &mut rng, &mut terms).terminated;
+        if ended(&task, terminated, &mut r) {
             return Ok(r);
+        }
+        if trace {
+            r.trace.push(trace_row(&task, slope_deg, index, with_rock, "start"));
         }
     }
     if with_rock {
         // The contact point as the mission takes it: the rock's surface toward the foot, now.
-        let t = task.world().truth();
-        if let Some(p) = rock_surface_toward(task.world(), &t, &task.foot_c(&t), push[2]) {
+        if let Some(p) = task.rock_surface_toward_foot(push[2]) {
             push = p;
         }
     }
@@ -154,11 +239,18 @@ fn episode(policy: &OnnxPolicy, cfg: &Arc<PedipulationConfig>, slope_deg: f64, w
         task.observe(&mut obs);
         let action = policy.run(&obs)?;
         let step = task.step(&action, &mut rng, &mut terms);
-        if step.terminated {
-            r.fell = true;
+        if ended(&task, step.terminated, &mut r) {
             break;
         }
         let truth = task.world().truth();
+        if trace {
+            let name = match task.segment() {
+                Some(Segment::Spline(_)) => "spline",
+                Some(Segment::Hold { target, .. }) if *target == s.home => "home",
+                _ => "static",
+            };
+            r.trace.push(trace_row(&task, slope_deg, index, with_rock, name));
+        }
         max_force = max_force.max(truth.fr_rock_force_n);
         let foot = task.foot_c(&truth);
         match task.segment() {
@@ -184,27 +276,6 @@ fn episode(policy: &OnnxPolicy, cfg: &Arc<PedipulationConfig>, slope_deg: f64, w
     Ok(r)
 }
 
-/// The point of the rock's surface that faces the foot (the support point of its hull in the
-/// direction from the rock's centre to the foot, in the horizontal plane), in the command frame, at
-/// height `z` above the terrain and clamped into the executor's push ranges.
-fn rock_surface_toward(world: &crate::sim::World, t: &crate::sim::Truth, foot_c: &[f64; 3], z: f64) -> Option<[f64; 3]> {
-    let (p_rock_w, q_rock_w) = (t.p_rock_w?, t.q_rock_w?);
-    let rock = world.spec.rock.as_ref()?;
-    let yaw = world.base_rotation().euler_angles().2;
-    let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
-    let c = foot_target::world_to_command(&p_rock_w, &t.p_base_w, yaw, ground);
-    let (dx, dy) = (foot_c[0] - c[0], foot_c[1] - c[1]);
-    let n = (dx * dx + dy * dy).sqrt().max(1e-9);
-    let u_c = [dx / n, dy / n];
-    // The same direction in the world frame, and the hull's support distance along it.
-    let (sy, cy) = yaw.sin_cos();
-    let u_w = Vector3::new(cy * u_c[0] - sy * u_c[1], sy * u_c[0] + cy * u_c[1], 0.0);
-    let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q_rock_w[0], q_rock_w[1], q_rock_w[2], q_rock_w[3]));
-    let reach = rock.vertices.iter().map(|v| (q * Vector3::from(*v)).dot(&u_w)).fold(f64::MIN, f64::max);
-    let p = Vector3::new(c[0] + reach * u_c[0], c[1] + reach * u_c[1], z);
-    Some(crate::affordance::spline::clamp_push_point(&p, &crate::affordance::spline::PushSplineConfig::default()).into())
-}
-
 fn summarise(results: &[EpisodeResult]) -> TerrainEval {
     let samples = results.iter().map(|r| r.samples).sum::<usize>().max(1);
     let reached: Vec<&EpisodeResult> = results.iter().filter(|r| r.wp_min.iter().all(|v| v.is_finite())).collect();
@@ -215,6 +286,7 @@ fn summarise(results: &[EpisodeResult]) -> TerrainEval {
         foot_error_m: results.iter().map(|r| r.err_sum).sum::<f64>() / samples as f64,
         waypoint_errors_m: std::array::from_fn(|k| reached.iter().map(|r| r.wp_min[k]).sum::<f64>() / n_reached),
         fall_rate: results.iter().filter(|r| r.fell).count() as f64 / results.len().max(1) as f64,
+        joint_limit_rate: results.iter().filter(|r| r.limit).count() as f64 / results.len().max(1) as f64,
         max_force_n: rocks.iter().map(|r| r.0).sum::<f64>() / n_rocks,
         displacement_m: rocks.iter().map(|r| r.1).sum::<f64>() / n_rocks,
         touch_rate: rocks.iter().filter(|r| r.0 >= 25.0).count() as f64 / n_rocks,
@@ -223,18 +295,30 @@ fn summarise(results: &[EpisodeResult]) -> TerrainEval {
     }
 }
 
-fn terrain(policy: &OnnxPolicy, cfg: &Arc<PedipulationConfig>, slope_deg: f64, episodes: usize, seed: u64) -> Result<Vec<EpisodeResult>, EvalError> {
+fn terrain(policy: &OnnxPolicy, cfg: &Arc<PedipulationConfig>, slope_deg: f64, episodes: usize, seed: u64, trace: bool) -> Result<Vec<EpisodeResult>, EvalError> {
     (0..episodes)
         .into_par_iter()
-        .map(|i| episode(policy, cfg, slope_deg, i % 2 == 1, seed.wrapping_mul(1000).wrapping_add(i as u64)))
+        .map(|i| episode(policy, cfg, slope_deg, i % 2 == 1, seed.wrapping_mul(1000).wrapping_add(i as u64), i, trace))
         .collect()
 }
 
 /// Runs `episodes` episodes on each terrain.
 pub fn evaluate(policy: &OnnxPolicy, cfg: &Arc<PedipulationConfig>, episodes: usize, seed: u64) -> Result<PedipulationEval, EvalError> {
-    let flat = terrain(policy, cfg, 0.0, episodes, seed)?;
-    let slope = terrain(policy, cfg, 10.0, episodes, seed + 1)?;
-    let all: Vec<EpisodeResult> = flat.into_iter().chain(slope).collect();
+    Ok(evaluate_traced(policy, cfg, episodes, seed, false)?.0)
+}
+
+/// As [`evaluate`], and with `trace` every policy step of every episode (flat first, then 10°).
+pub fn evaluate_traced(
+    policy: &OnnxPolicy,
+    cfg: &Arc<PedipulationConfig>,
+    episodes: usize,
+    seed: u64,
+    trace: bool,
+) -> Result<(PedipulationEval, Vec<TraceRow>), EvalError> {
+    let flat = terrain(policy, cfg, 0.0, episodes, seed, trace)?;
+    let slope = terrain(policy, cfg, 10.0, episodes, seed + 1, trace)?;
+    let mut all: Vec<EpisodeResult> = flat.into_iter().chain(slope).collect();
+    let rows = all.iter_mut().flat_map(|r| std::mem::take(&mut r.trace)).collect();
     let (f, s) = all.split_at(episodes);
-    Ok(PedipulationEval { all: summarise(&all), flat: summarise(f), slope10: summarise(s) })
+    Ok((PedipulationEval { all: summarise(&all), flat: summarise(f), slope10: summarise(s) }, rows))
 }

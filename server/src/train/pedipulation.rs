@@ -61,12 +61,19 @@ pub struct PedipulationEnvConfig {
     pub rock_ahead_m: [f64; 2],
     /// Rock centre beside the base (heading frame y, right negative), m.
     pub rock_side_m: [f64; 2],
+    /// With the rock in front, share of the splines whose push point is the rock's surface facing
+    /// the foot (the contact point as the mission takes it), so Algorithm 2's push → offset segment
+    /// drives the foot into the rock.
+    pub rock_push_fraction: f64,
     /// Start from the pedipulation default pose (else the walking stand, as after locomotion).
     pub start_from_default_fraction: f64,
     /// Joint noise at reset, rad.
     pub joint_noise_rad: f64,
     /// Add Isaac Lab's uniform observation noise.
     pub obs_noise: bool,
+    /// End the episode as a failure when a joint leaves the robot's monitor limits (go2_rl_ws
+    /// `check_joint_limits`: the deployed controller goes to EmergencySitting there).
+    pub terminate_on_joint_limits: bool,
 }
 
 impl Default for PedipulationEnvConfig {
@@ -86,9 +93,11 @@ impl Default for PedipulationEnvConfig {
             rock_mass_kg: [0.5, 3.0],
             rock_ahead_m: [0.50, 0.70],
             rock_side_m: [-0.32, -0.12],
+            rock_push_fraction: 0.0,
             start_from_default_fraction: 0.5,
             joint_noise_rad: 0.1,
             obs_noise: true,
+            terminate_on_joint_limits: false,
         }
     }
 }
@@ -103,11 +112,14 @@ pub struct PedipulationRewardParams {
     pub t_min_s: f64,
     /// σ_ee of R_ee, m.
     pub sigma_ee_m: f64,
+    /// Base height over the terrain that `base_height_l2` pulls toward, m (go2_rl_ws' reach node
+    /// starts from 0.25 m).
+    pub base_height_target_m: f64,
 }
 
 impl Default for PedipulationRewardParams {
     fn default() -> Self {
-        Self { delta_ee_m: 0.04, t_min_s: 0.25, sigma_ee_m: 0.1 }
+        Self { delta_ee_m: 0.04, t_min_s: 0.25, sigma_ee_m: 0.1, base_height_target_m: 0.25 }
     }
 }
 
@@ -137,8 +149,10 @@ pub struct PedipulationConfig {
     pub train: TrainSection,
 }
 
-/// The reward terms of R^p in log order, and `is_terminated` (see the locomotion task).
-pub const TERMS: [&str; 8] = [
+/// The reward terms of R^p in log order, then two that are not in R^p: `is_terminated` (see the
+/// locomotion task), `base_height_l2` (posture) and `joint_pos_limits` (the soft zone of the robot's
+/// joint-limit monitor); weight 0 on these gives the paper's sum.
+pub const TERMS: [&str; 10] = [
     "foot_bonus",
     "foot_tracking",
     "lin_vel_l2",
@@ -147,6 +161,8 @@ pub const TERMS: [&str; 8] = [
     "dof_acc_l2",
     "action_rate_l2",
     "is_terminated",
+    "base_height_l2",
+    "joint_pos_limits",
 ];
 
 /// A stretch of the command schedule.
@@ -199,6 +215,8 @@ pub struct PedipulationTask {
     obs: Vec<f32>,
     /// Rock centroid at the episode start, world frame.
     pub rock_start_w: Option<[f64; 3]>,
+    /// The rock was put in front of the foot this episode.
+    rock_in_front: bool,
     /// Observations are noise-free (evaluation).
     pub noiseless: bool,
     /// Disable randomisation (evaluation).
@@ -228,6 +246,7 @@ impl PedipulationTask {
             time_in_range: 0.0,
             obs: vec![0.0; observation::PEDIPULATION_DIM],
             rock_start_w: None,
+            rock_in_front: false,
             noiseless: false,
             randomize: true,
         })
@@ -289,11 +308,42 @@ impl PedipulationTask {
         self.body.world.base_rotation().euler_angles().2
     }
 
+    /// The point of the rock's surface that faces the foot (the support point of its hull in the
+    /// horizontal direction from the rock's centre to the foot), in the command frame, at height `z`
+    /// above the terrain, clamped into the executor's push ranges: the contact point as the mission
+    /// takes it. `None` without a rock.
+    pub fn rock_surface_toward_foot(&self, z: f64) -> Option<[f64; 3]> {
+        let world = &self.body.world;
+        let t = world.truth();
+        let (p_rock_w, q_rock_w) = (t.p_rock_w?, t.q_rock_w?);
+        let rock = world.spec.rock.as_ref()?;
+        let yaw = self.yaw();
+        let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
+        let c = foot_target::world_to_command(&p_rock_w, &t.p_base_w, yaw, ground);
+        let foot_c = self.foot_c(&t);
+        let (dx, dy) = (foot_c[0] - c[0], foot_c[1] - c[1]);
+        let n = (dx * dx + dy * dy).sqrt().max(1e-9);
+        let u_c = [dx / n, dy / n];
+        // The same direction in the world frame, and the hull's support distance along it.
+        let (sy, cy) = yaw.sin_cos();
+        let u_w = Vector3::new(cy * u_c[0] - sy * u_c[1], sy * u_c[0] + cy * u_c[1], 0.0);
+        let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q_rock_w[0], q_rock_w[1], q_rock_w[2], q_rock_w[3]));
+        let reach = rock.vertices.iter().map(|v| (q * Vector3::from(*v)).dot(&u_w)).fold(f64::MIN, f64::max);
+        let p = Vector3::new(c[0] + reach * u_c[0], c[1] + reach * u_c[1], z);
+        Some(crate::affordance::spline::clamp_push_point(&p, &self.cfg.spline).into())
+    }
+
     fn random_segment(&self, rng: &mut ChaCha8Rng) -> Segment {
         let e = &self.cfg.env;
         if rng.random_bool(e.spline_fraction.clamp(0.0, 1.0)) {
             let mut push = PAPER_BOX.sample(rng);
             push[2] = rng.random_range(e.push_point_z_m[0]..=e.push_point_z_m[1]);
+            if self.rock_in_front
+                && rng.random_bool(e.rock_push_fraction.clamp(0.0, 1.0))
+                && let Some(p) = self.rock_surface_toward_foot(push[2])
+            {
+                push = p;
+            }
             let s = &self.cfg.spline;
             match PushSpline::new(&Vector3::from(s.home), &Vector3::from(push), &Vector3::from(s.offset), s.duration_s, s.z_cap_m) {
                 Ok(spline) => return Segment::Spline(spline),
@@ -332,6 +382,7 @@ impl PedipulationTask {
     }
 
     fn place_rock(&mut self, rng: &mut ChaCha8Rng) {
+        self.rock_in_front = false;
         if !self.has_rock {
             self.rock_start_w = None;
             return;
@@ -339,7 +390,8 @@ impl PedipulationTask {
         let e = &self.cfg.env;
         let truth = self.body.world.truth();
         let yaw = self.yaw();
-        let xy = if rng.random_bool(e.rock_in_front_fraction.clamp(0.0, 1.0)) {
+        self.rock_in_front = rng.random_bool(e.rock_in_front_fraction.clamp(0.0, 1.0));
+        let xy = if self.rock_in_front {
             let ahead = rng.random_range(e.rock_ahead_m[0]..=e.rock_ahead_m[1]);
             let side = rng.random_range(e.rock_side_m[0]..=e.rock_side_m[1]);
             let p = foot_target::command_to_world(&[ahead, side, 0.0], &truth.p_base_w, yaw, 0.0);
@@ -363,6 +415,7 @@ impl PedipulationTask {
         };
         self.body.world.place_rock(&p, yaw);
         self.rock_start_w = self.body.world.truth().p_rock_w;
+        self.rock_in_front = true;
         true
     }
 
@@ -414,6 +467,8 @@ impl Task for PedipulationTask {
         let Some(s) = self.body.step(raw, &go2::PEDIPULATION_DEFAULT_POS, dr, rng) else {
             return StepResult { reward: 0.0, terminated: true, timeout: false };
         };
+        let limit_hit = self.cfg.env.terminate_on_joint_limits && crate::control::posture::check_joint_limits(&s.truth.q, &s.truth.dq).hard_violation.is_some();
+        let s = legged::BodyStep { terminated: s.terminated || limit_hit, ..s };
         let truth = &s.truth;
         let foot = self.foot_c(truth);
         let d = (0..3).map(|i| (foot[i] - self.target_c[i]).powi(2)).sum::<f64>().sqrt();
@@ -429,6 +484,8 @@ impl Task for PedipulationTask {
             acc,
             action_rate,
             rewards::is_terminated(s.terminated),
+            rewards::base_height_l2(truth.p_base_w[2] - self.body.world.spec.ground_height(truth.p_base_w[0], truth.p_base_w[1]), p.base_height_target_m),
+            rewards::joint_pos_limits(&truth.q, &go2::MONITOR_JOINT_MIN, &go2::MONITOR_JOINT_MAX, go2::MONITOR_SOFT_MARGIN),
         ];
         let reward = legged::weigh(&values, &self.weights, terms);
         let timeout = self.body.finish(&s, self.cfg.env.episode_s);
@@ -501,5 +558,39 @@ mod tests {
         assert!(seen_push, "the push waypoint was never commanded");
         let home = COMMAND_BOX.clamp(&s.home).0;
         assert!((0..3).all(|i| (task.target_c[i] - home[i]).abs() < 1e-9), "the spline's end (home) is held: {:?}", task.target_c);
+    }
+
+    #[test]
+    fn the_rock_surface_point_lies_between_the_rocks_centre_and_the_foot() {
+        let cfg = config();
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        let rock = PedipulationTask::draw_rock(&cfg.env, &mut rng);
+        let radius = rock.vertices.iter().map(|v| (v[0] * v[0] + v[1] * v[1]).sqrt()).fold(0.0, f64::max);
+        let mut task = PedipulationTask::new(cfg.clone(), 0.0, 0.0, Some(rock)).unwrap();
+        task.randomize = false;
+        task.reset(&mut rng);
+        let t = task.world().truth();
+        let yaw = task.world().base_rotation().euler_angles().2;
+        // The rock's centre 0.50 m ahead and 0.20 m right of the base.
+        let c_w = foot_target::command_to_world(&[0.50, -0.20, 0.0], &t.p_base_w, yaw, 0.0);
+        assert!(task.put_rock([c_w[0], c_w[1]], 0.3));
+        let t = task.world().truth();
+        let ground = task.world().spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
+        let c = foot_target::world_to_command(&t.p_rock_w.unwrap(), &t.p_base_w, yaw, ground);
+        let foot = task.foot_c(&t);
+        let p = task.rock_surface_toward_foot(0.05).unwrap();
+        assert_eq!(p[2], 0.05);
+        // Within the hull's horizontal radius of the centre, on the foot's side of it.
+        let (d_cp, d_cf, d_pf) = (
+            ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2)).sqrt(),
+            ((foot[0] - c[0]).powi(2) + (foot[1] - c[1]).powi(2)).sqrt(),
+            ((foot[0] - p[0]).powi(2) + (foot[1] - p[1]).powi(2)).sqrt(),
+        );
+        assert!(d_cp > 0.02 && d_cp <= radius + 1e-6, "{d_cp} vs radius {radius}");
+        assert!(d_pf < d_cf, "the point faces the foot: {p:?}, centre {c:?}, foot {foot:?}");
+        // No rock, no point.
+        let mut bare = PedipulationTask::new(cfg, 0.0, 0.0, None).unwrap();
+        bare.reset(&mut rng);
+        assert!(bare.rock_surface_toward_foot(0.05).is_none());
     }
 }

@@ -62,6 +62,19 @@ pub fn flat_orientation_l2(g_proj_b: &[f64; 3]) -> f64 {
     g_proj_b[0] * g_proj_b[0] + g_proj_b[1] * g_proj_b[1]
 }
 
+/// Penalty on the base height over the terrain away from a target: `(h − h*)²` (Isaac Lab
+/// `mdp.base_height_l2`).
+pub fn base_height_l2(height_m: f64, target_m: f64) -> f64 {
+    (height_m - target_m).powi(2)
+}
+
+/// Penalty on joints outside the soft zone of the robot's joint-limit monitor: the sum over joints of
+/// how far each lies below `min + margin` or above `max − margin`, rad (Isaac Lab
+/// `mdp.joint_pos_limits` with go2_rl_ws' limits and soft margin).
+pub fn joint_pos_limits(q: &[f64; 12], min: &[f64; 12], max: &[f64; 12], margin: f64) -> f64 {
+    (0..12).map(|j| (min[j] + margin - q[j]).max(0.0) + (q[j] - (max[j] - margin)).max(0.0)).sum()
+}
+
 /// 1 on the step that ends the episode by a failure (fall, base contact), else 0 (Isaac Lab
 /// `mdp.is_terminated`); with a negative weight, falling early stops paying while the penalties
 /// of a young policy outweigh its tracking reward.
@@ -120,6 +133,16 @@ mod tests {
         assert_eq!(lin_vel_z_l2(&[1.0, 2.0, 3.0]), 9.0);
         assert_eq!(ang_vel_xy_l2(&[1.0, 2.0, 3.0]), 5.0);
         assert_eq!(flat_orientation_l2(&[0.1, 0.2, -0.97]), 0.1 * 0.1 + 0.2 * 0.2);
+        // A trunk sagged to 0.17 m against the 0.25 m target: 0.08² = 0.0064.
+        assert!((base_height_l2(0.17, 0.25) - 0.0064).abs() < 1e-15);
+        assert_eq!(base_height_l2(0.25, 0.25), 0.0);
+        // Thigh limits [−0.35, 2.0], margin 0.10: q = −0.40 lies 0.15 below −0.25; q = 1.95 lies 0.05 above 1.90.
+        let (min, max) = ([-0.35; 12], [2.0; 12]);
+        let mut q = [0.8; 12];
+        assert_eq!(joint_pos_limits(&q, &min, &max, 0.1), 0.0);
+        q[1] = -0.40;
+        q[4] = 1.95;
+        assert!((joint_pos_limits(&q, &min, &max, 0.1) - 0.20).abs() < 1e-12);
         let mut dq = [0.0; 12];
         dq[3] = 0.02;
         assert!((dof_acc_l2(&dq, &[0.0; 12], 0.02) - 1.0).abs() < 1e-12);
