@@ -1,8 +1,9 @@
 //! Pedipulation evaluation (issue "Policies II", paper Table III): each episode holds home, follows
 //! an Algorithm-2 spline (home → random push point → offset → home, T = 4 s), returns home and holds
-//! a random static target, on flat ground and on a 10° slope; every other episode has a rock in front
-//! of the foot, and there the push point is the rock's surface facing the foot once the base has
-//! settled on three legs (the contact point as the mission takes it), so the push meets the rock.
+//! a random static target, on flat ground and on a 10° slope; every other episode has a rock where
+//! Algorithm 1 puts it (its centre at p_ee,d in the base frame, off by a navigation error), and there
+//! the push point is the rock's surface facing the foot once the base has settled on three legs (the
+//! contact point as the mission takes it), so the push meets the rock.
 //!
 //! Figures: `foot_error_m` is the mean foot–command distance, sampled through the spline and from
 //! 0.5 s into each static hold (the foot needs that long to cross to a new target);
@@ -48,6 +49,9 @@ pub const RETURN_HOLD_S: f64 = 0.5;
 pub const STATIC_HOLD_S: f64 = 3.0;
 /// Settling time excluded at the start of each hold, s.
 pub const SETTLE_S: f64 = 0.5;
+/// Rock placement error around Algorithm 1's p_ee,d, each planar axis, m (the navigation
+/// policy's flat-ground position error is about 0.05 m).
+pub const ROCK_PLACEMENT_ERROR_M: f64 = 0.05;
 /// Push-point height range, m (below the spline's δ_h cap).
 pub const PUSH_Z_M: [f64; 2] = [0.02, 0.075];
 
@@ -182,10 +186,6 @@ fn episode(
 ) -> Result<EpisodeResult, EvalError> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let rock = with_rock.then(|| PedipulationTask::draw_rock(&cfg.env, &mut rng));
-    let rock_size = rock.as_ref().map_or(0.0, |r| {
-        let xs = r.vertices.iter().map(|v| v[0]);
-        xs.clone().fold(f64::MIN, f64::max) - xs.fold(f64::MAX, f64::min)
-    });
     let slope_dir = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
     let mut task = PedipulationTask::new(cfg.clone(), slope_deg.to_radians(), slope_dir, rock)?;
     task.randomize = false;
@@ -198,10 +198,13 @@ fn episode(
     task.set_schedule(vec![Segment::Hold { target: s.home, duration_s: START_HOLD_S }]);
     task.reset(&mut rng);
     if with_rock {
-        // The rock's centre half its x-extent beyond the drawn push point, as seen from the start pose.
+        // Where Algorithm 1 puts the rock relative to the base at the goal (its centre at p_ee,d),
+        // off by a navigation error of up to ROCK_PLACEMENT_ERROR_M along each axis.
+        let p_ee_d = crate::affordance::base_pose::BasePoseConfig::default().p_ee_d_b();
+        let e = [rng.random_range(-ROCK_PLACEMENT_ERROR_M..=ROCK_PLACEMENT_ERROR_M), rng.random_range(-ROCK_PLACEMENT_ERROR_M..=ROCK_PLACEMENT_ERROR_M)];
         let t = task.world().truth();
         let yaw = task.world().base_rotation().euler_angles().2;
-        let c = foot_target::command_to_world(&[push[0] + 0.5 * rock_size, push[1], 0.0], &t.p_base_w, yaw, 0.0);
+        let c = foot_target::command_to_world(&[p_ee_d[0] + e[0], p_ee_d[1] + e[1], 0.0], &t.p_base_w, yaw, 0.0);
         task.put_rock([c[0], c[1]], rock_yaw);
     }
     let mut obs = vec![0.0f32; task.obs_dim()];
