@@ -26,6 +26,7 @@ fn shipped_locomotion_policy_stands_for_five_seconds_at_zero_command() {
                 world.step();
             }
             assert!(!felis_server::eval::locomotion::has_fallen(&world), "fell on {slope_deg}° at t = {:.2} s", world.time());
+            assert!(!felis_server::train::legged::beyond_monitor_limits(&world.truth()), "beyond the joint monitor's limits on {slope_deg}° at t = {:.2} s", world.time());
         }
         let t = world.truth();
         let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
@@ -59,6 +60,7 @@ fn shipped_pedipulation_policy_stands_on_three_legs_holding_home_for_five_second
             task.observe(&mut obs);
             let a = policy.run(&obs).expect("finite actions");
             assert!(!task.step(&a, &mut rng, &mut terms).terminated, "fell on {slope_deg}° at step {k}");
+            assert!(!felis_server::train::legged::beyond_monitor_limits(&task.world().truth()), "beyond the joint monitor's limits on {slope_deg}° at step {k}");
         }
         let t = task.world().truth();
         let ground = task.world().spec.ground_height(t.p_base_w[0], t.p_base_w[1]);

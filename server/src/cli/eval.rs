@@ -85,11 +85,12 @@ pub fn run(target: EvalTarget) -> Result<()> {
             } else {
                 for (name, t) in [("flat", &report.flat), ("slope 8°", &report.slope8)] {
                     println!(
-                        "{name:>9}: tracking error {:.3} m/s (mean command {:.2} m/s), yaw-rate error {:.3} rad/s, falls {:.1} % of {}",
+                        "{name:>9}: tracking error {:.3} m/s (mean command {:.2} m/s), yaw-rate error {:.3} rad/s, falls {:.1} %, beyond joint-monitor limits {:.1} % of {}",
                         t.tracking_error_mps,
                         t.mean_command_speed_mps,
                         t.yaw_rate_error_radps,
                         100.0 * t.fall_rate,
+                        100.0 * t.joint_limit_rate,
                         t.episodes
                     );
                 }

@@ -22,6 +22,9 @@ pub struct TerrainEval {
     pub yaw_rate_error_radps: f64,
     /// Fraction of episodes that fell.
     pub fall_rate: f64,
+    /// Fraction of episodes in which a joint left the robot's monitor limits at some point (the
+    /// deployed controller would have gone to EmergencySitting; the episode goes on here).
+    pub joint_limit_rate: f64,
     /// Episodes run.
     pub episodes: usize,
     /// Mean commanded planar speed, m/s (context for the error).
@@ -50,6 +53,7 @@ struct EpisodeResult {
     samples: usize,
     cmd_speed_sum: f64,
     fell: bool,
+    limit: bool,
 }
 
 /// A fall: a trunk/hip/thigh contact, the trunk below 12 cm or tilted past ~72°.
@@ -69,7 +73,7 @@ fn episode(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, seed: 
     let per_cmd = (COMMAND_S / go2::POLICY_DT).round() as usize;
     let settle = (SETTLE_S / go2::POLICY_DT).round() as usize;
     let mut cmd = [0.0; 3];
-    let mut r = EpisodeResult { lin_err_sum: 0.0, yaw_err_sum: 0.0, samples: 0, cmd_speed_sum: 0.0, fell: false };
+    let mut r = EpisodeResult { lin_err_sum: 0.0, yaw_err_sum: 0.0, samples: 0, cmd_speed_sum: 0.0, fell: false, limit: false };
     for k in 0..steps {
         if k % per_cmd == 0 {
             cmd = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
@@ -85,6 +89,7 @@ fn episode(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, seed: 
         for _ in 0..go2::POLICY_DECIMATION {
             world.step();
         }
+        r.limit |= crate::train::legged::beyond_monitor_limits(&world.truth());
         if has_fallen(&world) {
             r.fell = true;
             break;
@@ -110,6 +115,7 @@ fn terrain(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, episod
         tracking_error_mps: results.iter().map(|r| r.lin_err_sum).sum::<f64>() / samples as f64,
         yaw_rate_error_radps: results.iter().map(|r| r.yaw_err_sum).sum::<f64>() / samples as f64,
         fall_rate: results.iter().filter(|r| r.fell).count() as f64 / episodes.max(1) as f64,
+        joint_limit_rate: results.iter().filter(|r| r.limit).count() as f64 / episodes.max(1) as f64,
         episodes,
         mean_command_speed_mps: results.iter().map(|r| r.cmd_speed_sum).sum::<f64>() / samples as f64,
     })

@@ -54,6 +54,17 @@ pub fn fallen(world: &World, t: &Truth) -> bool {
     t.fallen_contact || !world.is_finite() || t.p_base_w[2] - ground < 0.12 || t.g_proj_b[2] > -0.3
 }
 
+/// A joint is outside the robot's joint-limit monitor range (go2_rl_ws `check_joint_limits` hard
+/// violation): the deployed controller goes to EmergencySitting there.
+pub fn beyond_monitor_limits(t: &Truth) -> bool {
+    crate::control::posture::check_joint_limits(&t.q, &t.dq).hard_violation.is_some()
+}
+
+/// The monitor's soft-zone penalty of `t` (see [`super::rewards::joint_pos_limits`]).
+pub fn monitor_limit_penalty(t: &Truth) -> f64 {
+    super::rewards::joint_pos_limits(&t.q, &go2::MONITOR_JOINT_MIN, &go2::MONITOR_JOINT_MAX, go2::MONITOR_SOFT_MARGIN)
+}
+
 /// Starts an episode: body randomisation drawn anew (when `randomize`), the robot placed at a random
 /// xy in [−1, 1]² m and yaw, `default_pos` ± `joint_noise` rad, zero velocity. Returns the yaw.
 pub fn reset_robot(world: &mut World, dr: &DomainRandomization, randomize: bool, default_pos: &[f64; NUM_JOINTS], joint_noise: f64, rng: &mut ChaCha8Rng) -> f64 {

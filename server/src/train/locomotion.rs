@@ -48,6 +48,9 @@ pub struct LocomotionEnvConfig {
     /// Clip each step's total reward at zero (legged_gym's `only_positive_rewards`, used by Unitree's
     /// own Go2 training): without it the penalties of the first, random policy make falling early pay.
     pub only_positive_rewards: bool,
+    /// End the episode as a failure when a joint leaves the robot's monitor limits (go2_rl_ws
+    /// `check_joint_limits`: the deployed controller goes to EmergencySitting there).
+    pub terminate_on_joint_limits: bool,
 }
 
 impl Default for LocomotionEnvConfig {
@@ -65,6 +68,7 @@ impl Default for LocomotionEnvConfig {
             slopes_deg: vec![0.0, 0.0, 4.0, 8.0, 12.0, 15.0],
             obs_noise: true,
             only_positive_rewards: true,
+            terminate_on_joint_limits: false,
         }
     }
 }
@@ -109,8 +113,9 @@ pub struct LocomotionConfig {
 }
 
 /// The reward terms of R^l, in log order, and `is_terminated` (not in the paper's R^l: a penalty on the
-/// step that ends in a fall, Isaac Lab's `mdp.is_terminated`; weight 0 gives the paper's sum exactly).
-pub const TERMS: [&str; 10] = [
+/// step that ends in a fall, Isaac Lab's `mdp.is_terminated`) and `joint_pos_limits` (the soft zone of
+/// the robot's joint-limit monitor); weight 0 on both gives the paper's sum exactly.
+pub const TERMS: [&str; 11] = [
     "track_lin_vel_xy_exp",
     "track_ang_vel_z_exp",
     "feet_air_time",
@@ -121,6 +126,7 @@ pub const TERMS: [&str; 10] = [
     "action_rate_l2",
     "flat_orientation_l2",
     "is_terminated",
+    "joint_pos_limits",
 ];
 
 /// Foot force above which a foot counts as in contact, N.
@@ -243,6 +249,8 @@ impl Task for LocomotionTask {
         let Some(s) = self.body.step(raw, &go2::LOCOMOTION_DEFAULT_POS, dr, rng) else {
             return StepResult { reward: 0.0, terminated: true, timeout: false };
         };
+        let limit_hit = self.cfg.env.terminate_on_joint_limits && legged::beyond_monitor_limits(&s.truth);
+        let s = legged::BodyStep { terminated: s.terminated || limit_hit, ..s };
         let truth = &s.truth;
         let mut air_time = [0.0; 4];
         let mut first_contact = [false; 4];
@@ -271,6 +279,7 @@ impl Task for LocomotionTask {
             action_rate,
             rewards::flat_orientation_l2(&truth.g_proj_b),
             rewards::is_terminated(s.terminated),
+            legged::monitor_limit_penalty(truth),
         ];
         let mut reward = legged::weigh(&values, &self.weights, terms);
         if self.cfg.env.only_positive_rewards {

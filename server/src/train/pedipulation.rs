@@ -467,7 +467,7 @@ impl Task for PedipulationTask {
         let Some(s) = self.body.step(raw, &go2::PEDIPULATION_DEFAULT_POS, dr, rng) else {
             return StepResult { reward: 0.0, terminated: true, timeout: false };
         };
-        let limit_hit = self.cfg.env.terminate_on_joint_limits && crate::control::posture::check_joint_limits(&s.truth.q, &s.truth.dq).hard_violation.is_some();
+        let limit_hit = self.cfg.env.terminate_on_joint_limits && legged::beyond_monitor_limits(&s.truth);
         let s = legged::BodyStep { terminated: s.terminated || limit_hit, ..s };
         let truth = &s.truth;
         let foot = self.foot_c(truth);
@@ -485,7 +485,7 @@ impl Task for PedipulationTask {
             action_rate,
             rewards::is_terminated(s.terminated),
             rewards::base_height_l2(truth.p_base_w[2] - self.body.world.spec.ground_height(truth.p_base_w[0], truth.p_base_w[1]), p.base_height_target_m),
-            rewards::joint_pos_limits(&truth.q, &go2::MONITOR_JOINT_MIN, &go2::MONITOR_JOINT_MAX, go2::MONITOR_SOFT_MARGIN),
+            legged::monitor_limit_penalty(truth),
         ];
         let reward = legged::weigh(&values, &self.weights, terms);
         let timeout = self.body.finish(&s, self.cfg.env.episode_s);
