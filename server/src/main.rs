@@ -41,6 +41,8 @@ enum Command {
     RunPolicy(cli::run_policy::Args),
     /// Read a recording back: channels, counts, time range and warnings, or one topic's messages.
     Replay(cli::replay::Args),
+    /// Export a recording as a Rerun file (.rrd) with the same entities (needs the `rerun` feature).
+    ExportRrd(cli::export_rrd::Args),
     /// Serve the operator console: simulator, control loop and pipeline live over HTTP + WebSocket.
     Serve(felis_server::serve::Args),
     /// Benchmarks, each printed beside a baseline measured in the same run.
@@ -77,6 +79,7 @@ fn run() -> Result<()> {
         Command::RunPolicy(args) => cli::run_policy::run(args),
         Command::Serve(args) => felis_server::serve::run(args),
         Command::Replay(args) => cli::replay::run(args),
+        Command::ExportRrd(args) => cli::export_rrd::run(args),
         Command::Plot(args) => cli::plot::run(args),
         Command::Mission(args) => cli::mission::run(args),
         Command::Experiment { target } => cli::experiment::run(target),

@@ -8,7 +8,9 @@
 //! * `contact-point`: Figure 5 — flat ground, each contact strategy on the same worlds.
 //!
 //! Failed trials are counted and their reasons tallied; their columns stay empty, they are never
-//! averaged in as zeros.
+//! averaged in as zeros. `--record DIR` records every trial (issue 9): one MCAP file each,
+//! `DIR/<experiment>_<group>_seed<seed>_<n>.mcap`, and one `DIR/trials.csv` row each, appended as
+//! the trials finish (in completion order: the `file` column says which trial a row is).
 
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -19,6 +21,7 @@ use plotters::prelude::*;
 use rayon::prelude::*;
 
 use crate::affordance::ContactStrategy;
+use super::record::MissionRecordTo;
 use crate::mission::{Mission, MissionConfig, MissionReport, NavigationMode, Policies};
 use crate::sim::scenario::assets_dir;
 use crate::sim::Scenario;
@@ -64,6 +67,10 @@ pub struct Common {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Record every trial into this folder: one MCAP file each and a row each in DIR/trials.csv
+    /// (docs/recording.md).
+    #[arg(long, value_name = "DIR")]
+    pub record: Option<PathBuf>,
 }
 
 /// One trial to run.
@@ -344,7 +351,22 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
             .par_iter()
             .map(|s| -> Result<Row> {
                 let mut m = Mission::new(&scenarios[&s.scenario], &s.scenario, s.seed, s.cfg.clone(), policies.clone(), c.navigation)?;
-                let report = m.run();
+                let report = match &c.record {
+                    None => m.run(),
+                    Some(dir) => {
+                        let to = MissionRecordTo {
+                            dir: dir.clone(),
+                            stem: Some(format!("{name}_{}_seed{}", s.group, s.seed)),
+                            command: format!("felis experiment {name}"),
+                            extra: [("experiment".to_string(), name.to_string()), ("group".to_string(), s.group.clone())].into(),
+                        };
+                        let (report, summary) = super::record::record_mission(&mut m, &s.scenario, s.seed, &to);
+                        if !summary.recorded {
+                            tracing::warn!(seed = s.seed, group = %s.group, reason = ?summary.unrecorded_reason, "trial not recorded");
+                        }
+                        report
+                    }
+                };
                 if let Some(b) = &bar {
                     b.inc(1);
                 }
@@ -377,6 +399,9 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
         println!("{:>16}: {}/{} done, {} touches, efficiency {} (paper {})", m.group, m.done, m.n, m.touch, fmt(m.eff, 3), paper(name, &m.group).map_or("-".into(), |p| format!("{:.4}", p.2)));
     }
     println!("{} trials, {sim:.0} sim s in {wall:.1} wall s ({:.1}× real time); wrote {}", rows.len(), sim / wall.max(1e-9), out.display());
+    if let Some(dir) = &c.record {
+        println!("trial recordings in {} (index {})", dir.display(), crate::record::TrialIndex::in_dir(dir).path().display());
+    }
     Ok(())
 }
 
@@ -395,7 +420,7 @@ mod tests {
 
     #[test]
     fn approach_specs_force_each_bucket_and_the_scenario_slope_direction() {
-        let c = Common { trials: Some(16), seed: 3, jobs: None, out: None, navigation: NavigationMode::Teleport, navigation_onnx: None, locomotion_onnx: None, pedipulation_onnx: None, quiet: true };
+        let c = Common { trials: Some(16), seed: 3, jobs: None, out: None, navigation: NavigationMode::Teleport, navigation_onnx: None, locomotion_onnx: None, pedipulation_onnx: None, quiet: true, record: None };
         let (v, scenario) = specs("approach", &c).unwrap();
         assert_eq!(v.len(), 16);
         for (i, s) in v.iter().enumerate() {

@@ -1,6 +1,8 @@
 //! `felis mission`: one whole trial in simulation, as fast as it runs (issue 8; paper Table III):
 //! perceive → base-pose goal → navigate → settle → pedipulate → push → return home, printing
 //! Table III's columns, the phases with their durations and the failure (null or its reason).
+//! `--record DIR` records the whole trial as one MCAP file plus a `DIR/trials.csv` row (issue 9),
+//! failed trials included: the file holds what happened up to the failure.
 
 use std::path::PathBuf;
 
@@ -44,6 +46,19 @@ pub struct Args {
     /// Also print the wall time and real-time factor (to stderr; they are not deterministic).
     #[arg(long)]
     pub timing: bool,
+    /// Record the trial into this folder: one MCAP file (Foxglove opens it) and a row of
+    /// DIR/trials.csv (docs/recording.md).
+    #[arg(long, value_name = "DIR")]
+    pub record: Option<PathBuf>,
+}
+
+/// What `felis mission --json` prints: the report, and the recording when there is one.
+#[derive(serde::Serialize)]
+struct Output<'a> {
+    #[serde(flatten)]
+    report: &'a MissionReport,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    recording: Option<&'a super::record::RecordSummary>,
 }
 
 /// The strategies by their command-line names.
@@ -101,10 +116,19 @@ pub fn run(args: Args) -> Result<()> {
     let cfg = config(&args);
     let policies = Policies::load(&cfg);
     let started = std::time::Instant::now();
-    let report = trial(&args.scenario, args.seed, cfg, policies, args.navigation)?;
+    let (report, recording) = match &args.record {
+        None => (trial(&args.scenario, args.seed, cfg, policies, args.navigation)?, None),
+        Some(dir) => {
+            let scenario = Scenario::load(&args.scenario)?;
+            let mut m = Mission::new(&scenario, &args.scenario, args.seed, cfg, policies, args.navigation)?;
+            let to = super::record::MissionRecordTo { dir: dir.clone(), stem: None, command: "felis mission".into(), extra: Default::default() };
+            let (report, summary) = super::record::record_mission(&mut m, &args.scenario, args.seed, &to);
+            (report, Some(summary))
+        }
+    };
     let wall = started.elapsed().as_secs_f64();
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        println!("{}", serde_json::to_string_pretty(&Output { report: &report, recording: recording.as_ref() })?);
     } else {
         let t = &report.table;
         println!(
@@ -128,6 +152,9 @@ pub fn run(args: Args) -> Result<()> {
         match &report.failure {
             None => println!("  done, controller in {}", report.final_mode),
             Some(f) => println!("  FAILED in {:?}: {} (controller in {})", f.phase, f.reason, report.final_mode),
+        }
+        if let Some(r) = &recording {
+            println!("  {}", super::record::describe(r));
         }
     }
     if args.timing {

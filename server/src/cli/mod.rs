@@ -9,6 +9,7 @@ pub mod bench_sim;
 pub mod bench_train;
 pub mod eval;
 pub mod experiment;
+pub mod export_rrd;
 pub mod faults;
 pub mod mission;
 pub mod run_policy;

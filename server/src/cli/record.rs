@@ -1,10 +1,18 @@
-//! `--record DIR` of `felis sim` (issue 9): records the stand run — joint states, foot forces,
-//! truth odometry, transforms, labelled LiDAR clouds, the (fixed) FSM mode — then runs perception
-//! and the pose affordance (paper III-C, V) on the last cloud and records the scene (cluster boxes,
-//! goal, contacts, spline, waypoints), so one file shows a whole scene in Foxglove; finally appends
-//! the trial's row to `DIR/trials.csv`. A recorder that cannot start leaves the run going,
-//! marked unrecorded in its report and its index row.
+//! `--record DIR` of `felis sim`, `felis mission` and `felis experiment` (issue 9).
+//!
+//! `felis sim`: records the stand run — joint states, foot forces, truth odometry, transforms,
+//! labelled LiDAR clouds, the (fixed) FSM mode — then runs perception and the pose affordance
+//! (paper III-C, V) on the last cloud and records the scene (cluster boxes, slope, goal, contacts,
+//! spline, waypoints), so one file shows a whole scene in Foxglove.
+//!
+//! `felis mission` / `felis experiment`: [`record_mission`] records the whole trial through
+//! `mission::record` (state, FSM, clouds, every perception run, phases, policy vectors) and
+//! indexes it with the mission's Table III columns and outcome.
+//!
+//! Either way the trial's row is appended to `DIR/trials.csv`. A recorder that cannot start leaves
+//! the run going, marked unrecorded in its report and its index row.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use felis_shared::modes::Mode;
@@ -13,6 +21,7 @@ use serde::Serialize;
 
 use super::sim::StandObserver;
 use crate::affordance::RobotPose;
+use crate::mission::{Mission, MissionReport};
 use crate::affordance::pipeline::{self, PipelineConfig};
 use crate::record::samples::{ControlState, PerceptionSnapshot};
 use crate::record::tap::{NullSink, SimTap};
@@ -110,32 +119,94 @@ impl SimRecording {
                 Err(e) => tracing::warn!(error = %e, "perception on the last cloud failed; no scene recorded"),
             }
         }
-        let report = self.recorder.take().map(|r| r.finish(Some(self.metrics.clone())));
-        let (recorded, unrecorded_reason) = match (&report, &self.start_error) {
-            (Some(r), _) => match &r.status {
-                crate::record::RecordingStatus::Recorded => (true, None),
-                crate::record::RecordingStatus::Unrecorded { reason } => (false, Some(reason.clone())),
-            },
-            (None, e) => (false, e.clone()),
-        };
-        let file = report.as_ref().map(|r| r.path.clone());
-        let row = TrialRow {
-            file: file.as_ref().and_then(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
-            recorded,
-            dropped: report.as_ref().map_or(0, |r| r.dropped),
-            unrecorded_reason: unrecorded_reason.clone(),
-            metrics: self.metrics.clone(),
-        };
-        let index = TrialIndex::in_dir(&self.dir);
-        let indexed = match index.append(&row) {
-            Ok(()) => true,
-            Err(e) => {
-                tracing::error!(error = %e, "trial index not written");
-                false
-            }
-        };
-        RecordSummary { file, index: index.path().to_path_buf(), indexed, recorded, unrecorded_reason, report, metrics: self.metrics }
+        close_and_index(&self.dir, self.recorder.take(), self.start_error.take(), self.metrics)
     }
+}
+
+/// Starts a recorder into `dir` (file `<stem>_<n>.mcap`, or `<scenario>_seed<seed>_<n>.mcap`), or
+/// says why it could not start (the run then goes on unrecorded).
+pub fn start_recorder(dir: &Path, stem: Option<&str>, meta: TrialMeta, opts: RecorderOptions) -> Result<Recorder, String> {
+    let r = match stem {
+        Some(stem) => Recorder::start_named(dir, stem, meta, opts),
+        None => Recorder::start(dir, meta, opts),
+    };
+    r.map_err(|e| {
+        tracing::error!(error = %e, "recorder did not start; the run goes on unrecorded");
+        e.to_string()
+    })
+}
+
+/// Writes `/trial/metrics`, closes the file and appends the trial's row to `DIR/trials.csv`
+/// (`recorder` absent: the row says why with `start_error`).
+pub fn close_and_index(dir: &Path, recorder: Option<Recorder>, start_error: Option<String>, metrics: TrialMetrics) -> RecordSummary {
+    let report = recorder.map(|r| r.finish(Some(metrics.clone())));
+    let (recorded, unrecorded_reason) = match (&report, start_error) {
+        (Some(r), _) => match &r.status {
+            crate::record::RecordingStatus::Recorded => (true, None),
+            crate::record::RecordingStatus::Unrecorded { reason } => (false, Some(reason.clone())),
+        },
+        (None, e) => (false, e),
+    };
+    let file = report.as_ref().map(|r| r.path.clone());
+    let row = TrialRow {
+        file: file.as_ref().and_then(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
+        recorded,
+        dropped: report.as_ref().map_or(0, |r| r.dropped),
+        unrecorded_reason: unrecorded_reason.clone(),
+        metrics: metrics.clone(),
+    };
+    let index = TrialIndex::in_dir(dir);
+    let indexed = match index.append(&row) {
+        Ok(()) => true,
+        Err(e) => {
+            tracing::error!(error = %e, "trial index not written");
+            false
+        }
+    };
+    RecordSummary { file, index: index.path().to_path_buf(), indexed, recorded, unrecorded_reason, report, metrics }
+}
+
+/// Where and how a mission is recorded.
+#[derive(Debug, Clone)]
+pub struct MissionRecordTo {
+    /// The folder (files and `trials.csv`).
+    pub dir: PathBuf,
+    /// File stem (default `<scenario>_seed<seed>`).
+    pub stem: Option<String>,
+    /// The command (`felis mission`, `felis experiment trials`).
+    pub command: String,
+    /// More `felis.trial` metadata (experiment group, …).
+    pub extra: BTreeMap<String, String>,
+}
+
+/// The `felis.trial` metadata of a mission.
+pub fn mission_meta(m: &Mission, scenario: &str, seed: u64, to: &MissionRecordTo) -> TrialMeta {
+    let r = m.report();
+    let mut extra = to.extra.clone();
+    extra.insert("run".into(), "mission (perceive, plan, navigate, pedipulate, push)".into());
+    extra.insert("strategy".into(), r.strategy.clone());
+    extra.insert("navigation".into(), serde_json::to_value(r.navigation).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default());
+    extra.insert("auto_confirm".into(), r.auto.to_string());
+    for (policy, status) in &r.policies {
+        extra.insert(format!("policy.{policy}"), status.clone());
+    }
+    TrialMeta { scenario: scenario.into(), seed, source: "sim".into(), command: to.command.clone(), slope_deg: Some(r.slope_true_deg), extra }
+}
+
+/// Runs `m` to its end, recording it (a simulated clock: `Overflow::Block`, nothing dropped, the
+/// same seed gives the same file), then indexes it. `m` must not have ticked yet.
+pub fn record_mission(m: &mut Mission, scenario: &str, seed: u64, to: &MissionRecordTo) -> (MissionReport, RecordSummary) {
+    let meta = mission_meta(m, scenario, seed, to);
+    let (recorder, start_error) = match start_recorder(&to.dir, to.stem.as_deref(), meta, RecorderOptions::blocking()) {
+        Ok(r) => (Some(r), None),
+        Err(e) => (None, Some(e)),
+    };
+    if let Some(r) = &recorder {
+        m.record_to(r.handle());
+    }
+    let report = m.run();
+    let summary = close_and_index(&to.dir, recorder, start_error, m.trial_metrics());
+    (report, summary)
 }
 
 impl StandObserver for SimRecording {

@@ -4,12 +4,14 @@
 //!
 //! `phase` (phases, confirmations, failures), `config` (thresholds, timings, policy files),
 //! `orchestrator` (the trial on the simulator through the Robot / ControlLoop / FSM stack),
-//! `metrics` (Table III's columns as pure functions of the trace).
+//! `metrics` (Table III's columns as pure functions of the trace), `record` (the trial as a
+//! recording and its index row, issue 9).
 
 pub mod config;
 pub mod metrics;
 pub mod orchestrator;
 pub mod phase;
+pub mod record;
 
 pub use config::MissionConfig;
 pub use orchestrator::{Actor, InjectedFault, Mission, MissionError, MissionReport, NavigationMode, Policies};

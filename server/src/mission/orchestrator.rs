@@ -17,6 +17,9 @@
 //! scripted actors in. Policy observations come from ground truth (the estimator's stand-in, as in
 //! training). [`NavigationMode::Teleport`] replaces walking by placing the base at the goal, for
 //! experiments that isolate the push from navigation (the report says so).
+//!
+//! [`Mission::record_to`] records the trial (issue 9) through `mission::record`: a side channel
+//! that never feeds back into the mission.
 
 use std::sync::Arc;
 
@@ -24,6 +27,7 @@ use nalgebra::{Point3, Quaternion, UnitQuaternion, Vector3};
 use serde::Serialize;
 
 use super::config::MissionConfig;
+use super::record::MissionTap;
 use super::metrics::{self, TableRow, Targets, TraceSample};
 use super::phase::{Confirmation, Failure, Phase, PhaseLog};
 use crate::affordance::pipeline::{self, PipelineRun};
@@ -37,6 +41,7 @@ use crate::policy::action;
 use crate::policy::foot_target::{self, FootTargetInput, COMMAND_BOX, IDENTITY_QUAT};
 use crate::policy::observation;
 use crate::policy::onnx::OnnxPolicy;
+use crate::record::samples::PerceptionSnapshot;
 use crate::robot::LowState;
 use crate::sim::lidar::LidarScan;
 use crate::sim::scenario::wrap_angle;
@@ -290,6 +295,7 @@ pub struct Mission {
     failure: Option<(Phase, Failure)>,
     wind_down: u32,
     stood_since_s: Option<f64>,
+    rec: Option<MissionTap>,
 }
 
 /// Ticks run after a failure so the safe request is applied.
@@ -351,6 +357,7 @@ impl Mission {
             failure: None,
             wind_down: 0,
             stood_since_s: None,
+            rec: None,
         };
         m.log.enter(Phase::Perceive, 0.0);
         m.request(Request::Stand);
@@ -378,6 +385,22 @@ impl Mission {
             self.request(Request::SoftAbort);
             self.fail(Failure::Aborted(why.to_string()));
         }
+    }
+
+    /// Records the rest of the trial into `handle` (from now: call it before the first tick to
+    /// record the whole trial). The current phase is recorded at once.
+    pub fn record_to(&mut self, handle: crate::record::RecordHandle) {
+        let mut tap = MissionTap::new(handle);
+        tap.phase(self.now_s(), self.phase, String::new());
+        self.rec = Some(tap);
+    }
+
+    /// The trial's index row so far (final once finished): the report's columns, the pose reached,
+    /// the contact point the spline was built from, the last perceived object (when recorded).
+    pub fn trial_metrics(&self) -> crate::record::TrialMetrics {
+        let contact = self.contact_w.map(|c| [c.x, c.y, c.z]);
+        let object = self.rec.as_ref().and_then(MissionTap::object);
+        super::record::trial_metrics(&self.report(), metrics::arrival_sample(&self.trace), object, contact)
     }
 
     /// Injects a fault (tests).
@@ -444,6 +467,14 @@ impl Mission {
     fn enter(&mut self, p: Phase) {
         let now = self.now_s();
         tracing::info!(from = ?self.phase, to = ?p, t = now, "mission phase");
+        if let Some(rec) = &mut self.rec {
+            let detail = match (p, &self.failure, &self.goal) {
+                (Phase::Failed, Some((_, f)), _) => f.to_string(),
+                (Phase::PlanBase, _, Some(g)) => format!("goal x {:.3} m, y {:.3} m, yaw {:.1}°, {:.2} m away", g.x_m, g.y_m, g.yaw_deg, g.distance_m),
+                _ => String::new(),
+            };
+            rec.phase(now, p, detail);
+        }
         self.phase = p;
         self.phase_start_s = now;
         self.log.enter(p, now);
@@ -499,6 +530,9 @@ impl Mission {
             }
         };
         self.tick += 1;
+        if let Some(rec) = &mut self.rec {
+            rec.tick(&self.robot.truth(), &report, self.ctl.controller.last_fault());
+        }
         if self.phase.is_terminal() {
             self.wind_down += 1;
             self.log.touch(self.now_s());
@@ -506,7 +540,11 @@ impl Mission {
         }
         let scanning = matches!(self.phase, Phase::Perceive | Phase::PlanBase | Phase::Navigate | Phase::Settle);
         if scanning && self.tick.is_multiple_of(self.lidar_every) {
-            self.scan = Some(self.robot.lidar_scan());
+            let scan = self.robot.lidar_scan();
+            if let Some(rec) = &mut self.rec {
+                rec.lidar(&scan);
+            }
+            self.scan = Some(scan);
         }
         self.check_controller(&report);
         if !self.phase.is_terminal() {
@@ -574,7 +612,11 @@ impl Mission {
         if walking_needed && self.injected != Some(InjectedFault::LocomotionSilent) {
             if let Ok(loco) = &self.policies.locomotion {
                 let obs = self.walker.observation(self.robot.world(), &truth, &self.vel_cmd);
-                let out = loco.act(&obs).map_err(ActionError::Inference).and_then(|raw| {
+                let raw = loco.act(&obs);
+                if let Some(rec) = &mut self.rec {
+                    rec.policy(now, "locomotion", &obs, raw.as_deref().ok());
+                }
+                let out = raw.map_err(ActionError::Inference).and_then(|raw| {
                     self.walker.targets(&raw).ok_or_else(|| ActionError::Inference("locomotion action refused (non-finite or out of range)".into()))
                 });
                 self.walk_src.0 = Some(out.map(|t| Action { time_s: now, targets: t.to_vec() }));
@@ -586,7 +628,11 @@ impl Mission {
                 let (target, _) = self.foot.command(now);
                 let p = crate::policy::driver::proprio_from_truth(self.robot.world(), &truth, self.pedi_last);
                 let obs = observation::pedipulation(&p, &target, &IDENTITY_QUAT);
-                let out = pedi.act(&obs).map_err(ActionError::Inference).and_then(|raw| match action::joint_targets(&raw, &go2::PEDIPULATION_DEFAULT_POS) {
+                let raw = pedi.act(&obs);
+                if let Some(rec) = &mut self.rec {
+                    rec.policy(now, "pedipulation", &obs, raw.as_deref().ok());
+                }
+                let out = raw.map_err(ActionError::Inference).and_then(|raw| match action::joint_targets(&raw, &go2::PEDIPULATION_DEFAULT_POS) {
                     Ok(t) => {
                         self.pedi_last = std::array::from_fn(|i| raw[i]);
                         Ok(t)
@@ -601,7 +647,12 @@ impl Mission {
     fn navigation_step(&mut self, truth: &Truth) {
         let (Some(goal), Ok(nav)) = (self.p_goal_w, &self.policies.navigation) else { return };
         let obs = navigation::observe(truth, self.yaw(), &goal, self.goal_yaw_w);
-        match nav.act(&obs) {
+        let raw = nav.act(&obs);
+        let now = self.now_s();
+        if let Some(rec) = &mut self.rec {
+            rec.policy(now, "navigation", &obs, raw.as_deref().ok());
+        }
+        match raw {
             Ok(raw) => self.vel_cmd = navigation::velocity_command(&raw, 0.25, 1.0),
             Err(e) => {
                 self.vel_cmd = [0.0; 3];
@@ -637,7 +688,21 @@ impl Mission {
         let robot = RobotPose { p_w: Point3::from(t.p_base_w), q_w: UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3])) };
         self.perceptions += 1;
         self.last_perception_s = self.now_s();
-        Some(pipeline::run(&raw, &robot, &self.cfg.pipeline).map_err(|e| e.to_string()))
+        let run = pipeline::run(&raw, &robot, &self.cfg.pipeline).map_err(|e| e.to_string());
+        let now = self.now_s();
+        if let (Some(rec), Ok(run)) = (&mut self.rec, &run) {
+            // What the mission adopts: with a forced pushing heading, Algorithm 1 for that heading.
+            let snap = match (self.cfg.push_heading_deg, &run.plan) {
+                (Some(deg), Some(_)) => {
+                    let mut forced = run.clone();
+                    forced.plan = plan_with_heading(run, &robot, &self.cfg.pipeline.affordance, deg.to_radians()).or(forced.plan);
+                    PerceptionSnapshot::from_run(&forced, "world")
+                }
+                _ => PerceptionSnapshot::from_run(run, "world"),
+            };
+            rec.perception(now, snap);
+        }
+        Some(run)
     }
 
     /// The goal of `plan`, and its distance from the base.

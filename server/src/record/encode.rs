@@ -1,7 +1,8 @@
 //! Samples → message bytes, on the writer thread: Foxglove's well-known messages as protobuf
 //! (`foxglove::messages`, prost), our own as JSON; and the 3D scene of a perception run (paper
-//! III-C, V): cluster boxes, the base-pose goal (sphere + heading arrow), the push heading, the
-//! contact points of every strategy, the push spline and its waypoints.
+//! III-C, V): cluster boxes, the local slope (uphill arrow on the ground under the target), the
+//! base-pose goal (sphere + heading arrow), the push heading, the contact points of every
+//! strategy, the push spline and its waypoints.
 
 use foxglove::messages as fg;
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
@@ -201,6 +202,19 @@ fn arrow(p: [f64; 3], yaw: f64, length: f64, c: Option<fg::Color>) -> fg::ArrowP
     }
 }
 
+/// The slope arrow's direction: uphill along the ground plane (the ascent direction in xy, rising
+/// by the slope), world frame, unit.
+pub fn uphill_dir(ascent_dir_xy: [f64; 2], slope_deg: f64) -> [f64; 3] {
+    let s = slope_deg.to_radians();
+    [ascent_dir_xy[0] * s.cos(), ascent_dir_xy[1] * s.cos(), s.sin()]
+}
+
+/// An arrow from `p` along `dir` (any length; +x when zero).
+fn arrow_along(p: [f64; 3], dir: [f64; 3], length: f64, c: Option<fg::Color>) -> fg::ArrowPrimitive {
+    let q = UnitQuaternion::rotation_between(&Vector3::x(), &Vector3::from(dir)).unwrap_or_else(UnitQuaternion::identity);
+    fg::ArrowPrimitive { pose: pose(p, uq(&q)), ..arrow(p, 0.0, length, c) }
+}
+
 fn strategy_color(name: &str) -> Option<fg::Color> {
     match name {
         "closest-to-base" => color(0.2, 0.4, 1.0, 1.0),
@@ -210,7 +224,7 @@ fn strategy_color(name: &str) -> Option<fg::Color> {
 }
 
 /// `foxglove.SceneUpdate` of a perception run: deletes the previous scene, then one entity per
-/// cluster box and one each for the goal, the push heading, the contacts and the spline.
+/// cluster box and one each for the slope, the goal, the push heading, the contacts and the spline.
 pub fn scene(t_ns: u64, s: &PerceptionSnapshot) -> fg::SceneUpdate {
     let ts = Some(timestamp(t_ns));
     let entity = |id: String| fg::SceneEntity { timestamp: ts, frame_id: s.frame.clone(), id, ..Default::default() };
@@ -222,6 +236,19 @@ pub fn scene(t_ns: u64, s: &PerceptionSnapshot) -> fg::SceneUpdate {
         e.cubes.push(fg::CubePrimitive { pose: pose(c.centre_w, box_orientation(&c.axes_w)), size: Some(v3(size)), color: col });
         e.texts.push(text([c.centre_w[0], c.centre_w[1], c.centre_w[2] + size[2] / 2.0], &format!("{}{} ({} pts)", if c.target { "target " } else { "" }, i, c.points)));
         e.metadata.push(fg::KeyValuePair { key: "points".into(), value: c.points.to_string() });
+        entities.push(e);
+    }
+    if let Some(o) = &s.object
+        && let (Some(origin), Some(slope_deg)) = (o.ground_origin_w, o.local_slope_deg)
+    {
+        let mut e = entity("slope".into());
+        match o.ascent_dir_xy {
+            Some(d) => {
+                e.arrows.push(arrow_along(origin, uphill_dir(d, slope_deg), 0.5, color(1.0, 0.85, 0.1, 1.0)));
+                e.texts.push(text(origin, &format!("slope {slope_deg:.1}° uphill")));
+            }
+            None => e.texts.push(text(origin, &format!("level ground ({slope_deg:.1}°)"))),
+        }
         entities.push(e);
     }
     if let Some(b) = &s.base_pose {
@@ -286,6 +313,16 @@ mod tests {
         assert_eq!(f32::from_le_bytes(m.data[13..17].try_into().unwrap()), 4.0);
         let back = fg::PointCloud::decode(m.encode_to_vec().as_slice()).unwrap();
         assert_eq!(back, m);
+    }
+
+    #[test]
+    fn the_slope_arrow_points_uphill_along_the_ground() {
+        let d = uphill_dir([0.0, 1.0], 30.0);
+        assert!(d[0].abs() < 1e-12 && (d[1] - 0.75f64.sqrt()).abs() < 1e-12 && (d[2] - 0.5).abs() < 1e-12, "{d:?}");
+        let a = arrow_along([0.0; 3], d, 0.5, None);
+        let q = a.pose.unwrap().orientation.unwrap();
+        let x = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q.w, q.x, q.y, q.z)) * Vector3::x();
+        assert!((x - Vector3::from(d)).norm() < 1e-9, "the arrow's +x is the uphill direction: {x:?}");
     }
 
     #[test]

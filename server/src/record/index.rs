@@ -1,7 +1,8 @@
 //! The trial index (paper I, contribution 4): `trials.csv` beside the recordings, one row per
 //! trial — scenario, seed, slope, object features, target and achieved base pose, strategy,
-//! contact point, waypoint errors, max force, displacement, efficiency, file — the table a paper
-//! table is built from. A field a run does not produce is left empty, never guessed.
+//! contact point, waypoint errors, max force, displacement, efficiency, outcome, file — the table a
+//! paper table is built from. A field a run does not produce is left empty, never guessed. Appends
+//! from the threads of one process (parallel experiment trials) go one at a time.
 //!
 //! Plain CSV (RFC 4180 quoting), written by hand: no dependency. Parquet was left out: the `arrow`
 //! and `parquet` crates cost minutes of compile time for a table of a few hundred rows.
@@ -17,7 +18,7 @@ use super::RecordError;
 pub const INDEX_FILE: &str = "trials.csv";
 
 /// The columns, in order.
-pub const COLUMNS: [&str; 31] = [
+pub const COLUMNS: [&str; 33] = [
     "file",
     "recorded",
     "dropped_samples",
@@ -47,6 +48,8 @@ pub const COLUMNS: [&str; 31] = [
     "max_force_n",
     "displacement_m",
     "efficiency",
+    "outcome",
+    "failure",
     "unrecorded_reason",
     "schema_version",
 ];
@@ -109,6 +112,8 @@ impl TrialRow {
             num(m.max_force_n),
             num(m.displacement_m),
             num(m.efficiency),
+            m.outcome.clone().unwrap_or_default(),
+            m.failure.clone().unwrap_or_default(),
             self.unrecorded_reason.clone().unwrap_or_default(),
             super::SCHEMA_VERSION.to_string(),
         ]
@@ -120,6 +125,37 @@ impl TrialRow {
         line.push('\n');
         line
     }
+}
+
+/// The records of a CSV text (RFC 4180: quoted fields may hold commas, quotes and newlines).
+pub fn parse_csv(text: &str) -> Vec<Vec<String>> {
+    let mut rows = Vec::new();
+    let (mut row, mut field, mut quoted, mut any) = (Vec::new(), String::new(), false, false);
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
+        any = true;
+        match (c, quoted) {
+            ('"', true) if chars.peek() == Some(&'"') => {
+                chars.next();
+                field.push('"');
+            }
+            ('"', true) => quoted = false,
+            ('"', false) if field.is_empty() => quoted = true,
+            (',', false) => row.push(std::mem::take(&mut field)),
+            ('\r', false) if chars.peek() == Some(&'\n') => {}
+            ('\n', false) => {
+                row.push(std::mem::take(&mut field));
+                rows.push(std::mem::take(&mut row));
+                any = false;
+            }
+            (c, _) => field.push(c),
+        }
+    }
+    if any {
+        row.push(field);
+        rows.push(row);
+    }
+    rows
 }
 
 /// The header line.
@@ -146,9 +182,25 @@ impl TrialIndex {
         &self.path
     }
 
+    /// Every row, as column → field (an empty map list for a missing file).
+    pub fn read(&self) -> Result<Vec<std::collections::BTreeMap<String, String>>, RecordError> {
+        let text = match std::fs::read_to_string(&self.path) {
+            Ok(s) => s,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+            Err(source) => return Err(RecordError::Io { path: self.path.clone(), source }),
+        };
+        let mut rows = parse_csv(&text).into_iter();
+        let header = rows.next().unwrap_or_default();
+        Ok(rows.map(|r| header.iter().cloned().zip(r).collect()).collect())
+    }
+
     /// Appends a row, writing the header first into a new file. A file whose header differs (an
     /// older column set) is refused rather than mixed.
     pub fn append(&self, row: &TrialRow) -> Result<(), RecordError> {
+        // One append at a time in this process: two parallel trials must not both see a new file
+        // and both write the header.
+        static APPEND: std::sync::Mutex<()> = std::sync::Mutex::new(());
+        let _one_at_a_time = APPEND.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
         let io = |source| RecordError::Io { path: self.path.clone(), source };
         if let Some(dir) = self.path.parent() {
             std::fs::create_dir_all(dir).map_err(io)?;
@@ -211,6 +263,39 @@ mod tests {
         assert_eq!(text.lines().next().unwrap(), COLUMNS.join(","));
         std::fs::write(idx.path(), "a,b\n1,2\n").unwrap();
         assert!(idx.append(&row).unwrap_err().to_string().contains("header"));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn rows_read_back_with_commas_quotes_and_newlines() {
+        let row = TrialRow {
+            file: "a,b.mcap".into(),
+            metrics: TrialMetrics { failure: Some("navigate: said \"no\",\nthen stopped".into()), ..Default::default() },
+            ..Default::default()
+        };
+        let text = format!("{}{}", header_line(), row.to_csv_line());
+        let rows = parse_csv(&text);
+        assert_eq!(rows.len(), 2);
+        assert_eq!(rows[1], row.fields());
+        assert_eq!(parse_csv("a,\"\"\r\nb"), vec![vec!["a".to_string(), String::new()], vec!["b".to_string()]]);
+    }
+
+    #[test]
+    fn parallel_appends_write_one_header_and_every_row() {
+        let dir = std::env::temp_dir().join(format!("felis-index-par-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let idx = TrialIndex::in_dir(&dir);
+        std::thread::scope(|s| {
+            for i in 0..8 {
+                let idx = idx.clone();
+                s.spawn(move || idx.append(&TrialRow { file: format!("{i}.mcap"), ..Default::default() }).unwrap());
+            }
+        });
+        let text = std::fs::read_to_string(idx.path()).unwrap();
+        assert_eq!(text.lines().filter(|l| *l == COLUMNS.join(",")).count(), 1, "{text}");
+        let rows = idx.read().unwrap();
+        assert_eq!(rows.len(), 8);
+        assert!((0..8).all(|i| rows.iter().any(|r| r["file"] == format!("{i}.mcap"))));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

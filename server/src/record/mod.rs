@@ -18,7 +18,8 @@
 //! Modules: `topics` (the table below, schemas), `samples` (what a loop hands over), `encode`
 //! (samples → Foxglove / JSON messages, the 3D scene), `writer` (the recorder), `reader` (reading a
 //! file back, summary, bad-file handling, a replay clock), `index` (the trial CSV), `tap` (the
-//! per-tick sampling of a simulated robot at the documented rates).
+//! per-tick sampling of a simulated robot at the documented rates), `rrd_map` (topics → Rerun
+//! entities, as data) and `rrd` (feature `rerun`: the `.rrd` file of `felis export-rrd`).
 //!
 //! # Topics
 //!
@@ -34,15 +35,15 @@
 //! | `/odom/estimate` | `foxglove.PoseInFrame` (protobuf) | world | — (no estimator yet) | base pose, state estimate |
 //! | `/lidar/points` | `foxglove.PointCloud` (protobuf) | world | LiDAR rate (10 Hz) | x, y, z float32; `hit` uint8: 0 terrain, 1 rock, 2 other |
 //! | `/perception/points` | `foxglove.PointCloud` (protobuf) | world | per perception run | cleaned cloud; `label` uint8: 0 ground, 1 object not clustered, 2 target cluster, 3 other cluster; `cluster` int32 (−1 none) |
-//! | `/perception/scene` | `foxglove.SceneUpdate` (protobuf) | world | per perception run | cluster boxes, goal sphere + heading arrow, push heading, contact points, spline line, waypoints |
+//! | `/perception/scene` | `foxglove.SceneUpdate` (protobuf) | world | per perception run | cluster boxes, slope arrow, goal sphere + heading arrow, push heading, contact points, spline line, waypoints |
 //! | `/joint_states` | `felis.JointStates` (json) | SDK order | 200 Hz | q, dq, τ (rad, rad/s, N·m); command q, dq, kp, kd, τ_ff when known |
 //! | `/foot_forces` | `felis.FootForces` (json) | world | 200 Hz | normal force per foot (N), force vectors, FR-leg/rock force (N) |
 //! | `/odom/truth/twist` | `felis.BaseTwist` (json) | world / base | 200 Hz | v in world and base (m/s), ω base (rad/s), projected gravity |
 //! | `/control/state` | `felis.ControlState` (json) | — | on change + 1 Hz | FSM mode (go2_rl_ws label), previous mode, fault this tick, last fault |
-//! | `/mission/phase` | `felis.MissionPhase` (json) | — | on change | mission phase and detail |
-//! | `/policy/observation` | `felis.PolicyVector` (json) | — | policy rate (50 Hz) | policy name, observation vector |
-//! | `/policy/action` | `felis.PolicyVector` (json) | — | policy rate (50 Hz) | policy name, raw action vector |
-//! | `/affordance/object` | `felis.ObjectFeatures` (json) | world | per perception run | target's centroid, box, extent, points, height, local slope |
+//! | `/mission/phase` | `felis.MissionPhase` (json) | — | on change (missions) | mission phase and detail |
+//! | `/policy/observation` | `felis.PolicyVector` (json) | — | per policy step (missions: 50 Hz, navigation 12.5 Hz) | policy name, observation vector |
+//! | `/policy/action` | `felis.PolicyVector` (json) | — | per policy step | policy name, raw action vector |
+//! | `/affordance/object` | `felis.ObjectFeatures` (json) | world | per perception run | target's centroid, box, extent, points, height, local slope and its arrow |
 //! | `/affordance/target_base_pose` | `felis.TargetBasePose` (json) | world and robot base | per perception run | Algorithm 1 goal, push heading |
 //! | `/affordance/target_foot_poses` | `felis.TargetFootPoses` (json) | goal base frame and world | per perception run | contact points per strategy, p_push, Algorithm 2 waypoints and spline |
 //! | `/trial/metrics` | `felis.TrialMetrics` (json) | world | once, at finish | the trial's index row |
@@ -55,6 +56,9 @@
 pub mod encode;
 pub mod index;
 pub mod reader;
+#[cfg(feature = "rerun")]
+pub mod rrd;
+pub mod rrd_map;
 pub mod samples;
 pub mod tap;
 pub mod topics;

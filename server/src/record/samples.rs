@@ -255,13 +255,21 @@ pub struct MissionPhase {
     pub detail: String,
 }
 
-/// A policy's observation or action vector.
+/// A policy's observation or action vector, as the policy saw or produced it (`f32`, the ONNX
+/// tensors' type; written with the shortest decimal that reads back to the same `f32`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PolicyVector {
     /// Policy name (`locomotion`, `navigation`, `pedipulation`).
     pub policy: String,
     /// The vector, in the policy's own order (Isaac Lab order for joints).
-    pub values: Vec<f64>,
+    pub values: Vec<f32>,
+}
+
+impl PolicyVector {
+    /// `values` of policy `policy`.
+    pub fn new(policy: &str, values: &[f32]) -> Self {
+        Self { policy: policy.into(), values: values.to_vec() }
+    }
 }
 
 /// The perceived target object (paper IV "object features").
@@ -289,6 +297,15 @@ pub struct ObjectFeatures {
     pub height_m: Option<f64>,
     /// Slope of the local ground under the object, degrees.
     pub local_slope_deg: Option<f64>,
+    /// The slope arrow's foot: the centroid projected onto the local ground, world frame, m.
+    #[serde(default)]
+    pub ground_origin_w: Option<[f64; 3]>,
+    /// Unit ascent (uphill) direction of the local ground, world xy (`None` on level ground).
+    #[serde(default)]
+    pub ascent_dir_xy: Option<[f64; 2]>,
+    /// Unit normal of the local ground, world frame.
+    #[serde(default)]
+    pub ground_normal_w: Option<[f64; 3]>,
     /// Distance from the robot to the centroid, m.
     pub distance_m: f64,
     /// Clusters that were candidates.
@@ -437,6 +454,9 @@ impl PerceptionSnapshot {
                     points: f.point_count,
                     height_m: c.height_m,
                     local_slope_deg: c.ground.map(|g| g.slope_rad().to_degrees()),
+                    ground_origin_w: c.ground.map(|g| [f.centroid.x, f.centroid.y, g.z_at(f.centroid.x, f.centroid.y)]),
+                    ascent_dir_xy: c.ground.and_then(|g| g.ascent_dir_xy()).map(|d| [d.x, d.y]),
+                    ground_normal_w: c.ground.map(|g| varr(&g.n_ground.into_inner())),
                     distance_m: choice.distance_m,
                     candidates: choice.candidates,
                 })
@@ -533,6 +553,12 @@ pub struct TrialMetrics {
     pub displacement_m: Option<f64>,
     /// Push efficiency (as the mission defines it).
     pub efficiency: Option<f64>,
+    /// How the trial ended: `done` or `failed` (`None`: a run that is not a mission).
+    #[serde(default)]
+    pub outcome: Option<String>,
+    /// Why a failed trial stopped: `<phase>: <reason>`.
+    #[serde(default)]
+    pub failure: Option<String>,
 }
 
 impl TrialMetrics {

@@ -234,7 +234,7 @@ impl Topic {
             }
             Topic::PolicyObservation | Topic::PolicyAction => json_schema(
                 "felis.PolicyVector",
-                "A policy's observation or raw action vector, in the policy's order",
+                "A policy's observation or raw action vector (float32 values), in the policy's order; policy = locomotion | navigation | pedipulation",
                 &[("policy", r#"{"type":"string"}"#), ("values", v12)],
             ),
             Topic::AffordanceObject => json_schema(
@@ -252,6 +252,9 @@ impl Topic {
                     ("points", r#"{"type":"integer"}"#),
                     ("height_m", r#"{"type":["number","null"]}"#),
                     ("local_slope_deg", r#"{"type":["number","null"]}"#),
+                    ("ground_origin_w", r#"{"type":["array","null"],"items":{"type":"number"}}"#),
+                    ("ascent_dir_xy", r#"{"type":["array","null"],"items":{"type":"number"}}"#),
+                    ("ground_normal_w", r#"{"type":["array","null"],"items":{"type":"number"}}"#),
                     ("distance_m", r#"{"type":"number"}"#),
                     ("candidates", r#"{"type":"integer"}"#),
                 ],
@@ -285,7 +288,26 @@ impl Topic {
             Topic::TrialMetrics => json_schema(
                 "felis.TrialMetrics",
                 "The trial's index row; null = not produced by this run",
-                &[("scenario", r#"{"type":"string"}"#), ("seed", r#"{"type":"integer"}"#)],
+                &[
+                    ("scenario", r#"{"type":"string"}"#),
+                    ("seed", r#"{"type":"integer"}"#),
+                    ("duration_s", r#"{"type":["number","null"]}"#),
+                    ("slope_deg", r#"{"type":["number","null"]}"#),
+                    ("perceived_slope_deg", r#"{"type":["number","null"]}"#),
+                    ("object_extent_m", r#"{"type":["array","null"],"items":{"type":"number"}}"#),
+                    ("object_centroid_w", r#"{"type":["array","null"],"items":{"type":"number"}}"#),
+                    ("object_points", r#"{"type":["integer","null"]}"#),
+                    ("target_base_pose", r#"{"type":["array","null"],"items":{"type":"number"},"description":"x m, y m, yaw rad (world)"}"#),
+                    ("achieved_base_pose", r#"{"type":["array","null"],"items":{"type":"number"},"description":"x m, y m, yaw rad (world)"}"#),
+                    ("strategy", r#"{"type":["string","null"]}"#),
+                    ("contact_point_w", r#"{"type":["array","null"],"items":{"type":"number"}}"#),
+                    ("waypoint_errors_m", r#"{"type":["array","null"],"items":{"type":"number"}}"#),
+                    ("max_force_n", r#"{"type":["number","null"]}"#),
+                    ("displacement_m", r#"{"type":["number","null"]}"#),
+                    ("efficiency", r#"{"type":["number","null"]}"#),
+                    ("outcome", r#"{"type":["string","null"],"enum":["done","failed",null]}"#),
+                    ("failure", r#"{"type":["string","null"]}"#),
+                ],
             ),
         }
     }

@@ -194,10 +194,15 @@ fn sanitize(s: &str) -> String {
     if t.is_empty() { "trial".into() } else { t }
 }
 
-/// Creates `DIR/<scenario>_seed<seed>_<n>.mcap` with the first free `n`.
-fn create_trial_file(dir: &Path, meta: &TrialMeta) -> Result<(PathBuf, File), RecordError> {
+/// The default file stem of a trial: `<scenario>_seed<seed>`.
+pub fn default_stem(meta: &TrialMeta) -> String {
+    format!("{}_seed{}", sanitize(&meta.scenario), meta.seed)
+}
+
+/// Creates `DIR/<stem>_<n>.mcap` with the first free `n` (`stem` made file-name safe).
+fn create_trial_file(dir: &Path, stem: &str) -> Result<(PathBuf, File), RecordError> {
     std::fs::create_dir_all(dir).map_err(|source| RecordError::Io { path: dir.to_path_buf(), source })?;
-    let stem = format!("{}_seed{}", sanitize(&meta.scenario), meta.seed);
+    let stem = sanitize(stem);
     for n in 1..100_000u32 {
         let path = dir.join(format!("{stem}_{n:03}.mcap"));
         match OpenOptions::new().write(true).create_new(true).open(&path) {
@@ -213,7 +218,14 @@ impl Recorder {
     /// Starts recording a trial into a new file in `dir` (created if missing), named
     /// `<scenario>_seed<seed>_<n>.mcap`.
     pub fn start(dir: &Path, meta: TrialMeta, opts: RecorderOptions) -> Result<Self, RecordError> {
-        let (path, file) = create_trial_file(dir, &meta)?;
+        let stem = default_stem(&meta);
+        Self::start_named(dir, &stem, meta, opts)
+    }
+
+    /// Starts recording a trial into a new file `DIR/<stem>_<n>.mcap` (first free `n`; `stem` made
+    /// file-name safe: characters other than ASCII letters, digits, `-` and `_` become `_`).
+    pub fn start_named(dir: &Path, stem: &str, meta: TrialMeta, opts: RecorderOptions) -> Result<Self, RecordError> {
+        let (path, file) = create_trial_file(dir, stem)?;
         Self::start_sink(BufWriter::with_capacity(1 << 20, file), path, meta, opts)
     }
 
@@ -613,7 +625,7 @@ mod tests {
         let handle = rec.handle();
         let mut refused = 0;
         for i in 0..20_000 {
-            if !handle.record(i as f64 * 0.005, Sample::Action(PolicyVector { policy: "loco".into(), values: vec![i as f64; 48] })) {
+            if !handle.record(i as f64 * 0.005, Sample::Action(PolicyVector { policy: "loco".into(), values: vec![i as f32; 48] })) {
                 refused += 1;
             }
         }
@@ -667,8 +679,11 @@ mod tests {
         let b = Recorder::start(&dir, meta(), RecorderOptions::default()).unwrap();
         assert_ne!(a.path(), b.path());
         assert!(a.path().file_name().unwrap().to_str().unwrap().starts_with("unit_seed3_"));
+        let c = Recorder::start_named(&dir, "trials/all seed 3", meta(), RecorderOptions::default()).unwrap();
+        assert_eq!(c.path().file_name().unwrap().to_str().unwrap(), "trials_all_seed_3_001.mcap");
         drop(a);
         drop(b);
+        drop(c);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
