@@ -17,7 +17,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 source_hash() {
     # Every ui and shared source, in byte order, each as "path NUL contents".
-    find ui shared -type f \( -name '*.rs' -o -name 'Cargo.toml' \) -not -path '*/target/*' | LC_ALL=C sort |
+    find ui shared -type f \( -name '*.rs' -o -name '*.wgsl' -o -name 'Cargo.toml' \) -not -path '*/target/*' | LC_ALL=C sort |
         while IFS= read -r f; do printf '%s\0' "$f"; cat "$f"; done | sha256sum | cut -d' ' -f1
 }
 

@@ -31,9 +31,9 @@ async fn console_session_stand_garbage_and_http() {
     let outcome = ws.command(1, Command::Request(Request::Start)).await;
     let Outcome::Refused(why) = outcome else { panic!("start from idle accepted: {outcome:?}") };
     assert!(why.contains("start needs"), "{why}");
-    // Mission commands are refused until the orchestrator exists.
-    let Outcome::Refused(why) = ws.command(2, Command::MissionStart).await else { panic!() };
-    assert!(why.contains("issue 8"), "{why}");
+    // Abort mission with none running is refused with the reason (missions: serve_mission.rs).
+    let Outcome::Refused(why) = ws.command(2, Command::MissionAbort).await else { panic!() };
+    assert!(why.contains("no mission is running"), "{why}");
 
     // Stand: accepted, and the stream shows Standing.
     assert_eq!(ws.command(3, Command::Request(Request::Stand)).await, Outcome::Accepted(Mode::Standing));
@@ -85,7 +85,7 @@ async fn console_session_stand_garbage_and_http() {
     assert_eq!(status, 200, "{body}");
     let v: serde_json::Value = serde_json::from_str(&body).unwrap();
     assert_eq!(v["mode"], "Standing");
-    assert_eq!(v["mission_phase"], "Unavailable");
+    assert_eq!(v["mission_phase"], "Idle");
     assert_eq!(v["allowed_requests"].as_array().unwrap().len(), 8);
     assert!(v["robot_pose"]["p"].as_array().unwrap().len() == 3);
     assert!(v.get("last_fault").is_some());

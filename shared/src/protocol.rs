@@ -17,8 +17,9 @@ use serde::{Deserialize, Serialize};
 use crate::modes::{Mode, Request, RequestVerdict};
 
 /// Protocol version; bump on any change to a message's shape (v2: replay control and status,
-/// truth-labelled clouds).
-pub const PROTOCOL_VERSION: u16 = 2;
+/// truth-labelled clouds; v3: the live mission's phases, the confirmation it waits for and why it
+/// failed).
+pub const PROTOCOL_VERSION: u16 = 3;
 /// First two bytes of every frame.
 pub const MAGIC: [u8; 2] = *b"FL";
 /// Largest server → client frame, bytes (a full cloud is about 0.2 MB).
@@ -270,26 +271,33 @@ impl ControlStatus {
     }
 }
 
-/// Mission phase (issue 8's orchestrator). `Unavailable` while the server has no orchestrator.
+/// Mission phase (issue 8's orchestrator, `server/src/mission`, run live by `felis serve`).
+/// `Unavailable` where no mission can run (a replay without mission topics).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum MissionPhase {
-    /// No mission orchestrator on this server (placeholder until issue 8 lands).
+    /// No mission orchestrator here.
     Unavailable,
-    /// Ready to start.
+    /// Ready to start (no mission running).
     Idle,
     /// Standing up and scanning for the object.
     Perceiving,
+    /// Algorithm 1's base-pose goal is planned; waits for Start (arm navigation).
+    Planned,
     /// Walking to the base-pose goal (navigation policy).
     Navigating,
-    /// At the goal, entering pedipulation.
-    Aligning,
-    /// Executing the push spline.
+    /// At the goal, coming to a stop; then waits for Pedipulate.
+    Settling,
+    /// In pedipulation, the foot at home; waits for Push.
+    Pedipulating,
+    /// The foot follows the Algorithm-2 spline.
     Pushing,
+    /// The foot back home, then standing.
+    Returning,
     /// Finished.
     Done,
-    /// Aborted by the operator.
+    /// Stopped by the operator.
     Aborted,
-    /// Failed (see the last fault).
+    /// Failed (see [`MissionMetrics::failure`]).
     Failed,
 }
 
@@ -300,13 +308,21 @@ impl MissionPhase {
             Self::Unavailable => "NO MISSION",
             Self::Idle => "READY",
             Self::Perceiving => "PERCEIVING",
+            Self::Planned => "GOAL PLANNED",
             Self::Navigating => "NAVIGATING",
-            Self::Aligning => "ALIGNING",
+            Self::Settling => "SETTLING",
+            Self::Pedipulating => "PEDIPULATING",
             Self::Pushing => "PUSHING",
+            Self::Returning => "RETURNING",
             Self::Done => "DONE",
             Self::Aborted => "ABORTED",
             Self::Failed => "FAILED",
         }
+    }
+
+    /// A mission is under way (started, not ended).
+    pub fn is_running(self) -> bool {
+        !matches!(self, Self::Unavailable | Self::Idle | Self::Done | Self::Aborted | Self::Failed)
     }
 }
 
@@ -323,6 +339,10 @@ pub struct MissionMetrics {
     pub peak_fr_force_n: f32,
     /// FR-foot distance to its commanded target, m (pedipulation only).
     pub foot_target_err_m: Option<f32>,
+    /// The button the running mission waits for (Start: arm navigation, Pedipulate, Push).
+    pub awaiting: Option<Request>,
+    /// Why the last mission failed or was aborted.
+    pub failure: Option<String>,
 }
 
 /// The 50 Hz stream: robot, FSM, mission.
@@ -892,8 +912,8 @@ mod tests {
                 pedipulation_ready: false,
                 autonomy_armed: false,
             },
-            mission_phase: MissionPhase::Unavailable,
-            metrics: MissionMetrics { goal_distance_m: Some(1.2), ..Default::default() },
+            mission_phase: MissionPhase::Pedipulating,
+            metrics: MissionMetrics { goal_distance_m: Some(1.2), awaiting: Some(Request::Push), failure: Some("fell while pushing".into()), ..Default::default() },
         }
     }
 
@@ -1016,8 +1036,8 @@ mod tests {
         assert_eq!(decode_client(b""), Err(ProtocolError::BadMagic));
         assert_eq!(decode_client(b"hello"), Err(ProtocolError::BadMagic));
         assert!(matches!(decode_client(b"FL"), Err(ProtocolError::Malformed(_))));
-        assert!(matches!(decode_client(b"FL\x02"), Err(ProtocolError::Malformed(_))));
-        assert!(matches!(decode_client(b"FL\x02\xff\xff\xff"), Err(ProtocolError::Malformed(_))));
+        assert!(matches!(decode_client(b"FL\x03"), Err(ProtocolError::Malformed(_))));
+        assert!(matches!(decode_client(b"FL\x03\xff\xff\xff"), Err(ProtocolError::Malformed(_))));
         let mut frame = encode_client(&ClientMsg::Ping { client_ms: 1.0 }).unwrap();
         frame.push(0);
         assert_eq!(decode_client(&frame), Err(ProtocolError::TrailingBytes(1)));
@@ -1116,5 +1136,16 @@ mod tests {
         let t = Terrain { slope_rad: 0.1, ascent_azimuth_rad: std::f32::consts::FRAC_PI_2 };
         assert!((t.height(0.0, 1.0) - 0.1f32.tan()).abs() < 1e-6);
         assert!(t.height(1.0, 0.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn running_phases_are_the_ones_between_start_and_end() {
+        use MissionPhase::*;
+        for p in [Perceiving, Planned, Navigating, Settling, Pedipulating, Pushing, Returning] {
+            assert!(p.is_running(), "{p:?}");
+        }
+        for p in [Unavailable, Idle, Done, Aborted, Failed] {
+            assert!(!p.is_running(), "{p:?}");
+        }
     }
 }

@@ -9,6 +9,7 @@ use felis_shared::modes::Request;
 use felis_shared::protocol::{ClientMsg, Command, velocity_refusal};
 
 use crate::controls::{self, Teleop, VelocityKeys};
+use crate::framebench::FrameBench;
 use crate::net::{Connection, Link};
 use crate::panels::{self, ButtonRects, UiCommand};
 use crate::state::ConsoleState;
@@ -30,6 +31,8 @@ pub struct FelisApp {
     pub rects: ButtonRects,
     /// CPU time of the last `ui` call, ms (building the frame, not rendering it).
     pub frame_ms: f64,
+    /// Set by `--bench-frames N`: redraw without pause, measure, print, quit.
+    pub bench: Option<FrameBench>,
 }
 
 /// A monotonic clock, ms.
@@ -64,17 +67,20 @@ impl FelisApp {
     pub fn new(cc: &eframe::CreationContext<'_>, url: String) -> Self {
         apply_theme(&cc.egui_ctx);
         let now = cc.egui_ctx.input(|i| i.time);
+        let mut view = View3d::default();
+        view.gpu = crate::view3d_gpu::Renderer3d::install(cc.wgpu_render_state.as_ref());
         Self {
             state: ConsoleState::default(),
             conn: Connection::new(url, now),
             frame_ms: 0.0,
-            view: View3d::default(),
+            view,
             seed: 1,
             confirm_kill: false,
             last_ping_s: 0.0,
             teleop: Teleop::default(),
             seek_drag: None,
             rects: Vec::new(),
+            bench: None,
         }
     }
 
@@ -91,6 +97,16 @@ impl FelisApp {
     /// Frames drawn by the 3D view.
     pub fn frames(&self) -> u64 {
         self.view.frames
+    }
+
+    /// Which renderer draws the 3D view: "wgpu" (depth-tested, paint callback) or "egui-mesh".
+    pub fn renderer(&self) -> &'static str {
+        if self.view.gpu { "wgpu" } else { "egui-mesh" }
+    }
+
+    /// Frames the GPU renderer's paint callback drew.
+    pub fn gpu_frames(&self) -> u64 {
+        crate::view3d_gpu::GPU_FRAMES.load(std::sync::atomic::Ordering::Relaxed)
     }
 
     /// Telemetry frames received.
@@ -269,7 +285,20 @@ impl eframe::App for FelisApp {
         self.frame_ms = now_ms() - started_ms;
         #[cfg(target_arch = "wasm32")]
         crate::web::publish_status(self);
-        ctx.request_repaint_after(std::time::Duration::from_millis(33));
+        match &mut self.bench {
+            Some(b) => {
+                if b.record(started_ms, self.frame_ms) {
+                    if let Some(r) = b.report() {
+                        println!("{}", r.json(self.renderer()));
+                    }
+                    // Reported once: frames drawn while the window closes are not measured.
+                    self.bench = None;
+                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                }
+                ctx.request_repaint();
+            }
+            None => ctx.request_repaint_after(std::time::Duration::from_millis(33)),
+        }
     }
 
     #[cfg(target_arch = "wasm32")]

@@ -1,5 +1,7 @@
 //! The 3D view's orbit camera and projection (world frame z up, metres; issue 7: orbit / pan / zoom,
-//! follow the robot). Plain math so it is tested without a GPU.
+//! follow the robot). Plain math so it is tested without a GPU: [`OrbitCamera::project`] for the
+//! CPU-drawn labels and fallback view, [`OrbitCamera::view_proj`] (the same projection as a 4×4
+//! matrix, wgpu clip space: depth 0 at [`NEAR`], 1 at [`FAR`]) for the GPU renderer.
 
 /// A 3-vector.
 pub type V3 = [f32; 3];
@@ -76,6 +78,33 @@ pub struct Projected {
 
 /// Nearest depth drawn, m.
 pub const NEAR: f32 = 0.05;
+/// Farthest depth drawn by the GPU renderer, m.
+pub const FAR: f32 = 200.0;
+
+/// A 4×4 matrix as four columns (WGSL `mat4x4<f32>` layout).
+pub type Mat4 = [[f32; 4]; 4];
+
+/// `m · (p, 1)`: a world point in homogeneous clip coordinates.
+pub fn transform(m: &Mat4, p: V3) -> [f32; 4] {
+    let mut out = m[3];
+    for (col, &k) in m.iter().zip(&p) {
+        for r in 0..4 {
+            out[r] += col[r] * k;
+        }
+    }
+    out
+}
+
+/// `a · b`.
+pub fn mat_mul(a: &Mat4, b: &Mat4) -> Mat4 {
+    let mut out = [[0.0; 4]; 4];
+    for (c, col) in b.iter().enumerate() {
+        for r in 0..4 {
+            out[c][r] = (0..4).map(|k| a[k][r] * col[k]).sum();
+        }
+    }
+    out
+}
 
 impl OrbitCamera {
     /// Eye position, world.
@@ -121,6 +150,27 @@ impl OrbitCamera {
         }
         let f = (h * 0.5) / (self.fov_y * 0.5).tan();
         Some(Projected { x: w * 0.5 + f * dot(d, right) / z, y: h * 0.5 - f * dot(d, up) / z, depth: z })
+    }
+
+    /// World → camera: x right, y up, looking along −z (right-handed).
+    pub fn view(&self) -> Mat4 {
+        let (r, u, f) = self.basis();
+        let e = self.eye();
+        [[r[0], u[0], -f[0], 0.0], [r[1], u[1], -f[1], 0.0], [r[2], u[2], -f[2], 0.0], [-dot(r, e), -dot(u, e), dot(f, e), 1.0]]
+    }
+
+    /// Camera → clip for a `w` × `h` view: the perspective of [`Self::project`], depth mapped to
+    /// wgpu's 0..1 (0 at [`NEAR`], 1 at [`FAR`]).
+    pub fn proj(&self, w: f32, h: f32) -> Mat4 {
+        let f = 1.0 / (self.fov_y * 0.5).tan();
+        let aspect = w.max(1.0) / h.max(1.0);
+        let (a, b) = (FAR / (NEAR - FAR), NEAR * FAR / (NEAR - FAR));
+        [[f / aspect, 0.0, 0.0, 0.0], [0.0, f, 0.0, 0.0], [0.0, 0.0, a, -1.0], [0.0, 0.0, b, 0.0]]
+    }
+
+    /// World → clip for a `w` × `h` view.
+    pub fn view_proj(&self, w: f32, h: f32) -> Mat4 {
+        mat_mul(&self.proj(w, h), &self.view())
     }
 
     /// Pixels per metre at depth `z` in a view `h` high.
@@ -183,6 +233,40 @@ mod tests {
         c.pan(10.0, 0.0, 600.0);
         assert_ne!(c.target, t);
         assert!((c.target[2] - t[2]).abs() < 1e-3 || c.pitch.abs() > 0.0);
+    }
+
+    #[test]
+    fn view_proj_agrees_with_project_and_maps_depth_to_0_1() {
+        let c = OrbitCamera { target: [1.0, -2.0, 0.3], yaw: 0.7, pitch: 0.4, distance: 4.0, fov_y: 60f32.to_radians() };
+        let (w, h) = (900.0, 600.0);
+        let m = c.view_proj(w, h);
+        // The target: centre of the view, clip w = its depth (the eye distance).
+        let t = transform(&m, c.target);
+        assert!((t[0] / t[3]).abs() < 1e-5 && (t[1] / t[3]).abs() < 1e-5, "{t:?}");
+        assert!((t[3] - 4.0).abs() < 1e-4, "{t:?}");
+        for p in [[1.5, -1.0, 0.0], [0.0, -3.0, 1.0], [2.0, -2.5, 0.6]] {
+            let q = c.project(p, w, h).unwrap();
+            let k = transform(&m, p);
+            let (nx, ny) = (k[0] / k[3], k[1] / k[3]);
+            // NDC (−1..1, y up) → pixels from the top-left.
+            assert!(((nx + 1.0) * 0.5 * w - q.x).abs() < 1e-2, "{p:?}: {nx} vs {}", q.x);
+            assert!(((1.0 - ny) * 0.5 * h - q.y).abs() < 1e-2, "{p:?}: {ny} vs {}", q.y);
+            assert!((k[3] - q.depth).abs() < 1e-4);
+        }
+        // Depth: 0 on the near plane, 1 on the far plane.
+        let (_, _, f) = c.basis();
+        let near = transform(&m, add(c.eye(), scale(f, NEAR)));
+        let far = transform(&m, add(c.eye(), scale(f, FAR)));
+        assert!((near[2] / near[3]).abs() < 1e-4 && (far[2] / far[3] - 1.0).abs() < 1e-3, "{near:?} {far:?}");
+    }
+
+    #[test]
+    fn mat_mul_of_hand_checked_matrices() {
+        // A translation by (1, 2, 3) after a scale by 2: (1, 1, 1) → (3, 4, 5).
+        let s: Mat4 = [[2.0, 0.0, 0.0, 0.0], [0.0, 2.0, 0.0, 0.0], [0.0, 0.0, 2.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
+        let t: Mat4 = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [1.0, 2.0, 3.0, 1.0]];
+        assert_eq!(transform(&mat_mul(&t, &s), [1.0, 1.0, 1.0]), [3.0, 4.0, 5.0, 1.0]);
+        assert_eq!(transform(&mat_mul(&s, &t), [1.0, 1.0, 1.0]), [4.0, 6.0, 8.0, 1.0]);
     }
 
     #[test]

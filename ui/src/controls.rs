@@ -13,7 +13,7 @@
 //! ([`velocity_refusal`]: Walking only; the server checks again).
 
 use felis_shared::modes::{Mode, Request, RequestVerdict};
-use felis_shared::protocol::{ControlStatus, MAX_VELOCITY, velocity_refusal};
+use felis_shared::protocol::{ControlStatus, MAX_VELOCITY, MissionPhase, velocity_refusal};
 
 /// One mode button.
 #[derive(Debug, Clone, PartialEq)]
@@ -45,6 +45,38 @@ pub const BUTTONS: [(Request, &str, char, &str, &str); 8] = [
     (Request::SoftAbort, "Soft abort", 'a', "A", "damping: soft hold of the current pose"),
     (Request::Kill, "Kill", 'b', "B", "motors off: the robot collapses"),
 ];
+
+/// What the console says while the mission waits for the operator's `request`.
+pub fn awaiting_text(request: Request) -> String {
+    let (what, key) = match request {
+        Request::Start => ("Start: arm navigation to the goal", 's'),
+        Request::Pedipulate => ("Pedipulate: enter pedipulation at the goal", 'x'),
+        Request::Push => ("Push: run the push spline", 'f'),
+        other => return format!("waiting for {other:?}"),
+    };
+    format!("press {what}  [{key}]")
+}
+
+/// Why Start mission and Abort mission are disabled now (`None`: enabled).
+pub fn mission_refusals(phase: MissionPhase, connected: bool, replay: bool) -> (Option<String>, Option<String>) {
+    let common = if replay {
+        Some("replay of a recording: robot commands are disabled".to_string())
+    } else if !connected {
+        Some("not connected to the server".to_string())
+    } else if phase == MissionPhase::Unavailable {
+        Some("no mission orchestrator on this server".to_string())
+    } else {
+        None
+    };
+    if let Some(why) = common {
+        return (Some(why.clone()), Some(why));
+    }
+    if phase.is_running() {
+        (Some(format!("a mission is running ({})", phase.label())), None)
+    } else {
+        (None, Some("no mission is running".to_string()))
+    }
+}
 
 /// The request bound to a key (lower case), if any.
 pub fn request_for_key(key: char) -> Option<Request> {
@@ -237,5 +269,18 @@ mod tests {
     #[test]
     fn disconnected_disables_everything() {
         assert!(buttons(None).iter().all(|b| !b.enabled && b.hover.contains("not connected")));
+    }
+
+    #[test]
+    fn mission_buttons_follow_the_phase() {
+        assert_eq!(mission_refusals(MissionPhase::Idle, true, false), (None, Some("no mission is running".to_string())));
+        let (start, abort) = mission_refusals(MissionPhase::Navigating, true, false);
+        assert!(start.unwrap().contains("NAVIGATING") && abort.is_none());
+        assert_eq!(mission_refusals(MissionPhase::Failed, true, false).0, None, "a new mission after a failed one");
+        let (start, abort) = mission_refusals(MissionPhase::Idle, false, false);
+        assert!(start.unwrap().contains("not connected") && abort.unwrap().contains("not connected"));
+        assert!(mission_refusals(MissionPhase::Idle, true, true).0.unwrap().contains("replay"));
+        assert!(mission_refusals(MissionPhase::Unavailable, true, false).0.unwrap().contains("no mission orchestrator"));
+        assert_eq!(awaiting_text(Request::Push), "press Push: run the push spline  [f]");
     }
 }

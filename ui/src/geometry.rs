@@ -1,5 +1,6 @@
 //! Triangles of the model's primitives in the world (boxes, spheres, capsules, cylinders, the rock's
-//! mesh), for the 3D view's flat-shaded, depth-sorted drawing. Plain math, tested without a GPU.
+//! mesh) and of the view's markers (cones for arrow heads, rings), for the 3D view (issue 7): the
+//! GPU renderer's meshes and the fallback's depth-sorted drawing. Plain math, tested without a GPU.
 
 use felis_shared::protocol::{Pose, Shape};
 
@@ -100,6 +101,50 @@ pub fn triangles(shape: &Shape, pose: &Pose) -> Vec<Tri> {
     out
 }
 
+/// The unit quaternion (w, x, y, z) that turns local +z onto the direction `d` (identity for a zero
+/// `d`; a half turn about x for `d` along −z).
+pub fn quat_z_to(d: V3) -> [f32; 4] {
+    let d = normalize(d);
+    let c = d[2];
+    if crate::camera::norm(d) < 0.5 {
+        return [1.0, 0.0, 0.0, 0.0];
+    }
+    if c < -1.0 + 1e-6 {
+        return [0.0, 1.0, 0.0, 0.0];
+    }
+    // Half-way quaternion: (1 + z·d, z × d) normalised.
+    let axis = cross([0.0, 0.0, 1.0], d);
+    let q = [1.0 + c, axis[0], axis[1], axis[2]];
+    let n = q.iter().map(|v| v * v).sum::<f32>().sqrt();
+    q.map(|v| v / n)
+}
+
+/// A closed cone with its base disc (radius `r`) at `base` and its apex at `tip` (an arrow head).
+pub fn cone(base: V3, tip: V3, r: f32) -> Vec<Tri> {
+    let d = sub(tip, base);
+    let len = crate::camera::norm(d);
+    let pose = Pose { p: base, q_wxyz: quat_z_to(d) };
+    let mut out = Vec::new();
+    revolve(&mut out, &pose, &[(r, 0.0), (0.0, len)]);
+    // The apex ring is a point: drop its degenerate cap.
+    out.retain(|t| crate::camera::norm(cross(sub(t[1], t[0]), sub(t[2], t[0]))) > 1e-12);
+    out
+}
+
+/// `n` points of a circle of radius `r` about `centre` in the plane normal to `axis`, closed (the
+/// first point repeated at the end).
+pub fn circle(centre: V3, axis: V3, r: f32, n: usize) -> Vec<V3> {
+    let (q, n) = (quat_z_to(axis), n.max(3));
+    let mut pts: Vec<V3> = (0..n)
+        .map(|i| {
+            let a = i as f32 / n as f32 * std::f32::consts::TAU;
+            add(centre, rotate(q, [r * a.cos(), r * a.sin(), 0.0]))
+        })
+        .collect();
+    pts.push(pts[0]);
+    pts
+}
+
 /// The 12 edges of an axis-aligned box.
 pub fn aabb_edges(min: V3, max: V3) -> [(V3, V3); 12] {
     let c = |i: usize| [if i & 1 == 0 { min[0] } else { max[0] }, if i & 2 == 0 { min[1] } else { max[1] }, if i & 4 == 0 { min[2] } else { max[2] }];
@@ -131,6 +176,44 @@ mod tests {
             assert!(tris.len() >= 4 * SEGMENTS);
             let outward = tris.iter().filter(|t| dot(normal(t), centroid(t)) >= -1e-6).count();
             assert!(outward as f32 >= 0.9 * tris.len() as f32, "{shape:?}: {outward}/{}", tris.len());
+        }
+    }
+
+    #[test]
+    fn quat_z_to_turns_z_onto_the_direction() {
+        for d in [[1.0, 0.0, 0.0], [0.0, -2.0, 0.0], [0.0, 0.0, 3.0], [0.0, 0.0, -1.0], [1.0, 1.0, 1.0]] {
+            let r = rotate(quat_z_to(d), [0.0, 0.0, 1.0]);
+            let want = normalize(d);
+            assert!(sub(r, want).iter().all(|v| v.abs() < 1e-5), "{d:?} -> {r:?}");
+        }
+        // +x: a quarter turn about +y, (w, x, y, z) = (cos 45°, 0, sin 45°, 0).
+        let q = quat_z_to([1.0, 0.0, 0.0]);
+        let k = std::f32::consts::FRAC_1_SQRT_2;
+        assert!((q[0] - k).abs() < 1e-6 && q[1].abs() < 1e-6 && (q[2] - k).abs() < 1e-6 && q[3].abs() < 1e-6, "{q:?}");
+        assert_eq!(quat_z_to([0.0; 3]), [1.0, 0.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn cone_reaches_its_tip_and_is_outward() {
+        let (base, tip) = ([1.0, 0.0, 0.0], [1.0, 0.0, 0.5]);
+        let tris = cone(base, tip, 0.1);
+        // 10 side triangles and 10 base-cap triangles.
+        assert_eq!(tris.len(), 2 * SEGMENTS);
+        let top = tris.iter().flatten().map(|p| p[2]).fold(f32::MIN, f32::max);
+        assert!((top - 0.5).abs() < 1e-6);
+        let mid = [1.0, 0.0, 0.2];
+        for t in &tris {
+            assert!(dot(normal(t), sub(centroid(t), mid)) > 0.0, "{t:?}");
+        }
+    }
+
+    #[test]
+    fn circle_is_closed_at_radius_in_the_normal_plane() {
+        let pts = circle([0.0, 0.0, 1.0], [0.0, 0.0, 1.0], 0.5, 8);
+        assert_eq!(pts.len(), 9);
+        assert_eq!(pts[0], pts[8]);
+        for p in &pts {
+            assert!((p[2] - 1.0).abs() < 1e-6 && ((p[0] * p[0] + p[1] * p[1]).sqrt() - 0.5).abs() < 1e-6);
         }
     }
 

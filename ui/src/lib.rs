@@ -3,13 +3,17 @@
 //! cloud, clusters, slope, base-pose goal, contact points, push spline, force traces).
 //!
 //! Without features the crate is the console's logic only — [`state`] (what the stream says),
-//! [`controls`] (buttons, their reasons, keys), [`camera`] and [`geometry`] (3D math) — so CI tests it
-//! cheaply. `--features gui` adds the eframe app (`app`, `panels`, `view3d`, `net`), the native
+//! [`controls`] (buttons, their reasons, keys), [`camera`], [`geometry`] and [`scene3d`] (3D math and
+//! the GPU view's vertex lists) — so CI tests it
+//! cheaply. `--features gui` adds the eframe app (`app`, `panels`, `view3d` with its wgpu renderer
+//! `view3d_gpu`, `net`), the native
 //! binary and, on wasm32, the browser entry point (`web`).
 
 pub mod camera;
 pub mod controls;
+pub mod framebench;
 pub mod geometry;
+pub mod scene3d;
 pub mod state;
 
 #[cfg(feature = "gui")]
@@ -20,6 +24,8 @@ pub mod net;
 pub mod panels;
 #[cfg(feature = "gui")]
 pub mod view3d;
+#[cfg(feature = "gui")]
+pub mod view3d_gpu;
 #[cfg(all(feature = "gui", target_arch = "wasm32"))]
 pub mod web;
 

@@ -205,6 +205,15 @@ pub fn control_panel(
     } else {
         Color32::from_rgb(230, 230, 240)
     }));
+    if let Some(m) = state.telemetry.as_ref().map(|t| &t.metrics) {
+        if let Some(r) = m.awaiting {
+            let what = controls::awaiting_text(r);
+            ui.label(RichText::new(what).size(20.0).strong().color(Color32::from_rgb(255, 210, 80)));
+        }
+        if let Some(f) = &m.failure {
+            ui.label(RichText::new(f).size(15.0).color(Color32::from_rgb(255, 110, 110)));
+        }
+    }
     ui.add_space(8.0);
     ui.separator();
 
@@ -234,12 +243,14 @@ pub fn control_panel(
     ui.separator();
 
     ui.horizontal(|ui| {
-        let available = phase != MissionPhase::Unavailable && connected && !state.is_replay();
-        let why = "no mission orchestrator on this server yet (issue 8)";
-        if ui.add_enabled(available, egui::Button::new(RichText::new("Start mission").size(18.0))).on_disabled_hover_text(why).clicked() {
+        let (start_why, abort_why) = controls::mission_refusals(phase, connected, state.is_replay());
+        let start = egui::Button::new(RichText::new("Start mission").size(18.0));
+        let hover = "a whole trial in a fresh copy of this world: perceive, plan (Algorithm 1), then Start / Pedipulate / Push confirm its steps";
+        if ui.add_enabled(start_why.is_none(), start).on_hover_text(hover).on_disabled_hover_text(start_why.unwrap_or_default()).clicked() {
             out.push(UiCommand::Send(Command::MissionStart));
         }
-        if ui.add_enabled(available, egui::Button::new(RichText::new("Abort mission").size(18.0))).on_disabled_hover_text(why).clicked() {
+        let abort = egui::Button::new(RichText::new("Abort mission").size(18.0));
+        if ui.add_enabled(abort_why.is_none(), abort).on_hover_text("soft abort (Damping)").on_disabled_hover_text(abort_why.unwrap_or_default()).clicked() {
             out.push(UiCommand::Send(Command::MissionAbort));
         }
     });

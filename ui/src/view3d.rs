@@ -1,12 +1,15 @@
-//! The 3D view (issue 7; paper III-C and V are what it shows): the robot's and the rock's geoms
-//! flat-shaded, the terrain grid, the LiDAR cloud coloured by label, cluster boxes, the slope arrow
-//! under the target, the base-pose goal with its heading and footprint, one contact point per
-//! strategy (the chosen one filled), the push spline with WP0..WP3, the FR-foot trace and target.
+//! The 3D view (issue 7; paper III-C and V are what it shows): the robot's and the rock's geoms,
+//! the ground on the terrain plane, the LiDAR cloud coloured by label, cluster boxes, the slope
+//! arrow under the target, the base-pose goal with its heading and footprint, one contact point per
+//! strategy (the chosen one larger and ringed), the push spline with WP0..WP3, the FR-foot trace
+//! and target. Drag: orbit; right/middle or shift-drag: pan; wheel/pinch: zoom; double-click:
+//! follow the robot again.
 //!
-//! Drawing: the camera projects on the CPU and everything goes out as egui meshes and lines, which
-//! eframe renders through wgpu (WebGPU, or WebGL2 in browsers without it). Solids are back-face
-//! culled and depth-sorted per triangle (painter's algorithm, no depth buffer); overlays are drawn
-//! on top so they are never hidden. Drag: orbit; right/middle or shift-drag: pan; wheel/pinch: zoom.
+//! Drawing: with eframe's wgpu backend (native, WebGPU or WebGL2), [`crate::view3d_gpu`] draws the
+//! geometry of [`crate::scene3d`] with a depth buffer through an egui paint callback; labels and
+//! the legend are egui text on top. Without a wgpu device (the glow backend) the fallback here
+//! projects on the CPU and paints egui meshes: solids back-face culled and depth-sorted per
+//! triangle (painter's algorithm), overlays on top.
 
 use std::sync::Arc;
 
@@ -15,30 +18,27 @@ use felis_shared::protocol::{GeomRole, PointLabel, Strategy};
 
 use crate::camera::{OrbitCamera, V3, add, dot, normalize, scale, sub};
 use crate::geometry::{self, aabb_edges};
+use crate::scene3d::{self, PointInstance, Rgba};
 use crate::state::ConsoleState;
+use crate::view3d_gpu::{CloudUpload, Paint3d};
+
+fn color(c: Rgba) -> Color32 {
+    Color32::from_rgba_unmultiplied(c[0], c[1], c[2], c[3])
+}
 
 /// Colour of a point label.
 pub fn label_color(l: PointLabel) -> Color32 {
-    match l {
-        PointLabel::Ground => Color32::from_rgb(80, 118, 96),
-        PointLabel::Object => Color32::from_rgb(255, 150, 40),
-        PointLabel::Noise => Color32::from_rgb(190, 70, 190),
-        PointLabel::Unlabelled => Color32::from_rgb(140, 145, 165),
-    }
+    color(scene3d::label_rgba(l))
 }
 
 /// Colour of a contact strategy.
 pub fn strategy_color(s: Strategy) -> Color32 {
-    match s {
-        Strategy::ClosestToBase => Color32::from_rgb(70, 210, 255),
-        Strategy::ClosestToFoot => Color32::from_rgb(255, 225, 60),
-        Strategy::Centre => Color32::from_rgb(235, 235, 235),
-    }
+    color(scene3d::strategy_rgba(s))
 }
 
-const SPLINE: Color32 = Color32::from_rgb(255, 80, 200);
-const GOAL: Color32 = Color32::from_rgb(90, 230, 120);
-const TRACE: Color32 = Color32::from_rgb(120, 255, 230);
+const SPLINE: Color32 = Color32::from_rgb(scene3d::SPLINE[0], scene3d::SPLINE[1], scene3d::SPLINE[2]);
+const GOAL: Color32 = Color32::from_rgb(scene3d::GOAL[0], scene3d::GOAL[1], scene3d::GOAL[2]);
+const TRACE: Color32 = Color32::from_rgb(scene3d::TRACE[0], scene3d::TRACE[1], scene3d::TRACE[2]);
 
 /// The view's settings and camera.
 pub struct View3d {
@@ -50,6 +50,10 @@ pub struct View3d {
     pub show_cloud: bool,
     /// Frames drawn (the browser test reads it).
     pub frames: u64,
+    /// Draw with the GPU renderer (set when it was installed in eframe's wgpu state).
+    pub gpu: bool,
+    /// The cloud's GPU points and the cloud (time, points) they were built from.
+    gpu_cloud: Option<CloudUpload>,
     /// The cloud's mesh and what it was built for (cloud time, camera, view rectangle): rebuilt
     /// only when one of them changes.
     cloud_cache: Option<(CloudKey, Arc<Mesh>)>,
@@ -62,12 +66,12 @@ struct CloudKey {
     rect: Rect,
 }
 
-/// Most cloud points drawn (an even subsample beyond; software WebGL stays interactive).
+/// Most cloud points drawn by the CPU fallback (an even subsample beyond).
 pub const MAX_DRAWN_POINTS: usize = 12_000;
 
 impl Default for View3d {
     fn default() -> Self {
-        Self { camera: OrbitCamera::default(), follow: true, show_cloud: true, frames: 0, cloud_cache: None }
+        Self { camera: OrbitCamera::default(), follow: true, show_cloud: true, frames: 0, gpu: false, gpu_cloud: None, cloud_cache: None }
     }
 }
 
@@ -128,12 +132,8 @@ impl Ctx {
 }
 
 fn role_color(role: GeomRole) -> [f32; 3] {
-    match role {
-        GeomRole::Robot => [0.72, 0.76, 0.84],
-        GeomRole::Leg => [0.42, 0.46, 0.54],
-        GeomRole::FrFoot => [1.0, 0.45, 0.2],
-        GeomRole::Rock => [0.55, 0.45, 0.36],
-    }
+    let c = scene3d::role_rgba(role);
+    [c[0] as f32 / 255.0, c[1] as f32 / 255.0, c[2] as f32 / 255.0]
 }
 
 impl View3d {
@@ -176,14 +176,67 @@ impl View3d {
         let painter = ui.painter_at(rect);
         painter.rect_filled(rect, 0.0, Color32::from_rgb(18, 20, 26));
         let cx = Ctx { cam: self.camera, rect, painter };
-        self.grid(&cx, state, base.unwrap_or([0.0; 3]));
-        if self.show_cloud {
-            self.cloud(&cx, state);
+        if self.gpu {
+            self.paint_gpu(&cx, state);
+        } else {
+            self.grid(&cx, state, base.unwrap_or([0.0; 3]));
+            if self.show_cloud {
+                self.cloud(&cx, state);
+            }
+            self.solids(&cx, state);
+            self.overlays(&cx, state);
         }
-        self.solids(&cx, state);
-        self.overlays(&cx, state);
+        self.labels(&cx, state);
         self.legend(&cx, state);
         self.frames += 1;
+    }
+
+    /// Hands this frame's geometry to the GPU renderer (a paint callback over the view).
+    fn paint_gpu(&mut self, cx: &Ctx, state: &ConsoleState) {
+        let cloud = match (&state.cloud, self.show_cloud) {
+            (Some(c), true) => {
+                let key = (c.time_s, c.points_mm.len());
+                match &self.gpu_cloud {
+                    Some(up) if up.key == key => Some(up.clone()),
+                    _ => {
+                        let points: Arc<Vec<PointInstance>> = Arc::new(scene3d::cloud_points(c, scene3d::MAX_DRAWN_POINTS));
+                        self.gpu_cloud = Some(CloudUpload { key, points });
+                        self.gpu_cloud.clone()
+                    }
+                }
+            }
+            _ => None,
+        };
+        let frame = Arc::new(scene3d::frame(state, cx.cam.target));
+        let paint = Paint3d { camera: cx.cam, frame, cloud, size_pt: [cx.rect.width(), cx.rect.height()] };
+        cx.painter.add(eframe::egui_wgpu::Callback::new_paint_callback(cx.rect, paint));
+    }
+
+    /// Text labels of the markers (both renderers).
+    fn labels(&self, cx: &Ctx, state: &ConsoleState) {
+        let Some(scene) = &state.scene else { return };
+        for c in scene.clusters.iter().filter(|c| c.is_target) {
+            let h = c.height_m.map_or(String::new(), |h| format!(" {:.0} cm high", h * 100.0));
+            cx.text(c.aabb_max, &format!("target, {} pts{h}", c.points), color(scene3d::TARGET_BOX));
+        }
+        if let Some(s) = &scene.slope {
+            let col = color(scene3d::SLOPE);
+            match s.ascent_dir_xy {
+                Some(d) => {
+                    let tip = add(s.origin, [0.5 * d[0], 0.5 * d[1], 0.5 * s.slope_rad.tan()]);
+                    cx.text(tip, &format!("slope {:.1}° uphill", s.slope_rad.to_degrees()), col);
+                }
+                None => cx.text(s.origin, "level ground", col),
+            }
+        }
+        if let Some(g) = &scene.goal {
+            cx.text(g.p_w, if g.from_slope { "goal (heading from slope)" } else { "goal (heading from bearing)" }, GOAL);
+        }
+        if let Some(sp) = &scene.spline {
+            for (k, w) in sp.waypoints_w.iter().enumerate().take(3) {
+                cx.text(*w, if k == 0 { "WP0/WP3" } else if k == 1 { "WP1" } else { "WP2" }, SPLINE);
+            }
+        }
     }
 
     fn grid(&self, cx: &Ctx, state: &ConsoleState, centre: V3) {
@@ -287,21 +340,12 @@ impl View3d {
             for (a, b) in aabb_edges(c.aabb_min, c.aabb_max) {
                 cx.segment(a, b, Stroke::new(w, col));
             }
-            if c.is_target {
-                let h = c.height_m.map_or(String::new(), |h| format!(" {:.0} cm high", h * 100.0));
-                cx.text(c.aabb_max, &format!("target, {} pts{h}", c.points), col);
-            }
         }
-        if let Some(s) = &scene.slope {
-            let col = Color32::from_rgb(120, 170, 255);
-            match s.ascent_dir_xy {
-                Some(d) => {
-                    let tip = add(s.origin, [0.5 * d[0], 0.5 * d[1], 0.5 * s.slope_rad.tan()]);
-                    cx.arrow(s.origin, tip, Stroke::new(3.0, col));
-                    cx.text(tip, &format!("slope {:.1}° uphill", s.slope_rad.to_degrees()), col);
-                }
-                None => cx.text(s.origin, "level ground", col),
-            }
+        if let Some(s) = &scene.slope
+            && let Some(d) = s.ascent_dir_xy
+        {
+            let tip = add(s.origin, [0.5 * d[0], 0.5 * d[1], 0.5 * s.slope_rad.tan()]);
+            cx.arrow(s.origin, tip, Stroke::new(3.0, color(scene3d::SLOPE)));
         }
         if let Some(g) = &scene.goal {
             let (sy, cy) = g.yaw_w.sin_cos();
@@ -312,13 +356,11 @@ impl View3d {
             let corner = |fx: f32, fy: f32| [g.p_w[0] + fx * cy - fy * sy, g.p_w[1] + fx * sy + fy * cy, z];
             let fp = [corner(0.35, 0.15), corner(0.35, -0.15), corner(-0.35, -0.15), corner(-0.35, 0.15), corner(0.35, 0.15)];
             cx.polyline(&fp, Stroke::new(1.5, GOAL.gamma_multiply(0.7)));
-            cx.text(g.p_w, if g.from_slope { "goal (heading from slope)" } else { "goal (heading from bearing)" }, GOAL);
         }
         if let Some(sp) = &scene.spline {
             cx.polyline(&sp.samples_w, Stroke::new(2.5, SPLINE));
-            for (k, w) in sp.waypoints_w.iter().enumerate().take(3) {
+            for w in sp.waypoints_w.iter().take(3) {
                 cx.ball(*w, 0.015, SPLINE, true);
-                cx.text(*w, if k == 0 { "WP0/WP3" } else if k == 1 { "WP1" } else { "WP2" }, SPLINE);
             }
         }
         for c in &scene.contacts {
@@ -357,6 +399,7 @@ impl View3d {
         }
         lines.push(("— push spline".into(), SPLINE));
         lines.push(("— FR-foot trace".into(), TRACE));
+        lines.push((if self.gpu { "renderer: wgpu, depth-tested".into() } else { "renderer: egui meshes (no wgpu device)".into() }, dim));
         lines.push((if self.follow { "following the robot (drag: orbit, shift-drag: pan)".into() } else { "free camera (double-click: follow)".into() }, dim));
         let mut y = cx.rect.min.y + 8.0;
         for (text, col) in lines {

@@ -21,9 +21,11 @@ pub fn start() -> Result<(), JsValue> {
         .get_element_by_id("felis_canvas")
         .ok_or("no #felis_canvas in the page")?
         .dyn_into::<web_sys::HtmlCanvasElement>()?;
+    // The 3D view's depth buffer (view3d_gpu).
+    let options = eframe::WebOptions { depth_buffer: crate::view3d_gpu::DEPTH_BITS, ..Default::default() };
     wasm_bindgen_futures::spawn_local(async move {
         let started = eframe::WebRunner::new()
-            .start(canvas, eframe::WebOptions::default(), Box::new(move |cc| Ok(Box::new(FelisApp::new(cc, url)))))
+            .start(canvas, options, Box::new(move |cc| Ok(Box::new(FelisApp::new(cc, url)))))
             .await;
         if let Err(e) = started {
             web_sys::console::error_1(&e);
@@ -49,9 +51,11 @@ pub fn publish_status(app: &FelisApp) {
         })
         .collect();
     let status = format!(
-        "{{\"connected\":{},\"mode\":\"{}\",\"frames\":{},\"telemetry\":{},\"frame_ms\":{:.2},\"buttons\":{{{}}}}}",
+        "{{\"connected\":{},\"mode\":\"{}\",\"renderer\":\"{}\",\"gpu_frames\":{},\"frames\":{},\"telemetry\":{},\"frame_ms\":{:.2},\"buttons\":{{{}}}}}",
         app.connected(),
         app.mode_label(),
+        app.renderer(),
+        app.gpu_frames(),
         app.frames(),
         app.telemetry_frames(),
         app.frame_ms,

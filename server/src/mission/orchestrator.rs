@@ -296,6 +296,8 @@ pub struct Mission {
     wind_down: u32,
     stood_since_s: Option<f64>,
     rec: Option<MissionTap>,
+    last_run: Option<PipelineRun>,
+    last_report: Option<TickReport>,
 }
 
 /// Ticks run after a failure so the safe request is applied.
@@ -358,6 +360,8 @@ impl Mission {
             wind_down: 0,
             stood_since_s: None,
             rec: None,
+            last_run: None,
+            last_report: None,
         };
         m.log.enter(Phase::Perceive, 0.0);
         m.request(Request::Stand);
@@ -426,6 +430,52 @@ impl Mission {
     /// The recorded trace.
     pub fn trace(&self) -> &[TraceSample] {
         &self.trace
+    }
+
+    /// An operator's request (the console's mode buttons while a mission runs), judged by the
+    /// same FSM checks; one the FSM applies ends the mission (`check_controller`).
+    pub fn operator_request(&mut self, r: Request) {
+        self.ctl.controller.submit(r, RequestSource::Operator);
+    }
+
+    /// The controller's report of the last tick (`None` before the first).
+    pub fn last_report(&self) -> Option<&TickReport> {
+        self.last_report.as_ref()
+    }
+
+    /// The controller (mode, last fault).
+    pub fn controller(&self) -> &crate::control::controller::Controller {
+        &self.ctl.controller
+    }
+
+    /// The latest perception run and the number of runs so far.
+    pub fn last_perception(&self) -> (Option<&PipelineRun>, usize) {
+        (self.last_run.as_ref(), self.perceptions)
+    }
+
+    /// The plan the mission follows (Algorithm 1's goal, the contact points, Algorithm 2's spline).
+    pub fn plan(&self) -> Option<&Plan> {
+        self.plan.as_ref()
+    }
+
+    /// Why the mission failed, when it did.
+    pub fn failure(&self) -> Option<&Failure> {
+        self.failure.as_ref().map(|(_, f)| f)
+    }
+
+    /// The FR-foot target commanded now, world frame (pedipulation phases only).
+    pub fn foot_target_w(&self) -> Option<[f64; 3]> {
+        if !matches!(self.phase, Phase::Pedipulate | Phase::Push | Phase::ReturnHome) {
+            return None;
+        }
+        let t = self.robot.truth();
+        let ground = self.ground_under_base(&t);
+        Some(foot_target::command_to_world(&self.foot.command(self.now_s()).0, &t.p_base_w, self.yaw(), ground))
+    }
+
+    /// The robot and the controller, for the caller to go on with after the mission.
+    pub fn into_parts(self) -> (SimRobot, crate::control::controller::Controller) {
+        (self.robot, self.ctl.controller)
     }
 
     /// True once the mission ended and its safe request has been applied.
@@ -533,6 +583,7 @@ impl Mission {
         if let Some(rec) = &mut self.rec {
             rec.tick(&self.robot.truth(), &report, self.ctl.controller.last_fault());
         }
+        self.last_report = Some(report.clone());
         if self.phase.is_terminal() {
             self.wind_down += 1;
             self.log.touch(self.now_s());
@@ -701,6 +752,9 @@ impl Mission {
                 _ => PerceptionSnapshot::from_run(run, "world"),
             };
             rec.perception(now, snap);
+        }
+        if let Ok(run) = &run {
+            self.last_run = Some(run.clone());
         }
         Some(run)
     }

@@ -5,7 +5,9 @@
 //!
 //! Threads, none of which ever waits on a client:
 //! - `sim_loop`: the world, the controller and the LiDAR on a wall clock (5 ms ticks); it drains
-//!   console commands each tick, publishes telemetry at 50 Hz and hands each 10 Hz cloud on;
+//!   console commands each tick, publishes telemetry at 50 Hz and hands each 10 Hz cloud on; on
+//!   Start mission it ticks the mission orchestrator instead (`live_mission`), whose perception,
+//!   plan and phase go to the console;
 //! - `scene`: labels each cloud from the latest perception run (10 Hz) and, at `--perception-hz`,
 //!   runs perception + the affordance on a low-priority thread; scene primitives go out on change;
 //! - tokio (`http`, `ws`): the HTTP routes and one task pair per WebSocket client, fed by [`hub`]'s
@@ -13,6 +15,7 @@
 
 pub mod http;
 pub mod hub;
+pub mod live_mission;
 pub mod model;
 pub mod replay;
 pub mod scene;

@@ -894,6 +894,8 @@ impl ReplayLoop {
             },
             peak_fr_force_n: m.peak_fr_n as f32,
             foot_target_err_m: None,
+            awaiting: None,
+            failure: None,
         };
         let control = ControlStatus {
             mode,
@@ -926,11 +928,16 @@ impl ReplayLoop {
 pub fn mission_phase(name: &str) -> MissionPhase {
     let n = name.to_ascii_lowercase();
     match n.as_str() {
+        // The orchestrator's phase names as recorded (`mission::Phase`, snake_case), and the
+        // protocol's labels.
         "idle" | "ready" => MissionPhase::Idle,
-        "perceiving" => MissionPhase::Perceiving,
-        "navigating" => MissionPhase::Navigating,
-        "aligning" => MissionPhase::Aligning,
-        "pushing" => MissionPhase::Pushing,
+        "perceive" | "perceiving" => MissionPhase::Perceiving,
+        "plan_base" | "planned" => MissionPhase::Planned,
+        "navigate" | "navigating" => MissionPhase::Navigating,
+        "settle" | "settling" => MissionPhase::Settling,
+        "pedipulate" | "pedipulating" => MissionPhase::Pedipulating,
+        "push" | "pushing" => MissionPhase::Pushing,
+        "return_home" | "returning" => MissionPhase::Returning,
         "done" => MissionPhase::Done,
         "aborted" => MissionPhase::Aborted,
         "failed" => MissionPhase::Failed,
@@ -951,6 +958,8 @@ mod tests {
     #[test]
     fn phase_names_map() {
         assert_eq!(mission_phase("Pushing"), MissionPhase::Pushing);
+        assert_eq!(mission_phase("plan_base"), MissionPhase::Planned);
+        assert_eq!(mission_phase("return_home"), MissionPhase::Returning);
         assert_eq!(mission_phase("something else"), MissionPhase::Unavailable);
     }
 

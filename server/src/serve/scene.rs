@@ -101,8 +101,14 @@ fn f3(p: &Point3<f64>) -> [f32; 3] {
 
 /// The scene primitives of a perception run, world frame.
 pub fn scene_of(run: &PipelineRun, cfg: &PipelineConfig, revision: u32, cloud_time_s: f64, perception_ms: f32) -> Scene {
+    scene_for(run, run.plan.as_ref(), cfg, revision, cloud_time_s, perception_ms)
+}
+
+/// The scene primitives of a perception run with the plan `plan` (a live mission's adopted plan,
+/// which may come from an earlier run than `run`), world frame.
+pub fn scene_for(run: &PipelineRun, plan: Option<&crate::affordance::Plan>, cfg: &PipelineConfig, revision: u32, cloud_time_s: f64, perception_ms: f32) -> Scene {
     let p = &run.perception;
-    let target = run.plan.as_ref().map(|pl| pl.target).or(p.target.map(|t| t.index));
+    let target = plan.map(|pl| pl.target).filter(|&t| t < p.clusters.len()).or(p.target.map(|t| t.index));
     let clusters = p
         .clusters
         .iter()
@@ -144,7 +150,7 @@ pub fn scene_of(run: &PipelineRun, cfg: &PipelineConfig, revision: u32, cloud_ti
         perception_ms,
         note: None,
     };
-    let Some(plan) = &run.plan else {
+    let Some(plan) = plan else {
         scene.note = Some(if p.clusters.is_empty() { "no object in the cloud".into() } else { "no plan for the target".into() });
         return scene;
     };

@@ -6,6 +6,13 @@
 //! locomotion policy every 4th tick when one is loaded, run the controller tick, send the `LowCmd`,
 //! step the world; every 4th tick publish telemetry, every LiDAR period hand the cloud to the scene
 //! thread with `try_send`. Nothing here waits on a client or on perception.
+//!
+//! Start mission (issue 7 + 8): a mission (`live_mission`) is built off this thread in a fresh copy
+//! of the world (a new world revision on the console); once adopted, each tick is one mission tick
+//! instead, the console's Start / Pedipulate / Push are its confirmations, the other mode buttons
+//! go to its FSM as operator requests (applied, they end it), and its perception runs, plan
+//! (goal, contact points, spline), phase, awaited button and failure reason are streamed. When it
+//! ends, the loop goes on with the mission's robot and controller (controller time continuous).
 
 use std::sync::mpsc::{Receiver, SyncSender, TrySendError};
 use std::sync::Arc;
@@ -20,6 +27,8 @@ use felis_shared::protocol::{
 };
 
 use super::hub::{self, ApiPose, ApiState, ApiVerdict, Hub, LoopStats, PendingCommand, lock};
+use super::live_mission::{self, Pending, Route};
+use crate::mission::Mission;
 use super::model::{self, DrawModel};
 use super::ServeConfig;
 use crate::control::actions::{Action, ActionError, ActionSource, NoPolicy};
@@ -38,8 +47,8 @@ pub const TELEMETRY_DECIMATION: u64 = 4;
 pub const VELOCITY_TIMEOUT_S: f64 = 0.5;
 /// Reason given for replay controls on a live server.
 pub const NOT_A_REPLAY: &str = "this server runs live (felis serve): replay controls need `felis replay FILE.mcap --bind ADDR`";
-/// Reason given for mission commands until the orchestrator exists.
-pub const NO_MISSION: &str = "no mission orchestrator on this server yet (issue 8): use the mode buttons";
+/// Reason given for Abort mission when none runs.
+pub const NO_MISSION: &str = "no mission is running";
 
 /// A cloud on its way to the scene thread.
 pub struct CloudJob {
@@ -91,6 +100,20 @@ pub struct SimLoop {
     rock_start_w: Option<[f64; 3]>,
     peak_fr_force_n: f64,
     record: Option<super::session_record::SessionRecorder>,
+    /// The mission being ticked.
+    mission: Option<Mission>,
+    /// A mission being built, and who asked for it.
+    pending: Option<(Pending, u32, tokio::sync::mpsc::Sender<axum::body::Bytes>)>,
+    /// How the last mission ended (phase, reason), shown until the next one or a reset.
+    ended: Option<(MissionPhase, Option<String>)>,
+    /// Perception runs of the mission already streamed.
+    mission_perceptions: usize,
+    /// Scene revisions streamed from missions.
+    mission_scene_revision: u32,
+    /// Controller time minus wall-clock time, s (continuous controller time after a mission).
+    time_offset_s: f64,
+    /// Set when the robot was swapped (mission start or end): the policy driver starts over.
+    robot_swapped: bool,
 }
 
 impl SimLoop {
@@ -134,6 +157,13 @@ impl SimLoop {
             last_scan_s: f64::NEG_INFINITY,
             peak_fr_force_n: 0.0,
             record,
+            mission: None,
+            pending: None,
+            ended: None,
+            mission_perceptions: 0,
+            mission_scene_revision: 0,
+            time_offset_s: 0.0,
+            robot_swapped: false,
         };
         s.publish_hello();
         Ok(s)
@@ -145,8 +175,7 @@ impl SimLoop {
             Some(p) => format!("locomotion policy: {}", p.path().display()),
             None => "locomotion policy: none (Start unavailable)".to_string(),
         });
-        c.push("pedipulation policy: none (Pedipulate unavailable)".to_string());
-        c.push("mission orchestrator: none (issue 8)".to_string());
+        c.push("mission orchestrator: Start mission runs one trial (policies from assets/policies; a missing one fails the mission with the loader's reason)".to_string());
         c.push(format!("perception: {} Hz on the live cloud", self.hub.cfg.perception_hz));
         if let Some(r) = &self.record {
             c.push(format!("recording to {} (state in /api/state)", r.dir().display()));
@@ -179,6 +208,11 @@ impl SimLoop {
     /// Rebuilds the world (same scenario) with `seed`.
     fn reset(&mut self, seed: u64) -> Result<(), String> {
         let robot = SimRobot::from_scenario(&self.scenario, seed).map_err(|e| e.to_string())?;
+        if self.mission.take().is_some() {
+            tracing::info!("world reset: the running mission is dropped");
+        }
+        self.pending = None;
+        self.ended = None;
         self.robot = robot;
         self.seed = seed;
         self.controller = Controller::new();
@@ -213,17 +247,52 @@ impl SimLoop {
         let mut waiting = Vec::new();
         while let Ok(PendingCommand { id, cmd, reply }) = self.commands.try_recv() {
             match cmd {
-                Command::Request(request) => {
-                    self.controller.submit(request, RequestSource::Operator);
-                    waiting.push(Waiting { id, request, reply });
+                Command::Request(request) => match &mut self.mission {
+                    Some(m) => match live_mission::route(request, m.phase(), m.awaiting()) {
+                        Route::Confirm(c) => {
+                            m.confirm(c);
+                            tracing::info!(confirmation = ?c, "mission confirmation from the console");
+                            Self::reply(&reply, id, Outcome::Accepted(m.mode()));
+                        }
+                        Route::Operator(r) => {
+                            m.operator_request(r);
+                            waiting.push(Waiting { id, request: r, reply });
+                        }
+                        Route::Refuse(why) => Self::reply(&reply, id, Outcome::Refused(why)),
+                    },
+                    None => {
+                        self.controller.submit(request, RequestSource::Operator);
+                        waiting.push(Waiting { id, request, reply });
+                    }
+                },
+                Command::MissionStart => {
+                    if self.mission.is_some() || self.pending.is_some() {
+                        Self::reply(&reply, id, Outcome::Refused("a mission is already running (Abort mission first)".into()));
+                        continue;
+                    }
+                    let cfg = live_mission::live_config(self.hub.cfg.policy.as_deref());
+                    match Pending::spawn(self.scenario.clone(), self.hub.cfg.scenario.clone(), self.seed, cfg) {
+                        // Answered once the mission is built (see `adopt_mission`).
+                        Ok(p) => self.pending = Some((p, id, reply)),
+                        Err(why) => Self::reply(&reply, id, Outcome::Refused(why)),
+                    }
                 }
-                Command::MissionStart | Command::MissionAbort => Self::reply(&reply, id, Outcome::Refused(NO_MISSION.into())),
+                Command::MissionAbort => match &mut self.mission {
+                    Some(m) => {
+                        m.abort("operator aborted the mission from the console");
+                        Self::reply(&reply, id, Outcome::Accepted(m.mode()));
+                    }
+                    None => Self::reply(&reply, id, Outcome::Refused(NO_MISSION.into())),
+                },
                 Command::ResetScenario { seed } => {
                     let outcome = match self.reset(seed.unwrap_or(self.seed)) {
                         Ok(()) => Outcome::Accepted(self.controller.mode()),
                         Err(e) => Outcome::Refused(format!("reset failed: {e}")),
                     };
                     Self::reply(&reply, id, outcome);
+                }
+                Command::Velocity { .. } if self.mission.is_some() => {
+                    Self::reply(&reply, id, Outcome::Refused("a mission is running: its navigation policy commands the velocity".into()));
                 }
                 Command::Velocity { vx, vy, wz } => {
                     // The same bounds and mode check the console shows (felis_shared::protocol).
@@ -288,39 +357,46 @@ impl SimLoop {
         let mut last_revision = self.world_revision;
         while !self.hub.stopping() {
             let started = Instant::now();
-            let now_s = clock.now_s();
+            let wall_s = clock.now_s();
+            let now_s = wall_s + self.time_offset_s;
             let waiting = self.drain_commands(now_s);
-            if self.world_revision != last_revision {
+            self.adopt_mission();
+            if self.world_revision != last_revision || self.robot_swapped {
                 last_revision = self.world_revision;
+                self.robot_swapped = false;
                 if let Some(d) = driver.as_mut() {
                     d.reset();
                 }
             }
-            self.policy_step(now_s, &mut source, &mut driver);
-            let report = self.controller.step(now_s, self.robot.low_state(), &mut source, &mut NoPolicy);
-            Self::answer(waiting, &report);
-            if report.mode != Mode::Walking {
-                // A velocity command never outlives Walking (it would start the next walk moving).
-                self.cmd_vel_until_s = f64::NEG_INFINITY;
-            }
-            if let Err(e) = self.robot.send(&report.cmd) {
-                tracing::error!(error = %e, mode = ?report.mode, "LowCmd refused by the robot");
-            }
-            if let Err(e) = self.robot.advance() {
-                tracing::error!(error = %e, "simulation failed; resetting the world");
-                if let Err(e) = self.reset(self.seed) {
-                    tracing::error!(error = %e, "reset failed; stopping the simulation");
-                    return;
+            if self.mission.is_some() {
+                self.mission_tick(waiting, wall_s);
+            } else {
+                self.policy_step(now_s, &mut source, &mut driver);
+                let report = self.controller.step(now_s, self.robot.low_state(), &mut source, &mut NoPolicy);
+                Self::answer(waiting, &report);
+                if report.mode != Mode::Walking {
+                    // A velocity command never outlives Walking (it would start the next walk moving).
+                    self.cmd_vel_until_s = f64::NEG_INFINITY;
                 }
-                continue;
+                if let Err(e) = self.robot.send(&report.cmd) {
+                    tracing::error!(error = %e, mode = ?report.mode, "LowCmd refused by the robot");
+                }
+                if let Err(e) = self.robot.advance() {
+                    tracing::error!(error = %e, "simulation failed; resetting the world");
+                    if let Err(e) = self.reset(self.seed) {
+                        tracing::error!(error = %e, "reset failed; stopping the simulation");
+                        return;
+                    }
+                    continue;
+                }
+                if let Some(r) = &mut self.record {
+                    r.tick(&self.robot.truth(), &report, self.controller.last_fault());
+                }
+                if self.tick.is_multiple_of(TELEMETRY_DECIMATION) {
+                    self.publish_telemetry(&report, now_s);
+                }
+                self.maybe_scan();
             }
-            if let Some(r) = &mut self.record {
-                r.tick(&self.robot.truth(), &report, self.controller.last_fault());
-            }
-            if self.tick.is_multiple_of(TELEMETRY_DECIMATION) {
-                self.publish_telemetry(&report, now_s);
-            }
-            self.maybe_scan();
             self.tick += 1;
             stats.ticks += 1;
             busy_max = busy_max.max(started.elapsed());
@@ -344,6 +420,114 @@ impl SimLoop {
             }
         }
         tracing::info!(ticks = stats.ticks, "simulation thread stopped");
+    }
+
+    /// Adopts the mission being built once it is ready (a new world revision on the console), or
+    /// answers why it could not be built.
+    fn adopt_mission(&mut self) {
+        let Some(built) = self.pending.as_ref().and_then(|(p, _, _)| p.poll()) else { return };
+        let Some((_, id, reply)) = self.pending.take() else { return };
+        let m = match built {
+            Ok(m) => m,
+            Err(why) => {
+                tracing::warn!(reason = %why, "mission not started");
+                Self::reply(&reply, id, Outcome::Refused(format!("mission not started: {why}")));
+                return;
+            }
+        };
+        self.draw = DrawModel::of(m.robot().world());
+        self.rock_start_w = m.robot().truth().p_rock_w;
+        self.peak_fr_force_n = 0.0;
+        self.world_revision = self.world_revision.wrapping_add(1);
+        self.cmd_vel_until_s = f64::NEG_INFINITY;
+        self.ended = None;
+        self.mission_perceptions = 0;
+        if let Some(r) = &mut self.record {
+            r.rotate(&self.hub.cfg.scenario, self.seed, self.world_revision);
+        }
+        lock(&self.hub.traces).clear();
+        *lock(&self.hub.goal) = None;
+        self.hub.scene.send_replace(None);
+        let mode = m.mode();
+        self.mission = Some(m);
+        self.robot_swapped = true;
+        self.publish_hello();
+        self.hub.publish_msg(&ServerMsg::Traces(Traces { samples: Vec::new() }));
+        tracing::info!(revision = self.world_revision, "mission started");
+        Self::reply(&reply, id, Outcome::Accepted(mode));
+    }
+
+    /// One mission tick: the mission steps its world and FSM; its requests' verdicts, telemetry,
+    /// perception and plan go out; at its end the loop takes its robot and controller over.
+    fn mission_tick(&mut self, waiting: Vec<Waiting>, wall_s: f64) {
+        let Some(m) = self.mission.as_mut() else { return };
+        m.tick();
+        let report = m.last_report().cloned();
+        if let Some(report) = &report {
+            Self::answer(waiting, report);
+            if let Some(r) = &mut self.record {
+                r.tick(&m.robot().truth(), report, m.controller().last_fault());
+            }
+        }
+        let now_s = m.now_s();
+        self.stream_mission_perception();
+        if let Some(report) = &report
+            && self.tick.is_multiple_of(TELEMETRY_DECIMATION)
+        {
+            self.publish_telemetry(report, now_s);
+        }
+        if self.mission.as_ref().is_some_and(Mission::finished)
+            && let Some(m) = self.mission.take()
+        {
+            let phase = live_mission::protocol_phase(m.phase(), m.failure());
+            let why = m.failure().map(|f| f.to_string());
+            tracing::info!(?phase, reason = why.as_deref().unwrap_or(""), "mission ended; the loop goes on with its robot");
+            self.ended = Some((phase, why));
+            // Controller time goes on from the mission's.
+            self.time_offset_s = m.now_s() - wall_s;
+            let (robot, controller) = m.into_parts();
+            self.robot = robot;
+            self.controller = controller;
+            self.robot_swapped = true;
+            self.last_scan_s = f64::NEG_INFINITY;
+        }
+    }
+
+    /// Streams the mission's newest perception run: the labelled cloud and the scene of the plan
+    /// the mission follows (goal, contact points, spline).
+    fn stream_mission_perception(&mut self) {
+        let Some(m) = &self.mission else { return };
+        let (run, n) = m.last_perception();
+        if n == self.mission_perceptions {
+            return;
+        }
+        self.mission_perceptions = n;
+        let Some(run) = run else { return };
+        self.mission_scene_revision = self.mission_scene_revision.wrapping_add(1);
+        let cfg = crate::affordance::pipeline::PipelineConfig::default();
+        let scene = super::scene::scene_for(run, m.plan(), &cfg, self.mission_scene_revision, m.now_s(), 0.0);
+        let labels = super::scene::labels_of(run);
+        let points: Vec<[f32; 3]> = run.perception.cloud.points.iter().map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect();
+        let origin = m.robot().truth().p_base_w.map(|v| v as f32);
+        self.hub.publish_msg(&ServerMsg::Cloud(protocol::PointCloud::quantise(m.now_s(), origin, &points, &labels, protocol::LabelSource::Perceived)));
+        *lock(&self.hub.goal) = scene.goal;
+        if let Some(frame) = hub::encode(&ServerMsg::Scene(scene)) {
+            self.hub.scene.send_replace(Some(frame));
+        }
+    }
+
+    /// The mission's phase, awaited button, failure and FR-foot target for the console.
+    fn mission_view(&self) -> (MissionPhase, Option<Request>, Option<String>, Option<[f64; 3]>) {
+        match (&self.mission, &self.ended) {
+            (Some(m), _) => (
+                live_mission::protocol_phase(m.phase(), m.failure()),
+                m.awaiting().map(live_mission::request_of),
+                m.failure().map(|f| f.to_string()),
+                m.foot_target_w(),
+            ),
+            (None, Some((phase, why))) => (*phase, None, why.clone(), None),
+            (None, None) => (MissionPhase::Idle, None, None, None),
+        }
     }
 
     fn maybe_scan(&mut self) {
@@ -374,8 +558,13 @@ impl SimLoop {
     }
 
     fn publish_telemetry(&mut self, report: &TickReport, now_s: f64) {
-        let truth = self.robot.truth();
-        let state = self.robot.low_state();
+        let (phase, awaiting, failure, foot_target_w) = self.mission_view();
+        let (robot, last_fault) = match &self.mission {
+            Some(m) => (m.robot(), m.controller().last_fault()),
+            None => (&self.robot, self.controller.last_fault()),
+        };
+        let truth = robot.truth();
+        let state = robot.low_state();
         let arr3 = |a: &[f64; 3]| a.map(|v| v as f32);
         let cmd_vel = if now_s <= self.cmd_vel_until_s { self.cmd_vel } else { [0.0; 3] };
         self.peak_fr_force_n = self.peak_fr_force_n.max(truth.fr_rock_force_n);
@@ -390,11 +579,11 @@ impl SimLoop {
             foot_force: state.foot_force.map(|v| v as f32),
             fr_foot_force_n: truth.fr_rock_force_n as f32,
             feet_w: truth.p_feet_w.map(|p| arr3(&p)),
-            fr_foot_target_w: None,
-            geom_poses: self.draw.poses(self.robot.world()),
+            fr_foot_target_w: foot_target_w.map(|p| arr3(&p)),
+            geom_poses: self.draw.poses(robot.world()),
         };
         let allowed = fsm::allowed_requests(report.mode, &report.status, RequestSource::Operator);
-        let last_fault = self.controller.last_fault().map(FaultInfo::from);
+        let last_fault = last_fault.map(FaultInfo::from);
         let control = ControlStatus {
             mode: report.mode,
             allowed: allowed.clone(),
@@ -406,6 +595,8 @@ impl SimLoop {
         };
         let goal = *lock(&self.hub.goal);
         let yaw = model::yaw_of(&truth.q_base_w);
+        let fr = truth.p_feet_w[go2::FR_FOOT];
+        let foot_target_err = foot_target_w.map(|t| ((t[0] - fr[0]).powi(2) + (t[1] - fr[1]).powi(2) + (t[2] - fr[2]).powi(2)).sqrt() as f32);
         let metrics = MissionMetrics {
             goal_distance_m: goal.map(|g| ((g.p_w[0] as f64 - truth.p_base_w[0]).hypot(g.p_w[1] as f64 - truth.p_base_w[1])) as f32),
             goal_heading_err_rad: goal.map(|g| crate::sim::scenario::wrap_angle(g.yaw_w as f64 - yaw) as f32),
@@ -414,7 +605,9 @@ impl SimLoop {
                 _ => None,
             },
             peak_fr_force_n: self.peak_fr_force_n as f32,
-            foot_target_err_m: None,
+            foot_target_err_m: foot_target_err,
+            awaiting,
+            failure,
         };
         let sent_unix_us = SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_micros() as u64);
         let telemetry = Telemetry {
@@ -423,7 +616,7 @@ impl SimLoop {
             sent_unix_us,
             robot,
             control,
-            mission_phase: MissionPhase::Unavailable,
+            mission_phase: phase,
             metrics,
         };
         self.hub.publish_msg(&ServerMsg::Telemetry(telemetry));
@@ -431,7 +624,7 @@ impl SimLoop {
             time_s: now_s,
             fr_foot_w: arr3(&truth.p_feet_w[go2::FR_FOOT]),
             fr_force_n: truth.fr_rock_force_n as f32,
-            foot_target_err_m: None,
+            foot_target_err_m: foot_target_err,
             vx: [truth.v_base_b[0] as f32, cmd_vel[0] as f32],
         });
         let api = ApiState {
@@ -445,7 +638,7 @@ impl SimLoop {
                 .iter()
                 .map(|v| ApiVerdict { request: v.request, allowed: v.is_allowed(), reason: v.refusal.as_ref().map(|r| r.to_string()) })
                 .collect(),
-            mission_phase: MissionPhase::Unavailable,
+            mission_phase: phase,
             robot_pose: ApiPose { p: base.p, q_wxyz: base.q_wxyz, yaw_rad: yaw as f32 },
             last_fault,
             control_loop: *lock(&self.hub.loop_stats),
