@@ -565,6 +565,30 @@ impl Player {
     }
 }
 
+/// The packed fields of a recorded Foxglove point cloud, per point: position, cluster (−1 without
+/// that field) and hit/label byte (255 without). A stride or offset that does not fit gives no points.
+pub fn cloud_points(c: &fg::PointCloud) -> Vec<([f32; 3], i32, u8)> {
+    use fg::packed_element_field::NumericType;
+    let stride = c.point_stride as usize;
+    let field = |name: &str, ty: NumericType| c.fields.iter().find(|f| f.name == name && f.r#type == ty as i32).map(|f| f.offset as usize);
+    let (Some(x), Some(y), Some(z)) = (field("x", NumericType::Float32), field("y", NumericType::Float32), field("z", NumericType::Float32)) else {
+        return Vec::new();
+    };
+    let hit = field("hit", NumericType::Uint8).or(field("label", NumericType::Uint8));
+    let cluster = field("cluster", NumericType::Int32);
+    if stride == 0 || [x, y, z].iter().any(|&o| o + 4 > stride) || hit.is_some_and(|o| o >= stride) || cluster.is_some_and(|o| o + 4 > stride) {
+        return Vec::new();
+    }
+    let f32_at = |b: &[u8], o: usize| f32::from_le_bytes([b[o], b[o + 1], b[o + 2], b[o + 3]]);
+    c.data
+        .chunks_exact(stride)
+        .map(|b| {
+            let c = cluster.map_or(-1, |o| i32::from_le_bytes([b[o], b[o + 1], b[o + 2], b[o + 3]]));
+            ([f32_at(b, x), f32_at(b, y), f32_at(b, z)], c, hit.map_or(255, |o| b[o]))
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

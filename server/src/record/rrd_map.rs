@@ -190,18 +190,7 @@ fn rgba(c: &Option<fg::Color>) -> Rgba {
 /// x, y, z and a `u8` label field (`hit` or `label`) of each point of a Foxglove point cloud
 /// (little-endian float32 x, y, z at their offsets); empty when the layout does not fit.
 pub fn cloud_points(c: &fg::PointCloud) -> Vec<([f32; 3], u8)> {
-    use fg::packed_element_field::NumericType;
-    let stride = c.point_stride as usize;
-    let field = |name: &str, ty: NumericType| c.fields.iter().find(|f| f.name == name && f.r#type == ty as i32).map(|f| f.offset as usize);
-    let (Some(x), Some(y), Some(z)) = (field("x", NumericType::Float32), field("y", NumericType::Float32), field("z", NumericType::Float32)) else {
-        return Vec::new();
-    };
-    let label = field("hit", NumericType::Uint8).or(field("label", NumericType::Uint8));
-    if stride == 0 || [x, y, z].iter().any(|&o| o + 4 > stride) || label.is_some_and(|o| o >= stride) {
-        return Vec::new();
-    }
-    let f32_at = |b: &[u8], o: usize| f32::from_le_bytes([b[o], b[o + 1], b[o + 2], b[o + 3]]);
-    c.data.chunks_exact(stride).map(|b| ([f32_at(b, x), f32_at(b, y), f32_at(b, z)], label.map_or(255, |o| b[o]))).collect()
+    super::reader::cloud_points(c).into_iter().map(|(p, _, label)| (p, label)).collect()
 }
 
 fn pose_parts(p: &Option<fg::Pose>) -> (Vector3<f64>, UnitQuaternion<f64>) {

@@ -443,34 +443,11 @@ fn protocol_max_list() -> usize {
     felis_shared::protocol::MAX_LIST
 }
 
-/// The packed fields of a Foxglove point cloud the console needs, per point.
-fn cloud_points(c: &fg::PointCloud) -> Vec<([f32; 3], i32, u8)> {
-    use fg::packed_element_field::NumericType;
-    let stride = c.point_stride as usize;
-    let field = |name: &str, ty: NumericType| c.fields.iter().find(|f| f.name == name && f.r#type == ty as i32).map(|f| f.offset as usize);
-    let (Some(x), Some(y), Some(z)) = (field("x", NumericType::Float32), field("y", NumericType::Float32), field("z", NumericType::Float32)) else {
-        return Vec::new();
-    };
-    let hit = field("hit", NumericType::Uint8).or(field("label", NumericType::Uint8));
-    let cluster = field("cluster", NumericType::Int32);
-    if stride == 0 || [x, y, z].iter().any(|&o| o + 4 > stride) || hit.is_some_and(|o| o >= stride) || cluster.is_some_and(|o| o + 4 > stride) {
-        return Vec::new();
-    }
-    let f32_at = |b: &[u8], o: usize| f32::from_le_bytes([b[o], b[o + 1], b[o + 2], b[o + 3]]);
-    c.data
-        .chunks_exact(stride)
-        .map(|b| {
-            let c = cluster.map_or(-1, |o| i32::from_le_bytes([b[o], b[o + 1], b[o + 2], b[o + 3]]));
-            ([f32_at(b, x), f32_at(b, y), f32_at(b, z)], c, hit.map_or(255, |o| b[o]))
-        })
-        .collect()
-}
-
 /// The console's cloud of a recorded `/lidar/points` (truth labels) or `/perception/points`.
 pub fn console_cloud(m: &RecordedMessage, origin: [f32; 3]) -> Option<PointCloud> {
     let topic = m.topic?;
     let Ok(Decoded::Cloud(c)) = reader::decode(topic, &m.data) else { return None };
-    let pts = cloud_points(&c);
+    let pts = reader::cloud_points(&c);
     let points: Vec<[f32; 3]> = pts.iter().map(|p| p.0).collect();
     let (labels, source): (Vec<PointLabel>, LabelSource) = if topic == Topic::LidarPoints {
         let l = pts
@@ -813,7 +790,7 @@ impl ReplayLoop {
             self.scene_revision = self.scene_revision.wrapping_add(1);
             let msg = self.model.perception_points.map(|i| &self.src.messages[i]);
             let pts = msg.and_then(|m| match reader::decode(Topic::PerceptionPoints, &m.data) {
-                Ok(Decoded::Cloud(c)) => Some(cloud_points(&c)),
+                Ok(Decoded::Cloud(c)) => Some(reader::cloud_points(&c)),
                 _ => None,
             });
             if let Some(m) = msg
@@ -966,6 +943,6 @@ mod tests {
     #[test]
     fn clouds_with_bad_strides_give_no_points() {
         let c = fg::PointCloud { point_stride: 2, fields: vec![], data: vec![0; 10].into(), ..Default::default() };
-        assert!(cloud_points(&c).is_empty());
+        assert!(reader::cloud_points(&c).is_empty());
     }
 }
