@@ -173,3 +173,32 @@ fn a_navigation_that_never_arrives_times_out_and_stops_in_standing() {
     let nav = r.phases.iter().find(|p| p.phase == Phase::Navigate).unwrap();
     assert!((nav.duration_s - 1.0).abs() < 0.05, "{nav:?}");
 }
+
+#[test]
+fn waiting_for_pedipulate_the_base_holds_the_goal_with_the_shipped_policies() {
+    // An operator who takes 20 s to press Pedipulate: the base must still be at the goal then.
+    let s = Scenario::load("default").unwrap();
+    let cfg = MissionConfig { auto_confirm: false, ..quick() };
+    let policies = Policies::load(&cfg);
+    let reach_m = cfg.reach_position_m;
+    let mut m = mission(&s, 1, cfg, policies, NavigationMode::Policy);
+    let mut waited_from = None;
+    while !m.finished() && m.now_s() < 90.0 {
+        m.tick();
+        match m.awaiting() {
+            Some(Confirmation::EnterPedipulation) => {
+                let t0 = *waited_from.get_or_insert(m.now_s());
+                if m.now_s() - t0 >= 20.0 {
+                    m.confirm(Confirmation::EnterPedipulation);
+                }
+            }
+            Some(c) => m.confirm(c),
+            None => {}
+        }
+    }
+    let r = m.report();
+    assert!(waited_from.is_some(), "never reached the goal: {:?}", r.failure);
+    assert_eq!(r.failure, None, "{:?}", r.failure);
+    let e = r.table.position_error_m.unwrap();
+    assert!(e <= reach_m, "after a 20 s wait the base is {e:.3} m from the goal (reach threshold {reach_m} m)");
+}

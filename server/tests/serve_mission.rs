@@ -44,7 +44,10 @@ async fn live_mission_plans_waits_for_start_and_aborts() {
     while planned.is_none() || scene.is_none() {
         let m = ws
             .next_where_for(Duration::from_secs(30), |m| {
-                matches!(m, ServerMsg::Telemetry(t) if t.mission_phase != MissionPhase::Perceiving) || matches!(m, ServerMsg::Scene(s) if s.goal.is_some())
+                // The tick that plans comes before the one that starts waiting for Start: a frame
+                // may show Planned without the awaited button yet.
+                matches!(m, ServerMsg::Telemetry(t) if t.mission_phase != MissionPhase::Perceiving && (t.mission_phase != MissionPhase::Planned || t.metrics.awaiting.is_some()))
+                    || matches!(m, ServerMsg::Scene(s) if s.goal.is_some())
             })
             .await;
         match m {

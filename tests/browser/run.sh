@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs the end-to-end browser test: builds felis, serves the committed bundle on a free port, drives
+# Runs the end-to-end browser tests (console.e2e.mjs: connect, draw, Stand; mission.e2e.mjs: a
+# mission through Start mission / Start / Pedipulate / Push): builds felis, serves the committed bundle on a free port, drives
 # it with playwright-core in Debian's headless Chromium. Needs `apt-get install chromium` and npm;
 # not part of `cargo test` (Chromium is a large install), run it after rebuilding the bundle.
 set -euo pipefail
@@ -16,3 +17,5 @@ pid=$!
 trap 'kill $pid 2>/dev/null || true' EXIT
 for _ in $(seq 1 100); do curl -sf "http://127.0.0.1:$port/api/health" > /dev/null && break; sleep 0.2; done
 node console.e2e.mjs "http://127.0.0.1:$port/" "${1:-/tmp/felis-e2e}"
+# A whole mission through the console's buttons (a few minutes with software WebGL).
+node mission.e2e.mjs "http://127.0.0.1:$port/" "${1:-/tmp/felis-e2e}"

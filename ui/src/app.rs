@@ -48,8 +48,11 @@ pub fn now_ms() -> f64 {
     }
 }
 
-/// Readable-at-a-distance dark theme.
+/// Readable-at-a-distance dark theme, whatever the system's: egui keeps one style per theme and
+/// follows the system's by default, so the theme is pinned first (in a browser with a light system
+/// theme, `set_visuals` alone darkened the dark style while egui drew with the light one).
 pub fn apply_theme(ctx: &egui::Context) {
+    ctx.set_theme(egui::Theme::Dark);
     ctx.set_visuals(egui::Visuals::dark());
     ctx.all_styles_mut(|s| {
         use egui::{FontFamily, FontId, TextStyle};
@@ -304,5 +307,21 @@ impl eframe::App for FelisApp {
     #[cfg(target_arch = "wasm32")]
     fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
         Some(&mut *self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use eframe::egui;
+
+    #[test]
+    fn the_theme_stays_dark_under_a_light_system_theme() {
+        let ctx = egui::Context::default();
+        super::apply_theme(&ctx);
+        let input = egui::RawInput { system_theme: Some(egui::Theme::Light), ..Default::default() };
+        ctx.run_ui(input, |_| {}).textures_delta.clear();
+        assert_eq!(ctx.theme(), egui::Theme::Dark);
+        assert!(ctx.global_style().visuals.dark_mode, "egui draws with the light style");
+        assert_eq!(ctx.global_style().text_styles[&egui::TextStyle::Body].size, 17.0);
     }
 }

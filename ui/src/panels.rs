@@ -176,7 +176,7 @@ pub fn top_bar(ui: &mut Ui, state: &ConsoleState, link: &Link, url: &str, frame_
 }
 
 /// Rectangle of each mode button drawn this frame (the browser test clicks them).
-pub type ButtonRects = Vec<(Request, egui::Rect, bool)>;
+pub type ButtonRects = Vec<(String, egui::Rect, bool)>;
 
 /// The control panel.
 pub fn control_panel(
@@ -228,7 +228,7 @@ pub fn control_panel(
                 button = egui::Button::new(text).min_size(Vec2::new(width, 54.0)).fill(Color32::from_rgb(150, 30, 30));
             }
             let r = ui.add_enabled(b.enabled, button).on_hover_text(&b.hover).on_disabled_hover_text(&b.hover);
-            rects.push((b.request, r.rect, b.enabled));
+            rects.push((format!("{:?}", b.request), r.rect, b.enabled));
             if r.clicked() {
                 out.push(if b.confirm { UiCommand::AskKill } else { UiCommand::Send(Command::Request(b.request)) });
             }
@@ -246,11 +246,16 @@ pub fn control_panel(
         let (start_why, abort_why) = controls::mission_refusals(phase, connected, state.is_replay());
         let start = egui::Button::new(RichText::new("Start mission").size(18.0));
         let hover = "a whole trial in a fresh copy of this world: perceive, plan (Algorithm 1), then Start / Pedipulate / Push confirm its steps";
-        if ui.add_enabled(start_why.is_none(), start).on_hover_text(hover).on_disabled_hover_text(start_why.unwrap_or_default()).clicked() {
+        let (start_ok, abort_ok) = (start_why.is_none(), abort_why.is_none());
+        let r = ui.add_enabled(start_ok, start).on_hover_text(hover).on_disabled_hover_text(start_why.unwrap_or_default());
+        rects.push(("MissionStart".into(), r.rect, start_ok));
+        if r.clicked() {
             out.push(UiCommand::Send(Command::MissionStart));
         }
         let abort = egui::Button::new(RichText::new("Abort mission").size(18.0));
-        if ui.add_enabled(abort_why.is_none(), abort).on_hover_text("soft abort (Damping)").on_disabled_hover_text(abort_why.unwrap_or_default()).clicked() {
+        let r = ui.add_enabled(abort_ok, abort).on_hover_text("soft abort (Damping)").on_disabled_hover_text(abort_why.unwrap_or_default());
+        rects.push(("MissionAbort".into(), r.rect, abort_ok));
+        if r.clicked() {
             out.push(UiCommand::Send(Command::MissionAbort));
         }
     });
@@ -312,7 +317,7 @@ pub fn plots(ui: &mut Ui, state: &ConsoleState) {
         });
         cols[1].label(RichText::new("foot-target error, m").strong());
         if err.is_empty() {
-            cols[1].label(RichText::new("no pedipulation target: no pedipulation policy on this server").color(Color32::GRAY));
+            cols[1].label(RichText::new("no foot target yet: the error is drawn while the foot follows one (Pedipulation)").color(Color32::GRAY));
         }
         Plot::new("err").height(h - if err.is_empty() { 20.0 } else { 0.0 }).include_y(0.0).include_y(0.05).allow_scroll(false).show(&mut cols[1], |p| {
             p.line(Line::new("error", err).color(TRACE_COLOR).width(2.0));

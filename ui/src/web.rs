@@ -1,7 +1,7 @@
 //! The browser entry point (issue 7): starts the console on the page's `felis_canvas`, talking to
 //! the server that served the page (`ws://<host>/ws`), and publishes a small status object as
-//! `window.felis_status` each frame (connected, mode, frames drawn, mode-button rectangles in CSS
-//! pixels) for the end-to-end browser test.
+//! `window.felis_status` each frame (connected, mode, frames drawn, button rectangles in CSS pixels:
+//! the mode requests by name, `MissionStart`, `MissionAbort`) for the end-to-end browser tests.
 
 use wasm_bindgen::{JsCast, prelude::*};
 
@@ -42,7 +42,7 @@ pub fn publish_status(app: &FelisApp) {
         .iter()
         .map(|(r, rect, enabled)| {
             format!(
-                "\"{r:?}\":{{\"x\":{:.1},\"y\":{:.1},\"w\":{:.1},\"h\":{:.1},\"enabled\":{enabled}}}",
+                "\"{r}\":{{\"x\":{:.1},\"y\":{:.1},\"w\":{:.1},\"h\":{:.1},\"enabled\":{enabled}}}",
                 rect.min.x,
                 rect.min.y,
                 rect.width(),

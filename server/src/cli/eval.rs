@@ -93,6 +93,17 @@ pub fn run(target: EvalTarget) -> Result<()> {
                         100.0 * t.joint_limit_rate,
                         t.episodes
                     );
+                    for f in &t.falls {
+                        let c = |v: [f64; 3]| format!("({:+.2}, {:+.2}, {:+.2})", v[0], v[1], v[2]);
+                        println!(
+                            "           fall: episode {} at {:.2} s, {:.2} s into command {} (before it {})",
+                            f.episode,
+                            f.t_s,
+                            f.since_command_s,
+                            c(f.command),
+                            c(f.previous_command)
+                        );
+                    }
                 }
             }
             Ok(())
@@ -120,7 +131,7 @@ fn pedipulation(args: PedipulationArgs) -> Result<()> {
         for (name, t) in [("all", &report.all), ("flat", &report.flat), ("slope 10°", &report.slope10)] {
             let wp = t.waypoint_errors_m.map(|v| format!("{v:.3}")).join("/");
             println!(
-                "{name:>9}: foot error {:.3} m, waypoints {wp} m, falls {:.1} %, joint-limit stops {:.1} % of {}, rock: peak force {:.1} N, displacement {:.3} m, touched {:.0} % of {}",
+                "{name:>9}: foot error {:.3} m, waypoints {wp} m, falls {:.1} %, joint-limit stops {:.1} % of {}, rock: peak force {:.1} N, displacement {:.3} m, touched {:.0} % of {}, base drift in the push {:.3} m",
                 t.foot_error_m,
                 100.0 * t.fall_rate,
                 100.0 * t.joint_limit_rate,
@@ -128,7 +139,8 @@ fn pedipulation(args: PedipulationArgs) -> Result<()> {
                 t.max_force_n,
                 t.displacement_m,
                 100.0 * t.touch_rate,
-                t.rock_episodes
+                t.rock_episodes,
+                t.base_drift_m
             );
         }
     }

@@ -29,6 +29,22 @@ pub struct TerrainEval {
     pub episodes: usize,
     /// Mean commanded planar speed, m/s (context for the error).
     pub mean_command_speed_mps: f64,
+    /// Every fall: when, and under which command (to tell command jumps from steady gaits).
+    pub falls: Vec<Fall>,
+}
+
+/// One fall of an evaluation episode.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Fall {
+    /// Episode index within its terrain.
+    pub episode: usize,
+    /// Time since the episode start, s.
+    pub t_s: f64,
+    /// Time since the command in force was drawn, s.
+    pub since_command_s: f64,
+    /// The command in force (v_x, v_y m/s, ω_z rad/s), and the one before it.
+    pub command: [f64; 3],
+    pub previous_command: [f64; 3],
 }
 
 /// The whole evaluation.
@@ -54,6 +70,7 @@ struct EpisodeResult {
     cmd_speed_sum: f64,
     fell: bool,
     limit: bool,
+    fall: Option<Fall>,
 }
 
 /// A fall: a trunk/hip/thigh contact, the trunk below 12 cm or tilted past ~72°.
@@ -61,7 +78,7 @@ pub fn has_fallen(world: &World) -> bool {
     crate::train::legged::fallen(world, &world.truth())
 }
 
-fn episode(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, seed: u64) -> Result<EpisodeResult, SimError> {
+fn episode(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, seed: u64, index: usize) -> Result<EpisodeResult, SimError> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut spec = WorldSpec::flat();
     spec.slope_rad = slope_deg.to_radians();
@@ -72,10 +89,11 @@ fn episode(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, seed: 
     let steps = (EPISODE_S / go2::POLICY_DT).round() as usize;
     let per_cmd = (COMMAND_S / go2::POLICY_DT).round() as usize;
     let settle = (SETTLE_S / go2::POLICY_DT).round() as usize;
-    let mut cmd = [0.0; 3];
-    let mut r = EpisodeResult { lin_err_sum: 0.0, yaw_err_sum: 0.0, samples: 0, cmd_speed_sum: 0.0, fell: false, limit: false };
+    let (mut cmd, mut previous) = ([0.0; 3], [0.0; 3]);
+    let mut r = EpisodeResult { lin_err_sum: 0.0, yaw_err_sum: 0.0, samples: 0, cmd_speed_sum: 0.0, fell: false, limit: false, fall: None };
     for k in 0..steps {
         if k % per_cmd == 0 {
+            previous = cmd;
             cmd = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
         }
         match driver.act(&world, &cmd) {
@@ -92,6 +110,8 @@ fn episode(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, seed: 
         r.limit |= crate::train::legged::beyond_monitor_limits(&world.truth());
         if has_fallen(&world) {
             r.fell = true;
+            let dt = go2::POLICY_DT;
+            r.fall = Some(Fall { episode: index, t_s: (k + 1) as f64 * dt, since_command_s: (k % per_cmd + 1) as f64 * dt, command: cmd, previous_command: previous });
             break;
         }
         if k % per_cmd >= settle {
@@ -108,7 +128,7 @@ fn episode(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, seed: 
 fn terrain(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, episodes: usize, seed: u64) -> Result<TerrainEval, SimError> {
     let results: Vec<EpisodeResult> = (0..episodes)
         .into_par_iter()
-        .map(|i| episode(policy, layout, slope_deg, seed.wrapping_mul(1000).wrapping_add(i as u64)))
+        .map(|i| episode(policy, layout, slope_deg, seed.wrapping_mul(1000).wrapping_add(i as u64), i))
         .collect::<Result<_, _>>()?;
     let samples: usize = results.iter().map(|r| r.samples).sum::<usize>().max(1);
     Ok(TerrainEval {
@@ -118,6 +138,7 @@ fn terrain(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, episod
         joint_limit_rate: results.iter().filter(|r| r.limit).count() as f64 / episodes.max(1) as f64,
         episodes,
         mean_command_speed_mps: results.iter().map(|r| r.cmd_speed_sum).sum::<f64>() / samples as f64,
+        falls: results.iter().filter_map(|r| r.fall.clone()).collect(),
     })
 }
 

@@ -73,6 +73,9 @@ pub struct TerrainEval {
     pub displacement_m: f64,
     /// Share of rock episodes whose peak force passed the paper's 25 N touch threshold.
     pub touch_rate: f64,
+    /// How far the base moved horizontally from where it stood when the spline began, at the most
+    /// during the spline, mean over episodes, m (the push only reaches a rock the base stays at).
+    pub base_drift_m: f64,
     /// Episodes run (of them with a rock).
     pub episodes: usize,
     /// Episodes with a rock.
@@ -130,6 +133,9 @@ struct EpisodeResult {
     fell: bool,
     limit: bool,
     rock: Option<(f64, f64)>,
+    /// Base position (world xy) at the spline's start, and the largest distance from it since.
+    spline_start_xy_w: Option<[f64; 2]>,
+    drift_max: f64,
 }
 
 /// The step ended the episode: a joint left the monitor limits (`limit`), or the robot fell.
@@ -209,7 +215,7 @@ fn episode(
     }
     let mut obs = vec![0.0f32; task.obs_dim()];
     let mut terms = vec![0.0f32; task.term_names().len()];
-    let mut r = EpisodeResult { trace: Vec::new(), err_sum: 0.0, samples: 0, wp_min: [f64::INFINITY; 4], fell: false, limit: false, rock: None };
+    let mut r = EpisodeResult { trace: Vec::new(), err_sum: 0.0, samples: 0, wp_min: [f64::INFINITY; 4], fell: false, limit: false, rock: None, spline_start_xy_w: None, drift_max: 0.0 };
     // The start hold: the base settles on three legs (it moves while it does).
     for _ in 0..(START_HOLD_S / go2::POLICY_DT).round() as usize {
         task.observe(&mut obs);
@@ -260,6 +266,8 @@ fn episode(
             Some(Segment::Spline(_)) => {
                 // The rock has settled by now (it was dropped onto the terrain at the reset).
                 rock_start = rock_start.or(truth.p_rock_w);
+                let start = *r.spline_start_xy_w.get_or_insert([truth.p_base_w[0], truth.p_base_w[1]]);
+                r.drift_max = r.drift_max.max(crate::train::rewards::base_drift_l2(&truth.p_base_w, &start).sqrt());
                 for (m, w) in r.wp_min.iter_mut().zip(&waypoints) {
                     *m = m.min(dist(&foot, w));
                 }
@@ -293,6 +301,7 @@ fn summarise(results: &[EpisodeResult]) -> TerrainEval {
         max_force_n: rocks.iter().map(|r| r.0).sum::<f64>() / n_rocks,
         displacement_m: rocks.iter().map(|r| r.1).sum::<f64>() / n_rocks,
         touch_rate: rocks.iter().filter(|r| r.0 >= 25.0).count() as f64 / n_rocks,
+        base_drift_m: reached.iter().map(|r| r.drift_max).sum::<f64>() / n_reached,
         episodes: results.len(),
         rock_episodes: rocks.len(),
     }

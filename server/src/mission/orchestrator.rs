@@ -271,6 +271,9 @@ pub struct Mission {
     phase: Phase,
     phase_start_s: f64,
     awaiting: Option<(Confirmation, f64)>,
+    /// The navigation policy is steering the base back to the goal while the mission waits for
+    /// Pedipulate (`update_goal_hold`).
+    correcting: bool,
     confirmed: Option<Confirmation>,
     requested: Option<Request>,
     scan: Option<LidarScan>,
@@ -335,6 +338,7 @@ impl Mission {
             phase: Phase::Perceive,
             phase_start_s: 0.0,
             awaiting: None,
+            correcting: false,
             confirmed: None,
             requested: None,
             scan: None,
@@ -654,7 +658,7 @@ impl Mission {
         let walking_needed = self.nav_mode == NavigationMode::Policy
             && matches!(self.phase, Phase::Perceive | Phase::PlanBase | Phase::Navigate | Phase::Settle)
             && matches!(self.mode(), Mode::Standing | Mode::Walking);
-        if self.phase == Phase::Navigate && self.mode() == Mode::Walking {
+        if (self.phase == Phase::Navigate || self.correcting) && self.mode() == Mode::Walking {
             let k = self.tick / POLICY_DECIMATION as u64;
             if k.is_multiple_of(self.cfg.nav_decimation as u64) {
                 self.navigation_step(&truth);
@@ -693,6 +697,29 @@ impl Mission {
                 self.pedi_src.0 = Some(out.map(|t| Action { time_s: now, targets: t.to_vec() }));
             }
         }
+    }
+
+    /// Settled at the goal and waiting for the operator's Pedipulate: the navigation policy keeps
+    /// steering to the goal meanwhile, since the locomotion policy at a zero command creeps (in
+    /// `felis serve` the base had drifted 0.5 m from the goal during a 23 s wait).
+    fn holding_goal(&self) -> bool {
+        self.phase == Phase::Settle
+            && self.nav_mode == NavigationMode::Policy
+            && matches!(self.awaiting, Some((Confirmation::EnterPedipulation, _)))
+    }
+
+    /// While holding the goal, the navigation policy steps in once the base is half the reach
+    /// threshold off (position or yaw) and stands down again within a quarter of it; in between
+    /// the command is zero, so a base that stays put is not walked about.
+    fn update_goal_hold(&mut self) {
+        if !self.holding_goal() {
+            self.correcting = false;
+            return;
+        }
+        let (d, yaw) = self.goal_error();
+        let (d_max, yaw_max) = (self.cfg.reach_position_m, self.cfg.reach_yaw_deg.to_radians());
+        let k = if self.correcting { 0.25 } else { 0.5 };
+        self.correcting = d > k * d_max || yaw.abs() > k * yaw_max;
     }
 
     fn navigation_step(&mut self, truth: &Truth) {
@@ -868,15 +895,19 @@ impl Mission {
                 }
             }
             Phase::Settle => {
-                self.vel_cmd = [0.0; 3];
+                self.update_goal_hold();
+                if !self.correcting {
+                    self.vel_cmd = [0.0; 3];
+                }
                 let t = self.robot.truth();
                 let speed = t.v_base_b[0].hypot(t.v_base_b[1]);
                 if self.in_phase_s() < self.cfg.settle_s {
                     return;
                 }
-                // Pedipulate from Standing needs a good stand (FSM); from Walking, a still base.
+                // Pedipulate from Standing needs a good stand (FSM); from Walking, a still base. Once
+                // settled, the wait for the operator holds the goal instead (`holding_goal`).
                 let steady = r.mode != Mode::Standing || (r.status.good_stand && r.status.ramp_done);
-                if speed > self.cfg.settled_speed_mps || !steady {
+                if !self.holding_goal() && (speed > self.cfg.settled_speed_mps || !steady) {
                     if self.in_phase_s() > self.cfg.settle_timeout_s {
                         self.fail_stop(Failure::NotSettled { timeout_s: self.cfg.settle_timeout_s, speed_mps: speed, good_stand: r.status.good_stand });
                     }
@@ -902,6 +933,8 @@ impl Mission {
                     self.fail(f);
                     return;
                 }
+                self.vel_cmd = [0.0; 3];
+                self.correcting = false;
                 self.foot.set(self.cfg.pipeline.affordance.spline.home, now);
                 self.request(Request::Pedipulate);
                 self.enter(Phase::Pedipulate);

@@ -15,7 +15,7 @@ use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 
 use axum::body::Bytes;
 use felis_shared::modes::{Mode, Request};
-use felis_shared::protocol::{self, BaseGoal, Command, FaultInfo, MissionPhase, ReplayStatus, ServerMsg, Stats, TraceSample};
+use felis_shared::protocol::{self, BaseGoal, Command, FaultInfo, MissionMetrics, MissionPhase, ReplayStatus, ServerMsg, Stats, TraceSample};
 use serde::Serialize;
 use tokio::sync::{mpsc, watch};
 
@@ -132,6 +132,8 @@ pub struct ApiState {
     pub allowed_requests: Vec<ApiVerdict>,
     /// Mission phase.
     pub mission_phase: MissionPhase,
+    /// The running (or last) mission's figures: goal distance, awaited button, peak force, failure.
+    pub mission: MissionMetrics,
     /// Robot pose.
     pub robot_pose: ApiPose,
     /// Last fault.

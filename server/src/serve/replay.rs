@@ -826,6 +826,7 @@ impl ReplayLoop {
                 .map(|v| ApiVerdict { request: v.request, allowed: v.is_allowed(), reason: v.refusal.as_ref().map(|r| r.to_string()) })
                 .collect(),
             mission_phase: telemetry.mission_phase,
+            mission: telemetry.metrics.clone(),
             robot_pose: ApiPose {
                 p: telemetry.robot.base.p,
                 q_wxyz: telemetry.robot.base.q_wxyz,

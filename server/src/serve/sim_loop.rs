@@ -619,6 +619,7 @@ impl SimLoop {
             mission_phase: phase,
             metrics,
         };
+        let mission = telemetry.metrics.clone();
         self.hub.publish_msg(&ServerMsg::Telemetry(telemetry));
         self.hub.push_trace(TraceSample {
             time_s: now_s,
@@ -639,6 +640,7 @@ impl SimLoop {
                 .map(|v| ApiVerdict { request: v.request, allowed: v.is_allowed(), reason: v.refusal.as_ref().map(|r| r.to_string()) })
                 .collect(),
             mission_phase: phase,
+            mission,
             robot_pose: ApiPose { p: base.p, q_wxyz: base.q_wxyz, yaw_rad: yaw as f32 },
             last_fault,
             control_loop: *lock(&self.hub.loop_stats),

@@ -149,10 +149,11 @@ pub struct PedipulationConfig {
     pub train: TrainSection,
 }
 
-/// The reward terms of R^p in log order, then two that are not in R^p: `is_terminated` (see the
-/// locomotion task), `base_height_l2` (posture) and `joint_pos_limits` (the soft zone of the robot's
-/// joint-limit monitor); weight 0 on these gives the paper's sum.
-pub const TERMS: [&str; 10] = [
+/// The reward terms of R^p in log order, then four that are not in R^p: `is_terminated` (see the
+/// locomotion task), `base_height_l2` (posture), `joint_pos_limits` (the soft zone of the robot's
+/// joint-limit monitor) and `base_drift_l2` (the base stays where the command found it); weight 0 on
+/// these gives the paper's sum.
+pub const TERMS: [&str; 11] = [
     "foot_bonus",
     "foot_tracking",
     "lin_vel_l2",
@@ -163,6 +164,7 @@ pub const TERMS: [&str; 10] = [
     "is_terminated",
     "base_height_l2",
     "joint_pos_limits",
+    "base_drift_l2",
 ];
 
 /// A stretch of the command schedule.
@@ -212,6 +214,8 @@ pub struct PedipulationTask {
     /// The command had to be clamped.
     pub target_clamped: bool,
     time_in_range: f64,
+    /// Base position (world xy) when the running segment began: `base_drift_l2`'s anchor.
+    anchor_xy_w: [f64; 2],
     obs: Vec<f32>,
     /// Rock centroid at the episode start, world frame.
     pub rock_start_w: Option<[f64; 3]>,
@@ -244,6 +248,7 @@ impl PedipulationTask {
             target_c: foot_target::NEUTRAL,
             target_clamped: false,
             time_in_range: 0.0,
+            anchor_xy_w: [0.0; 2],
             obs: vec![0.0; observation::PEDIPULATION_DIM],
             rock_start_w: None,
             rock_in_front: false,
@@ -368,6 +373,7 @@ impl PedipulationTask {
             self.seg_t -= seg.duration_s();
             let was_spline = matches!(seg, Segment::Spline(_));
             self.schedule.pop_front();
+            self.anchor_here();
             if !self.scripted && self.schedule.is_empty() {
                 let next = if was_spline { self.home_hold(rng) } else { self.random_segment(rng) };
                 self.schedule.push_back(next);
@@ -419,6 +425,12 @@ impl PedipulationTask {
         true
     }
 
+    /// The base's position now becomes `base_drift_l2`'s anchor.
+    fn anchor_here(&mut self) {
+        let p = self.body.world.truth().p_base_w;
+        self.anchor_xy_w = [p[0], p[1]];
+    }
+
     fn refresh_obs(&mut self, truth: &Truth, rng: &mut ChaCha8Rng) {
         let noisy = self.cfg.env.obs_noise && !self.noiseless;
         let p = self.body.proprio(truth, noisy.then_some(rng));
@@ -447,6 +459,7 @@ impl Task for PedipulationTask {
         self.place_rock(rng);
         self.time_in_range = 0.0;
         self.seg_t = 0.0;
+        self.anchor_here();
         if !self.scripted {
             self.schedule.clear();
             let first = self.home_hold(rng);
@@ -486,6 +499,7 @@ impl Task for PedipulationTask {
             rewards::is_terminated(s.terminated),
             rewards::base_height_l2(truth.p_base_w[2] - self.body.world.spec.ground_height(truth.p_base_w[0], truth.p_base_w[1]), p.base_height_target_m),
             legged::monitor_limit_penalty(truth),
+            rewards::base_drift_l2(&truth.p_base_w, &self.anchor_xy_w),
         ];
         let reward = legged::weigh(&values, &self.weights, terms);
         let timeout = self.body.finish(&s, self.cfg.env.episode_s);

@@ -68,6 +68,14 @@ pub fn base_height_l2(height_m: f64, target_m: f64) -> f64 {
     (height_m - target_m).powi(2)
 }
 
+/// Penalty on the base's horizontal drift from where it stood when the current foot command began:
+/// `‖p_xy − p_xy,anchor‖²`, m² (not in R^p). The base-frame command alone lets a policy that slides
+/// its foot forward on the ground back the whole body away instead (measured: ~0.17 m within a push
+/// with `lin_vel_l2` at −4), so the foot never reaches an object the base was placed in front of.
+pub fn base_drift_l2(p_base_w: &[f64; 3], anchor_xy_w: &[f64; 2]) -> f64 {
+    (p_base_w[0] - anchor_xy_w[0]).powi(2) + (p_base_w[1] - anchor_xy_w[1]).powi(2)
+}
+
 /// Penalty on joints outside the soft zone of the robot's joint-limit monitor: the sum over joints of
 /// how far each lies below `min + margin` or above `max − margin`, rad (Isaac Lab
 /// `mdp.joint_pos_limits` with go2_rl_ws' limits and soft margin).
@@ -136,6 +144,9 @@ mod tests {
         // A trunk sagged to 0.17 m against the 0.25 m target: 0.08² = 0.0064.
         assert!((base_height_l2(0.17, 0.25) - 0.0064).abs() < 1e-15);
         assert_eq!(base_height_l2(0.25, 0.25), 0.0);
+        // 0.3 m back and 0.4 m aside: 0.09 + 0.16; the height does not count.
+        assert!((base_drift_l2(&[0.7, 2.4, 0.3], &[1.0, 2.0]) - 0.25).abs() < 1e-12);
+        assert_eq!(base_drift_l2(&[1.0, 2.0, 5.0], &[1.0, 2.0]), 0.0);
         // Thigh limits [−0.35, 2.0], margin 0.10: q = −0.40 lies 0.15 below −0.25; q = 1.95 lies 0.05 above 1.90.
         let (min, max) = ([-0.35; 12], [2.0; 12]);
         let mut q = [0.8; 12];
