@@ -139,6 +139,9 @@ fn the_simulators_lidar_scene() {
     use nalgebra::{Quaternion, UnitQuaternion, Vector2};
 
     let scenario = Scenario::load("slope8").expect("slope8 scenario");
+    // Horizontal distance to the rock's true centre: of the centroid of what was seen, and of the
+    // centre Algorithm 1 takes (`ObjectCentre::ViewCompleted`).
+    let (mut off_centroid, mut off_centre) = (Vec::new(), Vec::new());
     for seed in 1..=10 {
         let mut robot = SimRobot::from_scenario(&scenario, seed).expect("world");
         robot.send(&LowCmd::pd(go2::STAND_POS, go2::GAINS_STAND)).expect("stand command");
@@ -160,6 +163,9 @@ fn the_simulators_lidar_scene() {
         let c_true = seen.iter().map(|p| p.coords).sum::<nalgebra::Vector3<f64>>() / seen.len() as f64;
         let off = (target.features.centroid.coords - c_true).norm();
         assert!(off < 0.03, "seed {seed}: target centroid {off:.3} m from the seen rock's");
+        let xy_off = |c: &Point3<f64>| (c.x - rock[0]).hypot(c.y - rock[1]);
+        off_centroid.push(xy_off(&target.features.centroid));
+        off_centre.push(xy_off(&target.centre));
         assert_eq!(p.clusters.len(), 1, "seed {seed}: one rock, one cluster");
         let g = target.ground.expect("ground around the rock");
         let slope_err = (g.slope_rad() - spec.slope_rad).abs().to_degrees();
@@ -173,4 +179,17 @@ fn the_simulators_lidar_scene() {
         let facing = Vector2::new(plan.goal.yaw_goal_w.cos(), plan.goal.yaw_goal_w.sin());
         assert!(facing.dot(&-up) > 0.99, "seed {seed}: not facing down-slope");
     }
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let worst = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+    eprintln!(
+        "rock centre, horizontal error over 10 seeds: centroid mean {:.3} m (worst {:.3}), view-completed centre mean {:.3} m (worst {:.3})",
+        mean(&off_centroid),
+        worst(&off_centroid),
+        mean(&off_centre),
+        worst(&off_centre)
+    );
+    // Measured: centroid 0.072 m mean (0.120 worst), completed centre 0.046 m (0.085): the seen
+    // width is a little narrower than the rock, so some of the bias remains.
+    assert!(mean(&off_centre) < 0.75 * mean(&off_centroid), "the completed centre is no better than the centroid");
+    assert!(worst(&off_centre) < 0.10, "completed centre off by up to {:.3} m", worst(&off_centre));
 }

@@ -63,6 +63,16 @@ pub struct BasePoseConfig {
     pub push_sense: PushSense,
     /// Below this slope the heading falls back to the robot→object bearing, rad.
     pub min_slope_rad: f64,
+    /// p_ee,d given directly, base frame, m; `None`: the paper's mean of the command box,
+    /// (0.45, −0.20, 0.15). The default (0.35, −0.20, 0.15) brings the object 10 cm nearer: under
+    /// the robot's joint-limit monitor the foot reaches ~0.46–0.48 m ahead at most
+    /// (`scripts/reach-analysis.py`) and the base backs off ~0.1 m while it reaches, so from the
+    /// box mean the foot touched the rock in 15 of 60 teleported missions, from here in 39
+    /// (`felis mission --navigation teleport --p-ee-d X,Y,Z`, seeds 11–40 of `default` and
+    /// `slope8`; 0.30 gave 34, 0.40 gave 27). The paper's real-robot section describes the same
+    /// thing as "a robot morphology-dependent translational offset ... keeping the object in
+    /// robot's reach".
+    pub p_ee_d_b: Option<[f64; 3]>,
 }
 
 impl Default for BasePoseConfig {
@@ -73,13 +83,18 @@ impl Default for BasePoseConfig {
             q_ee_wxyz: [1.0, 0.0, 0.0, 0.0],
             push_sense: PushSense::Downhill,
             min_slope_rad: 1f64.to_radians(),
+            p_ee_d_b: Some([0.35, -0.20, 0.15]),
         }
     }
 }
 
 impl BasePoseConfig {
-    /// p_ee,d: the mean (centre) of the training command box, base frame, m.
+    /// p_ee,d, base frame, m: `p_ee_d_b` when set, else the mean (centre) of the training
+    /// command box (the paper).
     pub fn p_ee_d_b(&self) -> Vector3<f64> {
+        if let Some(p) = self.p_ee_d_b {
+            return Vector3::from(p);
+        }
         (Vector3::from(self.command_box_min_b) + Vector3::from(self.command_box_max_b)) / 2.0
     }
 
@@ -152,14 +167,18 @@ mod tests {
     use nalgebra::Unit;
     use std::f64::consts::{FRAC_PI_2, PI};
 
+    /// Algorithm 1 with the paper's p_ee,d (the box mean, 0.45, −0.20, 0.15): the hand-computed
+    /// numbers below use it.
     fn goal(psi: f64, p_robot: Point3<f64>, q_robot: UnitQuaternion<f64>, o: Point3<f64>) -> BasePoseGoal {
-        let cfg = BasePoseConfig::default();
+        let cfg = BasePoseConfig { p_ee_d_b: None, ..BasePoseConfig::default() };
         base_pose_goal(psi, &p_robot, &q_robot, &o, &cfg.p_ee_d_b(), &cfg.q_ee())
     }
 
     #[test]
-    fn p_ee_d_is_the_command_box_mean() {
-        assert!((BasePoseConfig::default().p_ee_d_b() - Vector3::new(0.45, -0.20, 0.15)).norm() < 1e-12);
+    fn p_ee_d_is_the_command_box_mean_unless_given() {
+        let paper = BasePoseConfig { p_ee_d_b: None, ..BasePoseConfig::default() };
+        assert!((paper.p_ee_d_b() - Vector3::new(0.45, -0.20, 0.15)).norm() < 1e-12);
+        assert!((BasePoseConfig::default().p_ee_d_b() - Vector3::new(0.35, -0.20, 0.15)).norm() < 1e-12);
     }
 
     /// Slope rising toward +x, object at (2, 0, 0), robot at the origin facing +x.
@@ -190,7 +209,7 @@ mod tests {
             let g = goal(psi, Point3::new(0.1, 0.2, 0.0), UnitQuaternion::from_euler_angles(0.0, 0.0, 0.3), o);
             let q_goal = quat_about_axis(g.yaw_goal_w, &Vector3::z_axis());
             let o_in_goal = quat_apply_inverse(&q_goal, &(o.coords - g.p_goal_w));
-            assert!((o_in_goal - BasePoseConfig::default().p_ee_d_b()).norm() < 1e-12, "ψ {psi}: {o_in_goal:?}");
+            assert!((o_in_goal - Vector3::new(0.45, -0.20, 0.15)).norm() < 1e-12, "ψ {psi}: {o_in_goal:?}");
         }
     }
 

@@ -57,6 +57,9 @@ impl AffordanceConfig {
         if !finite(&b.command_box_min_b) || !finite(&b.command_box_max_b) || (0..3).any(|i| b.command_box_min_b[i] > b.command_box_max_b[i]) {
             return bad("affordance.base_pose.command_box_*", "corners must be finite with min ≤ max");
         }
+        if b.p_ee_d_b.is_some_and(|p| !finite(&p)) {
+            return bad("affordance.base_pose.p_ee_d_b", "must be three finite numbers (m, base frame)");
+        }
         if !finite(&b.q_ee_wxyz) || b.q_ee_wxyz.iter().map(|v| v * v).sum::<f64>() < 1e-12 {
             return bad("affordance.base_pose.q_ee_wxyz", "must be a finite, non-zero quaternion");
         }
@@ -116,7 +119,7 @@ impl Plan {
 pub fn plan(perception: &Perception, robot: &RobotPose, cfg: &AffordanceConfig) -> Result<Option<Plan>, SplineError> {
     let (Some(choice), Some(cluster)) = (perception.target, perception.target_cluster()) else { return Ok(None) };
     let points = cluster.points(&perception.cloud.points);
-    let o_w = cluster.features.centroid;
+    let o_w = cluster.centre;
     let (slope_rad, ascent) = cluster.ground.map_or((0.0, None), |g| (g.slope_rad(), g.ascent_dir_xy()));
     let (psi, heading_source) = base_pose::push_heading(ascent, slope_rad, &o_w, &robot.p_w, &cfg.base_pose);
     let goal = base_pose::base_pose_goal(psi, &robot.p_w, &robot.q_w, &o_w, &cfg.base_pose.p_ee_d_b(), &cfg.base_pose.q_ee());
@@ -174,7 +177,7 @@ mod tests {
         let (spec, p, plan) = scene_plan(&AffordanceConfig::default());
         assert_eq!(plan.heading_source, HeadingSource::Slope);
         assert!((plan.push_heading_w - 45f64.to_radians()).abs() < 2f64.to_radians(), "{}", plan.push_heading_w.to_degrees());
-        let o = p.clusters[plan.target].features.centroid;
+        let o = p.clusters[plan.target].centre;
         let up = (plan.goal.p_goal_w.xy() - o.coords.xy()).dot(&spec.ascent_dir());
         assert!(up > 0.3, "goal is up-slope of the object by {up} m");
         // The base-frame goal equals the world goal here (robot at the origin, identity attitude).

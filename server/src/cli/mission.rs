@@ -6,7 +6,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 
 use crate::affordance::ContactStrategy;
 use crate::mission::{Mission, MissionConfig, MissionReport, NavigationMode, Policies};
@@ -50,6 +50,73 @@ pub struct Args {
     /// DIR/trials.csv (docs/recording.md).
     #[arg(long, value_name = "DIR")]
     pub record: Option<PathBuf>,
+    /// Write the trial's trace (every policy step: phase, base, FR foot and its command in the
+    /// command frame, the rock in the base's heading frame, the FR-foot/rock force) to this CSV file.
+    #[arg(long, value_name = "FILE.csv")]
+    pub trace: Option<PathBuf>,
+    /// Algorithm 1's desired foot position p_ee,d in the base frame, "x,y,z" m (default
+    /// 0.35,-0.20,0.15; the paper's mean of the command box is 0.45,-0.20,0.15).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_xyz)]
+    pub p_ee_d: Option<[f64; 3]>,
+}
+
+fn parse_xyz(s: &str) -> Result<[f64; 3], String> {
+    let v: Vec<f64> = s.split(',').map(|t| t.trim().parse::<f64>().map_err(|e| format!("{t:?}: {e}"))).collect::<Result<_, _>>()?;
+    match v[..] {
+        [x, y, z] if v.iter().all(|c| c.is_finite()) => Ok([x, y, z]),
+        _ => Err(format!("expected three finite numbers x,y,z, got {s:?}")),
+    }
+}
+
+/// One row of `--trace`.
+#[derive(serde::Serialize)]
+struct TraceRow {
+    t_s: f64,
+    phase: String,
+    base_x_w: f64,
+    base_y_w: f64,
+    base_z_w: f64,
+    yaw_rad: f64,
+    foot_x: f64,
+    foot_y: f64,
+    foot_z: f64,
+    cmd_x: Option<f64>,
+    cmd_y: Option<f64>,
+    cmd_z: Option<f64>,
+    /// Rock centre relative to the base in the heading frame (x ahead, y left), m.
+    rock_x: Option<f64>,
+    rock_y: Option<f64>,
+    fr_rock_force_n: f64,
+}
+
+fn write_trace(path: &std::path::Path, trace: &[crate::mission::metrics::TraceSample]) -> Result<()> {
+    let mut w = csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
+    for s in trace {
+        let rock = s.p_rock_w.map(|r| {
+            let (sy, cy) = s.yaw.sin_cos();
+            let (dx, dy) = (r[0] - s.p_base_w[0], r[1] - s.p_base_w[1]);
+            (cy * dx + sy * dy, -sy * dx + cy * dy)
+        });
+        w.serialize(TraceRow {
+            t_s: s.t_s,
+            phase: format!("{:?}", s.phase),
+            base_x_w: s.p_base_w[0],
+            base_y_w: s.p_base_w[1],
+            base_z_w: s.p_base_w[2],
+            yaw_rad: s.yaw,
+            foot_x: s.foot_c[0],
+            foot_y: s.foot_c[1],
+            foot_z: s.foot_c[2],
+            cmd_x: s.foot_cmd_c.map(|c| c[0]),
+            cmd_y: s.foot_cmd_c.map(|c| c[1]),
+            cmd_z: s.foot_cmd_c.map(|c| c[2]),
+            rock_x: rock.map(|r| r.0),
+            rock_y: rock.map(|r| r.1),
+            fr_rock_force_n: s.fr_rock_force_n,
+        })?;
+    }
+    w.flush()?;
+    Ok(())
 }
 
 /// What `felis mission --json` prints: the report, and the recording when there is one.
@@ -97,6 +164,9 @@ pub fn config(args: &Args) -> MissionConfig {
     if let Some(p) = &args.pedipulation_onnx {
         cfg.pedipulation_onnx = p.clone();
     }
+    if let Some(p) = args.p_ee_d {
+        cfg.pipeline.affordance.base_pose.p_ee_d_b = Some(p);
+    }
     cfg
 }
 
@@ -116,16 +186,19 @@ pub fn run(args: Args) -> Result<()> {
     let cfg = config(&args);
     let policies = Policies::load(&cfg);
     let started = std::time::Instant::now();
+    let scenario = Scenario::load(&args.scenario)?;
+    let mut m = Mission::new(&scenario, &args.scenario, args.seed, cfg, policies, args.navigation)?;
     let (report, recording) = match &args.record {
-        None => (trial(&args.scenario, args.seed, cfg, policies, args.navigation)?, None),
+        None => (m.run(), None),
         Some(dir) => {
-            let scenario = Scenario::load(&args.scenario)?;
-            let mut m = Mission::new(&scenario, &args.scenario, args.seed, cfg, policies, args.navigation)?;
             let to = super::record::MissionRecordTo { dir: dir.clone(), stem: None, command: "felis mission".into(), extra: Default::default() };
             let (report, summary) = super::record::record_mission(&mut m, &args.scenario, args.seed, &to);
             (report, Some(summary))
         }
     };
+    if let Some(path) = &args.trace {
+        write_trace(path, m.trace())?;
+    }
     let wall = started.elapsed().as_secs_f64();
     if args.json {
         println!("{}", serde_json::to_string_pretty(&Output { report: &report, recording: recording.as_ref() })?);

@@ -234,7 +234,7 @@ pub fn plan_with_heading(run: &PipelineRun, robot: &RobotPose, cfg: &crate::affo
     let base = run.plan.as_ref()?;
     let cluster = &run.perception.clusters[base.target];
     let points = cluster.points(&run.perception.cloud.points);
-    let o_w = cluster.features.centroid;
+    let o_w = cluster.centre;
     let psi = wrap_angle(psi);
     let goal = crate::affordance::base_pose_goal(psi, &robot.p_w, &robot.q_w, &o_w, &cfg.base_pose.p_ee_d_b(), &cfg.base_pose.q_ee());
     let floor_z = cluster.features.aabb.min.z;
@@ -997,7 +997,7 @@ impl Mission {
         }
         let Some(old) = &self.plan else { return };
         let c_old = self.plan_centre(old);
-        let c_new = run.perception.clusters[new.target].features.centroid;
+        let c_new = run.perception.clusters[new.target].centre;
         let shift = c_old.map_or(f64::INFINITY, |c| (c.xy() - c_new.xy()).norm());
         if shift > self.cfg.replan_shift_m {
             tracing::info!(shift, "object moved; new base-pose goal");
@@ -1106,7 +1106,7 @@ mod tests {
         let same = plan_with_heading(&run, &RobotPose::default(), &cfg, plan.push_heading_w).unwrap();
         assert!((same.goal.p_goal_w - plan.goal.p_goal_w).norm() < 1e-9 && same.p_push_b == plan.p_push_b);
         let turned = plan_with_heading(&run, &RobotPose::default(), &cfg, plan.push_heading_w + 1.0).unwrap();
-        let o = run.perception.clusters[plan.target].features.centroid.coords.xy();
+        let o = run.perception.clusters[plan.target].centre.coords.xy();
         let r = |g: &crate::affordance::BasePoseGoal| (g.p_goal_w.xy() - o).norm();
         assert!((r(&turned.goal) - r(&plan.goal)).abs() < 1e-9 && (turned.goal.p_goal_w - plan.goal.p_goal_w).norm() > 0.2);
         assert!((wrap_angle(turned.goal.yaw_goal_w - plan.goal.yaw_goal_w) - 1.0).abs() < 1e-9);

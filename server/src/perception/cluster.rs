@@ -1,6 +1,7 @@
 //! Per-cluster geometry (paper V: "after computing the 3D bounding box of the object cluster"):
-//! centroid, axis-aligned and PCA-oriented bounding boxes, extent, point count, and the closest
-//! surface point to a query (the contact-point strategies of paper IV use it).
+//! centroid, axis-aligned and PCA-oriented bounding boxes, extent, point count, the closest
+//! surface point to a query (the contact-point strategies of paper IV use it), and the object's
+//! centre completed from the side the sensor saw (`view_completed_centre`).
 
 use nalgebra::{Matrix3, Point3, Vector3};
 use serde::Serialize;
@@ -92,6 +93,45 @@ impl ClusterFeatures {
     }
 }
 
+/// How the object's centre `o` (Algorithm 1's input) is taken from its cluster.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ObjectCentre {
+    /// The mean of the points seen (the paper's box centre is the same idea). A LiDAR sees the side
+    /// facing it, so this lies between the sensor and the true centre: in the simulator's scenes by
+    /// 3–11 cm for rocks of 10–18 cm radius (`server/tests/perceive_cli.rs`).
+    Centroid,
+    /// [`view_completed_centre`]: the seen side completed to a round footprint.
+    #[default]
+    ViewCompleted,
+}
+
+/// The centre of an object of which only the side facing `p_sensor` was seen, assuming its
+/// footprint is about as deep as it is wide (a rock, not a wall). In the horizontal plane, with `u`
+/// the direction from the sensor to the centroid and `v` across it: the centre lies half the seen
+/// width `w` beyond the nearest point along `u` (never nearer than the centroid), and in the middle of
+/// the seen extent along `v`; its height is the centroid's. Written here rather than taken from a
+/// crate: it is a few dot products over the cluster, specific to this single-view setting.
+pub fn view_completed_centre(points: &[Point3<f64>], centroid: &Point3<f64>, p_sensor: &Point3<f64>) -> Point3<f64> {
+    let d = centroid.xy() - p_sensor.xy();
+    let n = d.norm();
+    if points.is_empty() || n < 1e-6 {
+        return *centroid;
+    }
+    let u = d / n;
+    let v = nalgebra::Vector2::new(-u.y, u.x);
+    let (mut u_min, mut v_min, mut v_max) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for p in points {
+        let (a, b) = (p.coords.xy().dot(&u), p.coords.xy().dot(&v));
+        u_min = u_min.min(a);
+        v_min = v_min.min(b);
+        v_max = v_max.max(b);
+    }
+    let along = (u_min + (v_max - v_min) / 2.0).max(centroid.coords.xy().dot(&u));
+    let xy = u * along + v * ((v_min + v_max) / 2.0);
+    Point3::new(xy.x, xy.y, centroid.z)
+}
+
 /// The surface point (one of `points`) closest to `query`; `None` for no points.
 pub fn closest_point(points: &[Point3<f64>], query: &Point3<f64>) -> Option<Point3<f64>> {
     points.iter().copied().min_by(|a, b| (a - query).norm_squared().total_cmp(&(b - query).norm_squared()))
@@ -100,6 +140,36 @@ pub fn closest_point(points: &[Point3<f64>], query: &Point3<f64>) -> Option<Poin
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The half of a vertical cylinder (radius 0.15 m, centre (2, 1)) that faces a sensor at the
+    /// origin, as a LiDAR sees it: its centroid lies 2r/π ≈ 0.095 m short; the completed centre is
+    /// on it (the seen width is the diameter, the nearest point r short of the centre).
+    #[test]
+    fn the_seen_half_of_a_cylinder_completes_to_its_centre() {
+        let (c, r) = (nalgebra::Vector2::new(2.0f64, 1.0), 0.15f64);
+        let toward = -c.normalize();
+        let base = toward.y.atan2(toward.x);
+        let mut pts = Vec::new();
+        for i in 0..=60 {
+            let a = base - std::f64::consts::FRAC_PI_2 + std::f64::consts::PI * i as f64 / 60.0;
+            for k in 0..5 {
+                pts.push(Point3::new(c.x + r * a.cos(), c.y + r * a.sin(), 0.02 + 0.04 * k as f64));
+            }
+        }
+        let centroid = Point3::from(pts.iter().map(|p| p.coords).sum::<Vector3<f64>>() / pts.len() as f64);
+        let short = (centroid.xy() - Point3::new(c.x, c.y, 0.0).xy()).norm();
+        assert!((short - 2.0 * r / std::f64::consts::PI).abs() < 0.003, "centroid {short:.4} m short");
+        let o = view_completed_centre(&pts, &centroid, &Point3::origin());
+        assert!((o.xy() - Point3::new(c.x, c.y, 0.0).xy()).norm() < 0.002, "{o:?}");
+        assert!((o.z - centroid.z).abs() < 1e-12, "the height is the centroid's");
+        // A cloud seen from on top of its centroid (no direction) keeps the centroid.
+        assert_eq!(view_completed_centre(&pts, &centroid, &Point3::new(centroid.x, centroid.y, 1.0)), centroid);
+        // A thin wall seen face-on is not pushed back by its width: the centroid is the floor... and a
+        // point cloud already deeper than wide keeps its centroid.
+        let deep: Vec<Point3<f64>> = (0..50).map(|i| Point3::new(1.0 + 0.01 * i as f64, 0.0, 0.1)).collect();
+        let c_deep = Point3::new(1.245, 0.0, 0.1);
+        assert!((view_completed_centre(&deep, &c_deep, &Point3::origin()) - c_deep).norm() < 1e-12);
+    }
 
     /// The eight corners of a box 0.4 × 0.2 × 0.1 centred at (1, 2, 0.05), turned 30° about z.
     fn turned_box() -> Vec<Point3<f64>> {

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::ConfigError;
 use super::cloud::{self, CleanCloud, CleanConfig};
-use super::cluster::{Aabb, ClusterFeatures};
+use super::cluster::{self as cluster_geometry, Aabb, ClusterFeatures, ObjectCentre};
 use super::dbscan::{self, DbscanConfig};
 use super::normals::{self, NormalsConfig};
 use super::segment::{self, SegmentConfig};
@@ -24,6 +24,8 @@ pub struct PerceptionConfig {
     pub segment: SegmentConfig,
     pub dbscan: DbscanConfig,
     pub slope: SlopeConfig,
+    /// How each cluster's centre `o` is taken (`"view-completed"`, the default, or `"centroid"`).
+    pub object_centre: ObjectCentre,
 }
 
 impl PerceptionConfig {
@@ -90,6 +92,8 @@ pub struct Cluster {
     /// Indices into `Perception::cloud.points`.
     pub indices: Vec<usize>,
     pub features: ClusterFeatures,
+    /// The object's centre `o` by `PerceptionConfig::object_centre`, input frame, m.
+    pub centre: Point3<f64>,
     /// The ground plane under it; `None` with too little ground in its footprint.
     pub ground: Option<LocalGround>,
     /// Height of its highest point above the local ground, m.
@@ -207,7 +211,11 @@ pub fn perceive(raw: &[Point3<f64>], p_robot: &Point3<f64>, cfg: &PerceptionConf
             let features = ClusterFeatures::of(&points)?;
             let height_m = ground.map(|g| points.iter().map(|p| g.height_of(p)).fold(f64::NEG_INFINITY, f64::max));
             let too_low = matches!((height_m, cfg.dbscan.min_cluster_height_m), (Some(h), Some(min)) if h < min);
-            (!too_low).then_some(Cluster { indices, features, ground, height_m })
+            let centre = match cfg.object_centre {
+                ObjectCentre::Centroid => features.centroid,
+                ObjectCentre::ViewCompleted => cluster_geometry::view_completed_centre(&points, &features.centroid, p_robot),
+            };
+            (!too_low).then_some(Cluster { indices, features, centre, ground, height_m })
         })
         .collect();
     let centroids: Vec<Point3<f64>> = clusters.iter().map(|c| c.features.centroid).collect();
