@@ -180,7 +180,7 @@ fn waiting_for_pedipulate_the_base_holds_the_goal_with_the_shipped_policies() {
     let s = Scenario::load("default").unwrap();
     let cfg = MissionConfig { auto_confirm: false, ..quick() };
     let policies = Policies::load(&cfg);
-    let reach_m = cfg.reach_position_m;
+    let (reach_m, reach_yaw_deg) = (cfg.reach_position_m, cfg.reach_yaw_deg);
     let mut m = mission(&s, 1, cfg, policies, NavigationMode::Policy);
     let mut waited_from = None;
     while !m.finished() && m.now_s() < 90.0 {
@@ -201,4 +201,7 @@ fn waiting_for_pedipulate_the_base_holds_the_goal_with_the_shipped_policies() {
     assert_eq!(r.failure, None, "{:?}", r.failure);
     let e = r.table.position_error_m.unwrap();
     assert!(e <= reach_m, "after a 20 s wait the base is {e:.3} m from the goal (reach threshold {reach_m} m)");
+    // Docking closed the heading error well inside the navigation threshold, and held it.
+    let yaw = r.table.yaw_error_deg.unwrap().abs();
+    assert!(yaw <= reach_yaw_deg / 2.0, "heading {yaw:.2}° off after the wait");
 }

@@ -39,6 +39,17 @@ pub struct MissionConfig {
     pub reach_position_m: f64,
     /// ... and this heading error, degrees.
     pub reach_yaw_deg: f64,
+    /// Once within the reach thresholds, navigation goes on until within these finer ones (m,
+    /// degrees) or for `converge_s` at most: the navigation policy keeps closing in, and arriving at
+    /// the first tick inside 10° left the base ~9.7° off in nearly every trial (0.07 m sideways at
+    /// the rock).
+    pub fine_position_m: f64,
+    pub fine_yaw_deg: f64,
+    /// See `fine_position_m`, s (0: stop at the reach thresholds).
+    pub converge_s: f64,
+    /// The command that closes in from the reach thresholds to the fine ones (and holds the goal
+    /// while Pedipulate is awaited), instead of the navigation policy.
+    pub dock: super::dock::DockConfig,
     /// Navigation not done after this long fails, s.
     pub navigate_timeout_s: f64,
     /// Re-perceive this often while approaching, s.
@@ -81,6 +92,10 @@ impl Default for MissionConfig {
             max_goal_distance_m: 3.0,
             reach_position_m: 0.10,
             reach_yaw_deg: 10.0,
+            fine_position_m: 0.025,
+            fine_yaw_deg: 2.0,
+            converge_s: 4.0,
+            dock: super::dock::DockConfig::default(),
             navigate_timeout_s: 25.0,
             reperceive_every_s: 1.0,
             replan_shift_m: 0.15,
@@ -121,7 +136,7 @@ impl MissionConfig {
                 return Err(format!("mission.{k} = {v} must be a positive number"));
             }
         }
-        for (k, v) in [("perceive_after_s", self.perceive_after_s), ("settle_s", self.settle_s), ("pedipulate_hold_s", self.pedipulate_hold_s), ("return_hold_s", self.return_hold_s)] {
+        for (k, v) in [("fine_position_m", self.fine_position_m), ("fine_yaw_deg", self.fine_yaw_deg), ("converge_s", self.converge_s), ("perceive_after_s", self.perceive_after_s), ("settle_s", self.settle_s), ("pedipulate_hold_s", self.pedipulate_hold_s), ("return_hold_s", self.return_hold_s)] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(format!("mission.{k} = {v} must be ≥ 0"));
             }

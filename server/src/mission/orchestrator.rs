@@ -271,9 +271,11 @@ pub struct Mission {
     phase: Phase,
     phase_start_s: f64,
     awaiting: Option<(Confirmation, f64)>,
-    /// The navigation policy is steering the base back to the goal while the mission waits for
+    /// The docking command is steering the base back to the goal while the mission waits for
     /// Pedipulate (`update_goal_hold`).
     correcting: bool,
+    /// Since when the base has been within the reach thresholds while navigating (docking since).
+    reached_since_s: Option<f64>,
     confirmed: Option<Confirmation>,
     requested: Option<Request>,
     scan: Option<LidarScan>,
@@ -339,6 +341,7 @@ impl Mission {
             phase_start_s: 0.0,
             awaiting: None,
             correcting: false,
+            reached_since_s: None,
             confirmed: None,
             requested: None,
             scan: None,
@@ -658,7 +661,10 @@ impl Mission {
         let walking_needed = self.nav_mode == NavigationMode::Policy
             && matches!(self.phase, Phase::Perceive | Phase::PlanBase | Phase::Navigate | Phase::Settle)
             && matches!(self.mode(), Mode::Standing | Mode::Walking);
-        if (self.phase == Phase::Navigate || self.correcting) && self.mode() == Mode::Walking {
+        let docking = (self.phase == Phase::Navigate && self.reached_since_s.is_some()) || self.correcting;
+        if docking && self.mode() == Mode::Walking {
+            self.vel_cmd = self.dock_command();
+        } else if self.phase == Phase::Navigate && self.mode() == Mode::Walking {
             let k = self.tick / POLICY_DECIMATION as u64;
             if k.is_multiple_of(self.cfg.nav_decimation as u64) {
                 self.navigation_step(&truth);
@@ -699,8 +705,8 @@ impl Mission {
         }
     }
 
-    /// Settled at the goal and waiting for the operator's Pedipulate: the navigation policy keeps
-    /// steering to the goal meanwhile, since the locomotion policy at a zero command creeps (in
+    /// Settled at the goal and waiting for the operator's Pedipulate: the docking command keeps
+    /// the base at the goal meanwhile, since the locomotion policy at a zero command creeps (in
     /// `felis serve` the base had drifted 0.5 m from the goal during a 23 s wait).
     fn holding_goal(&self) -> bool {
         self.phase == Phase::Settle
@@ -708,7 +714,7 @@ impl Mission {
             && matches!(self.awaiting, Some((Confirmation::EnterPedipulation, _)))
     }
 
-    /// While holding the goal, the navigation policy steps in once the base is half the reach
+    /// While holding the goal, the docking command steps in once the base is half the reach
     /// threshold off (position or yaw) and stands down again within a quarter of it; in between
     /// the command is zero, so a base that stays put is not walked about.
     fn update_goal_hold(&mut self) {
@@ -720,6 +726,19 @@ impl Mission {
         let (d_max, yaw_max) = (self.cfg.reach_position_m, self.cfg.reach_yaw_deg.to_radians());
         let k = if self.correcting { 0.25 } else { 0.5 };
         self.correcting = d > k * d_max || yaw.abs() > k * yaw_max;
+    }
+
+    /// `dock::command` toward the goal from the base pose now.
+    fn dock_command(&self) -> [f64; 3] {
+        let Some(g) = self.p_goal_w else { return [0.0; 3] };
+        let t = self.robot.truth();
+        let (d, yaw_err) = self.goal_error();
+        if !d.is_finite() {
+            return [0.0; 3];
+        }
+        let (s, c) = self.yaw().sin_cos();
+        let (dx, dy) = (g[0] - t.p_base_w[0], g[1] - t.p_base_w[1]);
+        crate::mission::dock::command([c * dx + s * dy, -s * dx + c * dy], yaw_err, &self.cfg.dock)
     }
 
     fn navigation_step(&mut self, truth: &Truth) {
@@ -884,7 +903,13 @@ impl Mission {
                     }
                 }
                 let (d, yaw) = self.goal_error();
-                if d <= self.cfg.reach_position_m && yaw.abs() <= self.cfg.reach_yaw_deg.to_radians() {
+                let within = |d_max: f64, yaw_max_deg: f64| d <= d_max && yaw.abs() <= yaw_max_deg.to_radians();
+                let reached = within(self.cfg.reach_position_m, self.cfg.reach_yaw_deg);
+                let since = if reached { *self.reached_since_s.get_or_insert(now) } else { now };
+                if !reached {
+                    self.reached_since_s = None;
+                }
+                if reached && (within(self.cfg.fine_position_m, self.cfg.fine_yaw_deg) || now - since >= self.cfg.converge_s) {
                     self.vel_cmd = [0.0; 3];
                     self.enter(Phase::Settle);
                 } else if self.in_phase_s() > self.cfg.navigate_timeout_s {
@@ -920,6 +945,7 @@ impl Mission {
                         && let Some(plan) = &run.plan
                         && let Some(c) = plan.contact(plan.strategy)
                     {
+                        tracing::debug!(contact = ?c, push_b = ?plan.p_push_b, points = run.perception.clusters[plan.target].indices.len(), centre = ?run.perception.clusters[plan.target].centre, goal = ?plan.goal.p_goal_w, "contact point from the goal pose");
                         self.contact_w = Some(c);
                         self.push_z_m = plan.p_push_b.z;
                     }
