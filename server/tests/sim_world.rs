@@ -100,3 +100,34 @@ fn model_joints_are_in_sdk_order() {
         assert_eq!(act, j, "actuator of {name}");
     }
 }
+
+#[test]
+fn a_scenario_world_starts_with_its_rock_at_rest() {
+    // Dropped as drawn, rocks tip onto a stable face in the first seconds; settled, they lie still.
+    let scenario = Scenario::load("default").unwrap();
+    let rock_travel = |mut world: World| {
+        let start = world.truth().p_rock_w.unwrap();
+        for _ in 0..(2.0 / go2::PHYSICS_DT) as usize {
+            world.step();
+        }
+        let end = world.truth().p_rock_w.unwrap();
+        (0..3).map(|i| (end[i] - start[i]).powi(2)).sum::<f64>().sqrt()
+    };
+    let (mut still, mut unsettled_max) = (0, 0.0f64);
+    for seed in 0..10 {
+        let spec = scenario.draw(seed);
+        unsettled_max = unsettled_max.max(rock_travel(World::new(spec.clone()).unwrap()));
+        let settled = felis_server::sim::world::settle_rock(spec).unwrap();
+        let moved = rock_travel(World::new(settled).unwrap());
+        eprintln!("seed {seed}: the settled rock moved {moved:.4} m in 2 s");
+        still += usize::from(moved < 0.005);
+    }
+    assert!(unsettled_max > 0.01, "the drawn rocks never moved ({unsettled_max:.4} m): the check is void");
+    // Measured: 9 of 10 lie still (2 mm: the drop gap); seed 2 is an ellipsoid that rolls down its
+    // slope in any attitude (0.80 m in 2 s), so no attitude settles it.
+    assert!(still >= 9, "only {still} of 10 settled rocks lay still");
+    // The robot's world is the settled one.
+    let robot = SimRobot::from_scenario(&scenario, 3).unwrap();
+    let settled = felis_server::sim::world::settle_rock(scenario.draw(3)).unwrap();
+    assert_eq!(robot.world().spec.rock.as_ref().unwrap().vertices, settled.rock.unwrap().vertices);
+}

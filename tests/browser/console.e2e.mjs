@@ -6,9 +6,8 @@
 // paint callback ran) and the screenshot must show it: the lit ground plane over most of the view
 // and the robot's grey-blue body at its centre (the camera follows the robot).
 // Usage: node console.e2e.mjs http://127.0.0.1:PORT/ OUT_DIR
-import { chromium } from "playwright-core";
-import { mkdirSync } from "node:fs";
 import { inflateSync } from "node:zlib";
+import { apiState, fail, openConsole, out } from "./common.mjs";
 
 // A PNG's pixels (8-bit RGB or RGBA, as Chromium writes them): { width, height, channels, data }.
 function decodePng(buf) {
@@ -58,28 +57,8 @@ function viewPixels(png, x0, y0, x1, y1) {
   return { ground: ground / total, robot };
 }
 
-const url = process.argv[2] ?? "http://127.0.0.1:8480/";
-const out = process.argv[3] ?? "/tmp/felis-e2e";
-mkdirSync(out, { recursive: true });
-
-const fail = (msg) => { console.error("FAIL: " + msg); process.exit(1); };
-const apiState = async () => (await fetch(new URL("/api/state", url))).json();
-
-const browser = await chromium.launch({
-  executablePath: "/usr/bin/chromium",
-  args: ["--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader", "--disable-quic", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync"],
-});
-const page = await browser.newPage({ viewport: { width: 1600, height: 1000 } });
-// Software WebGL on a loaded machine draws a frame every second or so: screenshots wait longer.
-page.setDefaultTimeout(120000);
-const logs = [];
-page.on("console", (m) => logs.push(`[${m.type()}] ${m.text()}`));
-page.on("pageerror", (e) => logs.push(`[pageerror] ${e}`));
 const t0 = Date.now();
-await page.goto(url);
-
-const status = async () => page.evaluate(() => (window.felis_status ? JSON.parse(window.felis_status) : null));
+const { browser, page, logs, status } = await openConsole();
 let s = null;
 for (let i = 0; i < 240; i++) {
   s = await status();

@@ -8,27 +8,9 @@
 // times, the peak FR-foot force and the rock's displacement (a push that misses the rock still
 // passes: that is the policy's figure, measured by `felis experiment`, not the console's).
 // Usage: node mission.e2e.mjs URL OUT_DIR (run.sh starts the server).
-import { chromium } from "playwright-core";
-import { mkdirSync } from "node:fs";
+import { apiState, fail, openConsole, out } from "./common.mjs";
 
-const url = process.argv[2] ?? "http://127.0.0.1:8480/";
-const out = process.argv[3] ?? "/tmp/felis-e2e";
-mkdirSync(out, { recursive: true });
-const fail = (msg) => { console.error("FAIL: " + msg); process.exit(1); };
-const apiState = async () => (await fetch(new URL("/api/state", url))).json();
-
-const browser = await chromium.launch({
-  executablePath: "/usr/bin/chromium",
-  args: ["--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader", "--disable-quic", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync"],
-});
-const page = await browser.newPage({ viewport: { width: 1600, height: 1000 } });
-page.setDefaultTimeout(120000);
-const logs = [];
-page.on("console", (m) => logs.push(`[${m.type()}] ${m.text()}`));
-page.on("pageerror", (e) => logs.push(`[pageerror] ${e}`));
-await page.goto(url);
-const status = async () => page.evaluate(() => (window.felis_status ? JSON.parse(window.felis_status) : null));
+const { browser, page, logs, status } = await openConsole();
 
 // Clicks the button `name` once the page shows it enabled; false if it never does within `ms`.
 const click = async (name, ms = 60000) => {

@@ -252,7 +252,7 @@ impl ReplaySource {
         let scenario = trial.and_then(|t| t.get("scenario")).cloned().unwrap_or_default();
         let seed = trial.and_then(|t| t.get("seed")).and_then(|s| s.parse().ok()).unwrap_or(0);
         let world = match Scenario::load(&scenario) {
-            Ok(sc) => match World::new(sc.draw(seed)) {
+            Ok(sc) => match crate::sim::world::settle_rock(sc.draw(seed)).and_then(World::new) {
                 Ok(w) => Some(w),
                 Err(e) => {
                     warnings.push(format!("the world of scenario {scenario} seed {seed} could not be rebuilt ({e}): the robot is drawn as its trunk and feet"));

@@ -17,9 +17,9 @@ pub struct SimRobot {
 }
 
 impl SimRobot {
-    /// The world of `scenario` drawn with `seed`.
+    /// The world of `scenario` drawn with `seed`, its rock at rest (`world::settle_rock`).
     pub fn from_scenario(scenario: &Scenario, seed: u64) -> Result<Self, SimError> {
-        let spec = scenario.draw(seed);
+        let spec = super::world::settle_rock(scenario.draw(seed))?;
         let sensor_seed = spec.sensor_seed;
         let world = World::new(spec)?;
         let sensors = SensorModel::new(scenario.imu.clone(), scenario.encoders.clone(), sensor_seed);

@@ -134,6 +134,48 @@ impl Ids {
     }
 }
 
+/// Longest a rock is left to come to rest in [`settle_rock`], s.
+pub const ROCK_SETTLE_S: f64 = 3.0;
+
+/// The world with its rock turned onto the face it comes to rest on, so that a trial starts with
+/// the rock still. A drawn rock is dropped in a random attitude; a hull of random points seldom lies
+/// stably that way, and it used to tip or roll 2–9 cm (once 0.38 m) in the first two seconds of a
+/// trial, while the robot was already perceiving it (`felis mission --trace`, seeds 0–29 of
+/// `default`). The rock is simulated in the world (the robot stands 0.8 m or more away) until its
+/// speed stays below 5 mm/s and 0.05 rad/s for 0.2 s, or for [`ROCK_SETTLE_S`]; its vertices are
+/// then turned into the attitude it came to rest in (yaw 0), so it is dropped onto that face at the
+/// scenario's spot. Deterministic: the same spec gives the same rock. A rock that rolls on its slope
+/// in every attitude (an ellipsoid across the fall line) does not settle: seed 2 of `default` rolls
+/// on (0.80 m in 2 s).
+pub fn settle_rock(mut spec: WorldSpec) -> Result<WorldSpec, SimError> {
+    let Some(mut rock) = spec.rock.clone() else { return Ok(spec) };
+    let mut world = World::new(spec.clone())?;
+    let dt = go2::PHYSICS_DT;
+    let (mut last, mut still_s) = (world.truth(), 0.0);
+    for _ in 0..(ROCK_SETTLE_S / dt).round() as usize {
+        world.step();
+        let now = world.truth();
+        let (Some(p0), Some(p1), Some(q0), Some(q1)) = (last.p_rock_w, now.p_rock_w, last.q_rock_w, now.q_rock_w) else { break };
+        let speed = (0..3).map(|i| (p1[i] - p0[i]).powi(2)).sum::<f64>().sqrt() / dt;
+        let turn = quat(&q0).angle_to(&quat(&q1)) / dt;
+        still_s = if speed < 0.005 && turn < 0.05 { still_s + dt } else { 0.0 };
+        last = now;
+        if still_s >= 0.2 {
+            break;
+        }
+    }
+    let Some(q) = last.q_rock_w else { return Ok(spec) };
+    let rot = quat(&q);
+    rock.vertices = rock.vertices.iter().map(|v| (rot * Vector3::from(*v)).into()).collect();
+    rock.yaw = 0.0;
+    spec.rock = Some(rock);
+    Ok(spec)
+}
+
+fn quat(q_wxyz: &[f64; 4]) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3]))
+}
+
 /// Compiles the MuJoCo model of a world.
 pub fn build_model(spec: &WorldSpec) -> Result<MjModel, SimError> {
     MjModel::from_xml_string(&mjcf::world_mjcf(spec)).map_err(|e| SimError::Model(e.to_string()))
