@@ -98,7 +98,10 @@ async fn an_unwritable_folder_is_reported_and_the_session_goes_on() {
     let mut ws = Console::connect(server.addr).await;
     ws.telemetry().await;
     // The loop runs on: a second later the ticks went on.
-    let tick = |body: &str| serde_json::from_str::<serde_json::Value>(body).unwrap()["tick"].as_u64().unwrap();
+    let tick = |body: &str| {
+        let v: serde_json::Value = serde_json::from_str(body).unwrap_or_else(|e| panic!("/api/state is not JSON ({e}): {body}"));
+        v["tick"].as_u64().unwrap()
+    };
     let t0 = tick(&http_get(server.addr, "/api/state").await.1);
     tokio::time::sleep(Duration::from_millis(1000)).await;
     let (_, body) = http_get(server.addr, "/api/state").await;

@@ -620,14 +620,13 @@ impl SimLoop {
             metrics,
         };
         let mission = telemetry.metrics.clone();
-        self.hub.publish_msg(&ServerMsg::Telemetry(telemetry));
-        self.hub.push_trace(TraceSample {
+        let trace = TraceSample {
             time_s: now_s,
             fr_foot_w: arr3(&truth.p_feet_w[go2::FR_FOOT]),
             fr_force_n: truth.fr_rock_force_n as f32,
             foot_target_err_m: foot_target_err,
             vx: [truth.v_base_b[0] as f32, cmd_vel[0] as f32],
-        });
+        };
         let api = ApiState {
             scenario: self.hub.cfg.scenario.clone(),
             seed: self.seed,
@@ -648,7 +647,11 @@ impl SimLoop {
             replay: None,
             recording: lock(&self.hub.recording).clone(),
         };
+        // The state is in place before the frame goes out: a client that saw tick N finds at least N in
+        // `/api/state`.
         *lock(&self.hub.api_state) = Some(api);
+        self.hub.publish_msg(&ServerMsg::Telemetry(telemetry));
+        self.hub.push_trace(trace);
         if report.mode != report.prev_mode && report.mode == Mode::Killed {
             tracing::warn!("robot killed from the console");
         }
