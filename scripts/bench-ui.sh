@@ -9,15 +9,16 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 frames=${1:-600}
+target=${CARGO_TARGET_DIR:-target}
 command -v Xvfb > /dev/null || { echo "needs Xvfb (apt-get install xvfb)" >&2; exit 2; }
 nice -n 19 cargo build --release -p felis-ui --features gui --bin felis-ui
 nice -n 19 cargo build --release -p felis-server --bin felis
 port=$((20000 + RANDOM % 20000))
 display=":$((50 + RANDOM % 40))"
-target/release/felis serve --bind "127.0.0.1:$port" > /tmp/felis-bench-ui-serve.log 2>&1 &
+"$target/release/felis" serve --bind "127.0.0.1:$port" > /tmp/felis-bench-ui-serve.log 2>&1 &
 serve=$!
 Xvfb "$display" -screen 0 1600x1000x24 > /tmp/felis-bench-ui-xvfb.log 2>&1 &
 xvfb=$!
 trap 'kill $serve $xvfb 2>/dev/null || true' EXIT
 for _ in $(seq 1 100); do curl -sf "http://127.0.0.1:$port/api/health" > /dev/null && break; sleep 0.2; done
-DISPLAY="$display" timeout 300 target/release/felis-ui --bench-frames "$frames" "ws://127.0.0.1:$port/ws" | tail -n 1
+DISPLAY="$display" timeout 300 "$target/release/felis-ui" --bench-frames "$frames" "ws://127.0.0.1:$port/ws" | tail -n 1

@@ -205,3 +205,26 @@ fn waiting_for_pedipulate_the_base_holds_the_goal_with_the_shipped_policies() {
     let yaw = r.table.yaw_error_deg.unwrap().abs();
     assert!(yaw <= reach_yaw_deg / 2.0, "heading {yaw:.2}° off after the wait");
 }
+
+#[test]
+fn the_route_goes_around_the_rock_that_the_direct_way_walks_into() {
+    // `default` seed 23 (shipped policies): the robot sees the rock from the side opposite the
+    // pushing heading. Sent straight to the goal it walks into the rock (0.32 m in `felis
+    // experiment trials`); the route (`mission::approach`) brings it in from behind the goal.
+    let s = Scenario::load("default").unwrap();
+    let run = |enabled: bool| {
+        let mut cfg = MissionConfig { auto_confirm: true, ..MissionConfig::default() };
+        cfg.approach.enabled = enabled;
+        let policies = Policies::load(&cfg);
+        mission(&s, 23, cfg, policies, NavigationMode::Policy).run()
+    };
+    let routed = run(true);
+    assert_eq!(routed.failure, None, "{:?}", routed.failure);
+    assert!(routed.route_waypoints >= 1, "a route was planned");
+    let moved = routed.table.rock_moved_before_push_m.unwrap();
+    assert!(moved < 0.02, "the rock moved {moved:.3} m before the push");
+    let direct = run(false);
+    assert_eq!(direct.route_waypoints, 0);
+    let moved = direct.table.rock_moved_before_push_m.unwrap();
+    assert!(moved > 0.05, "the direct way no longer hits the rock ({moved:.3} m): this test's world needs another seed");
+}

@@ -3,6 +3,8 @@
 //! goal and the push spline in the scene, the mission waits for Start (a Push is refused naming
 //! what it waits for), Start arms the navigation — which runs, or, without a navigation policy,
 //! fails with the loader's reason — and Abort mission ends it in Damping while the stream goes on.
+//! Recorded (`--record`): the mission's world is its own file, holding its phases, its perception
+//! runs and its policies' observations and actions, and its index row is the mission's.
 //! Real time: about 10 s.
 
 mod serve_common;
@@ -11,11 +13,16 @@ use std::time::Duration;
 
 use felis_shared::modes::{Mode, Request};
 use felis_shared::protocol::{Command, MissionPhase, Outcome, ServerMsg};
+use felis_server::record::reader::Recording;
 use serve_common::{Console, TestServer, http_get};
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn live_mission_plans_waits_for_start_and_aborts() {
-    let server = TestServer::start(64).await;
+    let dir = std::env::temp_dir().join(format!("felis-serve-mission-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut cfg = TestServer::config(64);
+    cfg.record = Some(dir.clone());
+    let server = TestServer::start_with(cfg).await;
     let mut ws = Console::connect(server.addr).await;
     let t = ws.telemetry().await;
     assert_eq!(t.mission_phase, MissionPhase::Idle);
@@ -99,5 +106,35 @@ async fn live_mission_plans_waits_for_start_and_aborts() {
     let (status, body) = http_get(server.addr, "/api/state").await;
     assert_eq!(status, 200);
     assert!(body.contains("\"mission_phase\":\"Aborted\"") || body.contains("\"mission_phase\":\"Failed\""), "{body}");
+    ws.inner.close(None).await.ok();
     server.stop();
+
+    // The mission's world (revision 1) is the second file: state, phases, perception, policies.
+    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().flatten().map(|e| e.path()).filter(|p| p.extension().is_some_and(|e| e == "mcap")).collect();
+    files.sort();
+    assert_eq!(files.len(), 2, "{files:?}");
+    let rec = Recording::open(&files[1]).unwrap();
+    let scan = rec.scan(true);
+    assert!(scan.summary.complete, "{:?}", scan.summary.warnings);
+    let phases: Vec<String> = scan
+        .messages
+        .iter()
+        .filter(|m| m.topic_name == "/mission/phase")
+        .map(|m| serde_json::from_slice::<serde_json::Value>(&m.data).unwrap()["phase"].as_str().unwrap().to_string())
+        .collect();
+    for p in ["perceive", "plan_base", "failed"] {
+        assert!(phases.iter().any(|x| x == p), "{p} not in {phases:?}");
+    }
+    assert!(scan.summary.count("/perception/scene") >= 1, "the mission's perception runs are in the file");
+    assert!(scan.summary.count("/lidar/points") >= 3, "the clouds the mission took");
+    // Walking ran the locomotion and navigation policies.
+    if phases.iter().any(|x| x == "navigate") {
+        assert!(scan.summary.count("/policy/observation") > 0 && scan.summary.count("/policy/action") > 0, "{phases:?}");
+    }
+    let joints = scan.summary.count("/joint_states");
+    assert!(joints > 200, "the session recorder's 200 Hz state: {joints}");
+    let csv = std::fs::read_to_string(dir.join("trials.csv")).unwrap();
+    let row = csv.lines().nth(2).unwrap_or_default();
+    assert!(row.contains("failed"), "the mission's outcome in its row: {csv}");
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -18,8 +18,13 @@ use crate::modes::{Mode, Request, RequestVerdict};
 
 /// Protocol version; bump on any change to a message's shape (v2: replay control and status,
 /// truth-labelled clouds; v3: the live mission's phases, the confirmation it waits for and why it
-/// failed).
-pub const PROTOCOL_VERSION: u16 = 3;
+/// failed; v4: the client's frame acknowledgements, [`ClientMsg::Ack`]).
+pub const PROTOCOL_VERSION: u16 = 4;
+/// Frames the server sends ahead of a console's last [`ClientMsg::Ack`] before it drops stream
+/// frames (telemetry, clouds) for it: half a second of the stream. A console that acknowledges
+/// what it has *processed* then sees the newest state, however slowly it draws, instead of a
+/// backlog queued in the socket and the browser.
+pub const ACK_WINDOW_FRAMES: u64 = 30;
 /// First two bytes of every frame.
 pub const MAGIC: [u8; 2] = *b"FL";
 /// Largest server → client frame, bytes (a full cloud is about 0.2 MB).
@@ -573,7 +578,8 @@ pub struct Traces {
 pub struct Stats {
     /// Frames queued to this client.
     pub frames_sent: u64,
-    /// Frames dropped for this client because its queue was full.
+    /// Frames dropped for this client because its queue was full or it was more than
+    /// [`ACK_WINDOW_FRAMES`] behind its acknowledgements.
     pub frames_dropped: u64,
     /// Frames this client sent that were rejected.
     pub frames_rejected: u64,
@@ -747,6 +753,12 @@ pub enum ClientMsg {
     Ping {
         /// Client clock, ms.
         client_ms: f64,
+    },
+    /// Flow control: the console has processed this many server frames since it connected. A
+    /// console that never sends one gets every frame (as far as its queue allows).
+    Ack {
+        /// Frames processed, counting every frame of the connection.
+        frames: u64,
     },
 }
 
@@ -1014,6 +1026,7 @@ mod tests {
             ClientMsg::Command { id: 107, cmd: Command::Replay(ReplayControl::Seek { t_s: 3.5 }) },
             ClientMsg::Command { id: 108, cmd: Command::Replay(ReplayControl::Speed { x: 0.5 }) },
             ClientMsg::Ping { client_ms: 3.25 },
+            ClientMsg::Ack { frames: 123_456 },
         ]);
         for msg in msgs {
             let frame = encode_client(&msg).unwrap();

@@ -29,6 +29,12 @@ pub mod view3d_gpu;
 #[cfg(all(feature = "gui", target_arch = "wasm32"))]
 pub mod web;
 
+/// The acknowledgement a console sends after applying what it received (`ClientMsg::Ack`, the
+/// server's flow control): the frames applied, when more than last acknowledged.
+pub fn ack_due(applied: u64, acked: u64) -> Option<u64> {
+    (applied > acked).then_some(applied)
+}
+
 /// The WebSocket URL of a server reachable at `host` (`host:port`).
 pub fn ws_url(host: &str, secure: bool) -> String {
     format!("{}://{host}/ws", if secure { "wss" } else { "ws" })
@@ -40,5 +46,12 @@ mod tests {
     fn ws_url_from_host() {
         assert_eq!(super::ws_url("127.0.0.1:8480", false), "ws://127.0.0.1:8480/ws");
         assert_eq!(super::ws_url("felis.example", true), "wss://felis.example/ws");
+    }
+
+    #[test]
+    fn acknowledges_new_frames_once() {
+        assert_eq!(super::ack_due(0, 0), None, "nothing applied yet");
+        assert_eq!(super::ack_due(7, 0), Some(7));
+        assert_eq!(super::ack_due(7, 7), None, "already acknowledged");
     }
 }

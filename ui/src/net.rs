@@ -1,5 +1,7 @@
 //! The console's WebSocket to `felis serve` (ewebsock: tungstenite natively, the browser's
-//! WebSocket on the web), with reconnect every 2 s while down.
+//! WebSocket on the web), with reconnect every 2 s while down. After each poll it acknowledges the
+//! frames it has applied (`ClientMsg::Ack`), so the server holds the stream back while the console
+//! is behind (a slowly drawing browser sees the newest state, not a backlog).
 
 use felis_shared::protocol::{self, ClientMsg, Command};
 
@@ -28,12 +30,15 @@ pub struct Connection {
     socket: Option<(ewebsock::WsSender, ewebsock::WsReceiver)>,
     down_since_s: f64,
     next_id: u32,
+    /// Frames applied on this connection, and the count last acknowledged.
+    applied: u64,
+    acked: u64,
 }
 
 impl Connection {
     /// Connects to `url`.
     pub fn new(url: String, now_s: f64) -> Self {
-        let mut c = Self { url, link: Link::Connecting, socket: None, down_since_s: now_s, next_id: 1 };
+        let mut c = Self { url, link: Link::Connecting, socket: None, down_since_s: now_s, next_id: 1, applied: 0, acked: 0 };
         c.connect(now_s);
         c
     }
@@ -47,6 +52,7 @@ impl Connection {
             Ok(s) => {
                 self.socket = Some(s);
                 self.link = Link::Connecting;
+                (self.applied, self.acked) = (0, 0);
             }
             Err(e) => {
                 self.socket = None;
@@ -72,11 +78,17 @@ impl Connection {
                 }
                 ewebsock::WsEvent::Message(ewebsock::WsMessage::Binary(b)) => {
                     state.apply_frame(&b, now_s).ok();
+                    self.applied += 1;
                 }
                 ewebsock::WsEvent::Message(_) => {}
                 ewebsock::WsEvent::Error(e) => self.down(state, e, now_s),
                 ewebsock::WsEvent::Closed => self.down(state, "closed by the server".into(), now_s),
             }
+        }
+        if let Some(frames) = crate::ack_due(self.applied, self.acked)
+            && self.send(&ClientMsg::Ack { frames })
+        {
+            self.acked = frames;
         }
         if matches!(self.link, Link::Down(_)) && now_s - self.down_since_s >= RETRY_S {
             self.connect(now_s);
@@ -109,3 +121,4 @@ impl Connection {
         true
     }
 }
+

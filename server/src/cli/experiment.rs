@@ -22,7 +22,7 @@ use rayon::prelude::*;
 
 use crate::affordance::ContactStrategy;
 use super::record::MissionRecordTo;
-use crate::mission::{Mission, MissionConfig, MissionReport, NavigationMode, Policies};
+use crate::mission::{Mission, MissionConfig, MissionReport, NavigationMode, Phase, Policies};
 use crate::sim::scenario::assets_dir;
 use crate::sim::Scenario;
 
@@ -64,6 +64,13 @@ pub struct Common {
     /// Pedipulation policy file.
     #[arg(long)]
     pub pedipulation_onnx: Option<PathBuf>,
+    /// Contact-point strategy (trials: default closest-to-base, the paper's real-robot choice;
+    /// approach: closest-to-base as Table I; contact-point runs all three and refuses it).
+    #[arg(long, value_enum)]
+    pub strategy: Option<super::mission::StrategyArg>,
+    /// Mission settings as TOML (`mission::MissionConfig`); keys left out keep their defaults.
+    #[arg(long, value_name = "FILE.toml")]
+    pub config: Option<PathBuf>,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -88,18 +95,10 @@ struct Row {
     report: MissionReport,
 }
 
-fn base_config(c: &Common) -> MissionConfig {
-    let mut cfg = MissionConfig { auto_confirm: true, ..MissionConfig::default() };
-    if let Some(p) = &c.navigation_onnx {
-        cfg.navigation_onnx = p.clone();
-    }
-    if let Some(p) = &c.locomotion_onnx {
-        cfg.locomotion_onnx = p.clone();
-    }
-    if let Some(p) = &c.pedipulation_onnx {
-        cfg.pedipulation_onnx = p.clone();
-    }
-    cfg
+fn base_config(c: &Common) -> Result<MissionConfig> {
+    let mut cfg = super::mission::base_config(c.config.as_deref(), c.navigation_onnx.as_ref(), c.locomotion_onnx.as_ref(), c.pedipulation_onnx.as_ref())?;
+    cfg.auto_confirm = true;
+    Ok(cfg)
 }
 
 /// The approach experiment's world: the default scenario with the slope rising toward 225°.
@@ -140,7 +139,15 @@ fn paper(name: &str, group: &str) -> Option<(f64, f64, f64)> {
 }
 
 fn specs(name: &str, c: &Common) -> Result<(Vec<Spec>, Option<Scenario>)> {
-    let base = base_config(c);
+    let mut base = base_config(c)?;
+    let strategy = c.strategy.map(ContactStrategy::from);
+    anyhow::ensure!(
+        !(name == "contact-point" && strategy.is_some()),
+        "experiment contact-point compares all three strategies on the same worlds; --strategy is for trials and approach"
+    );
+    if let Some(s) = strategy {
+        base.pipeline.affordance.contact.strategy = s;
+    }
     Ok(match name {
         "trials" => {
             let n = c.trials.unwrap_or(20);
@@ -166,7 +173,6 @@ fn specs(name: &str, c: &Common) -> Result<(Vec<Spec>, Option<Scenario>)> {
                 // Spread inside the bucket deterministically by the trial index.
                 let frac = ((i / BUCKETS) as f64 * 0.618_034).fract();
                 let mut cfg = base.clone();
-                cfg.pipeline.affordance.contact.strategy = ContactStrategy::ClosestToBase;
                 cfg.push_heading_deg = Some(45.0 * b as f64 + 45.0 * frac);
                 v.push(Spec { group: bucket_name(b), scenario: "default-225".into(), seed: c.seed + i as u64, cfg });
             }
@@ -202,12 +208,21 @@ struct Summary {
     eff: Option<f64>,
     eff_std: Option<f64>,
     wp: [Option<f64>; 4],
+    bumped: usize,
     failures: BTreeMap<String, usize>,
 }
+
+/// The rock moved more than this before the push: the approach bumped it.
+const BUMPED_M: f64 = 0.02;
 
 fn summarise(group: &str, rows: &[&Row]) -> Summary {
     let col = |f: &dyn Fn(&MissionReport) -> Option<f64>| rows.iter().filter_map(|r| f(&r.report)).collect::<Vec<f64>>();
     let effs = col(&|r| r.table.efficiency);
+    // The arrival errors of the trials that arrived (a fall on the way is counted as a failure,
+    // not averaged in as a pose error).
+    let arrived = |f: &dyn Fn(&MissionReport) -> Option<f64>| {
+        rows.iter().filter(|r| r.report.failure.as_ref().is_none_or(|f| !matches!(f.phase, Phase::Perceive | Phase::PlanBase | Phase::Navigate))).filter_map(|r| f(&r.report)).collect::<Vec<f64>>()
+    };
     let mut failures = BTreeMap::new();
     for r in rows {
         if let Some(f) = &r.report.failure {
@@ -220,20 +235,21 @@ fn summarise(group: &str, rows: &[&Row]) -> Summary {
         n: rows.len(),
         done: rows.iter().filter(|r| r.report.failure.is_none()).count(),
         touch: rows.iter().filter(|r| r.report.table.touch).count(),
-        pos: mean(&col(&|r| r.table.position_error_m)),
-        yaw: mean(&col(&|r| r.table.yaw_error_deg)),
+        pos: mean(&arrived(&|r| r.table.position_error_m)),
+        yaw: mean(&arrived(&|r| r.table.yaw_error_deg)),
         force: mean(&col(&|r| r.table.max_force_n)),
         disp: mean(&col(&|r| r.table.displacement_m)),
         eff: mean(&effs),
         eff_std: std(&effs),
         wp: std::array::from_fn(|k| mean(&col(&|r| r.table.waypoint_errors_m.map(|w| w[k])))),
+        bumped: rows.iter().filter(|r| r.report.table.rock_moved_before_push_m.is_some_and(|d| d > BUMPED_M)).count(),
         failures,
     }
 }
 
 fn write_csv(path: &Path, rows: &[Row]) -> Result<()> {
     let mut f = std::io::BufWriter::new(std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?);
-    writeln!(f, "group,scenario,seed,strategy,navigation,slope_deg,slope_true_deg,position_error_m,yaw_error_deg,touch,wp0_m,wp1_m,wp2_m,wp3_m,max_force_n,displacement_m,efficiency,sim_s,failure_phase,failure")?;
+    writeln!(f, "group,scenario,seed,strategy,navigation,slope_deg,slope_true_deg,position_error_m,yaw_error_deg,touch,wp0_m,wp1_m,wp2_m,wp3_m,max_force_n,displacement_m,efficiency,rock_moved_before_push_m,sim_s,failure_phase,failure")?;
     for r in rows {
         let m = &r.report;
         let t = &m.table;
@@ -242,8 +258,8 @@ fn write_csv(path: &Path, rows: &[Row]) -> Result<()> {
         let (fp, fr) = m.failure.as_ref().map_or((String::new(), String::new()), |f| (format!("{:?}", f.phase), format!("\"{}\"", f.reason.replace('"', "'"))));
         writeln!(
             f,
-            "{},{},{},{},{:?},{},{:.3},{},{},{},{},{},{},{},{},{},{},{:.2},{},{}",
-            r.group, m.scenario, m.seed, m.strategy, m.navigation, o(m.slope_deg), m.slope_true_deg, o(t.position_error_m), o(t.yaw_error_deg), t.touch, wp[0], wp[1], wp[2], wp[3], o(t.max_force_n), o(t.displacement_m), o(t.efficiency), m.sim_s, fp, fr
+            "{},{},{},{},{:?},{},{:.3},{},{},{},{},{},{},{},{},{},{},{},{:.2},{},{}",
+            r.group, m.scenario, m.seed, m.strategy, m.navigation, o(m.slope_deg), m.slope_true_deg, o(t.position_error_m), o(t.yaw_error_deg), t.touch, wp[0], wp[1], wp[2], wp[3], o(t.max_force_n), o(t.displacement_m), o(t.efficiency), o(t.rock_moved_before_push_m), m.sim_s, fp, fr
         )?;
     }
     Ok(())
@@ -251,16 +267,18 @@ fn write_csv(path: &Path, rows: &[Row]) -> Result<()> {
 
 fn write_markdown(path: &Path, name: &str, sums: &[Summary], navigation: NavigationMode, note: &str) -> Result<()> {
     let mut s = format!("# felis experiment {name}\n\nNavigation: {navigation:?}. {note}\n\n");
-    s.push_str("| group | trials | done | touch | pos err (m) | yaw err (°) | WP0–3 (m) | max force (N) | disp (m) | efficiency (±sd) | paper force / disp / eff |\n");
-    s.push_str("|---|---|---|---|---|---|---|---|---|---|---|\n");
+    s.push_str("| group | trials | done | touch | bumped | pos err (m) | yaw err (°) | WP0–3 (m) | max force (N) | disp (m) | efficiency (±sd) | paper force / disp / eff |\n");
+    s.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for m in sums {
         let wp = m.wp.iter().map(|v| fmt(*v, 3)).collect::<Vec<_>>().join(" / ");
         let p = paper(name, &m.group).map_or("-".to_string(), |(f, d, e)| format!("{f:.2} / {d:.4} / {e:.4}"));
         s.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} ± {} | {} |\n",
-            m.group, m.n, m.done, m.touch, fmt(m.pos, 3), fmt(m.yaw, 2), wp, fmt(m.force, 1), fmt(m.disp, 3), fmt(m.eff, 3), fmt(m.eff_std, 3), p
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} ± {} | {} |\n",
+            m.group, m.n, m.done, m.touch, m.bumped, fmt(m.pos, 3), fmt(m.yaw, 2), wp, fmt(m.force, 1), fmt(m.disp, 3), fmt(m.eff, 3), fmt(m.eff_std, 3), p
         ));
     }
+    s.push_str("\nPosition and yaw errors: at the switch to pedipulation, over the trials that got there.\n");
+    s.push_str(&format!("\n*bumped*: trials whose rock moved more than {:.0} cm before the push (the approach hit it).\n", 100.0 * BUMPED_M));
     s.push_str("\nFailures (kind in phase: count):\n\n");
     for m in sums {
         for (k, v) in &m.failures {
@@ -420,7 +438,7 @@ mod tests {
 
     #[test]
     fn approach_specs_force_each_bucket_and_the_scenario_slope_direction() {
-        let c = Common { trials: Some(16), seed: 3, jobs: None, out: None, navigation: NavigationMode::Teleport, navigation_onnx: None, locomotion_onnx: None, pedipulation_onnx: None, quiet: true, record: None };
+        let c = Common { trials: Some(16), seed: 3, jobs: None, out: None, navigation: NavigationMode::Teleport, navigation_onnx: None, locomotion_onnx: None, pedipulation_onnx: None, strategy: None, config: None, quiet: true, record: None };
         let (v, scenario) = specs("approach", &c).unwrap();
         assert_eq!(v.len(), 16);
         for (i, s) in v.iter().enumerate() {
@@ -432,6 +450,14 @@ mod tests {
         let w = scenario.unwrap().draw(1);
         assert!((w.slope_dir_rad.to_degrees() - 225.0).abs() < 1e-9);
         assert!(specs("nonsense", &c).is_err());
+        // --strategy: trials and approach take it, contact-point (all three) refuses it.
+        let foot = Common { strategy: Some(super::super::mission::StrategyArg::ClosestToFoot), ..c };
+        let (v, _) = specs("trials", &foot).unwrap();
+        assert!(v.iter().all(|s| s.cfg.strategy() == ContactStrategy::ClosestToFoot));
+        let (v, _) = specs("approach", &foot).unwrap();
+        assert!(v.iter().all(|s| s.cfg.strategy() == ContactStrategy::ClosestToFoot));
+        let refused = specs("contact-point", &foot).err().expect("contact-point refuses --strategy");
+        assert!(refused.to_string().contains("--strategy"), "{refused}");
     }
 
     #[test]

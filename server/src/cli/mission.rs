@@ -54,6 +54,10 @@ pub struct Args {
     /// command frame, the rock in the base's heading frame, the FR-foot/rock force) to this CSV file.
     #[arg(long, value_name = "FILE.csv")]
     pub trace: Option<PathBuf>,
+    /// Mission settings as TOML (`mission::MissionConfig`: thresholds, timings, the route, the
+    /// pipeline); keys left out keep their defaults, the options above and below override it.
+    #[arg(long, value_name = "FILE.toml")]
+    pub config: Option<PathBuf>,
     /// Algorithm 1's desired foot position p_ee,d in the base frame, "x,y,z" m (default
     /// 0.35,-0.20,0.15; the paper's mean of the command box is 0.45,-0.20,0.15).
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_xyz)]
@@ -149,25 +153,32 @@ impl From<StrategyArg> for ContactStrategy {
     }
 }
 
+/// The mission config of a `--config` file (or the defaults) with the policy files the command
+/// line names.
+pub fn base_config(file: Option<&std::path::Path>, navigation: Option<&PathBuf>, locomotion: Option<&PathBuf>, pedipulation: Option<&PathBuf>) -> Result<MissionConfig> {
+    let mut cfg = match file {
+        Some(p) => MissionConfig::load(p).map_err(anyhow::Error::msg)?,
+        None => MissionConfig::default(),
+    };
+    for (slot, arg) in [(&mut cfg.navigation_onnx, navigation), (&mut cfg.locomotion_onnx, locomotion), (&mut cfg.pedipulation_onnx, pedipulation)] {
+        if let Some(p) = arg {
+            *slot = p.clone();
+        }
+    }
+    Ok(cfg)
+}
+
 /// The mission config of the command line's options.
-pub fn config(args: &Args) -> MissionConfig {
-    let mut cfg = MissionConfig { auto_confirm: args.auto, ..MissionConfig::default() };
+pub fn config(args: &Args) -> Result<MissionConfig> {
+    let mut cfg = base_config(args.config.as_deref(), args.navigation_onnx.as_ref(), args.locomotion_onnx.as_ref(), args.pedipulation_onnx.as_ref())?;
+    cfg.auto_confirm |= args.auto;
     if let Some(s) = args.strategy {
         cfg.pipeline.affordance.contact.strategy = s.into();
-    }
-    if let Some(p) = &args.navigation_onnx {
-        cfg.navigation_onnx = p.clone();
-    }
-    if let Some(p) = &args.locomotion_onnx {
-        cfg.locomotion_onnx = p.clone();
-    }
-    if let Some(p) = &args.pedipulation_onnx {
-        cfg.pedipulation_onnx = p.clone();
     }
     if let Some(p) = args.p_ee_d {
         cfg.pipeline.affordance.base_pose.p_ee_d_b = Some(p);
     }
-    cfg
+    Ok(cfg)
 }
 
 /// Runs one trial.
@@ -183,7 +194,7 @@ fn opt(v: Option<f64>, digits: usize) -> String {
 
 /// Runs `felis mission`.
 pub fn run(args: Args) -> Result<()> {
-    let cfg = config(&args);
+    let cfg = config(&args)?;
     let policies = Policies::load(&cfg);
     let started = std::time::Instant::now();
     let scenario = Scenario::load(&args.scenario)?;

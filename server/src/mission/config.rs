@@ -50,12 +50,19 @@ pub struct MissionConfig {
     /// The command that closes in from the reach thresholds to the fine ones (and holds the goal
     /// while Pedipulate is awaited), instead of the navigation policy.
     pub dock: super::dock::DockConfig,
+    /// Intermediate navigation goals behind the goal and around the object (`mission::approach`).
+    pub approach: super::approach::ApproachConfig,
     /// Navigation not done after this long fails, s.
     pub navigate_timeout_s: f64,
     /// Re-perceive this often while approaching, s.
     pub reperceive_every_s: f64,
     /// Re-plan the goal when the object's centre moved more than this since the plan, m.
     pub replan_shift_m: f64,
+    /// ... but only while the object is at least this far from the base, m. Measured in `felis
+    /// experiment trials` (30 trials, rocks that stayed put): the centre estimate is off by 0.058 m
+    /// mean / 0.18 m worst from under 0.5 m, against 0.029 / 0.058 m from 0.5–0.75 m, so near the
+    /// goal a re-plan followed noise and walked the base into the rock.
+    pub replan_min_range_m: f64,
     /// Zero velocity command at the goal at least this long, s.
     pub settle_s: f64,
     /// Settled once the planar speed is below this, m/s.
@@ -96,9 +103,11 @@ impl Default for MissionConfig {
             fine_yaw_deg: 2.0,
             converge_s: 4.0,
             dock: super::dock::DockConfig::default(),
+            approach: super::approach::ApproachConfig::default(),
             navigate_timeout_s: 25.0,
             reperceive_every_s: 1.0,
             replan_shift_m: 0.15,
+            replan_min_range_m: 0.6,
             settle_s: 0.5,
             settled_speed_mps: 0.10,
             settle_timeout_s: 3.0,
@@ -112,6 +121,15 @@ impl Default for MissionConfig {
 }
 
 impl MissionConfig {
+    /// A mission config from a TOML file: every key optional (the defaults fill the rest), unknown
+    /// keys refused; the values checked.
+    pub fn load(path: &std::path::Path) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let cfg: Self = toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e.message()))?;
+        cfg.validate().map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(cfg)
+    }
+
     /// The contact strategy whose point feeds the spline.
     pub fn strategy(&self) -> ContactStrategy {
         self.pipeline.affordance.contact.strategy
@@ -136,7 +154,7 @@ impl MissionConfig {
                 return Err(format!("mission.{k} = {v} must be a positive number"));
             }
         }
-        for (k, v) in [("fine_position_m", self.fine_position_m), ("fine_yaw_deg", self.fine_yaw_deg), ("converge_s", self.converge_s), ("perceive_after_s", self.perceive_after_s), ("settle_s", self.settle_s), ("pedipulate_hold_s", self.pedipulate_hold_s), ("return_hold_s", self.return_hold_s)] {
+        for (k, v) in [("fine_position_m", self.fine_position_m), ("fine_yaw_deg", self.fine_yaw_deg), ("converge_s", self.converge_s), ("perceive_after_s", self.perceive_after_s), ("replan_min_range_m", self.replan_min_range_m), ("settle_s", self.settle_s), ("pedipulate_hold_s", self.pedipulate_hold_s), ("return_hold_s", self.return_hold_s)] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(format!("mission.{k} = {v} must be ≥ 0"));
             }
@@ -144,9 +162,35 @@ impl MissionConfig {
         if self.push_heading_deg.is_some_and(|h| !h.is_finite()) {
             return Err("mission.push_heading_deg must be finite".into());
         }
+        self.approach.validate()?;
         if self.nav_decimation == 0 {
             return Err("mission.nav_decimation must be at least 1".into());
         }
         self.pipeline.validate().map_err(|e| e.to_string())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_toml_file_overrides_some_keys_and_refuses_unknown_or_bad_ones() {
+        let dir = std::env::temp_dir().join(format!("felis-mission-config-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let ok = dir.join("ok.toml");
+        std::fs::write(&ok, "reach_position_m = 0.05\n[approach]\nenabled = false\n").unwrap();
+        let cfg = MissionConfig::load(&ok).unwrap();
+        assert_eq!(cfg.reach_position_m, 0.05);
+        assert!(!cfg.approach.enabled);
+        assert_eq!(cfg.reach_yaw_deg, MissionConfig::default().reach_yaw_deg, "the rest are the defaults");
+        let unknown = dir.join("unknown.toml");
+        std::fs::write(&unknown, "reach_position = 0.05\n").unwrap();
+        assert!(MissionConfig::load(&unknown).unwrap_err().contains("reach_position"));
+        let bad = dir.join("bad.toml");
+        std::fs::write(&bad, "[approach]\npre_goal_m = -1.0\n").unwrap();
+        assert!(MissionConfig::load(&bad).unwrap_err().contains("pre_goal_m"));
+        assert!(MissionConfig::load(&dir.join("missing.toml")).is_err());
+        std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -12,6 +12,8 @@
 //! * `displacement_m`: planar travel of the rock centre from the push's start to the last sample.
 //! * `efficiency`: 100 · displacement / max force (paper IV), only for a touch (the paper prints "-"
 //!   otherwise).
+//! * `rock_moved_before_push_m` (not in the paper): planar travel of the rock centre from the first
+//!   sample to the push's start — the approach bumped the rock when it is more than a few mm.
 
 use serde::Serialize;
 
@@ -68,6 +70,8 @@ pub struct TableRow {
     pub displacement_m: Option<f64>,
     /// 100 · displacement / max force, only for a touch.
     pub efficiency: Option<f64>,
+    /// Rock centre's planar travel before the push (the approach bumped it), m.
+    pub rock_moved_before_push_m: Option<f64>,
 }
 
 fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
@@ -106,6 +110,14 @@ pub fn displacement(trace: &[TraceSample]) -> Option<f64> {
     Some((end[0] - start[0]).hypot(end[1] - start[1]))
 }
 
+/// Rock travel from the first sample to the first Push sample (or the last sample of a trial that
+/// never pushed), planar, m.
+pub fn rock_moved_before_push(trace: &[TraceSample]) -> Option<f64> {
+    let start = trace.first()?.p_rock_w?;
+    let end = trace.iter().find(|s| s.phase == Phase::Push).or(trace.last())?.p_rock_w?;
+    Some((end[0] - start[0]).hypot(end[1] - start[1]))
+}
+
 /// 100 · displacement / max force (m/N × 100, paper IV); `None` without a touch.
 pub fn efficiency(displacement_m: f64, max_force_n: f64) -> Option<f64> {
     (max_force_n > TOUCH_FORCE_N).then(|| 100.0 * displacement_m / max_force_n)
@@ -134,6 +146,7 @@ pub fn table_row(trace: &[TraceSample], targets: &Targets) -> TableRow {
             (Some(d), Some(f)) => efficiency(d, f),
             _ => None,
         },
+        rock_moved_before_push_m: rock_moved_before_push(trace),
     }
 }
 
@@ -189,6 +202,14 @@ mod tests {
         assert!(row.touch);
         assert!((row.displacement_m.unwrap() - 0.5).abs() < 1e-12);
         assert!((row.efficiency.unwrap() - 100.0 * 0.5 / 40.0).abs() < 1e-12);
+        assert_eq!(row.rock_moved_before_push_m, Some(0.0), "the rock lay still until the push");
+        // Bumped 0.03/0.04 m while walking in: 0.05 m, whatever the push did after.
+        let mut bumped = t.clone();
+        for x in bumped.iter_mut().skip(2) {
+            let r = x.p_rock_w.unwrap();
+            x.p_rock_w = Some([r[0] + 0.03, r[1] + 0.04, r[2]]);
+        }
+        assert!((table_row(&bumped, &targets).rock_moved_before_push_m.unwrap() - 0.05).abs() < 1e-12);
     }
 
     #[test]

@@ -2,12 +2,14 @@
 //! afforded base pose (Algorithm 1), walk there under the navigation and locomotion policies,
 //! switch to pedipulation and push along the Algorithm-2 spline — with Table III's measures.
 //!
-//! `phase` (phases, confirmations, failures), `config` (thresholds, timings, policy files), `dock`
-//! (the proportional last centimetres of the approach),
+//! `phase` (phases, confirmations, failures), `config` (thresholds, timings, policy files),
+//! `approach` (intermediate goals behind the goal and around the object), `dock` (the proportional
+//! last centimetres of the approach),
 //! `orchestrator` (the trial on the simulator through the Robot / ControlLoop / FSM stack),
 //! `metrics` (Table III's columns as pure functions of the trace), `record` (the trial as a
 //! recording and its index row, issue 9).
 
+pub mod approach;
 pub mod config;
 pub mod dock;
 pub mod metrics;

@@ -26,6 +26,7 @@ use std::sync::Arc;
 use nalgebra::{Point3, Quaternion, UnitQuaternion, Vector3};
 use serde::Serialize;
 
+use super::approach::{self, Waypoint};
 use super::config::MissionConfig;
 use super::record::MissionTap;
 use super::metrics::{self, TableRow, Targets, TraceSample};
@@ -177,6 +178,8 @@ pub struct MissionReport {
     pub perceptions: usize,
     /// Goal changes after re-perceiving.
     pub replans: usize,
+    /// Intermediate navigation goals of the last route planned (`mission::approach`).
+    pub route_waypoints: usize,
     /// Policy status ("ok" or the reason).
     pub policies: std::collections::BTreeMap<String, String>,
 }
@@ -276,6 +279,10 @@ pub struct Mission {
     correcting: bool,
     /// Since when the base has been within the reach thresholds while navigating (docking since).
     reached_since_s: Option<f64>,
+    /// Intermediate navigation goals still ahead of the base-pose goal (`mission::approach`).
+    route: Vec<Waypoint>,
+    /// How many the last planned route had.
+    route_planned: usize,
     confirmed: Option<Confirmation>,
     requested: Option<Request>,
     scan: Option<LidarScan>,
@@ -342,6 +349,8 @@ impl Mission {
             awaiting: None,
             correcting: false,
             reached_since_s: None,
+            route: Vec::new(),
+            route_planned: 0,
             confirmed: None,
             requested: None,
             scan: None,
@@ -401,7 +410,22 @@ impl Mission {
     /// Records the rest of the trial into `handle` (from now: call it before the first tick to
     /// record the whole trial). The current phase is recorded at once.
     pub fn record_to(&mut self, handle: crate::record::RecordHandle) {
-        let mut tap = MissionTap::new(handle);
+        self.attach(MissionTap::new(handle));
+    }
+
+    /// As `record_to`, but without the per-tick robot state, which the caller records (`felis
+    /// serve`'s session recorder): the clouds the mission takes, its perception runs, phases and
+    /// every policy's observation and action.
+    pub fn record_events_to(&mut self, handle: crate::record::RecordHandle) {
+        self.attach(MissionTap::events_only(handle));
+    }
+
+    /// Whether a recorder is attached.
+    pub fn is_recording(&self) -> bool {
+        self.rec.is_some()
+    }
+
+    fn attach(&mut self, mut tap: MissionTap) {
         tap.phase(self.now_s(), self.phase, String::new());
         self.rec = Some(tap);
     }
@@ -742,8 +766,13 @@ impl Mission {
     }
 
     fn navigation_step(&mut self, truth: &Truth) {
-        let (Some(goal), Ok(nav)) = (self.p_goal_w, &self.policies.navigation) else { return };
-        let obs = navigation::observe(truth, self.yaw(), &goal, self.goal_yaw_w);
+        let (Some(p_goal_w), Ok(nav)) = (self.p_goal_w, &self.policies.navigation) else { return };
+        // The next intermediate goal of the route, else the base-pose goal.
+        let (goal, yaw_goal_w) = match self.route.first() {
+            Some(w) => ([w.p_w[0], w.p_w[1], self.robot.world().spec.ground_height(w.p_w[0], w.p_w[1]) + 0.30], w.yaw_w),
+            None => (p_goal_w, self.goal_yaw_w),
+        };
+        let obs = navigation::observe(truth, self.yaw(), &goal, yaw_goal_w);
         let raw = nav.act(&obs);
         let now = self.now_s();
         if let Some(rec) = &mut self.rec {
@@ -824,6 +853,10 @@ impl Mission {
         let distance_m = (g.p_goal_w.x - t.p_base_w[0]).hypot(g.p_goal_w.y - t.p_base_w[1]);
         self.goal = Some(Goal { x_m: g.p_goal_w.x, y_m: g.p_goal_w.y, yaw_deg: g.yaw_goal_w.to_degrees(), distance_m });
         let cluster = &run.perception.clusters[plan.target];
+        let b = &cluster.features.aabb;
+        let r_obj = approach::footprint_radius([(b.max.x - b.min.x) / 2.0, (b.max.y - b.min.y) / 2.0]);
+        self.route = approach::route([t.p_base_w[0], t.p_base_w[1]], [g.p_goal_w.x, g.p_goal_w.y], g.yaw_goal_w, [cluster.centre.x, cluster.centre.y], r_obj, &self.cfg.approach);
+        self.route_planned = self.route.len();
         self.slope_rad = cluster.ground.map(|gr| gr.slope_rad());
         self.contact_w = plan.contact(plan.strategy);
         self.push_z_m = plan.p_push_b.z;
@@ -902,9 +935,16 @@ impl Mission {
                         return;
                     }
                 }
+                let t = self.robot.truth();
+                if let Some(w) = self.route.first()
+                    && (w.p_w[0] - t.p_base_w[0]).hypot(w.p_w[1] - t.p_base_w[1]) <= self.cfg.approach.via_reach_m
+                {
+                    self.route.remove(0);
+                }
                 let (d, yaw) = self.goal_error();
                 let within = |d_max: f64, yaw_max_deg: f64| d <= d_max && yaw.abs() <= yaw_max_deg.to_radians();
-                let reached = within(self.cfg.reach_position_m, self.cfg.reach_yaw_deg);
+                // The goal counts once the route's intermediate goals are behind.
+                let reached = self.route.is_empty() && within(self.cfg.reach_position_m, self.cfg.reach_yaw_deg);
                 let since = if reached { *self.reached_since_s.get_or_insert(now) } else { now };
                 if !reached {
                     self.reached_since_s = None;
@@ -1014,7 +1054,8 @@ impl Mission {
     }
 
     /// Re-perceives on the way; a single object whose centre moved more than `replan_shift_m` from
-    /// the plan's gets a new goal (Algorithm 1 again from here).
+    /// the plan's, seen from at least `replan_min_range_m`, gets a new goal (Algorithm 1 again from
+    /// here).
     fn reperceive(&mut self) {
         let Some(Ok(run)) = self.perceive() else { return };
         let Some(new) = run.plan.clone() else { return };
@@ -1025,7 +1066,10 @@ impl Mission {
         let c_old = self.plan_centre(old);
         let c_new = run.perception.clusters[new.target].centre;
         let shift = c_old.map_or(f64::INFINITY, |c| (c.xy() - c_new.xy()).norm());
-        if shift > self.cfg.replan_shift_m {
+        let t = self.robot.truth();
+        let range = (c_new.x - t.p_base_w[0]).hypot(c_new.y - t.p_base_w[1]);
+        tracing::debug!(shift, centre = ?[c_new.x, c_new.y], rock_truth = ?t.p_rock_w, range, "re-perceived");
+        if shift > self.cfg.replan_shift_m && range >= self.cfg.replan_min_range_m {
             tracing::info!(shift, "object moved; new base-pose goal");
             self.replans += 1;
             let keep_distance = self.goal.map(|g| g.distance_m);
@@ -1095,6 +1139,7 @@ impl Mission {
             push_point_c: self.push_point_c,
             perceptions: self.perceptions,
             replans: self.replans,
+            route_waypoints: self.route_planned,
             policies: self.policies.status().into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
         }
     }

@@ -30,16 +30,27 @@ pub struct MissionTap {
     handle: RecordHandle,
     tap: SimTap,
     object: Option<ObjectFeatures>,
+    /// Whether `tick` records the robot state (false when the caller records it: `felis serve`).
+    ticks: bool,
 }
 
 impl MissionTap {
     /// Records into `handle`.
     pub fn new(handle: RecordHandle) -> Self {
-        Self { handle, tap: SimTap::default(), object: None }
+        Self { handle, tap: SimTap::default(), object: None, ticks: true }
+    }
+
+    /// Records into `handle` all but the per-tick robot state, which the caller records itself
+    /// (the live session's recorder in `felis serve`): clouds, perception, phases, policy vectors.
+    pub fn events_only(handle: RecordHandle) -> Self {
+        Self { ticks: false, ..Self::new(handle) }
     }
 
     /// One control tick: `truth` after the step, the tick's report (command, FSM state, fault).
     pub fn tick(&mut self, truth: &Truth, report: &TickReport, last_fault: Option<&Fault>) {
+        if !self.ticks {
+            return;
+        }
         let control = ControlState::from_tick(report, last_fault);
         self.tap.tick(&self.handle, truth, Some(&report.cmd), &control);
     }
@@ -129,6 +140,7 @@ mod tests {
                 max_force_n: Some(40.0),
                 displacement_m: Some(0.2),
                 efficiency: Some(0.5),
+                rock_moved_before_push_m: Some(0.0),
             },
             phases: Vec::new(),
             failure,
@@ -138,6 +150,7 @@ mod tests {
             push_point_c: None,
             perceptions: 3,
             replans: 0,
+            route_waypoints: 0,
             policies: Default::default(),
         }
     }

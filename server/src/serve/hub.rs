@@ -39,8 +39,11 @@ pub fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 pub struct ClientCounters {
     /// Stream frames queued.
     pub sent: AtomicU64,
-    /// Stream frames dropped because the queue was full.
+    /// Stream frames dropped because the queue was full or the console was more than
+    /// `ACK_WINDOW_FRAMES` behind its acknowledgements.
     pub dropped: AtomicU64,
+    /// Frames the console has acknowledged processing (`ClientMsg::Ack`); 0 until its first.
+    pub acked: AtomicU64,
     /// Frames from the client that were rejected.
     pub rejected: AtomicU64,
 }

@@ -3,7 +3,10 @@
 //! one trial each), with one `trials.csv` row per file. Same topics and rates as `felis sim
 //! --record` (`record::tap::SimTap`: 200 Hz state, 50 Hz `/tf`, the FSM state on change and at
 //! 1 Hz, 10 Hz LiDAR), the FSM's real state (`driver: controller`) and every live perception run
-//! (`/perception/*`, `/affordance/*`, from the scene thread).
+//! (`/perception/*`, `/affordance/*`, from the scene thread). A live mission gets its own file (it
+//! is a new world) and records into it what the session recorder does not see: the clouds it
+//! takes, its perception runs, its phases and every policy's observation and action
+//! (`Mission::record_events_to`); its file's index row is the mission's (`Mission::trial_metrics`).
 //!
 //! The control loop never waits on it: samples go through the recorder's bounded channel with
 //! `Overflow::Drop` (dropped samples are counted in the file, the row and `/api/state`), and the
@@ -72,6 +75,8 @@ pub struct SessionRecorder {
     file: Option<String>,
     files_done: u32,
     last_reason: Option<String>,
+    /// The index row of the live mission of this world, once it ended (replaces the tap's).
+    mission_metrics: Option<TrialMetrics>,
 }
 
 fn meta(scenario: &str, seed: u64, revision: u32) -> (TrialMeta, TrialMetrics) {
@@ -158,6 +163,7 @@ impl SessionRecorder {
             file: None,
             files_done: 0,
             last_reason: None,
+            mission_metrics: None,
         };
         s.send(Ctl::Rotate { metrics: None, next: Some(m) });
         // The loop has not started yet: wait for the first file, so the session is recorded from
@@ -241,7 +247,23 @@ impl SessionRecorder {
         }
     }
 
+    /// The current file's handle when it records world `revision` (a live mission records its
+    /// clouds, perception, phases and policy vectors into it: `Mission::record_events_to`).
+    pub fn handle_for(&mut self, revision: u32) -> Option<RecordHandle> {
+        self.poll_opened();
+        (self.revision == revision).then(|| self.handle.clone()).flatten()
+    }
+
+    /// The live mission of this world ended: its metrics become the file's index row.
+    pub fn mission_ended(&mut self, metrics: TrialMetrics) {
+        self.mission_metrics = Some(metrics);
+    }
+
     fn metrics_now(&mut self) -> TrialMetrics {
+        if let Some(m) = self.mission_metrics.take() {
+            lock(&self.hub.perception_tap).latest = None;
+            return m;
+        }
         let mut m = self.metrics.clone();
         self.tap.fill(&mut m);
         if let Some(s) = lock(&self.hub.perception_tap).latest.take() {

@@ -461,6 +461,11 @@ impl SimLoop {
     /// perception and plan go out; at its end the loop takes its robot and controller over.
     fn mission_tick(&mut self, waiting: Vec<Waiting>, wall_s: f64) {
         let Some(m) = self.mission.as_mut() else { return };
+        if !m.is_recording()
+            && let Some(h) = self.record.as_mut().and_then(|r| r.handle_for(self.world_revision))
+        {
+            m.record_events_to(h);
+        }
         m.tick();
         let report = m.last_report().cloned();
         if let Some(report) = &report {
@@ -482,6 +487,9 @@ impl SimLoop {
             let phase = live_mission::protocol_phase(m.phase(), m.failure());
             let why = m.failure().map(|f| f.to_string());
             tracing::info!(?phase, reason = why.as_deref().unwrap_or(""), "mission ended; the loop goes on with its robot");
+            if let Some(r) = &mut self.record {
+                r.mission_ended(m.trial_metrics());
+            }
             self.ended = Some((phase, why));
             // Controller time goes on from the mission's.
             self.time_offset_s = m.now_s() - wall_s;

@@ -3,6 +3,13 @@
 //! decodes commands and queues them for the control loop. Whichever ends first aborts the other.
 //! Written over `Sink` / `Stream` so the loop does not depend on axum's socket type.
 //!
+//! Flow control: a console that acknowledges the frames it has processed (`ClientMsg::Ack`) gets
+//! stream frames (telemetry, clouds) only while fewer than `ACK_WINDOW_FRAMES` are unacknowledged;
+//! beyond that they are dropped (counted) until it catches up, so a console that draws slowly
+//! shows the newest state rather than a backlog (a software-rendered browser was 12-29 s behind
+//! without it). Hello, scene, replies and stats always go out. A console that never acknowledges
+//! is limited by its queue alone.
+//!
 //! A bad frame (garbage, wrong version, oversized for the protocol) is answered with
 //! `ServerMsg::Error` and counted; the connection stays open. Frames beyond the WebSocket limit
 //! ([`WS_MAX_MESSAGE`]) are refused by the transport, which closes the connection.
@@ -61,6 +68,8 @@ where
     let mut hello = hub.hello.subscribe();
     let mut scene = hub.scene.subscribe();
     let mut replay = hub.replay.subscribe();
+    // Every frame sent on this connection (what the console's acknowledgements count).
+    let mut sent: u64 = 0;
     let mut first: Vec<Bytes> = Vec::new();
     first.extend(hello.borrow_and_update().clone());
     first.extend(replay.borrow_and_update().clone());
@@ -71,11 +80,19 @@ where
         if sink.send(Message::Binary(frame)).await.is_err() {
             return;
         }
+        sent += 1;
     }
     let mut stats = tokio::time::interval(Duration::from_secs(1));
     loop {
         let frame = tokio::select! {
-            f = frames.recv() => match f { Some(f) => f, None => break },
+            f = frames.recv() => match f {
+                Some(_) if behind(sent, counters.acked.load(Ordering::Relaxed)) => {
+                    counters.dropped.fetch_add(1, Ordering::Relaxed);
+                    continue;
+                }
+                Some(f) => f,
+                None => break,
+            },
             d = direct.recv() => match d { Some(d) => d, None => break },
             r = hello.changed() => match r {
                 Ok(()) => match hello.borrow_and_update().clone() { Some(f) => f, None => continue },
@@ -100,7 +117,14 @@ where
         if sink.send(Message::Binary(frame)).await.is_err() {
             break;
         }
+        sent += 1;
     }
+}
+
+/// Whether a console that acknowledged `acked` of the `sent` frames is too far behind for another
+/// stream frame (never before its first acknowledgement).
+pub fn behind(sent: u64, acked: u64) -> bool {
+    acked > 0 && sent.saturating_sub(acked) >= protocol::ACK_WINDOW_FRAMES
 }
 
 async fn recv_loop<R>(mut stream: R, direct_tx: mpsc::Sender<Bytes>, hub: Arc<Hub>, counters: Arc<ClientCounters>)
@@ -123,6 +147,10 @@ where
                 }
             }
             Ok(ClientMsg::Ping { client_ms }) => Some(ServerMsg::Pong { client_ms }),
+            Ok(ClientMsg::Ack { frames }) => {
+                counters.acked.fetch_max(frames, Ordering::Relaxed);
+                None
+            }
             Err(e) => {
                 let n = counters.rejected.fetch_add(1, Ordering::Relaxed) + 1;
                 tracing::debug!(error = %e, rejected = n, "frame rejected");
@@ -136,5 +164,19 @@ where
         if let Some(frame) = answer.as_ref().and_then(hub::encode) {
             direct_tx.try_send(frame).ok();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_window_opens_with_the_first_ack_and_closes_at_its_size() {
+        assert!(!behind(10_000, 0), "a console that never acknowledges is not held back");
+        let w = protocol::ACK_WINDOW_FRAMES;
+        assert!(!behind(100 + w - 1, 100));
+        assert!(behind(100 + w, 100));
+        assert!(!behind(50, 100), "an acknowledgement ahead of the count (a reconnect race) is harmless");
     }
 }

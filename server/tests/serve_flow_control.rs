@@ -1,0 +1,84 @@
+//! Flow control (issue 7, a console that draws slowly): a console that acknowledges the frames it
+//! has processed (`ClientMsg::Ack`) gets at most `ACK_WINDOW_FRAMES` ahead of its acknowledgement;
+//! the stream frames beyond are dropped and counted, so when it catches up it sees the state of
+//! now, not a backlog. Real time: about 4 s.
+
+mod serve_common;
+
+use std::time::{Duration, Instant};
+
+use felis_shared::protocol::{ACK_WINDOW_FRAMES, ClientMsg, ServerMsg, decode_server};
+use futures_util::StreamExt;
+use serve_common::{Console, TestServer};
+use tokio_tungstenite::tungstenite::Message;
+
+/// Reads for `d`, returning every decoded frame.
+async fn read_for(c: &mut Console, d: Duration) -> Vec<ServerMsg> {
+    let until = Instant::now() + d;
+    let mut out = Vec::new();
+    while let Ok(Some(Ok(m))) = tokio::time::timeout_at(until.into(), c.inner.next()).await {
+        if let Message::Binary(b) = m {
+            out.push(decode_server(&b).expect("server frames decode"));
+        }
+    }
+    out
+}
+
+fn telemetry_times(msgs: &[ServerMsg]) -> Vec<f64> {
+    msgs.iter().filter_map(|m| if let ServerMsg::Telemetry(t) = m { Some(t.time_s) } else { None }).collect()
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_console_behind_its_acknowledgements_gets_the_newest_state_not_a_backlog() {
+    let server = TestServer::start(64).await;
+    let mut c = Console::connect(server.addr).await;
+    // Acknowledge everything for half a second: the stream flows at its 50 Hz.
+    let mut seen: u64 = 0;
+    let mut flowing = Vec::new();
+    let until = Instant::now() + Duration::from_millis(500);
+    while Instant::now() < until {
+        let msgs = read_for(&mut c, Duration::from_millis(40)).await;
+        seen += msgs.len() as u64;
+        c.send(&ClientMsg::Ack { frames: seen }).await;
+        flowing.extend(telemetry_times(&msgs));
+    }
+    assert!(flowing.len() >= 15, "acknowledging console: {} telemetry frames in 0.5 s", flowing.len());
+
+    // Stop acknowledging (a console busy drawing) but keep reading: the server stops at the window.
+    let stalled = read_for(&mut c, Duration::from_millis(2000)).await;
+    let stalled_telemetry = telemetry_times(&stalled).len() as u64;
+    assert!(
+        // The window, plus the frames that bypass it (scene updates, the 1 Hz stats).
+        stalled.len() as u64 <= ACK_WINDOW_FRAMES + 5,
+        "{} frames ({stalled_telemetry} telemetry) arrived in the 2 s past the last acknowledgement; the window is {ACK_WINDOW_FRAMES}",
+        stalled.len()
+    );
+    seen += stalled.len() as u64;
+    let last_before = telemetry_times(&stalled).last().copied().or(flowing.last().copied()).unwrap();
+
+    // Catch up: the stream resumes with the state of now (the frames of the stall were dropped).
+    c.send(&ClientMsg::Ack { frames: seen }).await;
+    let mut resumed = Vec::new();
+    let mut dropped = 0;
+    let until = Instant::now() + Duration::from_millis(600);
+    while Instant::now() < until {
+        let msgs = read_for(&mut c, Duration::from_millis(40)).await;
+        seen += msgs.len() as u64;
+        c.send(&ClientMsg::Ack { frames: seen }).await;
+        for m in &msgs {
+            if let ServerMsg::Stats(s) = m {
+                dropped = dropped.max(s.frames_dropped);
+            }
+        }
+        resumed.extend(telemetry_times(&msgs));
+    }
+    assert!(resumed.len() >= 15, "after catching up: {} telemetry frames in 0.6 s", resumed.len());
+    assert!(resumed[0] - last_before > 1.0, "the first frame after the stall is {:.2} s newer than the last before it: a backlog", resumed[0] - last_before);
+    // The stats frame of the second after the stall counts what was dropped (one a second).
+    if dropped == 0 {
+        let more = read_for(&mut c, Duration::from_millis(1100)).await;
+        dropped = more.iter().filter_map(|m| if let ServerMsg::Stats(s) = m { Some(s.frames_dropped) } else { None }).max().unwrap_or(0);
+    }
+    assert!(dropped >= 40, "dropped for the stalled console: {dropped}");
+    server.stop();
+}
