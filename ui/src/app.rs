@@ -117,6 +117,11 @@ impl FelisApp {
         self.state.telemetry_frames
     }
 
+    /// Sim time of the newest telemetry shown, s (-1 before the first).
+    pub fn telemetry_time_s(&self) -> f64 {
+        self.state.telemetry.as_ref().map_or(-1.0, |t| t.time_s)
+    }
+
     fn keys(&self, ctx: &egui::Context) -> Vec<UiCommand> {
         if ctx.egui_wants_keyboard_input() {
             return Vec::new();

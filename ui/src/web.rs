@@ -1,6 +1,7 @@
 //! The browser entry point (issue 7): starts the console on the page's `felis_canvas`, talking to
 //! the server that served the page (`ws://<host>/ws`), and publishes a small status object as
-//! `window.felis_status` each frame (connected, mode, frames drawn, button rectangles in CSS pixels:
+//! `window.felis_status` each frame (connected, mode, frames drawn, the newest telemetry's sim time,
+//! button rectangles in CSS pixels:
 //! the mode requests by name, `MissionStart`, `MissionAbort`) for the end-to-end browser tests.
 
 use wasm_bindgen::{JsCast, prelude::*};
@@ -51,13 +52,14 @@ pub fn publish_status(app: &FelisApp) {
         })
         .collect();
     let status = format!(
-        "{{\"connected\":{},\"mode\":\"{}\",\"renderer\":\"{}\",\"gpu_frames\":{},\"frames\":{},\"telemetry\":{},\"frame_ms\":{:.2},\"buttons\":{{{}}}}}",
+        "{{\"connected\":{},\"mode\":\"{}\",\"renderer\":\"{}\",\"gpu_frames\":{},\"frames\":{},\"telemetry\":{},\"telemetry_time_s\":{:.3},\"frame_ms\":{:.2},\"buttons\":{{{}}}}}",
         app.connected(),
         app.mode_label(),
         app.renderer(),
         app.gpu_frames(),
         app.frames(),
         app.telemetry_frames(),
+        app.telemetry_time_s(),
         app.frame_ms,
         buttons.join(",")
     );

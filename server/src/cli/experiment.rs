@@ -40,7 +40,8 @@ pub enum ExperimentTarget {
 /// Options every experiment has.
 #[derive(clap::Args, Clone)]
 pub struct Common {
-    /// Trials (per strategy for contact-point; in all for approach, spread over the 8 buckets).
+    /// Trials (default: trials 100; contact-point 50 per strategy; approach 224 in all, spread over
+    /// the 8 buckets).
     #[arg(long)]
     pub trials: Option<usize>,
     /// First world seed; trial i uses seed + i.
@@ -150,7 +151,7 @@ fn specs(name: &str, c: &Common) -> Result<(Vec<Spec>, Option<Scenario>)> {
     }
     Ok(match name {
         "trials" => {
-            let n = c.trials.unwrap_or(20);
+            let n = c.trials.unwrap_or(100);
             ((0..n).map(|i| Spec { group: "all".into(), scenario: "default".into(), seed: c.seed + i as u64, cfg: base.clone() }).collect(), None)
         }
         "contact-point" => {

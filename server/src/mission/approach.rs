@@ -3,10 +3,11 @@
 //! the straight way passes through it.
 //!
 //! Not in the paper, whose navigation policy sees only the goal (10-D observation, no obstacle) and
-//! whose robot started in front of the rock. Measured here: with the goal sent directly, the base
-//! walked into the rock on the way in 9 of 30 `felis experiment trials` (the rock moved before the
-//! push; the *bumped* column), since the goal lies 0.4 m from the object's centre and the robot
-//! starts on whatever side it saw the rock from. The route is pure geometry on the plan (goal,
+//! whose robot started in front of the rock. Measured here over 100 `felis experiment trials`: with
+//! the goal sent directly the base walked into the rock on the way in 23 times (the rock moved
+//! before the push: the *bumped* column) and 21 pushes touched; with the route 4 and 34, since the
+//! goal lies 0.4 m from the object's centre and the robot starts on whatever side it saw the rock
+//! from. `[approach] enabled = false` in a mission config sends the goal directly, as the paper. The route is pure geometry on the plan (goal,
 //! heading, object centre and footprint radius): a point `pre_goal_m` behind the goal on the
 //! pushing heading, and before it one point beside the object when the segment to it comes within
 //! the object's radius plus `clearance_m`. Hand-written: one disc and two segments, no planner
@@ -22,11 +23,17 @@ pub struct ApproachConfig {
     pub enabled: bool,
     /// The pre-goal lies this far behind the goal on the pushing heading, m.
     pub pre_goal_m: f64,
-    /// The base's centre keeps this far from the object's footprint on the way to the pre-goal, m
-    /// (the Go2's trunk is 0.38 m long with the feet ~0.19 m ahead of its centre; a 5 cm margin).
+    /// The base's centre keeps this far from the object's footprint on the way to the pre-goal, m.
+    /// More than the Go2's half length (~0.3 m to the front feet) since the navigation policy does
+    /// not walk straight lines: over 100 `felis experiment trials` the rock was bumped in 16 with
+    /// 0.3, 13 with 0.4, 4 with 0.5 and 3 with 0.6 (which walked farther, into 14 joint-limit
+    /// faults against 7).
     pub clearance_m: f64,
     /// An intermediate goal counts as passed within this distance, m (no heading required).
     pub via_reach_m: f64,
+    /// The object's footprint radius is taken as at least this, m (seen from afar, a rock's
+    /// cluster is its near side: 0.095 m measured for a rock of 0.15 m).
+    pub min_object_radius_m: f64,
     /// A base within this angle of straight behind the goal (the direction from the goal to the
     /// base against the reversed heading) goes straight in, degrees.
     pub direct_cone_deg: f64,
@@ -34,14 +41,14 @@ pub struct ApproachConfig {
 
 impl Default for ApproachConfig {
     fn default() -> Self {
-        Self { enabled: true, pre_goal_m: 0.6, clearance_m: 0.30, via_reach_m: 0.25, direct_cone_deg: 30.0 }
+        Self { enabled: true, pre_goal_m: 0.6, clearance_m: 0.50, via_reach_m: 0.25, min_object_radius_m: 0.15, direct_cone_deg: 30.0 }
     }
 }
 
 impl ApproachConfig {
     /// Checks the values, naming the first bad one.
     pub fn validate(&self) -> Result<(), String> {
-        for (k, v) in [("pre_goal_m", self.pre_goal_m), ("clearance_m", self.clearance_m), ("via_reach_m", self.via_reach_m)] {
+        for (k, v) in [("pre_goal_m", self.pre_goal_m), ("clearance_m", self.clearance_m), ("via_reach_m", self.via_reach_m), ("min_object_radius_m", self.min_object_radius_m)] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(format!("mission.approach.{k} = {v} must be a positive number"));
             }
@@ -99,7 +106,7 @@ pub fn route(p_base_w: [f64; 2], p_goal_w: [f64; 2], yaw_goal_w: f64, p_obj_w: [
     if norm(sub(p_base_w, p_pre)) <= cfg.via_reach_m {
         return vec![pre];
     }
-    let keep_off = r_obj_m + cfg.clearance_m;
+    let keep_off = r_obj_m.max(cfg.min_object_radius_m) + cfg.clearance_m;
     if segment_distance(p_base_w, p_pre, p_obj_w) >= keep_off {
         return vec![pre];
     }
@@ -127,7 +134,7 @@ mod tests {
     use super::*;
     use std::f64::consts::FRAC_PI_2;
 
-    const CFG: ApproachConfig = ApproachConfig { enabled: true, pre_goal_m: 0.6, clearance_m: 0.30, via_reach_m: 0.25, direct_cone_deg: 30.0 };
+    const CFG: ApproachConfig = ApproachConfig { enabled: true, pre_goal_m: 0.6, clearance_m: 0.30, via_reach_m: 0.25, min_object_radius_m: 0.15, direct_cone_deg: 30.0 };
 
     #[test]
     fn segment_distance_of_hand_checked_cases() {

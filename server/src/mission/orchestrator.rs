@@ -857,6 +857,7 @@ impl Mission {
         let r_obj = approach::footprint_radius([(b.max.x - b.min.x) / 2.0, (b.max.y - b.min.y) / 2.0]);
         self.route = approach::route([t.p_base_w[0], t.p_base_w[1]], [g.p_goal_w.x, g.p_goal_w.y], g.yaw_goal_w, [cluster.centre.x, cluster.centre.y], r_obj, &self.cfg.approach);
         self.route_planned = self.route.len();
+        tracing::debug!(base = ?[t.p_base_w[0], t.p_base_w[1]], goal = ?[g.p_goal_w.x, g.p_goal_w.y], yaw_goal = g.yaw_goal_w, object = ?[cluster.centre.x, cluster.centre.y], r_obj, route = ?self.route, "route to the goal");
         self.slope_rad = cluster.ground.map(|gr| gr.slope_rad());
         self.contact_w = plan.contact(plan.strategy);
         self.push_z_m = plan.p_push_b.z;
