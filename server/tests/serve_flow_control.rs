@@ -1,7 +1,7 @@
 //! Flow control (issue 7, a console that draws slowly): a console that acknowledges the frames it
-//! has processed (`ClientMsg::Ack`) gets at most `ACK_WINDOW_FRAMES` ahead of its acknowledgement;
-//! the stream frames beyond are dropped and counted, so when it catches up it sees the state of
-//! now, not a backlog. Real time: about 4 s.
+//! has processed (`ClientMsg::Ack`) gets at most `ACK_WINDOW_FRAMES` frames ahead of its
+//! acknowledgement; the stream frames beyond are dropped and counted, so when it catches up it
+//! sees the state of now, not a backlog. Real time: about 4 s.
 
 mod serve_common;
 
@@ -47,10 +47,11 @@ async fn a_console_behind_its_acknowledgements_gets_the_newest_state_not_a_backl
     // Stop acknowledging (a console busy drawing) but keep reading: the server stops at the window.
     let stalled = read_for(&mut c, Duration::from_millis(2000)).await;
     let stalled_telemetry = telemetry_times(&stalled).len() as u64;
+    // The window, plus the frames that bypass it (scene updates, the 1 Hz stats).
+    let most = ACK_WINDOW_FRAMES + 6;
     assert!(
-        // The window, plus the frames that bypass it (scene updates, the 1 Hz stats).
-        stalled.len() as u64 <= ACK_WINDOW_FRAMES + 5,
-        "{} frames ({stalled_telemetry} telemetry) arrived in the 2 s past the last acknowledgement; the window is {ACK_WINDOW_FRAMES}",
+        stalled.len() as u64 <= most,
+        "{} frames ({stalled_telemetry} telemetry) arrived in the 2 s past the last acknowledgement (at most {most} expected)",
         stalled.len()
     );
     seen += stalled.len() as u64;

@@ -138,6 +138,9 @@ async fn a_replay_drives_the_console_protocol() {
     let scene = ws2.next_where_for(Duration::from_secs(5), |m| matches!(m, ServerMsg::Scene(_))).await;
     let ServerMsg::Scene(scene) = scene else { unreachable!() };
     assert!(!scene.clusters.is_empty(), "the stand run's last cloud shows the rock: {scene:?}");
+    // The slope arrow from the recorded object's local ground: seed 3 of `default` is a 4–10° plane.
+    let slope = scene.slope.expect("the replayed scene has the slope arrow");
+    assert!(slope.slope_rad > 3f32.to_radians() && slope.slope_rad < 11f32.to_radians() && slope.ascent_dir_xy.is_some(), "{slope:?}");
 
     // /api/state says it is a replay.
     let (code, body) = http_get(server.addr, "/api/state").await;

@@ -30,9 +30,10 @@ pub mod view3d_gpu;
 pub mod web;
 
 /// The acknowledgement a console sends after applying what it received (`ClientMsg::Ack`, the
-/// server's flow control): the frames applied, when more than last acknowledged.
-pub fn ack_due(applied: u64, acked: u64) -> Option<u64> {
-    (applied > acked).then_some(applied)
+/// server's flow control): the frames applied, when more than last acknowledged or none was sent
+/// yet on this connection (the first, even of 0, turns the flow control on).
+pub fn ack_due(applied: u64, acked: Option<u64>) -> Option<u64> {
+    acked.is_none_or(|a| applied > a).then_some(applied)
 }
 
 /// The WebSocket URL of a server reachable at `host` (`host:port`).
@@ -50,8 +51,9 @@ mod tests {
 
     #[test]
     fn acknowledges_new_frames_once() {
-        assert_eq!(super::ack_due(0, 0), None, "nothing applied yet");
-        assert_eq!(super::ack_due(7, 0), Some(7));
-        assert_eq!(super::ack_due(7, 7), None, "already acknowledged");
+        assert_eq!(super::ack_due(0, None), Some(0), "the first, on opening");
+        assert_eq!(super::ack_due(0, Some(0)), None, "nothing new applied");
+        assert_eq!(super::ack_due(7, Some(0)), Some(7));
+        assert_eq!(super::ack_due(7, Some(7)), None, "already acknowledged");
     }
 }

@@ -30,15 +30,16 @@ pub struct Connection {
     socket: Option<(ewebsock::WsSender, ewebsock::WsReceiver)>,
     down_since_s: f64,
     next_id: u32,
-    /// Frames applied on this connection, and the count last acknowledged.
+    /// Frames applied on this connection, and the count last acknowledged (`None`: not yet; the
+    /// first acknowledgement, sent on opening, turns the server's flow control on).
     applied: u64,
-    acked: u64,
+    acked: Option<u64>,
 }
 
 impl Connection {
     /// Connects to `url`.
     pub fn new(url: String, now_s: f64) -> Self {
-        let mut c = Self { url, link: Link::Connecting, socket: None, down_since_s: now_s, next_id: 1, applied: 0, acked: 0 };
+        let mut c = Self { url, link: Link::Connecting, socket: None, down_since_s: now_s, next_id: 1, applied: 0, acked: None };
         c.connect(now_s);
         c
     }
@@ -52,7 +53,7 @@ impl Connection {
             Ok(s) => {
                 self.socket = Some(s);
                 self.link = Link::Connecting;
-                (self.applied, self.acked) = (0, 0);
+                (self.applied, self.acked) = (0, None);
             }
             Err(e) => {
                 self.socket = None;
@@ -88,7 +89,7 @@ impl Connection {
         if let Some(frames) = crate::ack_due(self.applied, self.acked)
             && self.send(&ClientMsg::Ack { frames })
         {
-            self.acked = frames;
+            self.acked = Some(frames);
         }
         if matches!(self.link, Link::Down(_)) && now_s - self.down_since_s >= RETRY_S {
             self.connect(now_s);

@@ -42,8 +42,10 @@ pub struct ClientCounters {
     /// Stream frames dropped because the queue was full or the console was more than
     /// `ACK_WINDOW_FRAMES` behind its acknowledgements.
     pub dropped: AtomicU64,
-    /// Frames the console has acknowledged processing (`ClientMsg::Ack`); 0 until its first.
+    /// Frames the console has acknowledged processing (`ClientMsg::Ack`).
     pub acked: AtomicU64,
+    /// The console acknowledges (it has sent an `Ack`).
+    pub acking: AtomicBool,
     /// Frames from the client that were rejected.
     pub rejected: AtomicU64,
 }

@@ -27,7 +27,7 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 use felis_shared::modes::{Mode, Request, RequestVerdict, Refusal};
 use felis_shared::protocol::{
     BaseGoal, ClusterBox, Command, ContactPoint, ControlStatus, GeomInfo, GeomRole, Hello, LabelSource, MissionMetrics, MissionPhase,
-    Outcome, PointCloud, PointLabel, Pose, Rates, ReplayControl, ReplayStatus, Reply, RobotState, Scene, ServerMsg, Shape, SplineView,
+    Outcome, PointCloud, PointLabel, Pose, Rates, ReplayControl, ReplayStatus, Reply, RobotState, Scene, ServerMsg, Shape, SlopeArrow, SplineView,
     Strategy, Telemetry, Terrain, TraceSample, Traces, MAX_WARNINGS, REPLAY_SPEED_RANGE,
 };
 use foxglove::messages as fg;
@@ -423,18 +423,28 @@ impl ReplayModel {
             ),
             None => (Vec::new(), None, None),
         };
+        // The slope arrow from the recorded object's local ground (files written before these
+        // fields existed have none).
+        let slope = self.object.as_ref().and_then(|o| {
+            Some(SlopeArrow {
+                origin: f3(&o.ground_origin_w?),
+                ascent_dir_xy: o.ascent_dir_xy.map(|d| [d[0] as f32, d[1] as f32]),
+                slope_rad: o.local_slope_deg?.to_radians() as f32,
+                normal: f3(&o.ground_normal_w?),
+            })
+        });
         Scene {
             revision,
             cloud_time_s: time_s,
             cloud_points: points.map_or(0, |p| p.len() as u32),
             clusters,
-            slope: None,
+            slope,
             goal,
             contacts,
             chosen,
             spline,
             perception_ms: 0.0,
-            note: Some("replayed from a recording (the slope arrow is not recorded)".into()),
+            note: Some("replayed from a recording".into()),
         }
     }
 }

@@ -4,11 +4,12 @@
 //! Written over `Sink` / `Stream` so the loop does not depend on axum's socket type.
 //!
 //! Flow control: a console that acknowledges the frames it has processed (`ClientMsg::Ack`) gets
-//! stream frames (telemetry, clouds) only while fewer than `ACK_WINDOW_FRAMES` are unacknowledged;
-//! beyond that they are dropped (counted) until it catches up, so a console that draws slowly
-//! shows the newest state rather than a backlog (a software-rendered browser was 12-29 s behind
-//! without it). Hello, scene, replies and stats always go out. A console that never acknowledges
-//! is limited by its queue alone.
+//! stream frames (telemetry, clouds) only while fewer than `ACK_WINDOW_FRAMES` frames are
+//! unacknowledged; the others are dropped (counted), so a console that draws slowly shows recent
+//! state rather than a growing backlog (a software-rendered browser fell 12-29 s behind without
+//! it). Counting frames rather than granting credit per acknowledgement: the frames a browser has
+//! received but not yet delivered to the page stay counted, so a backlog there drains. Hello, scene, replies and stats always go out. A console
+//! that never acknowledges is limited by its queue alone.
 //!
 //! A bad frame (garbage, wrong version, oversized for the protocol) is answered with
 //! `ServerMsg::Error` and counted; the connection stays open. Frames beyond the WebSocket limit
@@ -86,7 +87,7 @@ where
     loop {
         let frame = tokio::select! {
             f = frames.recv() => match f {
-                Some(_) if behind(sent, counters.acked.load(Ordering::Relaxed)) => {
+                Some(_) if counters.acking.load(Ordering::Relaxed) && behind(sent, counters.acked.load(Ordering::Relaxed)) => {
                     counters.dropped.fetch_add(1, Ordering::Relaxed);
                     continue;
                 }
@@ -121,10 +122,10 @@ where
     }
 }
 
-/// Whether a console that acknowledged `acked` of the `sent` frames is too far behind for another
-/// stream frame (never before its first acknowledgement).
+/// Whether a console that has processed `acked` of the `sent` frames is too far behind for another
+/// stream frame: `ACK_WINDOW_FRAMES` or more unacknowledged.
 pub fn behind(sent: u64, acked: u64) -> bool {
-    acked > 0 && sent.saturating_sub(acked) >= protocol::ACK_WINDOW_FRAMES
+    sent.saturating_sub(acked) >= protocol::ACK_WINDOW_FRAMES
 }
 
 async fn recv_loop<R>(mut stream: R, direct_tx: mpsc::Sender<Bytes>, hub: Arc<Hub>, counters: Arc<ClientCounters>)
@@ -149,6 +150,7 @@ where
             Ok(ClientMsg::Ping { client_ms }) => Some(ServerMsg::Pong { client_ms }),
             Ok(ClientMsg::Ack { frames }) => {
                 counters.acked.fetch_max(frames, Ordering::Relaxed);
+                counters.acking.store(true, Ordering::Relaxed);
                 None
             }
             Err(e) => {
@@ -172,8 +174,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_window_opens_with_the_first_ack_and_closes_at_its_size() {
-        assert!(!behind(10_000, 0), "a console that never acknowledges is not held back");
+    fn the_window_closes_at_its_size() {
         let w = protocol::ACK_WINDOW_FRAMES;
         assert!(!behind(100 + w - 1, 100));
         assert!(behind(100 + w, 100));
