@@ -1,5 +1,5 @@
-//! Flow control (issue 7, a console that draws slowly): a console that acknowledges the frames it
-//! has processed (`ClientMsg::Ack`) gets at most `ACK_WINDOW_FRAMES` frames ahead of its
+//! Flow control (issue 7, a console that draws slowly): a console on `/ws?ack` that acknowledges
+//! the frames it has processed (`ClientMsg::Ack`) gets at most `ACK_WINDOW_FRAMES` frames ahead of its
 //! acknowledgement; the stream frames beyond are dropped and counted, so when it catches up it
 //! sees the state of now, not a backlog. Real time: about 4 s.
 
@@ -31,7 +31,7 @@ fn telemetry_times(msgs: &[ServerMsg]) -> Vec<f64> {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_console_behind_its_acknowledgements_gets_the_newest_state_not_a_backlog() {
     let server = TestServer::start(64).await;
-    let mut c = Console::connect(server.addr).await;
+    let mut c = Console::connect_to(server.addr, "/ws?ack").await;
     // Acknowledge everything for half a second: the stream flows at its 50 Hz.
     let mut seen: u64 = 0;
     let mut flowing = Vec::new();
@@ -81,5 +81,10 @@ async fn a_console_behind_its_acknowledgements_gets_the_newest_state_not_a_backl
         dropped = more.iter().filter_map(|m| if let ServerMsg::Stats(s) = m { Some(s.frames_dropped) } else { None }).max().unwrap_or(0);
     }
     assert!(dropped >= 40, "dropped for the stalled console: {dropped}");
+
+    // A console on plain /ws that never acknowledges gets the whole stream.
+    let mut plain = Console::connect(server.addr).await;
+    let n = telemetry_times(&read_for(&mut plain, Duration::from_millis(1000)).await).len();
+    assert!(n >= 35, "plain /ws: {n} telemetry frames in 1 s");
     server.stop();
 }

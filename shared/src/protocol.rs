@@ -21,13 +21,13 @@ use crate::modes::{Mode, Request, RequestVerdict};
 /// failed; v4: the client's frame acknowledgements, [`ClientMsg::Ack`]).
 pub const PROTOCOL_VERSION: u16 = 4;
 /// Frames the server lets a console that acknowledges ([`ClientMsg::Ack`]) be behind before it
-/// drops stream frames (telemetry, clouds) for it: 8, about 0.13 s of the stream, so the full
+/// drops stream frames (telemetry, clouds) for it: 4, about 65 ms of the stream, so the full
 /// stream flows while acknowledgements come back within that. A console that acknowledges what it
 /// has *processed* then sees recent state however slowly it draws, instead of a backlog queued in
-/// the socket and the browser. Measured in headless Chromium on SwiftShader (about one drawn frame
-/// a second, a message or two delivered to the page per frame): without acknowledgements the
-/// page's state was 12-29 s old and growing; with them 3.5-5 s, steady (`tests/browser`).
-pub const ACK_WINDOW_FRAMES: u64 = 8;
+/// the socket and the browser. Measured in headless Chromium on SwiftShader (1-3 drawn frames a
+/// second, about one telemetry frame a second handed to the page): without acknowledgements the
+/// page's state was 12-29 s old and growing; with them 4-9 s, not growing (`tests/browser`).
+pub const ACK_WINDOW_FRAMES: u64 = 4;
 /// First two bytes of every frame.
 pub const MAGIC: [u8; 2] = *b"FL";
 /// Largest server → client frame, bytes (a full cloud is about 0.2 MB).
@@ -757,10 +757,10 @@ pub enum ClientMsg {
         /// Client clock, ms.
         client_ms: f64,
     },
-    /// Flow control: the console has processed this many server frames since it connected (send
-    /// one with 0 on connecting). From the first on, the server keeps at most
-    /// [`ACK_WINDOW_FRAMES`] unacknowledged; a console that never sends one gets every frame (as
-    /// far as its queue allows).
+    /// Flow control: the console has processed this many server frames since it connected. A
+    /// console that connects to `/ws?ack` sends these and the server keeps at most
+    /// [`ACK_WINDOW_FRAMES`] unacknowledged; one on plain `/ws` gets every frame (as far as its
+    /// queue allows).
     Ack {
         /// Frames processed, counting every frame of the connection.
         frames: u64,

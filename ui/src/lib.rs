@@ -36,6 +36,17 @@ pub fn ack_due(applied: u64, acked: Option<u64>) -> Option<u64> {
     acked.is_none_or(|a| applied > a).then_some(applied)
 }
 
+/// `url` asking the server for flow control (`/ws?ack`: the console acknowledges what it applied).
+pub fn with_ack(url: &str) -> String {
+    if url.split_once('?').is_some_and(|(_, q)| q.split('&').any(|kv| kv == "ack")) {
+        url.to_string()
+    } else if url.contains('?') {
+        format!("{url}&ack")
+    } else {
+        format!("{url}?ack")
+    }
+}
+
 /// The WebSocket URL of a server reachable at `host` (`host:port`).
 pub fn ws_url(host: &str, secure: bool) -> String {
     format!("{}://{host}/ws", if secure { "wss" } else { "ws" })
@@ -47,6 +58,13 @@ mod tests {
     fn ws_url_from_host() {
         assert_eq!(super::ws_url("127.0.0.1:8480", false), "ws://127.0.0.1:8480/ws");
         assert_eq!(super::ws_url("felis.example", true), "wss://felis.example/ws");
+    }
+
+    #[test]
+    fn the_console_asks_for_flow_control_once() {
+        assert_eq!(super::with_ack("ws://h:1/ws"), "ws://h:1/ws?ack");
+        assert_eq!(super::with_ack("ws://h:1/ws?ack"), "ws://h:1/ws?ack");
+        assert_eq!(super::with_ack("ws://h:1/ws?x=1"), "ws://h:1/ws?x=1&ack");
     }
 
     #[test]

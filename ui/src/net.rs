@@ -49,7 +49,7 @@ impl Connection {
         let options = ewebsock::Options { max_incoming_frame_size: protocol::MAX_SERVER_FRAME_BYTES, ..Default::default() };
         // No wake-up per message: the app repaints every 33 ms anyway, and waking on each of ~70
         // messages a second would starve the browser's message tasks behind animation frames.
-        match ewebsock::connect(self.url.clone(), options) {
+        match ewebsock::connect(crate::with_ack(&self.url), options) {
             Ok(s) => {
                 self.socket = Some(s);
                 self.link = Link::Connecting;

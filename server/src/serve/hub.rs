@@ -44,7 +44,7 @@ pub struct ClientCounters {
     pub dropped: AtomicU64,
     /// Frames the console has acknowledged processing (`ClientMsg::Ack`).
     pub acked: AtomicU64,
-    /// The console acknowledges (it has sent an `Ack`).
+    /// The console acknowledges (it connected to `/ws?ack`): the window applies.
     pub acking: AtomicBool,
     /// Frames from the client that were rejected.
     pub rejected: AtomicU64,

@@ -3,12 +3,15 @@
 //! decodes commands and queues them for the control loop. Whichever ends first aborts the other.
 //! Written over `Sink` / `Stream` so the loop does not depend on axum's socket type.
 //!
-//! Flow control: a console that acknowledges the frames it has processed (`ClientMsg::Ack`) gets
-//! stream frames (telemetry, clouds) only while fewer than `ACK_WINDOW_FRAMES` frames are
-//! unacknowledged; the others are dropped (counted), so a console that draws slowly shows recent
-//! state rather than a growing backlog (a software-rendered browser fell 12-29 s behind without
-//! it). Counting frames rather than granting credit per acknowledgement: the frames a browser has
-//! received but not yet delivered to the page stay counted, so a backlog there drains. Hello, scene, replies and stats always go out. A console
+//! Flow control: a console that connects to `/ws?ack` acknowledges the frames it has processed
+//! (`ClientMsg::Ack`) and gets stream frames (telemetry, clouds) only while fewer than
+//! `ACK_WINDOW_FRAMES` frames are unacknowledged, from its first frame on; the others are dropped
+//! (counted), so a console that draws slowly shows recent state rather than a growing backlog (a
+//! software-rendered browser fell 12-29 s behind without it). Frames are counted, not credited per
+//! acknowledgement, so what a browser has received but not yet delivered to the page stays
+//! counted; and the window holds from the connection's start, since a slow page delivers its
+//! first acknowledgement only after everything queued before it (turned on by the first
+//! acknowledgement instead, the window left such a page a backlog of 100 frames to drain). Hello, scene, replies and stats always go out. A console
 //! that never acknowledges is limited by its queue alone.
 //!
 //! A bad frame (garbage, wrong version, oversized for the protocol) is answered with
@@ -20,7 +23,7 @@ use std::sync::atomic::Ordering;
 use std::time::Duration;
 
 use axum::body::Bytes;
-use axum::extract::State;
+use axum::extract::{RawQuery, State};
 use axum::extract::ws::{Message, WebSocket, WebSocketUpgrade};
 use axum::response::Response;
 use felis_shared::protocol::{self, ClientMsg, Outcome, Reply, ServerMsg, Traces};
@@ -35,12 +38,14 @@ pub const WS_MAX_MESSAGE: usize = 64 * 1024;
 pub const MAX_REJECTED: u64 = 10_000;
 
 /// Upgrades to a WebSocket.
-pub async fn ws_handler(ws: WebSocketUpgrade, State(hub): State<Arc<Hub>>) -> Response {
-    ws.max_message_size(WS_MAX_MESSAGE).max_frame_size(WS_MAX_MESSAGE).on_upgrade(move |socket| handle_socket(socket, hub))
+pub async fn ws_handler(ws: WebSocketUpgrade, State(hub): State<Arc<Hub>>, RawQuery(query): RawQuery) -> Response {
+    let acking = query.is_some_and(|q| q.split('&').any(|kv| kv == "ack" || kv.starts_with("ack=")));
+    ws.max_message_size(WS_MAX_MESSAGE).max_frame_size(WS_MAX_MESSAGE).on_upgrade(move |socket| handle_socket(socket, hub, acking))
 }
 
-async fn handle_socket(socket: WebSocket, hub: Arc<Hub>) {
+async fn handle_socket(socket: WebSocket, hub: Arc<Hub>, acking: bool) {
     let client = hub.register();
+    client.counters.acking.store(acking, Ordering::Relaxed);
     let id = client.id;
     let (sink, stream) = socket.split();
     run_connection(sink, stream, hub.clone(), client).await;
@@ -150,7 +155,6 @@ where
             Ok(ClientMsg::Ping { client_ms }) => Some(ServerMsg::Pong { client_ms }),
             Ok(ClientMsg::Ack { frames }) => {
                 counters.acked.fetch_max(frames, Ordering::Relaxed);
-                counters.acking.store(true, Ordering::Relaxed);
                 None
             }
             Err(e) => {

@@ -64,7 +64,12 @@ pub struct Console {
 
 impl Console {
     pub async fn connect(addr: SocketAddr) -> Self {
-        let (inner, _) = tokio_tungstenite::connect_async(format!("ws://{addr}/ws")).await.expect("ws connects");
+        Self::connect_to(addr, "/ws").await
+    }
+
+    /// Connects to `path` (e.g. `/ws?ack`, the flow-controlled stream).
+    pub async fn connect_to(addr: SocketAddr, path: &str) -> Self {
+        let (inner, _) = tokio_tungstenite::connect_async(format!("ws://{addr}{path}")).await.expect("ws connects");
         Self { inner }
     }
 
