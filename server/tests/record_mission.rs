@@ -299,6 +299,7 @@ fn felis_mission_record_without_a_navigation_policy_records_what_happened() {
         timing: false,
         record: Some(dir.clone()),
         trace: None,
+        config: None,
         p_ee_d: None,
     };
     let err = felis_server::cli::mission::run(args).unwrap_err().to_string();

@@ -10,11 +10,10 @@
 //! The clients are a minimal hand-written WebSocket client (upgrade request, unmasked server
 //! frames, masked client frames), so the benchmark needs no client crate.
 //!
-//! Not measured here: the ui's native frame time. The console's `frame … ms` label shows the CPU
-//! time to build each frame in the running app (native or browser); measuring it headless needs
-//! the `gui` feature's egui stack in a separate binary (an example in `ui/`), which changes the
-//! web bundle's source hash and needs a bundle rebuild (~20 min on the shared 2-core machine):
-//! left for later.
+//! The ui's native frame time is measured by the console itself: `scripts/bench-ui.sh` runs
+//! `felis-ui --bench-frames N` (`ui/src/framebench.rs`) under Xvfb against a live `felis serve`.
+//! The clients here do not acknowledge frames (plain `/ws`), so the figures are the stream's
+//! without the console's flow control.
 
 use std::collections::BTreeMap;
 use std::net::SocketAddr;
