@@ -1054,8 +1054,9 @@ mod tests {
         assert_eq!(decode_client(b""), Err(ProtocolError::BadMagic));
         assert_eq!(decode_client(b"hello"), Err(ProtocolError::BadMagic));
         assert!(matches!(decode_client(b"FL"), Err(ProtocolError::Malformed(_))));
-        assert!(matches!(decode_client(b"FL\x03"), Err(ProtocolError::Malformed(_))));
-        assert!(matches!(decode_client(b"FL\x03\xff\xff\xff"), Err(ProtocolError::Malformed(_))));
+        let v = PROTOCOL_VERSION as u8;
+        assert!(matches!(decode_client(&[b'F', b'L', v]), Err(ProtocolError::Malformed(_))));
+        assert!(matches!(decode_client(&[b'F', b'L', v, 0xff, 0xff, 0xff]), Err(ProtocolError::Malformed(_))));
         let mut frame = encode_client(&ClientMsg::Ping { client_ms: 1.0 }).unwrap();
         frame.push(0);
         assert_eq!(decode_client(&frame), Err(ProtocolError::TrailingBytes(1)));
