@@ -88,3 +88,19 @@ async fn a_console_behind_its_acknowledgements_gets_the_newest_state_not_a_backl
     assert!(n >= 35, "plain /ws: {n} telemetry frames in 1 s");
     server.stop();
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn client_frames_as_hex_text_are_understood() {
+    // What the browser console sends (protocol::client_frame_to_text): a command as hex text.
+    let server = TestServer::start(64).await;
+    let mut c = Console::connect_to(server.addr, "/ws?ack").await;
+    let frame = felis_shared::protocol::encode_client(&ClientMsg::Command { id: 7, cmd: felis_shared::protocol::Command::Request(felis_shared::modes::Request::Stand) }).unwrap();
+    c.send_raw(Message::Text(felis_shared::protocol::client_frame_to_text(&frame).into())).await;
+    let reply = c.next_where(|m| matches!(m, ServerMsg::Reply(r) if r.id == 7)).await;
+    let ServerMsg::Reply(r) = reply else { unreachable!() };
+    assert_eq!(r.outcome, felis_shared::protocol::Outcome::Accepted(felis_shared::modes::Mode::Standing));
+    // Text that is not a frame is refused with the reason, the connection stays.
+    c.send_raw(Message::Text("not a frame".into())).await;
+    assert!(c.error().await.contains("magic"), "a clear reason");
+    server.stop();
+}

@@ -826,6 +826,24 @@ pub fn decode_client(frame: &[u8]) -> Result<ClientMsg, ProtocolError> {
     Ok(msg)
 }
 
+/// A client frame as WebSocket text: the binary frame in lowercase hex. The browser console sends
+/// its frames so, because ewebsock's binary send switches the socket's receive type to `Blob`,
+/// after which every server frame reaches the page through an asynchronous `FileReader` read: in
+/// headless Chromium that held the console's state 12-29 s behind the server.
+pub fn client_frame_to_text(frame: &[u8]) -> String {
+    frame.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// The frame of a text WebSocket message: hex decoded when it is hex ([`client_frame_to_text`]),
+/// else its bytes as they are (which then fail to decode as a frame, with the reason).
+pub fn client_frame_from_text(text: &str) -> Vec<u8> {
+    let hex = text.len().is_multiple_of(2) && !text.is_empty() && text.bytes().all(|c| c.is_ascii_hexdigit());
+    if !hex {
+        return text.as_bytes().to_vec();
+    }
+    (0..text.len()).step_by(2).filter_map(|i| u8::from_str_radix(&text[i..i + 2], 16).ok()).collect()
+}
+
 fn invalid(what: impl Into<String>) -> ProtocolError {
     ProtocolError::Invalid(what.into())
 }
@@ -1038,6 +1056,20 @@ mod tests {
             assert!(frame.len() < 32, "{msg:?} is {} bytes", frame.len());
             assert_eq!(decode_client(&frame).unwrap(), msg);
         }
+    }
+
+    #[test]
+    fn client_frames_travel_as_hex_text() {
+        let frame = encode_client(&ClientMsg::Ack { frames: 300 }).unwrap();
+        let text = client_frame_to_text(&frame);
+        assert_eq!(text.len(), 2 * frame.len());
+        assert_eq!(client_frame_from_text(&text), frame);
+        assert_eq!(decode_client(&client_frame_from_text(&text)).unwrap(), ClientMsg::Ack { frames: 300 });
+        assert_eq!(client_frame_to_text(&[0x00, 0xab, 0x7f]), "00ab7f");
+        // Text that is not hex stays as it is and fails to decode, with the reason.
+        assert_eq!(client_frame_from_text("hello"), b"hello".to_vec());
+        assert_eq!(decode_client(&client_frame_from_text("hello")), Err(ProtocolError::BadMagic));
+        assert_eq!(client_frame_from_text("abc"), b"abc".to_vec(), "odd length");
     }
 
     #[test]

@@ -118,7 +118,9 @@ impl Connection {
             return false;
         }
         let (Some((tx, _)), Ok(frame)) = (self.socket.as_mut(), protocol::encode_client(msg)) else { return false };
-        tx.send(ewebsock::WsMessage::Binary(frame));
+        // As hex text: ewebsock's binary send would switch the browser socket to receiving Blobs,
+        // each read back through an asynchronous FileReader (`protocol::client_frame_to_text`).
+        tx.send(ewebsock::WsMessage::Text(protocol::client_frame_to_text(&frame)));
         true
     }
 }

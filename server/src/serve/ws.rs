@@ -140,7 +140,8 @@ where
     while let Some(msg) = stream.next().await {
         let bytes: Bytes = match msg {
             Ok(Message::Binary(b)) => b,
-            Ok(Message::Text(t)) => Bytes::copy_from_slice(t.as_str().as_bytes()),
+            // The browser console sends its frames as hex text (`protocol::client_frame_to_text`).
+            Ok(Message::Text(t)) => Bytes::from(protocol::client_frame_from_text(t.as_str())),
             Ok(Message::Close(_)) | Err(_) => break,
             Ok(Message::Ping(_) | Message::Pong(_)) => continue,
         };
