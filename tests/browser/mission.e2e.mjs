@@ -18,7 +18,11 @@ const click = async (name, ms = 60000) => {
     const s = await status();
     const b = s?.buttons?.[name];
     if (b && b.enabled) {
-      await page.mouse.click(b.x + b.w / 2, b.y + b.h / 2);
+      // Click where the button still is a moment later (the page draws one to three frames a second).
+      await page.waitForTimeout(300);
+      const c = (await status())?.buttons?.[name];
+      if (!c || !c.enabled || c.x !== b.x || c.y !== b.y) continue;
+      await page.mouse.click(c.x + c.w / 2, c.y + c.h / 2);
       return true;
     }
     await page.waitForTimeout(250);

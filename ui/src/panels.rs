@@ -178,6 +178,10 @@ pub fn top_bar(ui: &mut Ui, state: &ConsoleState, link: &Link, url: &str, frame_
 /// Rectangle of each mode button drawn this frame (the browser test clicks them).
 pub type ButtonRects = Vec<(String, egui::Rect, bool)>;
 
+/// Height of the mode / mission status block above the buttons, points: the MODE caption, a mode
+/// on two lines at 44 pt, the MISSION caption and phase, the awaited button and a one-line failure.
+const STATUS_BLOCK_HEIGHT: f32 = 250.0;
+
 /// The control panel.
 pub fn control_panel(
     ui: &mut Ui,
@@ -193,6 +197,11 @@ pub fn control_panel(
     let control = state.telemetry.as_ref().map(|t| &t.control).filter(|_| connected);
     let mode = control.map(|c| c.mode);
     ui.add_space(6.0);
+    // The status block keeps one height whatever it says (a two-line mode, the awaited button, a
+    // failure), so the buttons below never move under the operator's pointer: the mission's
+    // "awaits Pedipulate" line appearing between a look and a click once put Emergency sit where
+    // Pedipulate had been.
+    let status_top = ui.cursor().top();
     ui.label(RichText::new("MODE").size(16.0).color(Color32::GRAY));
     match mode {
         Some(m) => ui.label(RichText::new(m.label()).size(44.0).strong().color(mode_color(m))),
@@ -211,10 +220,11 @@ pub fn control_panel(
             ui.label(RichText::new(what).size(20.0).strong().color(Color32::from_rgb(255, 210, 80)));
         }
         if let Some(f) = &m.failure {
-            ui.label(RichText::new(f).size(15.0).color(Color32::from_rgb(255, 110, 110)));
+            ui.add(egui::Label::new(RichText::new(f).size(15.0).color(Color32::from_rgb(255, 110, 110))).truncate()).on_hover_text(f);
         }
     }
-    ui.add_space(8.0);
+    let used = ui.cursor().top() - status_top;
+    ui.add_space((STATUS_BLOCK_HEIGHT - used).max(0.0) + 8.0);
     ui.separator();
 
     let buttons = controls::buttons(control);
