@@ -6,6 +6,9 @@
 # and the time to build a frame (FelisApp::ui). Usage: scripts/bench-ui.sh [FRAMES] (default 600).
 # Needs: apt-get install xvfb mesa-vulkan-drivers libvulkan1 libgl1-mesa-dri libegl1 libxkbcommon-x11-0
 # (toolchain.md); builds the release binaries first.
+# Measured 2026-12-13 (2-core machine, software Vulkan/GL under Xvfb, felis serve beside it, 300
+# frames): frame interval p50 114 ms / p99 224 ms (8.4 fps), frame build p50 1.1 ms / p99 2.2 ms —
+# the software rasteriser, not the console's logic, sets the frame time here.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 frames=${1:-600}
