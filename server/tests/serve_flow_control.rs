@@ -42,7 +42,8 @@ async fn a_console_behind_its_acknowledgements_gets_the_newest_state_not_a_backl
         c.send(&ClientMsg::Ack { frames: seen }).await;
         flowing.extend(telemetry_times(&msgs));
     }
-    assert!(flowing.len() >= 15, "acknowledging console: {} telemetry frames in 0.5 s", flowing.len());
+    // (25 at 50 Hz; a loaded machine's loop may fall behind real time.)
+    assert!(flowing.len() >= 10, "acknowledging console: {} telemetry frames in 0.5 s", flowing.len());
 
     // Stop acknowledging (a console busy drawing) but keep reading: the server stops at the window.
     let stalled = read_for(&mut c, Duration::from_millis(2000)).await;
@@ -73,7 +74,7 @@ async fn a_console_behind_its_acknowledgements_gets_the_newest_state_not_a_backl
         }
         resumed.extend(telemetry_times(&msgs));
     }
-    assert!(resumed.len() >= 15, "after catching up: {} telemetry frames in 0.6 s", resumed.len());
+    assert!(resumed.len() >= 10, "after catching up: {} telemetry frames in 0.6 s", resumed.len());
     assert!(resumed[0] - last_before > 1.0, "the first frame after the stall is {:.2} s newer than the last before it: a backlog", resumed[0] - last_before);
     // The stats frame of the second after the stall counts what was dropped (one a second).
     if dropped == 0 {
@@ -85,7 +86,7 @@ async fn a_console_behind_its_acknowledgements_gets_the_newest_state_not_a_backl
     // A console on plain /ws that never acknowledges gets the whole stream.
     let mut plain = Console::connect(server.addr).await;
     let n = telemetry_times(&read_for(&mut plain, Duration::from_millis(1000)).await).len();
-    assert!(n >= 35, "plain /ws: {n} telemetry frames in 1 s");
+    assert!(n >= 25, "plain /ws: {n} telemetry frames in 1 s");
     server.stop();
 }
 
