@@ -7,7 +7,7 @@
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
-use crate::go2::{self, Gains, NUM_JOINTS};
+use crate::go2::{self, Gains, NUM_FEET, NUM_JOINTS};
 use crate::policy::observation::Proprio;
 use crate::robot::LowCmd;
 use crate::sim::randomization::DomainRandomization;
@@ -93,6 +93,8 @@ pub struct Body {
     pub dq_prev: [f64; NUM_JOINTS],
     /// Time into the episode, s.
     pub t: f64,
+    /// Foot centres after the previous step, world frame, m (`feet_slide`'s velocities).
+    pub feet_prev_w: [[f64; 3]; NUM_FEET],
 }
 
 /// What one policy step of a [`Body`] produced.
@@ -110,7 +112,8 @@ pub struct BodyStep {
 impl Body {
     /// A body in `world`, memory cleared.
     pub fn new(world: World) -> Self {
-        Self { world, last_action: [0.0; NUM_JOINTS], dq_prev: [0.0; NUM_JOINTS], t: 0.0 }
+        let feet_prev_w = world.truth().p_feet_w;
+        Self { world, last_action: [0.0; NUM_JOINTS], dq_prev: [0.0; NUM_JOINTS], t: 0.0, feet_prev_w }
     }
 
     /// [`reset_robot`] and a cleared memory. Returns the yaw.
@@ -119,6 +122,7 @@ impl Body {
         self.last_action = [0.0; NUM_JOINTS];
         self.dq_prev = [0.0; NUM_JOINTS];
         self.t = 0.0;
+        self.feet_prev_w = self.world.truth().p_feet_w;
         yaw
     }
 
@@ -146,11 +150,26 @@ impl Body {
         ]
     }
 
-    /// Ends the step: remembers the action and joint velocities, advances the episode clock.
+    /// `feet_slide` of this step, unweighted: each foot's horizontal velocity since the previous step,
+    /// counted while it bears on the terrain (over 1 N, and for the front-right foot no contact
+    /// with the rock: pushing the rock is the task, sliding along the ground is not).
+    pub fn feet_slide(&self, truth: &Truth) -> f64 {
+        const CONTACT_N: f64 = 1.0;
+        let dt = go2::POLICY_DT;
+        let v: [[f64; 2]; NUM_FEET] = std::array::from_fn(|i| {
+            [(truth.p_feet_w[i][0] - self.feet_prev_w[i][0]) / dt, (truth.p_feet_w[i][1] - self.feet_prev_w[i][1]) / dt]
+        });
+        let on_ground: [bool; NUM_FEET] =
+            std::array::from_fn(|i| truth.foot_force[i] > CONTACT_N && !(i == go2::FR_FOOT && truth.fr_rock_force_n > CONTACT_N));
+        super::rewards::feet_slide(&v, &on_ground)
+    }
+
+    /// Ends the step: remembers the action, joint velocities and feet, advances the episode clock.
     /// Returns whether the episode of `episode_s` has run out.
     pub fn finish(&mut self, s: &BodyStep, episode_s: f64) -> bool {
         self.last_action = s.action;
         self.dq_prev = s.truth.dq;
+        self.feet_prev_w = s.truth.p_feet_w;
         self.t += go2::POLICY_DT;
         self.t >= episode_s - 1e-9
     }

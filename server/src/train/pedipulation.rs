@@ -151,9 +151,9 @@ pub struct PedipulationConfig {
 
 /// The reward terms of R^p in log order, then four that are not in R^p: `is_terminated` (see the
 /// locomotion task), `base_height_l2` (posture), `joint_pos_limits` (the soft zone of the robot's
-/// joint-limit monitor) and `base_drift_l2` (the base stays where the command found it); weight 0 on
-/// these gives the paper's sum.
-pub const TERMS: [&str; 11] = [
+/// joint-limit monitor), `base_drift_l2` (the base stays where the command found it) and
+/// `feet_slide` (no foot slides along the ground); weight 0 on these gives the paper's sum.
+pub const TERMS: [&str; 12] = [
     "foot_bonus",
     "foot_tracking",
     "lin_vel_l2",
@@ -165,6 +165,7 @@ pub const TERMS: [&str; 11] = [
     "base_height_l2",
     "joint_pos_limits",
     "base_drift_l2",
+    "feet_slide",
 ];
 
 /// A stretch of the command schedule.
@@ -500,6 +501,7 @@ impl Task for PedipulationTask {
             rewards::base_height_l2(truth.p_base_w[2] - self.body.world.spec.ground_height(truth.p_base_w[0], truth.p_base_w[1]), p.base_height_target_m),
             legged::monitor_limit_penalty(truth),
             rewards::base_drift_l2(&truth.p_base_w, &self.anchor_xy_w),
+            self.body.feet_slide(truth),
         ];
         let reward = legged::weigh(&values, &self.weights, terms);
         let timeout = self.body.finish(&s, self.cfg.env.episode_s);

@@ -76,6 +76,14 @@ pub fn base_drift_l2(p_base_w: &[f64; 3], anchor_xy_w: &[f64; 2]) -> f64 {
     (p_base_w[0] - anchor_xy_w[0]).powi(2) + (p_base_w[1] - anchor_xy_w[1]).powi(2)
 }
 
+/// Penalty on feet that slide while they stand on the ground (Isaac Lab `mdp.feet_slide`):
+/// `Σ_i ‖v_xy,i‖ · c_i`, m/s, with `c_i` whether foot i bears on the terrain (not in R^p). Without it
+/// the pedipulation policy slid the front-right foot forward along the ground instead of lifting it,
+/// and the friction backed the whole base away from the rock (measured: ~0.13 m within a push).
+pub fn feet_slide(v_feet_xy_w: &[[f64; 2]; 4], on_ground: &[bool; 4]) -> f64 {
+    v_feet_xy_w.iter().zip(on_ground).filter(|(_, c)| **c).map(|(v, _)| (v[0] * v[0] + v[1] * v[1]).sqrt()).sum()
+}
+
 /// Penalty on joints outside the soft zone of the robot's joint-limit monitor: the sum over joints of
 /// how far each lies below `min + margin` or above `max − margin`, rad (Isaac Lab
 /// `mdp.joint_pos_limits` with go2_rl_ws' limits and soft margin).
@@ -178,5 +186,14 @@ mod tests {
         assert_eq!(time_in_range(t, 0.031, 0.03, 0.02), 0.0);
         assert!((position_tracking_tanh(&[0.0, 0.0], 2.0, 0.2) - 2.0).abs() < 1e-12);
         assert_eq!(yaw_command_l1(&[0.0, 0.0, -0.4]), 0.4);
+    }
+
+    #[test]
+    fn feet_slide_counts_only_feet_on_the_ground() {
+        // FR slides at (0.3, 0.4) = 0.5 m/s on the ground, FL at 1 m/s in the air, the hind feet stand still.
+        let v = [[1.0, 0.0], [0.3, 0.4], [0.0, 0.0], [0.0, 0.0]];
+        assert!((feet_slide(&v, &[false, true, true, true]) - 0.5).abs() < 1e-12);
+        assert!((feet_slide(&v, &[true, true, true, true]) - 1.5).abs() < 1e-12);
+        assert_eq!(feet_slide(&v, &[false; 4]), 0.0);
     }
 }
