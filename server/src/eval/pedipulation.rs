@@ -76,6 +76,12 @@ pub struct TerrainEval {
     /// How far the base moved horizontally from where it stood when the spline began, at the most
     /// during the spline, mean over episodes, m (the push only reaches a rock the base stays at).
     pub base_drift_m: f64,
+    /// Highest the front-right foot's centre rose above the terrain under it during the spline, mean
+    /// over episodes, m (the foot sphere's radius, 0.022 m, when it never leaves the ground); beside
+    /// `command_height_m`, the spline's own peak, it shows whether the foot lifts or slides.
+    pub foot_height_m: f64,
+    /// Highest command z during the spline (Algorithm 2 caps it at δ_h = 0.075 m), mean, m.
+    pub command_height_m: f64,
     /// Episodes run (of them with a rock).
     pub episodes: usize,
     /// Episodes with a rock.
@@ -136,6 +142,9 @@ struct EpisodeResult {
     /// Base position (world xy) at the spline's start, and the largest distance from it since.
     spline_start_xy_w: Option<[f64; 2]>,
     drift_max: f64,
+    /// Highest foot centre over the terrain under it and highest command z during the spline, m.
+    foot_z_max: f64,
+    cmd_z_max: f64,
 }
 
 /// The step ended the episode: a joint left the monitor limits (`limit`), or the robot fell.
@@ -215,7 +224,7 @@ fn episode(
     }
     let mut obs = vec![0.0f32; task.obs_dim()];
     let mut terms = vec![0.0f32; task.term_names().len()];
-    let mut r = EpisodeResult { trace: Vec::new(), err_sum: 0.0, samples: 0, wp_min: [f64::INFINITY; 4], fell: false, limit: false, rock: None, spline_start_xy_w: None, drift_max: 0.0 };
+    let mut r = EpisodeResult { trace: Vec::new(), err_sum: 0.0, samples: 0, wp_min: [f64::INFINITY; 4], fell: false, limit: false, rock: None, spline_start_xy_w: None, drift_max: 0.0, foot_z_max: f64::NEG_INFINITY, cmd_z_max: f64::NEG_INFINITY };
     // The start hold: the base settles on three legs (it moves while it does).
     for _ in 0..(START_HOLD_S / go2::POLICY_DT).round() as usize {
         task.observe(&mut obs);
@@ -268,6 +277,9 @@ fn episode(
                 rock_start = rock_start.or(truth.p_rock_w);
                 let start = *r.spline_start_xy_w.get_or_insert([truth.p_base_w[0], truth.p_base_w[1]]);
                 r.drift_max = r.drift_max.max(crate::train::rewards::base_drift_l2(&truth.p_base_w, &start).sqrt());
+                let p_foot_w = truth.p_feet_w[go2::FR_FOOT];
+                r.foot_z_max = r.foot_z_max.max(p_foot_w[2] - task.world().spec.ground_height(p_foot_w[0], p_foot_w[1]));
+                r.cmd_z_max = r.cmd_z_max.max(task.target_c[2]);
                 for (m, w) in r.wp_min.iter_mut().zip(&waypoints) {
                     *m = m.min(dist(&foot, w));
                 }
@@ -302,6 +314,8 @@ fn summarise(results: &[EpisodeResult]) -> TerrainEval {
         displacement_m: rocks.iter().map(|r| r.1).sum::<f64>() / n_rocks,
         touch_rate: rocks.iter().filter(|r| r.0 >= 25.0).count() as f64 / n_rocks,
         base_drift_m: reached.iter().map(|r| r.drift_max).sum::<f64>() / n_reached,
+        foot_height_m: reached.iter().map(|r| r.foot_z_max).sum::<f64>() / n_reached,
+        command_height_m: reached.iter().map(|r| r.cmd_z_max).sum::<f64>() / n_reached,
         episodes: results.len(),
         rock_episodes: rocks.len(),
     }
@@ -333,4 +347,41 @@ pub fn evaluate_traced(
     let rows = all.iter_mut().flat_map(|r| std::mem::take(&mut r.trace)).collect();
     let (f, s) = all.split_at(episodes);
     Ok((PedipulationEval { all: summarise(&all), flat: summarise(f), slope10: summarise(s) }, rows))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn result(err: f64, wp: f64, rock: Option<(f64, f64)>, foot_z: f64) -> EpisodeResult {
+        EpisodeResult {
+            trace: Vec::new(),
+            err_sum: err * 100.0,
+            samples: 100,
+            wp_min: [wp; 4],
+            fell: false,
+            limit: false,
+            rock,
+            spline_start_xy_w: Some([0.0, 0.0]),
+            drift_max: 0.1,
+            foot_z_max: foot_z,
+            cmd_z_max: 0.075,
+        }
+    }
+
+    #[test]
+    fn summary_means_and_touches_by_hand() {
+        // Two episodes that reached every waypoint, one with a rock pushed at 30 N by 2 cm, and a
+        // fall before the spline (its waypoints never reached: out of the waypoint and height means).
+        let mut fell = result(0.0, f64::INFINITY, None, f64::NEG_INFINITY);
+        fell.samples = 0;
+        fell.err_sum = 0.0;
+        fell.fell = true;
+        let s = summarise(&[result(0.04, 0.02, Some((30.0, 0.02)), 0.022), result(0.08, 0.04, None, 0.062), fell]);
+        assert!((s.foot_error_m - 0.06).abs() < 1e-12, "{}", s.foot_error_m);
+        assert!((s.waypoint_errors_m[2] - 0.03).abs() < 1e-12);
+        assert!((s.fall_rate - 1.0 / 3.0).abs() < 1e-12);
+        assert_eq!((s.rock_episodes, s.touch_rate, s.max_force_n, s.displacement_m), (1, 1.0, 30.0, 0.02));
+        assert!((s.foot_height_m - 0.042).abs() < 1e-12 && (s.command_height_m - 0.075).abs() < 1e-12, "{s:?}");
+    }
 }
