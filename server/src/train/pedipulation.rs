@@ -151,9 +151,10 @@ pub struct PedipulationConfig {
 
 /// The reward terms of R^p in log order, then four that are not in R^p: `is_terminated` (see the
 /// locomotion task), `base_height_l2` (posture), `joint_pos_limits` (the soft zone of the robot's
-/// joint-limit monitor), `base_drift_l2` (the base stays where the command found it) and
-/// `feet_slide` (no foot slides along the ground); weight 0 on these gives the paper's sum.
-pub const TERMS: [&str; 12] = [
+/// joint-limit monitor), `base_drift_l2` (the base stays where the command found it), `feet_slide`
+/// (no foot slides along the ground) and `foot_height_l1` (the foot's height error on its own);
+/// weight 0 on these gives the paper's sum.
+pub const TERMS: [&str; 13] = [
     "foot_bonus",
     "foot_tracking",
     "lin_vel_l2",
@@ -166,6 +167,7 @@ pub const TERMS: [&str; 12] = [
     "joint_pos_limits",
     "base_drift_l2",
     "feet_slide",
+    "foot_height_l1",
 ];
 
 /// A stretch of the command schedule.
@@ -502,6 +504,7 @@ impl Task for PedipulationTask {
             legged::monitor_limit_penalty(truth),
             rewards::base_drift_l2(&truth.p_base_w, &self.anchor_xy_w),
             self.body.feet_slide(truth),
+            rewards::foot_height_l1(foot[2], self.target_c[2]),
         ];
         let reward = legged::weigh(&values, &self.weights, terms);
         let timeout = self.body.finish(&s, self.cfg.env.episode_s);

@@ -84,6 +84,14 @@ pub fn feet_slide(v_feet_xy_w: &[[f64; 2]; 4], on_ground: &[bool; 4]) -> f64 {
     v_feet_xy_w.iter().zip(on_ground).filter(|(_, c)| **c).map(|(v, _)| (v[0] * v[0] + v[1] * v[1]).sqrt()).sum()
 }
 
+/// Penalty on the foot's height error alone: `|z_foot − z_cmd|`, m, in the command frame (not in
+/// R^p). R_ee's kernel of the 3-D distance barely rewards lifting while the horizontal error is
+/// several centimetres, and the pedipulation policy trained without this term never lifted the
+/// front-right foot at all (its centre stayed at the sphere's 0.022 m for targets up to 0.28 m).
+pub fn foot_height_l1(foot_z_m: f64, cmd_z_m: f64) -> f64 {
+    (foot_z_m - cmd_z_m).abs()
+}
+
 /// Penalty on joints outside the soft zone of the robot's joint-limit monitor: the sum over joints of
 /// how far each lies below `min + margin` or above `max − margin`, rad (Isaac Lab
 /// `mdp.joint_pos_limits` with go2_rl_ws' limits and soft margin).
@@ -195,5 +203,6 @@ mod tests {
         assert!((feet_slide(&v, &[false, true, true, true]) - 0.5).abs() < 1e-12);
         assert!((feet_slide(&v, &[true, true, true, true]) - 1.5).abs() < 1e-12);
         assert_eq!(feet_slide(&v, &[false; 4]), 0.0);
+        assert!((foot_height_l1(0.022, 0.075) - 0.053).abs() < 1e-12 && foot_height_l1(0.1, 0.1) == 0.0);
     }
 }
