@@ -80,6 +80,7 @@ pub fn base_drift_l2(p_base_w: &[f64; 3], anchor_xy_w: &[f64; 2]) -> f64 {
 /// `Σ_i ‖v_xy,i‖ · c_i`, m/s, with `c_i` whether foot i bears on the terrain (not in R^p). Without it
 /// the pedipulation policy slid the front-right foot forward along the ground instead of lifting it,
 /// and the friction backed the whole base away from the rock (measured: ~0.13 m within a push).
+/// Tried at −1 for iterations 1,576–1,991: the foot still slid; weight 0 in the shipped config.
 pub fn feet_slide(v_feet_xy_w: &[[f64; 2]; 4], on_ground: &[bool; 4]) -> f64 {
     v_feet_xy_w.iter().zip(on_ground).filter(|(_, c)| **c).map(|(v, _)| (v[0] * v[0] + v[1] * v[1]).sqrt()).sum()
 }
@@ -88,6 +89,7 @@ pub fn feet_slide(v_feet_xy_w: &[[f64; 2]; 4], on_ground: &[bool; 4]) -> f64 {
 /// R^p). R_ee's kernel of the 3-D distance barely rewards lifting while the horizontal error is
 /// several centimetres, and the pedipulation policy trained without this term never lifted the
 /// front-right foot at all (its centre stayed at the sphere's 0.022 m for targets up to 0.28 m).
+/// Tried at −5 for iterations 1,751–1,991: it did not lift either; weight 0 in the shipped config.
 pub fn foot_height_l1(foot_z_m: f64, cmd_z_m: f64) -> f64 {
     (foot_z_m - cmd_z_m).abs()
 }
