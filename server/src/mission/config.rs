@@ -54,6 +54,12 @@ pub struct MissionConfig {
     pub approach: super::approach::ApproachConfig,
     /// Navigation not done after this long fails, s.
     pub navigate_timeout_s: f64,
+    /// Bound on each velocity command of the navigation policy (v_x, v_y in m/s, ω_z in rad/s), after
+    /// its ×0.25 output scale. go2_rl_ws clips at ±1.0; measured in `felis experiment trials` (100
+    /// missions, `--config` with this key): at 1.0 82 done, 9 joint-limit faults and 1 fall while
+    /// walking; 0.8: 87, 4 faults; 0.6: 90, none (1 navigation timeout); 0.5: 92, none; touches 34,
+    /// 33, 34, 29. The locomotion policy crosses the calf limit at speed on slopes.
+    pub navigation_clip: f64,
     /// Re-perceive this often while approaching, s.
     pub reperceive_every_s: f64,
     /// Re-plan the goal when the object's centre moved more than this since the plan, m.
@@ -105,6 +111,7 @@ impl Default for MissionConfig {
             dock: super::dock::DockConfig::default(),
             approach: super::approach::ApproachConfig::default(),
             navigate_timeout_s: 25.0,
+            navigation_clip: 0.6,
             reperceive_every_s: 1.0,
             replan_shift_m: 0.15,
             replan_min_range_m: 0.6,
@@ -145,6 +152,7 @@ impl MissionConfig {
             ("reach_position_m", self.reach_position_m),
             ("reach_yaw_deg", self.reach_yaw_deg),
             ("navigate_timeout_s", self.navigate_timeout_s),
+            ("navigation_clip", self.navigation_clip),
             ("reperceive_every_s", self.reperceive_every_s),
             ("settle_timeout_s", self.settle_timeout_s),
             ("max_mission_s", self.max_mission_s),

@@ -779,7 +779,7 @@ impl Mission {
             rec.policy(now, "navigation", &obs, raw.as_deref().ok());
         }
         match raw {
-            Ok(raw) => self.vel_cmd = navigation::velocity_command(&raw, 0.25, 1.0),
+            Ok(raw) => self.vel_cmd = navigation::velocity_command(&raw, 0.25, self.cfg.navigation_clip),
             Err(e) => {
                 self.vel_cmd = [0.0; 3];
                 self.fail_stop(Failure::PolicyUnavailable { policy: "navigation".into(), reason: e });
