@@ -149,7 +149,7 @@ pub struct PedipulationConfig {
     pub train: TrainSection,
 }
 
-/// The reward terms of R^p in log order, then four that are not in R^p: `is_terminated` (see the
+/// The reward terms of R^p in log order, then six that are not in R^p: `is_terminated` (see the
 /// locomotion task), `base_height_l2` (posture), `joint_pos_limits` (the soft zone of the robot's
 /// joint-limit monitor), `base_drift_l2` (the base stays where the command found it), `feet_slide`
 /// (no foot slides along the ground) and `foot_height_l1` (the foot's height error on its own);

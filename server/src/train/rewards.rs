@@ -77,7 +77,7 @@ pub fn base_drift_l2(p_base_w: &[f64; 3], anchor_xy_w: &[f64; 2]) -> f64 {
 }
 
 /// Penalty on feet that slide while they stand on the ground (Isaac Lab `mdp.feet_slide`):
-/// `Σ_i ‖v_xy,i‖ · c_i`, m/s, with `c_i` whether foot i bears on the terrain (not in R^p). Without it
+/// `Σ_i ‖v_xy,i‖ · c_i`, m/s, with `c_i` whether foot i bears on the terrain (not in R^p). Added because
 /// the pedipulation policy slid the front-right foot forward along the ground instead of lifting it,
 /// and the friction backed the whole base away from the rock (measured: ~0.13 m within a push).
 /// Tried at −1 for iterations 1,576–1,991: the foot still slid; weight 0 in the shipped config.
