@@ -46,13 +46,13 @@ async fn a_console_behind_its_acknowledgements_gets_the_newest_state_not_a_backl
     assert!(flowing.len() >= 10, "acknowledging console: {} telemetry frames in 0.5 s", flowing.len());
 
     // Stop acknowledging (a console busy drawing) but keep reading: the server stops at the window.
-    let stalled = read_for(&mut c, Duration::from_millis(2000)).await;
+    // Over the 2.5 s, stats come due (1 Hz) and wait too: only hello and replies (none here) bypass it.
+    let stalled = read_for(&mut c, Duration::from_millis(2500)).await;
     let stalled_telemetry = telemetry_times(&stalled).len() as u64;
-    // The window, plus the frames that bypass it (scene updates, the 1 Hz stats).
-    let most = ACK_WINDOW_FRAMES + 6;
+    let most = ACK_WINDOW_FRAMES;
     assert!(
         stalled.len() as u64 <= most,
-        "{} frames ({stalled_telemetry} telemetry) arrived in the 2 s past the last acknowledgement (at most {most} expected)",
+        "{} frames ({stalled_telemetry} telemetry) arrived in the 2.5 s past the last acknowledgement (at most {most} expected)",
         stalled.len()
     );
     seen += stalled.len() as u64;

@@ -8,6 +8,13 @@ use serde::{Deserialize, Serialize};
 use crate::affordance::{ContactStrategy, PipelineConfig};
 use crate::sim::scenario::assets_dir;
 
+/// The locomotion policy the shipped navigation policy was trained over (iteration 1,275), in
+/// `assets/policies/`: a navigation policy drives the locomotion policy frozen inside its training
+/// env, so the mission keeps that pair. The newer `locomotion.onnx` (iteration 1,525: fewer falls)
+/// made whole missions worse under this navigation policy (100 trials: 20 touches against 34;
+/// `assets/policies/locomotion.md`).
+pub const NAVIGATION_LOCOMOTION_ONNX: &str = "locomotion-1275.onnx";
+
 /// Every setting of a mission.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -16,7 +23,8 @@ pub struct MissionConfig {
     pub pipeline: PipelineConfig,
     /// Navigation policy (10 → 3).
     pub navigation_onnx: PathBuf,
-    /// Locomotion policy (49 → 12, paper layout).
+    /// Locomotion policy (49 → 12, paper layout). Default: [`NAVIGATION_LOCOMOTION_ONNX`], the one
+    /// the navigation policy was trained over, not the newer `locomotion.onnx`.
     pub locomotion_onnx: PathBuf,
     /// Pedipulation policy (53 → 12).
     pub pedipulation_onnx: PathBuf,
@@ -94,7 +102,8 @@ impl Default for MissionConfig {
         Self {
             pipeline: PipelineConfig::default(),
             navigation_onnx: policies.join("navigation.onnx"),
-            locomotion_onnx: policies.join("locomotion.onnx"),
+            // The navigation policy's partner: it was trained with this file frozen inside its env.
+            locomotion_onnx: policies.join(NAVIGATION_LOCOMOTION_ONNX),
             pedipulation_onnx: policies.join("pedipulation.onnx"),
             auto_confirm: false,
             confirm_timeout_s: 30.0,

@@ -20,8 +20,8 @@ pub const LIVE_CONFIRM_TIMEOUT_S: f64 = 120.0;
 /// A live mission's overall limit, s (it includes the operator's waits).
 pub const LIVE_MAX_MISSION_S: f64 = 300.0;
 
-/// The mission config of a live server: the shipped policies (or `locomotion` when the server was
-/// given one), confirmations from the console, longer waits for a person.
+/// The mission config of a live server: the mission's shipped policies (or `locomotion` when the
+/// operator gave the server one), confirmations from the console, longer waits for a person.
 pub fn live_config(locomotion: Option<&std::path::Path>) -> MissionConfig {
     let mut cfg = MissionConfig { auto_confirm: false, confirm_timeout_s: LIVE_CONFIRM_TIMEOUT_S, max_mission_s: LIVE_MAX_MISSION_S, ..MissionConfig::default() };
     if let Some(p) = locomotion {

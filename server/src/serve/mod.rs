@@ -70,6 +70,10 @@ pub struct ServeConfig {
     pub perception_hz: f64,
     /// Locomotion policy file, if any.
     pub policy: Option<PathBuf>,
+    /// Locomotion policy of live missions, when the operator chose one (`--policy`); `None`: the
+    /// mission's own (`MissionConfig::locomotion_onnx`, the partner the navigation policy was
+    /// trained over).
+    pub mission_locomotion: Option<PathBuf>,
     /// Console bundle folder.
     pub web_dir: PathBuf,
     /// Frames queued per client before frames are dropped for it.
@@ -87,6 +91,7 @@ impl ServeConfig {
             seed,
             perception_hz: 1.0,
             policy: default_policy.exists().then_some(default_policy),
+            mission_locomotion: None,
             web_dir: default_web_dir(),
             client_queue: 16,
             record: None,
@@ -185,6 +190,7 @@ pub fn run(args: Args) -> Result<()> {
     let mut cfg = ServeConfig::new(&args.scenario, args.seed);
     cfg.perception_hz = args.perception_hz;
     if args.policy.is_some() {
+        cfg.mission_locomotion.clone_from(&args.policy);
         cfg.policy = args.policy;
     }
     if let Some(dir) = args.web_dir {

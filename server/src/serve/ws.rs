@@ -11,8 +11,12 @@
 //! acknowledgement, so what a browser has received but not yet delivered to the page stays
 //! counted; and the window holds from the connection's start, since a slow page delivers its
 //! first acknowledgement only after everything queued before it (turned on by the first
-//! acknowledgement instead, the window left such a page a backlog of 100 frames to drain). Hello, scene, replies and stats always go out. A console
-//! that never acknowledges is limited by its queue alone.
+//! acknowledgement instead, the window left such a page a backlog of 100 frames to drain). Hello and
+//! replies always go out. Scene, replay status and stats are latest-value frames: behind the window
+//! they wait (only the newest is sent, [`Deferred`]) instead of bypassing it, since a page handed
+//! fewer frames a second than they come (a software-rendered one on a loaded machine: under one)
+//! otherwise queued them without bound and the telemetry behind them (measured: 42 s stale). A
+//! console that never acknowledges is limited by its queue alone.
 //!
 //! A bad frame (garbage, wrong version, oversized for the protocol) is answered with
 //! `ServerMsg::Error` and counted; the connection stays open. Frames beyond the WebSocket limit
@@ -20,7 +24,7 @@
 
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use axum::body::Bytes;
 use axum::extract::{RawQuery, State};
@@ -89,27 +93,24 @@ where
         sent += 1;
     }
     let mut stats = tokio::time::interval(Duration::from_secs(1));
+    let mut deferred = Deferred::default();
     loop {
         let frame = tokio::select! {
             f = frames.recv() => match f {
-                Some(_) if counters.acking.load(Ordering::Relaxed) && behind(sent, counters.acked.load(Ordering::Relaxed)) => {
-                    counters.dropped.fetch_add(1, Ordering::Relaxed);
-                    continue;
-                }
-                Some(f) => f,
+                Some(f) => Some((f, true)),
                 None => break,
             },
-            d = direct.recv() => match d { Some(d) => d, None => break },
+            d = direct.recv() => match d { Some(d) => Some((d, false)), None => break },
             r = hello.changed() => match r {
-                Ok(()) => match hello.borrow_and_update().clone() { Some(f) => f, None => continue },
+                Ok(()) => hello.borrow_and_update().clone().map(|h| (h, false)),
                 Err(_) => break,
             },
             r = scene.changed() => match r {
-                Ok(()) => match scene.borrow_and_update().clone() { Some(f) => f, None => continue },
+                Ok(()) => { deferred.scene = true; None }
                 Err(_) => break,
             },
             r = replay.changed() => match r {
-                Ok(()) => match replay.borrow_and_update().clone() { Some(f) => f, None => continue },
+                Ok(()) => { deferred.replay = true; None }
                 Err(_) => break,
             },
             _ = stats.tick() => {
@@ -117,20 +118,107 @@ where
                     sink.send(Message::Close(None)).await.ok();
                     break;
                 }
-                match hub::encode(&ServerMsg::Stats(hub.stats_for(&counters))) { Some(f) => f, None => continue }
+                deferred.stats_since.get_or_insert_with(Instant::now);
+                None
             }
         };
+        let acking = counters.acking.load(Ordering::Relaxed);
+        let in_flight = |sent: u64| acking.then(|| sent.saturating_sub(counters.acked.load(Ordering::Relaxed)));
+        let window = protocol::ACK_WINDOW_FRAMES;
+        // The deferred latest-value frames first, as the window allows, then what woke the loop.
+        while let Some(kind) = deferred.next(in_flight(sent), window, Instant::now()) {
+            let latest = match kind {
+                DeferredKind::Scene => scene.borrow_and_update().clone(),
+                DeferredKind::Replay => replay.borrow_and_update().clone(),
+                DeferredKind::Stats => hub::encode(&ServerMsg::Stats(hub.stats_for(&counters))),
+            };
+            let Some(latest) = latest else { continue };
+            if sink.send(Message::Binary(latest)).await.is_err() {
+                return;
+            }
+            sent += 1;
+        }
+        let Some((frame, is_stream)) = frame else { continue };
+        // Stream frames (telemetry, clouds) wait for nothing: behind the window they are dropped.
+        if is_stream && acking && behind(sent, counters.acked.load(Ordering::Relaxed), window) {
+            counters.dropped.fetch_add(1, Ordering::Relaxed);
+            continue;
+        }
         if sink.send(Message::Binary(frame)).await.is_err() {
             break;
         }
         sent += 1;
+        deferred.last_was_stream |= is_stream;
     }
 }
 
 /// Whether a console that has processed `acked` of the `sent` frames is too far behind for another
-/// stream frame: `ACK_WINDOW_FRAMES` or more unacknowledged.
-pub fn behind(sent: u64, acked: u64) -> bool {
-    sent.saturating_sub(acked) >= protocol::ACK_WINDOW_FRAMES
+/// stream frame: `window` or more unacknowledged.
+pub fn behind(sent: u64, acked: u64, window: u64) -> bool {
+    sent.saturating_sub(acked) >= window
+}
+
+/// Longest a due stats frame waits for a half-empty window before it may take a free slot, s.
+pub const STATS_MAX_WAIT_S: f64 = 3.0;
+
+/// The latest-value frames waiting for room in an acknowledging console's window: the scene and the
+/// replay status changed, a stats frame is due (since when). Only the newest of each is ever sent.
+#[derive(Debug, Default)]
+pub struct Deferred {
+    /// The scene changed since it was last sent.
+    pub scene: bool,
+    /// The replay status changed since it was last sent.
+    pub replay: bool,
+    /// A stats frame is due, since this instant.
+    pub stats_since: Option<Instant>,
+    /// The last frame that took a slot of the window was a stream frame (telemetry, cloud).
+    pub last_was_stream: bool,
+}
+
+/// Which deferred frame to send.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DeferredKind {
+    /// The newest scene.
+    Scene,
+    /// The newest replay status.
+    Replay,
+    /// Fresh stats.
+    Stats,
+}
+
+impl Deferred {
+    /// The deferred frame to send now with `in_flight` frames unacknowledged of `window` (`None`:
+    /// a console without a window: everything at once), taken off the list; `None` when nothing waits or it
+    /// must wait. Where it would leave the window more than half full, a deferred frame only follows a stream frame,
+    /// so that a console handed a frame or two a second (a software-rendered page on a loaded
+    /// machine) still gets every other slot's telemetry; stats then also wait
+    /// [`STATS_MAX_WAIT_S`]. Scene and replay status go before stats.
+    pub fn next(&mut self, in_flight: Option<u64>, window: u64, now: Instant) -> Option<DeferredKind> {
+        let (room, crowded) = match in_flight {
+            None => (true, false),
+            // Crowded: this frame would leave the window more than half full.
+            Some(n) => (n < window, 2 * (n + 1) > window),
+        };
+        if !room || (crowded && !self.last_was_stream) {
+            return None;
+        }
+        let kind = if self.scene {
+            self.scene = false;
+            DeferredKind::Scene
+        } else if self.replay {
+            self.replay = false;
+            DeferredKind::Replay
+        } else {
+            let since = self.stats_since?;
+            if crowded && now.saturating_duration_since(since).as_secs_f64() < STATS_MAX_WAIT_S {
+                return None;
+            }
+            self.stats_since = None;
+            DeferredKind::Stats
+        };
+        self.last_was_stream = false;
+        Some(kind)
+    }
 }
 
 async fn recv_loop<R>(mut stream: R, direct_tx: mpsc::Sender<Bytes>, hub: Arc<Hub>, counters: Arc<ClientCounters>)
@@ -181,8 +269,47 @@ mod tests {
     #[test]
     fn the_window_closes_at_its_size() {
         let w = protocol::ACK_WINDOW_FRAMES;
-        assert!(!behind(100 + w - 1, 100));
-        assert!(behind(100 + w, 100));
-        assert!(!behind(50, 100), "an acknowledgement ahead of the count (a reconnect race) is harmless");
+        assert!(!behind(100 + w - 1, 100, w));
+        assert!(behind(100 + w, 100, w));
+        assert!(behind(101, 100, 1));
+        assert!(!behind(50, 100, w), "an acknowledgement ahead of the count (a reconnect race) is harmless");
+    }
+
+    #[test]
+    fn deferred_frames_wait_for_the_window_and_share_it_with_the_stream() {
+        let w = protocol::ACK_WINDOW_FRAMES;
+        let t0 = Instant::now();
+        let mut d = Deferred { scene: true, replay: true, stats_since: Some(t0), last_was_stream: true };
+        assert_eq!(d.next(Some(w), w, t0), None, "a full window holds everything");
+        assert!(d.scene && d.replay && d.stats_since.is_some(), "and keeps it waiting");
+        // A crowded window: one deferred frame after each stream frame, the scene first.
+        assert_eq!(d.next(Some(w - 1), w, t0), Some(DeferredKind::Scene));
+        assert_eq!(d.next(Some(w - 1), w, t0), None, "the next slot is the stream's");
+        d.last_was_stream = true;
+        assert_eq!(d.next(Some(w - 1), w, t0), Some(DeferredKind::Replay));
+        d.last_was_stream = true;
+        assert_eq!(d.next(Some(w - 1), w, t0), None, "stats wait in a crowded window …");
+        let later = t0 + Duration::from_secs_f64(STATS_MAX_WAIT_S);
+        assert_eq!(d.next(Some(w - 1), w, later), Some(DeferredKind::Stats), "… up to STATS_MAX_WAIT_S");
+        // Room in the window: whatever waits goes at once.
+        let mut d = Deferred { scene: true, replay: false, stats_since: Some(t0), last_was_stream: false };
+        assert_eq!(d.next(Some(w / 2 - 1), w, t0), Some(DeferredKind::Scene));
+        assert_eq!(d.next(Some(w / 2 - 1), w, t0), Some(DeferredKind::Stats));
+        assert_eq!(d.next(Some(0), w, t0), None, "nothing left");
+        // Without a window (plain /ws) everything goes at once.
+        let mut d = Deferred { scene: true, replay: true, stats_since: Some(t0), last_was_stream: false };
+        assert_eq!(d.next(None, w, t0), Some(DeferredKind::Scene));
+        assert_eq!(d.next(None, w, t0), Some(DeferredKind::Replay));
+        assert_eq!(d.next(None, w, t0), Some(DeferredKind::Stats));
+        assert_eq!(d.next(None, w, t0), None);
+        // A window of 1 (a page handed a frame a second) alternates stream and deferred frames.
+        let mut d = Deferred { scene: true, replay: false, stats_since: Some(t0), last_was_stream: false };
+        assert_eq!(d.next(Some(0), 1, t0), None, "the stream's turn");
+        d.last_was_stream = true;
+        assert_eq!(d.next(Some(0), 1, t0), Some(DeferredKind::Scene));
+        d.last_was_stream = true;
+        assert_eq!(d.next(Some(0), 1, t0), None, "stats wait STATS_MAX_WAIT_S");
+        assert_eq!(d.next(Some(1), 1, later), None, "a full window holds them");
+        assert_eq!(d.next(Some(0), 1, later), Some(DeferredKind::Stats));
     }
 }

@@ -70,5 +70,6 @@ mod tests {
         let log = std::fs::read_to_string(dir.join("log.csv")).unwrap();
         assert!(log.lines().next().unwrap().contains("reward/distance"));
         assert!(dir.join("policy.onnx").exists() && dir.join("checkpoint.json").exists());
+        assert!(dir.join("snapshots/policy-00040.onnx").exists(), "the last checkpoint's actor is kept under snapshots/");
     }
 }

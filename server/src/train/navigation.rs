@@ -137,7 +137,7 @@ pub struct FrozenLocomotion {
 
 impl Default for FrozenLocomotion {
     fn default() -> Self {
-        Self { onnx: PathBuf::from("assets/policies/locomotion.onnx") }
+        Self { onnx: PathBuf::from("assets/policies").join(crate::mission::config::NAVIGATION_LOCOMOTION_ONNX) }
     }
 }
 

@@ -49,7 +49,7 @@ pub struct Checkpoint {
 
 /// How to run.
 pub struct RunOptions {
-    /// Folder for log.csv, checkpoint.json, policy.onnx.
+    /// Folder for log.csv, checkpoint.json, policy.onnx and snapshots/policy-NNNNN.onnx (one per checkpoint).
     pub out_dir: PathBuf,
     /// Total iterations.
     pub iterations: usize,
@@ -213,6 +213,10 @@ pub fn train<T: Task>(env: &mut VecEnv<T>, ppo_cfg: PpoConfig, opts: &RunOptions
             log.flush().map_err(io)?;
             save_checkpoint(&checkpoint_path, &ac, &ppo, start, env_steps, wall)?;
             export_actor(&ac, &opts.out_dir.join("policy.onnx"), &opts.doc).map_err(io)?;
+            // Every checkpoint's actor is kept, so that a policy can be chosen on evaluations after the run.
+            let snapshots = opts.out_dir.join("snapshots");
+            std::fs::create_dir_all(&snapshots).map_err(io)?;
+            std::fs::copy(opts.out_dir.join("policy.onnx"), snapshots.join(format!("policy-{start:05}.onnx"))).map_err(io)?;
         }
     }
     if let Some(bar) = bar {
