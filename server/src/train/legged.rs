@@ -83,6 +83,13 @@ pub fn reset_robot(world: &mut World, dr: &DomainRandomization, randomize: bool,
     yaw
 }
 
+/// Whether foot `i` bears on the terrain: a contact force over 1 N, and for the front-right foot no
+/// contact with the rock (pushing the rock is the task, standing on the ground is not).
+pub fn bears_on_terrain(truth: &Truth, i: usize) -> bool {
+    const CONTACT_N: f64 = 1.0;
+    truth.foot_force[i] > CONTACT_N && !(i == go2::FR_FOOT && truth.fr_rock_force_n > CONTACT_N)
+}
+
 /// A task's robot: the world and the per-episode memory of one policy step to the next.
 pub struct Body {
     /// The simulated world.
@@ -151,16 +158,13 @@ impl Body {
     }
 
     /// `feet_slide` of this step, unweighted: each foot's horizontal velocity since the previous step,
-    /// counted while it bears on the terrain (over 1 N, and for the front-right foot no contact
-    /// with the rock: pushing the rock is the task, sliding along the ground is not).
+    /// counted while it bears on the terrain ([`bears_on_terrain`]).
     pub fn feet_slide(&self, truth: &Truth) -> f64 {
-        const CONTACT_N: f64 = 1.0;
         let dt = go2::POLICY_DT;
         let v: [[f64; 2]; NUM_FEET] = std::array::from_fn(|i| {
             [(truth.p_feet_w[i][0] - self.feet_prev_w[i][0]) / dt, (truth.p_feet_w[i][1] - self.feet_prev_w[i][1]) / dt]
         });
-        let on_ground: [bool; NUM_FEET] =
-            std::array::from_fn(|i| truth.foot_force[i] > CONTACT_N && !(i == go2::FR_FOOT && truth.fr_rock_force_n > CONTACT_N));
+        let on_ground: [bool; NUM_FEET] = std::array::from_fn(|i| bears_on_terrain(truth, i));
         super::rewards::feet_slide(&v, &on_ground)
     }
 

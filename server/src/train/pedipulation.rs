@@ -67,6 +67,9 @@ pub struct PedipulationEnvConfig {
     pub rock_push_fraction: f64,
     /// Start from the pedipulation default pose (else the walking stand, as after locomotion).
     pub start_from_default_fraction: f64,
+    /// Share of episodes that start instead with the front-right foot lifted ([`LIFTED_START_POS`]),
+    /// so the policy meets standing on three legs from the first step.
+    pub start_lifted_fraction: f64,
     /// Joint noise at reset, rad.
     pub joint_noise_rad: f64,
     /// Add Isaac Lab's uniform observation noise.
@@ -95,6 +98,7 @@ impl Default for PedipulationEnvConfig {
             rock_side_m: [-0.32, -0.12],
             rock_push_fraction: 0.0,
             start_from_default_fraction: 0.5,
+            start_lifted_fraction: 0.0,
             joint_noise_rad: 0.1,
             obs_noise: true,
             terminate_on_joint_limits: false,
@@ -152,9 +156,10 @@ pub struct PedipulationConfig {
 /// The reward terms of R^p in log order, then six that are not in R^p: `is_terminated` (see the
 /// locomotion task), `base_height_l2` (posture), `joint_pos_limits` (the soft zone of the robot's
 /// joint-limit monitor), `base_drift_l2` (the base stays where the command found it), `feet_slide`
-/// (no foot slides along the ground) and `foot_height_l1` (the foot's height error on its own);
-/// weight 0 on these gives the paper's sum.
-pub const TERMS: [&str; 13] = [
+/// (no foot slides along the ground), `foot_height_l1` (the foot's height error on its own) and
+/// `foot_grounded` (the front-right foot stands on the ground away from its target); weight 0 on
+/// these gives the paper's sum.
+pub const TERMS: [&str; 14] = [
     "foot_bonus",
     "foot_tracking",
     "lin_vel_l2",
@@ -168,7 +173,18 @@ pub const TERMS: [&str; 13] = [
     "base_drift_l2",
     "feet_slide",
     "foot_height_l1",
+    "foot_grounded",
 ];
+
+/// A start pose with the front-right foot lifted, SDK order, rad: the pedipulation default with the
+/// FR thigh at 0.3 and calf at −1.6 rad, which puts that foot about 0.15 m ahead of and 0.05 m
+/// above where it stands (planar two-link leg, 0.213 m links).
+pub const LIFTED_START_POS: [f64; NUM_JOINTS] = {
+    let mut q = go2::PEDIPULATION_DEFAULT_POS;
+    q[1] = 0.3;
+    q[2] = -1.6;
+    q
+};
 
 /// A stretch of the command schedule.
 #[derive(Debug, Clone)]
@@ -456,8 +472,13 @@ impl Task for PedipulationTask {
 
     fn reset(&mut self, rng: &mut ChaCha8Rng) {
         let e = &self.cfg.env;
-        let from_default = rng.random_bool(e.start_from_default_fraction.clamp(0.0, 1.0));
-        let pose = if from_default { go2::PEDIPULATION_DEFAULT_POS } else { go2::LOCOMOTION_DEFAULT_POS };
+        let pose = if rng.random_bool(e.start_lifted_fraction.clamp(0.0, 1.0)) {
+            LIFTED_START_POS
+        } else if rng.random_bool(e.start_from_default_fraction.clamp(0.0, 1.0)) {
+            go2::PEDIPULATION_DEFAULT_POS
+        } else {
+            go2::LOCOMOTION_DEFAULT_POS
+        };
         self.body.reset(&self.cfg.randomization, self.randomize, &pose, e.joint_noise_rad, rng);
         self.place_rock(rng);
         self.time_in_range = 0.0;
@@ -505,6 +526,7 @@ impl Task for PedipulationTask {
             rewards::base_drift_l2(&truth.p_base_w, &self.anchor_xy_w),
             self.body.feet_slide(truth),
             rewards::foot_height_l1(foot[2], self.target_c[2]),
+            rewards::foot_grounded(legged::bears_on_terrain(truth, go2::FR_FOOT), d, p.delta_ee_m),
         ];
         let reward = legged::weigh(&values, &self.weights, terms);
         let timeout = self.body.finish(&s, self.cfg.env.episode_s);
@@ -555,6 +577,22 @@ mod tests {
             assert_eq!(&obs[10..13], &task.target_c.map(|v| v as f32));
             assert_eq!(&obs[13..17], &[1.0, 0.0, 0.0, 0.0]);
         }
+    }
+
+    #[test]
+    fn a_lifted_start_holds_the_front_right_foot_above_and_ahead_of_the_others() {
+        let mut cfg = (*config()).clone();
+        cfg.env.start_lifted_fraction = 1.0;
+        cfg.env.joint_noise_rad = 0.0;
+        let mut task = PedipulationTask::new(Arc::new(cfg), 0.0, 0.0, None).unwrap();
+        task.randomize = false;
+        task.reset(&mut ChaCha8Rng::seed_from_u64(4));
+        let t = task.world().truth();
+        let (fr, fl) = (task.foot_c(&t), {
+            let ground = task.world().spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
+            foot_target::world_to_command(&t.p_feet_w[1], &t.p_base_w, task.yaw(), ground)
+        });
+        assert!(fr[2] - fl[2] > 0.03 && fr[0] - fl[0] > 0.10, "FR {fr:?} FL {fl:?}");
     }
 
     #[test]

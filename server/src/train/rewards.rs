@@ -94,6 +94,16 @@ pub fn foot_height_l1(foot_z_m: f64, cmd_z_m: f64) -> f64 {
     (foot_z_m - cmd_z_m).abs()
 }
 
+/// Penalty on the front-right foot bearing on the terrain while it is farther than `delta_m` from
+/// its target: 1 or 0 (not in R^p). R^p pays for a foot near its target however it got there, and
+/// every earlier pedipulation policy tracked by sliding the foot along the ground (it never rose
+/// above the sphere's 0.022 m, even for targets 0.28 m high), the friction backing the base away
+/// from the rock; `feet_slide` and `foot_height_l1` did not change that. Resting on the ground at a
+/// ground-level target (within `delta_m`, R_b's radius) is not penalised; walking there is.
+pub fn foot_grounded(on_ground: bool, d_m: f64, delta_m: f64) -> f64 {
+    f64::from(u8::from(on_ground && d_m > delta_m))
+}
+
 /// Penalty on joints outside the soft zone of the robot's joint-limit monitor: the sum over joints of
 /// how far each lies below `min + margin` or above `max − margin`, rad (Isaac Lab
 /// `mdp.joint_pos_limits` with go2_rl_ws' limits and soft margin).
@@ -206,5 +216,12 @@ mod tests {
         assert!((feet_slide(&v, &[true, true, true, true]) - 1.5).abs() < 1e-12);
         assert_eq!(feet_slide(&v, &[false; 4]), 0.0);
         assert!((foot_height_l1(0.022, 0.075) - 0.053).abs() < 1e-12 && foot_height_l1(0.1, 0.1) == 0.0);
+    }
+
+    #[test]
+    fn foot_grounded_counts_only_a_grounded_foot_away_from_its_target() {
+        assert_eq!(foot_grounded(true, 0.10, 0.04), 1.0);
+        assert_eq!(foot_grounded(true, 0.03, 0.04), 0.0);
+        assert_eq!(foot_grounded(false, 0.10, 0.04), 0.0);
     }
 }
