@@ -94,6 +94,29 @@ pub struct MissionConfig {
     /// Replace the afforded pushing heading ψ by this world heading, degrees (Table I's baseline:
     /// goal poses given directly; Algorithm 1 then places the base for this ψ).
     pub push_heading_deg: Option<f64>,
+    /// Which frame holds the push spline while it runs (go2_rl_ws' executor: the base's).
+    pub push_frame: PushFrame,
+}
+
+/// The frame Algorithm 2's spline is held in during the push. The spline is always built in the
+/// command frame of the base pose at the trigger; `Base` sends its samples as they are (the robot
+/// executor's way: they move with the base), `World` fixes them in the world at that pose and
+/// re-expresses each sample in the base's command frame of the moment, so a base that drifts or
+/// yaws while the leg reaches still sends the foot through the same points of the rock.
+///
+/// `World` is the default, a deviation from the executor: the shipped pedipulation policy lets its
+/// base drift ~0.13–0.17 m and turn while the leg reaches (`assets/policies/pedipulation.md`), which
+/// carried body-fixed targets away from the rock. Measured with that policy (`felis experiment
+/// trials`, config `push_frame = "base"` or `"world"`): teleported to the goal, 50 trials, 26 → 34
+/// touches; the whole pipeline, 100 trials, 34 → 53 touches, 90 → 93 done.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PushFrame {
+    /// Body-fixed (the executor's).
+    Base,
+    /// Fixed in the world at the trigger pose.
+    #[default]
+    World,
 }
 
 impl Default for MissionConfig {
@@ -132,6 +155,7 @@ impl Default for MissionConfig {
             max_mission_s: 90.0,
             nav_decimation: crate::train::navigation::NAV_DECIMATION,
             push_heading_deg: None,
+            push_frame: PushFrame::World,
         }
     }
 }

@@ -17,6 +17,6 @@ pub mod orchestrator;
 pub mod phase;
 pub mod record;
 
-pub use config::MissionConfig;
+pub use config::{MissionConfig, PushFrame};
 pub use orchestrator::{Actor, InjectedFault, Mission, MissionError, MissionReport, NavigationMode, Policies};
 pub use phase::{Confirmation, Failure, Phase};

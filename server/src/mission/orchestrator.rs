@@ -27,7 +27,7 @@ use nalgebra::{Point3, Quaternion, UnitQuaternion, Vector3};
 use serde::Serialize;
 
 use super::approach::{self, Waypoint};
-use super::config::MissionConfig;
+use super::config::{MissionConfig, PushFrame};
 use super::record::MissionTap;
 use super::metrics::{self, TableRow, Targets, TraceSample};
 use super::phase::{Confirmation, Failure, Phase, PhaseLog};
@@ -301,6 +301,8 @@ pub struct Mission {
     spline: Option<PushSpline>,
     waypoints_c: Option<[[f64; 3]; 4]>,
     t_push_s: f64,
+    /// Base position, heading and ground height under the base at the trigger (the spline's frame).
+    push_anchor: Option<foot_target::CommandPose>,
     vel_cmd: [f64; 3],
     injected: Option<InjectedFault>,
     trace: Vec<TraceSample>,
@@ -369,6 +371,7 @@ impl Mission {
             spline: None,
             waypoints_c: None,
             t_push_s: 0.0,
+            push_anchor: None,
             vel_cmd: [0.0; 3],
             injected: None,
             trace: Vec::new(),
@@ -1022,13 +1025,22 @@ impl Mission {
                 }
                 self.request(Request::Push);
                 self.t_push_s = now;
+                let t = self.robot.truth();
+                self.push_anchor = Some((t.p_base_w, self.yaw(), self.ground_under_base(&t)));
                 self.enter(Phase::Push);
             }
             Phase::Push => {
                 let Some(s) = &self.spline else { return };
-                let p = s.sample(now, self.t_push_s);
+                let p: [f64; 3] = s.sample(now, self.t_push_s).into();
                 let duration = s.duration_s();
-                self.foot.set(p.into(), now);
+                let p = match (self.cfg.push_frame, self.push_anchor) {
+                    (PushFrame::World, Some(anchor)) => {
+                        let t = self.robot.truth();
+                        foot_target::rebase(&p, &anchor, &(t.p_base_w, self.yaw(), self.ground_under_base(&t)))
+                    }
+                    _ => p,
+                };
+                self.foot.set(p, now);
                 if now - self.t_push_s >= duration {
                     self.enter(Phase::ReturnHome);
                 }

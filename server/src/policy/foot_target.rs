@@ -113,9 +113,34 @@ pub fn world_to_command(p_w: &[f64; 3], p_base_w: &[f64; 3], yaw: f64, ground_z:
     [c * dx + s * dy, -s * dx + c * dy, p_w[2] - ground_z]
 }
 
+/// A base pose as the command frame needs it: base position (world), heading, terrain height under
+/// the base.
+pub type CommandPose = ([f64; 3], f64, f64);
+
+/// A command-frame point of the base pose `from` re-expressed in the command frame of the base pose
+/// `to` (the same world point).
+pub fn rebase(p_c: &[f64; 3], from: &CommandPose, to: &CommandPose) -> [f64; 3] {
+    let p_w = command_to_world(p_c, &from.0, from.1, from.2);
+    world_to_command(&p_w, &to.0, to.1, to.2)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rebase_keeps_the_world_point_when_the_base_backs_off_and_turns() {
+        // Base backed 0.10 m off along world x and turned 90° left; the ground under it 0.02 m lower.
+        let from = ([1.0, 2.0, 0.30], 0.0, 0.0);
+        let to = ([0.90, 2.0, 0.28], std::f64::consts::FRAC_PI_2, -0.02);
+        // (0.40, −0.20, 0.05) of `from` is world (1.40, 1.80, 0.05), which lies (+0.50, −0.20) from
+        // `to` in the world: facing +y, world +x is its right (−0.50 in y), world −y behind it
+        // (−0.20 in x); 0.07 m above its lower ground.
+        let p = rebase(&[0.40, -0.20, 0.05], &from, &to);
+        let want = [-0.20, -0.50, 0.07];
+        assert!((0..3).all(|i| (p[i] - want[i]).abs() < 1e-12), "{p:?}");
+        assert_eq!(rebase(&[0.4, -0.2, 0.05], &from, &from), [0.4, -0.2, 0.05]);
+    }
 
     #[test]
     fn clamping_reports_and_replaces_non_finite_coordinates() {

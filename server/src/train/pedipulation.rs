@@ -67,8 +67,9 @@ pub struct PedipulationEnvConfig {
     pub rock_push_fraction: f64,
     /// Start from the pedipulation default pose (else the walking stand, as after locomotion).
     pub start_from_default_fraction: f64,
-    /// Share of episodes that start instead with the front-right foot lifted ([`LIFTED_START_POS`]),
-    /// so the policy meets standing on three legs from the first step.
+    /// Share of episodes that start instead with the front-right foot lifted ([`LIFTED_START_POS`])
+    /// and a static target from the paper's box, so the policy meets standing on three legs from
+    /// the first step.
     pub start_lifted_fraction: f64,
     /// Joint noise at reset, rad.
     pub joint_noise_rad: f64,
@@ -472,7 +473,9 @@ impl Task for PedipulationTask {
 
     fn reset(&mut self, rng: &mut ChaCha8Rng) {
         let e = &self.cfg.env;
-        let pose = if rng.random_bool(e.start_lifted_fraction.clamp(0.0, 1.0)) {
+        let lifted = rng.random_bool(e.start_lifted_fraction.clamp(0.0, 1.0));
+        let hold_s = e.static_hold_s;
+        let pose = if lifted {
             LIFTED_START_POS
         } else if rng.random_bool(e.start_from_default_fraction.clamp(0.0, 1.0)) {
             go2::PEDIPULATION_DEFAULT_POS
@@ -486,7 +489,12 @@ impl Task for PedipulationTask {
         self.anchor_here();
         if !self.scripted {
             self.schedule.clear();
-            let first = self.home_hold(rng);
+            // A lifted start begins with a target off the ground, so the foot is held up, not put down.
+            let first = if lifted {
+                Segment::Hold { target: PAPER_BOX.sample(rng), duration_s: rng.random_range(hold_s[0]..=hold_s[1]) }
+            } else {
+                self.home_hold(rng)
+            };
             self.schedule.push_back(first);
         }
         self.advance_command(0.0, rng);
