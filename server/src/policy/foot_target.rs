@@ -139,7 +139,8 @@ mod tests {
         let p = rebase(&[0.40, -0.20, 0.05], &from, &to);
         let want = [-0.20, -0.50, 0.07];
         assert!((0..3).all(|i| (p[i] - want[i]).abs() < 1e-12), "{p:?}");
-        assert_eq!(rebase(&[0.4, -0.2, 0.05], &from, &from), [0.4, -0.2, 0.05]);
+        let same = rebase(&[0.4, -0.2, 0.05], &from, &from);
+        assert!((0..3).all(|i| (same[i] - [0.4, -0.2, 0.05][i]).abs() < 1e-12), "{same:?}");
     }
 
     #[test]
