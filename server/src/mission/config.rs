@@ -96,6 +96,10 @@ pub struct MissionConfig {
     pub push_heading_deg: Option<f64>,
     /// Which frame holds the push spline while it runs (go2_rl_ws' executor: the base's).
     pub push_frame: PushFrame,
+    /// With `PushFrame::World`, the most a sample may be moved from where the body-fixed spline
+    /// puts it, m (horizontal): the foot follows the rock through a few centimetres of base drift,
+    /// but a base that keeps turning does not drag the target after it.
+    pub push_max_shift_m: f64,
 }
 
 /// The frame Algorithm 2's spline is held in during the push. The spline is always built in the
@@ -108,7 +112,10 @@ pub struct MissionConfig {
 /// base drift ~0.13–0.17 m and turn while the leg reaches (`assets/policies/pedipulation.md`), which
 /// carried body-fixed targets away from the rock. Measured with that policy (`felis experiment
 /// trials`, config `push_frame = "base"` or `"world"`): teleported to the goal, 50 trials, 26 → 34
-/// touches; the whole pipeline, 100 trials, 34 → 53 touches, 90 → 93 done.
+/// touches; the whole pipeline, 100 trials, 34 → 53 touches, 90 → 93 done. Unbounded, a base that
+/// kept turning dragged the target after it until a rear hip hit its monitor limit (`felis
+/// experiment approach`: 14 of the 28 trials of bucket 270–315 stopped so); with
+/// `push_max_shift_m` 0.10 none did (64 trials) and the 100 trials gave 55 touches, 92 done.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PushFrame {
@@ -156,6 +163,7 @@ impl Default for MissionConfig {
             nav_decimation: crate::train::navigation::NAV_DECIMATION,
             push_heading_deg: None,
             push_frame: PushFrame::World,
+            push_max_shift_m: 0.10,
         }
     }
 }

@@ -1036,7 +1036,8 @@ impl Mission {
                 let p = match (self.cfg.push_frame, self.push_anchor) {
                     (PushFrame::World, Some(anchor)) => {
                         let t = self.robot.truth();
-                        foot_target::rebase(&p, &anchor, &(t.p_base_w, self.yaw(), self.ground_under_base(&t)))
+                        let now_pose = (t.p_base_w, self.yaw(), self.ground_under_base(&t));
+                        foot_target::rebase_bounded(&p, &anchor, &now_pose, self.cfg.push_max_shift_m)
                     }
                     _ => p,
                 };

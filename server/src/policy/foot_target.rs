@@ -124,9 +124,29 @@ pub fn rebase(p_c: &[f64; 3], from: &CommandPose, to: &CommandPose) -> [f64; 3] 
     world_to_command(&p_w, &to.0, to.1, to.2)
 }
 
+/// `rebase`, with the horizontal move from `p_c` limited to `max_shift_m` (its direction kept).
+pub fn rebase_bounded(p_c: &[f64; 3], from: &CommandPose, to: &CommandPose, max_shift_m: f64) -> [f64; 3] {
+    let p = rebase(p_c, from, to);
+    let (dx, dy) = (p[0] - p_c[0], p[1] - p_c[1]);
+    let n = dx.hypot(dy);
+    let k = if n > max_shift_m.max(0.0) { max_shift_m.max(0.0) / n } else { 1.0 };
+    [p_c[0] + k * dx, p_c[1] + k * dy, p[2]]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_bounded_rebase_moves_the_point_at_most_the_bound() {
+        // The base backed 0.30 m straight off: the world point is 0.30 m further ahead; bounded to 0.10.
+        let from = ([0.0, 0.0, 0.3], 0.0, 0.0);
+        let to = ([-0.30, 0.0, 0.3], 0.0, 0.0);
+        let p = rebase_bounded(&[0.40, -0.20, 0.05], &from, &to, 0.10);
+        assert!((p[0] - 0.50).abs() < 1e-12 && (p[1] + 0.20).abs() < 1e-12 && (p[2] - 0.05).abs() < 1e-12, "{p:?}");
+        let q = rebase_bounded(&[0.40, -0.20, 0.05], &from, &to, 1.0);
+        assert!((q[0] - 0.70).abs() < 1e-12, "{q:?}");
+    }
 
     #[test]
     fn rebase_keeps_the_world_point_when_the_base_backs_off_and_turns() {
