@@ -473,7 +473,8 @@ impl Task for PedipulationTask {
 
     fn reset(&mut self, rng: &mut ChaCha8Rng) {
         let e = &self.cfg.env;
-        let lifted = rng.random_bool(e.start_lifted_fraction.clamp(0.0, 1.0));
+        // No draw when lifted starts are off, so the episodes of a config without them stay as they were.
+        let lifted = e.start_lifted_fraction > 0.0 && rng.random_bool(e.start_lifted_fraction.min(1.0));
         let hold_s = e.static_hold_s;
         let pose = if lifted {
             LIFTED_START_POS
