@@ -375,6 +375,12 @@ impl PedipulationTask {
                 Err(e) => tracing::warn!("spline refused ({e}); holding a static target"),
             }
         }
+        self.static_hold(rng)
+    }
+
+    /// A static target from the paper's box, held for a random `static_hold_s`.
+    fn static_hold(&self, rng: &mut ChaCha8Rng) -> Segment {
+        let e = &self.cfg.env;
         Segment::Hold { target: PAPER_BOX.sample(rng), duration_s: rng.random_range(e.static_hold_s[0]..=e.static_hold_s[1]) }
     }
 
@@ -475,7 +481,6 @@ impl Task for PedipulationTask {
         let e = &self.cfg.env;
         // No draw when lifted starts are off, so the episodes of a config without them stay as they were.
         let lifted = e.start_lifted_fraction > 0.0 && rng.random_bool(e.start_lifted_fraction.min(1.0));
-        let hold_s = e.static_hold_s;
         let pose = if lifted {
             LIFTED_START_POS
         } else if rng.random_bool(e.start_from_default_fraction.clamp(0.0, 1.0)) {
@@ -491,11 +496,7 @@ impl Task for PedipulationTask {
         if !self.scripted {
             self.schedule.clear();
             // A lifted start begins with a target off the ground, so the foot is held up, not put down.
-            let first = if lifted {
-                Segment::Hold { target: PAPER_BOX.sample(rng), duration_s: rng.random_range(hold_s[0]..=hold_s[1]) }
-            } else {
-                self.home_hold(rng)
-            };
+            let first = if lifted { self.static_hold(rng) } else { self.home_hold(rng) };
             self.schedule.push_back(first);
         }
         self.advance_command(0.0, rng);
@@ -599,7 +600,7 @@ mod tests {
         let t = task.world().truth();
         let (fr, fl) = (task.foot_c(&t), {
             let ground = task.world().spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
-            foot_target::world_to_command(&t.p_feet_w[1], &t.p_base_w, task.yaw(), ground)
+            foot_target::world_to_command(&t.p_feet_w[1], &t.p_base_w, task.yaw(), ground) // FL foot
         });
         assert!(fr[2] - fl[2] > 0.03 && fr[0] - fl[0] > 0.10, "FR {fr:?} FL {fl:?}");
     }
