@@ -213,6 +213,8 @@ pub struct Truth {
     pub foot_force_w: [[f64; 3]; NUM_FEET],
     /// Magnitude of the contact force between the front-right leg (foot or calf) and the rock, N.
     pub fr_rock_force_n: f64,
+    /// Force the rock exerts on the front-right lower leg, world frame, N (its norm is `fr_rock_force_n`).
+    pub fr_rock_force_w: [f64; 3],
     /// Rock position (vertex centroid), world frame, m.
     pub p_rock_w: Option<[f64; 3]>,
     /// Rock orientation, world frame, quaternion (w, x, y, z).
@@ -519,6 +521,7 @@ impl World {
             foot_force: contacts.foot_force(),
             foot_force_w: contacts.feet_w,
             fr_rock_force_n: norm3(&contacts.fr_rock_w),
+            fr_rock_force_w: contacts.fr_rock_w,
             p_rock_w,
             q_rock_w,
             fallen_contact: contacts.fallen,

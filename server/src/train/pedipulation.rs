@@ -120,11 +120,13 @@ pub struct PedipulationRewardParams {
     /// Base height over the terrain that `base_height_l2` pulls toward, m (go2_rl_ws' reach node
     /// starts from 0.25 m).
     pub base_height_target_m: f64,
+    /// Push force along the foot-to-rock direction at which `rock_push` saturates, N.
+    pub rock_push_cap_n: f64,
 }
 
 impl Default for PedipulationRewardParams {
     fn default() -> Self {
-        Self { delta_ee_m: 0.04, t_min_s: 0.25, sigma_ee_m: 0.1, base_height_target_m: 0.25 }
+        Self { delta_ee_m: 0.04, t_min_s: 0.25, sigma_ee_m: 0.1, base_height_target_m: 0.25, rock_push_cap_n: 40.0 }
     }
 }
 
@@ -154,13 +156,13 @@ pub struct PedipulationConfig {
     pub train: TrainSection,
 }
 
-/// The reward terms of R^p in log order, then six that are not in R^p: `is_terminated` (see the
+/// The reward terms of R^p in log order, then eight that are not in R^p: `is_terminated` (see the
 /// locomotion task), `base_height_l2` (posture), `joint_pos_limits` (the soft zone of the robot's
 /// joint-limit monitor), `base_drift_l2` (the base stays where the command found it), `feet_slide`
 /// (no foot slides along the ground), `foot_height_l1` (the foot's height error on its own) and
-/// `foot_grounded` (the front-right foot stands on the ground away from its target); weight 0 on
-/// these gives the paper's sum.
-pub const TERMS: [&str; 14] = [
+/// `foot_grounded` (the front-right foot stands on the ground away from its target) and `rock_push`
+/// (the leg pushes the rock away from the foot); weight 0 on these gives the paper's sum.
+pub const TERMS: [&str; 15] = [
     "foot_bonus",
     "foot_tracking",
     "lin_vel_l2",
@@ -175,6 +177,7 @@ pub const TERMS: [&str; 14] = [
     "feet_slide",
     "foot_height_l1",
     "foot_grounded",
+    "rock_push",
 ];
 
 /// A start pose with the front-right foot lifted, SDK order, rad: the pedipulation default with the
@@ -537,6 +540,7 @@ impl Task for PedipulationTask {
             self.body.feet_slide(truth),
             rewards::foot_height_l1(foot[2], self.target_c[2]),
             rewards::foot_grounded(legged::bears_on_terrain(truth, go2::FR_FOOT), d, p.delta_ee_m),
+            truth.p_rock_w.map_or(0.0, |p_rock_w| rewards::rock_push(&truth.fr_rock_force_w, &truth.p_feet_w[go2::FR_FOOT], &p_rock_w, p.rock_push_cap_n)),
         ];
         let reward = legged::weigh(&values, &self.weights, terms);
         let timeout = self.body.finish(&s, self.cfg.env.episode_s);

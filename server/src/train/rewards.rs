@@ -104,6 +104,23 @@ pub fn foot_grounded(on_ground: bool, d_m: f64, delta_m: f64) -> f64 {
     f64::from(u8::from(on_ground && d_m > delta_m))
 }
 
+/// Reward for pushing the rock away from the foot: the horizontal force the front-right leg exerts on
+/// the rock along the direction from the foot to the rock's centre, clipped to `[0, cap_n]` and
+/// divided by `cap_n` (not in R^p). `f_rock_on_leg_w` is the force the rock exerts on the leg (the
+/// leg pushes with its opposite). The policy that lifted its foot (`foot_grounded`) tracked targets in
+/// the air but pressed on the rock above 25 N (paper V's touch) in 8 % of the rock episodes against
+/// 56 % for the one that slid its foot; R^p pays for being near a target behind the rock's face, not
+/// for pressing on the face.
+pub fn rock_push(f_rock_on_leg_w: &[f64; 3], p_foot_w: &[f64; 3], p_rock_w: &[f64; 3], cap_n: f64) -> f64 {
+    let (ux, uy) = (p_rock_w[0] - p_foot_w[0], p_rock_w[1] - p_foot_w[1]);
+    let n = (ux * ux + uy * uy).sqrt();
+    if n < 1e-9 || cap_n <= 0.0 {
+        return 0.0;
+    }
+    let along = -(f_rock_on_leg_w[0] * ux + f_rock_on_leg_w[1] * uy) / n;
+    along.clamp(0.0, cap_n) / cap_n
+}
+
 /// Penalty on joints outside the soft zone of the robot's joint-limit monitor: the sum over joints of
 /// how far each lies below `min + margin` or above `max − margin`, rad (Isaac Lab
 /// `mdp.joint_pos_limits` with go2_rl_ws' limits and soft margin).
@@ -216,6 +233,19 @@ mod tests {
         assert!((feet_slide(&v, &[true, true, true, true]) - 1.5).abs() < 1e-12);
         assert_eq!(feet_slide(&v, &[false; 4]), 0.0);
         assert!((foot_height_l1(0.022, 0.075) - 0.053).abs() < 1e-12 && foot_height_l1(0.1, 0.1) == 0.0);
+    }
+
+    #[test]
+    fn rock_push_counts_the_horizontal_push_toward_the_rocks_centre() {
+        let (foot, rock) = ([0.0, 0.0, 0.05], [0.3, 0.4, 0.08]);
+        // The rock pushes back on the leg with 10 N along -u (u = (0.6, 0.8)) and 50 N up: 10 N along.
+        assert!((rock_push(&[-6.0, -8.0, 50.0], &foot, &rock, 40.0) - 0.25).abs() < 1e-12);
+        // Clipped at the cap; a pull (the leg dragged toward the rock) pays nothing.
+        assert_eq!(rock_push(&[-60.0, -80.0, 0.0], &foot, &rock, 40.0), 1.0);
+        assert_eq!(rock_push(&[6.0, 8.0, 0.0], &foot, &rock, 40.0), 0.0);
+        // Sideways force pays nothing; no force, nothing.
+        assert!(rock_push(&[8.0, -6.0, 0.0], &foot, &rock, 40.0).abs() < 1e-12);
+        assert_eq!(rock_push(&[0.0; 3], &foot, &rock, 40.0), 0.0);
     }
 
     #[test]
