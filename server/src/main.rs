@@ -63,12 +63,25 @@ fn main() -> std::process::ExitCode {
     }
 }
 
+/// A one-shot command whose reader goes away (`felis mission --json | head`) ends quietly, as Unix
+/// tools do, instead of panicking in `println!`: SIGPIPE back to its default action. Not for
+/// `serve`, whose sockets must outlive a vanished console.
+fn quiet_on_closed_stdout() {
+    // SAFETY: called once at start-up, before any thread is spawned; SIG_DFL is a valid action.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn run() -> Result<()> {
     tracing_subscriber::fmt()
         .with_env_filter(tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "warn".into()))
         .with_writer(std::io::stderr)
         .init();
     let cli = Cli::parse();
+    if !matches!(cli.command, Command::Serve(_)) {
+        quiet_on_closed_stdout();
+    }
     match cli.command {
         Command::Sim(args) => cli::sim::run(args),
         Command::Bench { target } => cli::bench::run(target),

@@ -193,3 +193,22 @@ fn the_simulators_lidar_scene() {
     assert!(mean(&off_centre) < 0.75 * mean(&off_centroid), "the completed centre is no better than the centroid");
     assert!(worst(&off_centre) < 0.10, "completed centre off by up to {:.3} m", worst(&off_centre));
 }
+
+#[test]
+fn a_reader_that_goes_away_ends_the_command_quietly() {
+    // `felis perceive --json | head -c 0`: the reader closes before the answer is written.
+    let spec = SceneSpec::rock_on_slope(20_000, 7);
+    let file = write("closed-stdout.pcd", &pcd::write(&synthetic::generate(&spec).points, pcd::PcdData::Binary));
+    let mut child = Command::new(env!("CARGO_BIN_EXE_felis"))
+        .args(["perceive", "--cloud", file.to_str().unwrap(), "--json"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run felis");
+    drop(child.stdout.take());
+    let out = child.wait_with_output().expect("wait");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    use std::os::unix::process::ExitStatusExt;
+    assert!(out.status.success() || out.status.signal() == Some(libc::SIGPIPE), "{:?}: {stderr}", out.status);
+}
