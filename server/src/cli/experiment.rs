@@ -3,8 +3,12 @@
 //! Markdown table of the means with the paper's numbers beside them, and a PNG bar chart.
 //!
 //! * `trials`: Table III in simulation — random slopes 4–10° and rocks (scenario `default`).
-//! * `approach`: Table I — slope rising toward 225°, the pushing heading forced into 45° buckets
-//!   (the affordance heading is reported beside them), closest-to-base contact, efficiency per bucket.
+//! * `approach`: Table I — "terrain slope 225°", the pushing heading forced into 45° buckets,
+//!   closest-to-base contact, efficiency per bucket. The paper's slope vector is read as the
+//!   horizontal part of the ground normal, which points downhill: the plane rises toward 45°, and
+//!   Algorithm 1's downhill push (`PushSense::Downhill`) heads 225°, where the paper's best bucket
+//!   225–270 begins and its second best 180–225 ends. Read as the ascent instead (sessions before
+//!   the ninth), the affordance heading was 45° and the paper's rows sat beside the opposite buckets.
 //! * `contact-point`: Figure 5 — flat ground, each contact strategy on the same worlds.
 //!
 //! Failed trials are counted and their reasons tallied; their columns stay empty, they are never
@@ -31,7 +35,7 @@ use crate::sim::Scenario;
 pub enum ExperimentTarget {
     /// Table III in simulation: random slopes 4–10° and rocks, full pipeline.
     Trials(Common),
-    /// Table I: efficiency by pushing heading in 45° buckets on a slope rising toward 225°.
+    /// Table I: efficiency by pushing heading in 45° buckets, slope vector 225° (rising toward 45°).
     Approach(Common),
     /// Figure 5: efficiency per contact-point strategy on flat ground.
     ContactPoint(Common),
@@ -102,10 +106,15 @@ fn base_config(c: &Common) -> Result<MissionConfig> {
     Ok(cfg)
 }
 
-/// The approach experiment's world: the default scenario with the slope rising toward 225°.
+/// Table I's slope vector (the ground normal's horizontal part, pointing downhill), degrees.
+const APPROACH_SLOPE_VECTOR_DEG: f64 = 225.0;
+
+/// The approach experiment's world: the default scenario with the slope vector at 225°, so the
+/// plane rises toward 45° (the scenario's `slope_dir_deg` is the ascent's azimuth).
 fn approach_scenario() -> Result<Scenario> {
     let text = std::fs::read_to_string(assets_dir().join("scenarios/default.toml"))?;
-    let fixed = text.replace("slope_dir_deg = [0.0, 360.0]", "slope_dir_deg = 225.0");
+    let ascent_deg = (APPROACH_SLOPE_VECTOR_DEG + 180.0) % 360.0;
+    let fixed = text.replace("slope_dir_deg = [0.0, 360.0]", &format!("slope_dir_deg = {ascent_deg:.1}"));
     anyhow::ensure!(fixed != text, "scenarios/default.toml no longer has slope_dir_deg = [0.0, 360.0]");
     Scenario::parse(&fixed).map_err(anyhow::Error::msg)
 }
@@ -408,7 +417,7 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
     let sums: Vec<Summary> = groups.iter().map(|g| summarise(g, &rows.iter().filter(|r| &r.group == g).collect::<Vec<_>>())).collect();
     write_csv(&out.join(format!("{name}.csv")), &rows)?;
     let note = match name {
-        "approach" => "Slope rising toward 225°, pushing heading forced into each 45° bucket (world frame), closest-to-base contact.",
+        "approach" => "Slope vector (the ground normal's horizontal part, downhill) at 225°: the plane rises toward 45°. Pushing heading forced into each 45° bucket (world frame), closest-to-base contact. Algorithm 1's heading, the downhill push, is 225°: the border of buckets 180-225 and 225-270.",
         "contact-point" => "Flat ground, the same worlds for each strategy.",
         _ => "Scenario default: slopes 4–10°, random rocks.",
     };
@@ -449,7 +458,12 @@ mod tests {
             assert_eq!(s.seed, 3 + i as u64);
         }
         let w = scenario.unwrap().draw(1);
-        assert!((w.slope_dir_rad.to_degrees() - 225.0).abs() < 1e-9);
+        // Slope vector 225° (downhill): the ascent toward 45°, Algorithm 1's downhill heading 225°.
+        assert!((w.slope_dir_rad.to_degrees() - 45.0).abs() < 1e-9);
+        let up = nalgebra::UnitVector2::new_normalize(nalgebra::Vector2::new(w.slope_dir_rad.cos(), w.slope_dir_rad.sin()));
+        let o = nalgebra::Point3::origin();
+        let (psi, _) = crate::affordance::base_pose::push_heading(Some(up), w.slope_rad, &o, &o, &Default::default());
+        assert!((psi.to_degrees().rem_euclid(360.0) - 225.0).abs() < 1e-9, "{}", psi.to_degrees());
         assert!(specs("nonsense", &c).is_err());
         // --strategy: trials and approach take it, contact-point (all three) refuses it.
         let foot = Common { strategy: Some(super::super::mission::StrategyArg::ClosestToFoot), ..c };
