@@ -25,6 +25,10 @@ fn stands_at_height_and_feet_carry_the_weight_on_flat_ground() {
     // Stand pose: thigh 0.8/1.0, calf −1.5 puts the trunk about 0.30–0.33 m up.
     assert!((0.28..0.34).contains(&t.p_base_w[2]), "base height {}", t.p_base_w[2]);
     assert!(t.g_proj_b[2] < -0.99, "trunk level: {:?}", t.g_proj_b);
+    // The world-frame forces are what the ground exerts on each foot: up, summing to the weight.
+    let up: f64 = t.foot_force_w.iter().map(|f| f[2]).sum();
+    assert!((up - weight).abs() < 0.02 * weight, "ground pushes the feet up with {up:.1} N of {weight:.1} N");
+    assert!(t.foot_force_w.iter().all(|f| f[2] > 0.0), "{:?}", t.foot_force_w);
     // The sensors agree with the truth: LowState foot forces and the IMU's specific force.
     let s = robot.low_state();
     assert!((s.foot_force.iter().sum::<f64>() - sum).abs() < 1e-9);
