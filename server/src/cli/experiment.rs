@@ -76,6 +76,10 @@ pub struct Common {
     /// Mission settings as TOML (`mission::MissionConfig`); keys left out keep their defaults.
     #[arg(long, value_name = "FILE.toml")]
     pub config: Option<PathBuf>,
+    /// World scenario, a name in assets/scenarios or a .toml path (default: trials `default`,
+    /// contact-point `flat`; approach builds its own from `default` and refuses it).
+    #[arg(long)]
+    pub scenario: Option<String>,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -158,10 +162,15 @@ fn specs(name: &str, c: &Common) -> Result<(Vec<Spec>, Option<Scenario>)> {
     if let Some(s) = strategy {
         base.pipeline.affordance.contact.strategy = s;
     }
+    anyhow::ensure!(
+        !(name == "approach" && c.scenario.is_some()),
+        "experiment approach builds its world from scenario default (slope vector 225°); --scenario is for trials and contact-point"
+    );
+    let scenario = |default: &str| c.scenario.clone().unwrap_or_else(|| default.to_string());
     Ok(match name {
         "trials" => {
             let n = c.trials.unwrap_or(100);
-            ((0..n).map(|i| Spec { group: "all".into(), scenario: "default".into(), seed: c.seed + i as u64, cfg: base.clone() }).collect(), None)
+            ((0..n).map(|i| Spec { group: "all".into(), scenario: scenario("default"), seed: c.seed + i as u64, cfg: base.clone() }).collect(), None)
         }
         "contact-point" => {
             let n = c.trials.unwrap_or(50);
@@ -170,7 +179,7 @@ fn specs(name: &str, c: &Common) -> Result<(Vec<Spec>, Option<Scenario>)> {
                 for i in 0..n {
                     let mut cfg = base.clone();
                     cfg.pipeline.affordance.contact.strategy = s;
-                    v.push(Spec { group: s.name().into(), scenario: "flat".into(), seed: c.seed + i as u64, cfg });
+                    v.push(Spec { group: s.name().into(), scenario: scenario("flat"), seed: c.seed + i as u64, cfg });
                 }
             }
             (v, None)
@@ -416,12 +425,14 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
     groups.sort();
     let sums: Vec<Summary> = groups.iter().map(|g| summarise(g, &rows.iter().filter(|r| &r.group == g).collect::<Vec<_>>())).collect();
     write_csv(&out.join(format!("{name}.csv")), &rows)?;
-    let note = match name {
-        "approach" => "Slope vector (the ground normal's horizontal part, downhill) at 225°: the plane rises toward 45°. Pushing heading forced into each 45° bucket (world frame), closest-to-base contact. Algorithm 1's heading, the downhill push, is 225°: the border of buckets 180-225 and 225-270.",
-        "contact-point" => "Flat ground, the same worlds for each strategy.",
-        _ => "Scenario default: slopes 4–10°, random rocks.",
+    let note = match (name, specs[0].scenario.as_str()) {
+        ("approach", _) => "Slope vector (the ground normal's horizontal part, downhill) at 225°: the plane rises toward 45°. Pushing heading forced into each 45° bucket (world frame), closest-to-base contact. Algorithm 1's heading, the downhill push, is 225°: the border of buckets 180-225 and 225-270.".to_string(),
+        ("contact-point", "flat") => "Flat ground, the same worlds for each strategy.".to_string(),
+        ("contact-point", sc) => format!("Scenario {sc}, the same worlds for each strategy."),
+        (_, "default") => "Scenario default: slopes 4–10°, random rocks.".to_string(),
+        (_, sc) => format!("Scenario {sc}."),
     };
-    write_markdown(&out.join(format!("{name}.md")), name, &sums, c.navigation, note)?;
+    write_markdown(&out.join(format!("{name}.md")), name, &sums, c.navigation, &note)?;
     write_png(&out.join(format!("{name}.png")), name, &sums)?;
     for m in &sums {
         println!("{:>16}: {}/{} done, {} touches, efficiency {} (paper {})", m.group, m.done, m.n, m.touch, fmt(m.eff, 3), paper(name, &m.group).map_or("-".into(), |p| format!("{:.4}", p.2)));
@@ -448,7 +459,7 @@ mod tests {
 
     #[test]
     fn approach_specs_force_each_bucket_and_the_scenario_slope_direction() {
-        let c = Common { trials: Some(16), seed: 3, jobs: None, out: None, navigation: NavigationMode::Teleport, navigation_onnx: None, locomotion_onnx: None, pedipulation_onnx: None, strategy: None, config: None, quiet: true, record: None };
+        let c = Common { trials: Some(16), seed: 3, jobs: None, out: None, navigation: NavigationMode::Teleport, navigation_onnx: None, locomotion_onnx: None, pedipulation_onnx: None, strategy: None, config: None, scenario: None, quiet: true, record: None };
         let (v, scenario) = specs("approach", &c).unwrap();
         assert_eq!(v.len(), 16);
         for (i, s) in v.iter().enumerate() {
@@ -466,11 +477,15 @@ mod tests {
         assert!((psi.to_degrees().rem_euclid(360.0) - 225.0).abs() < 1e-9, "{}", psi.to_degrees());
         assert!(specs("nonsense", &c).is_err());
         // --strategy: trials and approach take it, contact-point (all three) refuses it.
-        let foot = Common { strategy: Some(super::super::mission::StrategyArg::ClosestToFoot), ..c };
+        let foot = Common { strategy: Some(super::super::mission::StrategyArg::ClosestToFoot), ..c.clone() };
         let (v, _) = specs("trials", &foot).unwrap();
         assert!(v.iter().all(|s| s.cfg.strategy() == ContactStrategy::ClosestToFoot));
         let (v, _) = specs("approach", &foot).unwrap();
         assert!(v.iter().all(|s| s.cfg.strategy() == ContactStrategy::ClosestToFoot));
+        // --scenario: trials and contact-point take it, approach (its own world) refuses it.
+        let slope8 = Common { scenario: Some("slope8".into()), strategy: None, ..c.clone() };
+        assert!(specs("trials", &slope8).unwrap().0.iter().all(|s| s.scenario == "slope8"));
+        assert!(specs("approach", &slope8).is_err());
         let refused = specs("contact-point", &foot).err().expect("contact-point refuses --strategy");
         assert!(refused.to_string().contains("--strategy"), "{refused}");
     }
