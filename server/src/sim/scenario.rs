@@ -356,6 +356,21 @@ mod tests {
     }
 
     #[test]
+    fn every_shipped_scenario_loads_and_heavy_differs_from_default_only_in_rock_mass() {
+        let names = Scenario::names();
+        for n in ["default", "flat", "heavy", "slope8"] {
+            assert!(names.iter().any(|x| x == n), "{n} missing from {names:?}");
+        }
+        for n in &names {
+            Scenario::load(n).unwrap_or_else(|e| panic!("{n}: {e}"));
+        }
+        let (d, h) = (Scenario::load("default").unwrap().draw(3), Scenario::load("heavy").unwrap().draw(3));
+        let (rd, rh) = (d.rock.as_ref().unwrap(), h.rock.as_ref().unwrap());
+        assert!((0.8..=2.5).contains(&rd.mass_kg) && (2.5..=6.0).contains(&rh.mass_kg), "{} {}", rd.mass_kg, rh.mass_kg);
+        assert_eq!((d.slope_rad, d.slope_dir_rad, rd.friction, rd.vertices.len()), (h.slope_rad, h.slope_dir_rad, rh.friction, rh.vertices.len()));
+    }
+
+    #[test]
     fn out_of_range_slope_is_refused_with_the_key() {
         let text = std::fs::read_to_string(assets_dir().join("scenarios/default.toml")).unwrap();
         let bad = text.replace("slope_deg = [4.0, 10.0]", "slope_deg = 20.0");
