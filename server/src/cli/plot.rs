@@ -37,6 +37,20 @@ fn read(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>)> {
 }
 
 /// Draws the plot.
+/// An x-axis tick label that tells neighbouring ticks apart: whole numbers below a million when the
+/// axis spans 10 or more (iterations), else scientific with as many digits as the span needs (env
+/// steps), else three decimals.
+fn tick_label(v: f64, span: f64) -> String {
+    if v.abs() >= 1e6 {
+        let digits = (v.abs().log10().floor() - (span / 10.0).log10().floor()).clamp(1.0, 6.0) as usize;
+        format!("{v:.digits$e}")
+    } else if span >= 10.0 {
+        format!("{v:.0}")
+    } else {
+        format!("{v:.3}")
+    }
+}
+
 pub fn run(args: Args) -> Result<()> {
     plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).map_err(|_| anyhow::anyhow!("font"))?;
     let (header, rows) = read(&args.csv)?;
@@ -69,10 +83,31 @@ pub fn run(args: Args) -> Result<()> {
             .y_label_area_size(70)
             .caption(&header[c], ("sans-serif", 16))
             .build_cartesian_2d(x0..x1.max(x0 + 1.0), (y0 - pad)..(y1 + pad))?;
-        chart.configure_mesh().x_desc(&args.x).x_label_formatter(&|v| format!("{:.1e}", v)).draw()?;
+        let span = x1.max(x0 + 1.0) - x0;
+        chart.configure_mesh().x_desc(&args.x).x_label_formatter(&|v| tick_label(*v, span)).draw()?;
         chart.draw_series(LineSeries::new(pts, &BLUE))?;
     }
     root.present()?;
     println!("wrote {}", args.out.display());
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tick_label;
+
+    #[test]
+    fn tick_labels_tell_neighbouring_ticks_apart() {
+        // Iterations 1,576-2,017: 1600 and 1650, not "1.6e3" twice.
+        assert_eq!(tick_label(1600.0, 441.0), "1600");
+        assert_eq!(tick_label(1650.0, 441.0), "1650");
+        // Env steps 0-25 M: 2.0e7, 2.2e7 (ticks ~2 M apart).
+        assert_eq!(tick_label(2.0e7, 2.5e7), "2.0e7");
+        assert_eq!(tick_label(2.2e7, 2.5e7), "2.2e7");
+        // 19-25 M, ticks ~0.5 M apart: 2.05e7.
+        assert_eq!(tick_label(2.05e7, 6.0e6), "2.05e7");
+        // 0-30 M with ticks 200 k apart needs two digits.
+        assert_eq!(tick_label(1.24e7, 2.0e6 * 0.9), "1.24e7");
+        assert_eq!(tick_label(0.25, 1.0), "0.250");
+    }
 }
