@@ -36,7 +36,6 @@ fn read(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>)> {
     Ok((header, rows))
 }
 
-/// Draws the plot.
 /// An x-axis tick label that tells neighbouring ticks apart: whole numbers below a million when the
 /// axis spans 10 or more (iterations), else scientific with as many digits as the span needs (env
 /// steps), else three decimals.
@@ -51,6 +50,7 @@ fn tick_label(v: f64, span: f64) -> String {
     }
 }
 
+/// Draws the plot.
 pub fn run(args: Args) -> Result<()> {
     plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).map_err(|_| anyhow::anyhow!("font"))?;
     let (header, rows) = read(&args.csv)?;
@@ -106,7 +106,7 @@ mod tests {
         assert_eq!(tick_label(2.2e7, 2.5e7), "2.2e7");
         // 19-25 M, ticks ~0.5 M apart: 2.05e7.
         assert_eq!(tick_label(2.05e7, 6.0e6), "2.05e7");
-        // 0-30 M with ticks 200 k apart needs two digits.
+        // A 1.8 M span (ticks ~0.2 M apart) needs two digits.
         assert_eq!(tick_label(1.24e7, 2.0e6 * 0.9), "1.24e7");
         assert_eq!(tick_label(0.25, 1.0), "0.250");
     }
