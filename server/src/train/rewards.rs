@@ -110,7 +110,8 @@ pub fn foot_grounded(on_ground: bool, d_m: f64, delta_m: f64) -> f64 {
 /// leg pushes with its opposite). The policy that lifted its foot (`foot_grounded`) tracked targets in
 /// the air but pressed on the rock above 25 N (paper V's touch) in 8 % of the rock episodes against
 /// 56 % for the one that slid its foot; R^p pays for being near a target behind the rock's face, not
-/// for pressing on the face.
+/// for pressing on the face. Tried at +2 in the ninth session (pedipulation card, phases 6 and 7):
+/// a steadier push in the evaluation, fewer 25 N touches in the missions; weight 0 in the shipped config.
 pub fn rock_push(f_rock_on_leg_w: &[f64; 3], p_foot_w: &[f64; 3], p_rock_w: &[f64; 3], cap_n: f64) -> f64 {
     let (ux, uy) = (p_rock_w[0] - p_foot_w[0], p_rock_w[1] - p_foot_w[1]);
     let n = (ux * ux + uy * uy).sqrt();
