@@ -19,6 +19,20 @@ fn temp_dir(name: &str) -> PathBuf {
     d
 }
 
+/// Waits (at most 20 s) until `/api/state` says the session records into a file named `name`.
+async fn recording_to(addr: std::net::SocketAddr, name: &str) {
+    let deadline = std::time::Instant::now() + Duration::from_secs(20);
+    loop {
+        let (_, body) = http_get(addr, "/api/state").await;
+        let v: serde_json::Value = serde_json::from_str(&body).unwrap();
+        if v["recording"]["recording"] == true && v["recording"]["file"].as_str().is_some_and(|f| f.ends_with(name)) {
+            return;
+        }
+        assert!(std::time::Instant::now() < deadline, "{name} not open after 20 s: {body}");
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+}
+
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_live_session_is_recorded_one_file_per_world() {
     let dir = temp_dir("session");
@@ -28,6 +42,8 @@ async fn a_live_session_is_recorded_one_file_per_world() {
     let server = TestServer::start_with(cfg).await;
     let mut ws = Console::connect(server.addr).await;
     ws.telemetry().await;
+    // The operator stands the robot once the file is open (a loaded machine may open it late).
+    recording_to(server.addr, "default_seed1_001.mcap").await;
     assert_eq!(ws.command(1, Command::Request(Request::Stand)).await, Outcome::Accepted(Mode::Standing));
     // A second and a half of world 0, perception included.
     let until = std::time::Instant::now() + Duration::from_millis(1500);
@@ -42,6 +58,7 @@ async fn a_live_session_is_recorded_one_file_per_world() {
     // Reset: the first file closes, the next opens.
     ws.send(&ClientMsg::Command { id: 2, cmd: Command::ResetScenario { seed: Some(2) } }).await;
     ws.next_where(|m| matches!(m, ServerMsg::Hello(h) if h.world_revision == 1)).await;
+    recording_to(server.addr, "default_seed2_001.mcap").await;
     let until = std::time::Instant::now() + Duration::from_millis(700);
     while std::time::Instant::now() < until {
         ws.telemetry().await;

@@ -101,10 +101,12 @@ impl SimTap {
         if k % self.rates.tf_every.max(1) == 0 {
             rec.put(t, Sample::Frames(Frames::from_truth(truth)));
         }
+        // A change counts as recorded only once the sink took it: a change refused (a full queue,
+        // or no file open yet) is offered again next tick, so a mode never goes missing.
         let changed = self.last_control.as_ref() != Some(control);
         if changed || k % self.rates.control_every.max(1) == 0 {
-            rec.put(t, Sample::Control(control.clone()));
-            if changed {
+            let taken = rec.put(t, Sample::Control(control.clone()));
+            if changed && taken {
                 self.last_control = Some(control.clone());
             }
         }
@@ -130,5 +132,90 @@ impl SimTap {
         if let (Some(a), Some(b)) = (self.rock_start, self.rock_now) {
             m.displacement_m = Some(((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt());
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::cell::{Cell, RefCell};
+
+    /// Refuses the first `refuse` samples (a full queue, a file not yet open), then keeps them.
+    struct Busy {
+        refuse: Cell<usize>,
+        kept: RefCell<Vec<(f64, Sample)>>,
+    }
+
+    impl SampleSink for Busy {
+        fn put(&self, t_s: f64, sample: Sample) -> bool {
+            if self.refuse.get() > 0 {
+                self.refuse.set(self.refuse.get() - 1);
+                return false;
+            }
+            self.kept.borrow_mut().push((t_s, sample));
+            true
+        }
+    }
+
+    fn modes(kept: &[(f64, Sample)]) -> Vec<(f64, Mode)> {
+        kept.iter().filter_map(|(t, s)| if let Sample::Control(c) = s { Some((*t, c.mode)) } else { None }).collect()
+    }
+
+    use felis_shared::modes::Mode;
+
+    /// A robot at rest at the origin, at time `t_s`.
+    fn at_rest(t_s: f64) -> Truth {
+        Truth {
+            time_s: t_s,
+            p_base_w: [0.0, 0.0, 0.3],
+            q_base_w: [1.0, 0.0, 0.0, 0.0],
+            v_base_w: [0.0; 3],
+            v_base_b: [0.0; 3],
+            w_base_b: [0.0; 3],
+            g_proj_b: [0.0, 0.0, -1.0],
+            q: [0.0; crate::go2::NUM_JOINTS],
+            dq: [0.0; crate::go2::NUM_JOINTS],
+            tau: [0.0; crate::go2::NUM_JOINTS],
+            p_feet_w: [[0.0; 3]; 4],
+            foot_force: [0.0; 4],
+            foot_force_w: [[0.0; 3]; 4],
+            fr_rock_force_n: 0.0,
+            fr_rock_force_w: [0.0; 3],
+            p_rock_w: None,
+            q_rock_w: None,
+            fallen_contact: false,
+        }
+    }
+
+    #[test]
+    fn a_refused_mode_change_is_offered_again_until_taken() {
+        // Heartbeat far away, so only changes write the control state.
+        let mut tap = SimTap::new(TapRates { state_every: 1000, tf_every: 1000, control_every: 1000 });
+        // Tick 0 writes joints, feet, odometry, twist, tf (5) and the control state: refuse all
+        // six and the next tick's control state too.
+        let sink = Busy { refuse: Cell::new(7), kept: RefCell::new(Vec::new()) };
+        let idle = ControlState::fixed(Mode::Idle);
+        for k in 0..4 {
+            tap.tick(&sink, &at_rest(k as f64 * 0.005), None, &idle);
+        }
+        // Taken at tick 2 (0.010 s), once: not repeated after it was taken.
+        assert_eq!(modes(&sink.kept.borrow()), vec![(0.010, Mode::Idle)]);
+        let standing = ControlState::fixed(Mode::Standing);
+        tap.tick(&sink, &at_rest(0.020), None, &standing);
+        assert_eq!(modes(&sink.kept.borrow()).last(), Some(&(0.020, Mode::Standing)));
+    }
+
+    #[test]
+    fn an_unrecorded_stretch_does_not_hide_the_mode_from_a_file_opened_later() {
+        // The session ticks into NullSink until its file opens; the first recorded tick must
+        // still carry the control state, not wait for the 1 Hz heartbeat.
+        let mut tap = SimTap::default();
+        let standing = ControlState::fixed(Mode::Standing);
+        for k in 0..50 {
+            tap.tick(&NullSink, &at_rest(k as f64 * 0.005), None, &standing);
+        }
+        let kept = RefCell::new(Vec::new());
+        tap.tick(&kept, &at_rest(0.250), None, &standing);
+        assert_eq!(modes(&kept.borrow()), vec![(0.250, Mode::Standing)]);
     }
 }
