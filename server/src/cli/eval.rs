@@ -131,11 +131,12 @@ fn pedipulation(args: PedipulationArgs) -> Result<()> {
         for (name, t) in [("all", &report.all), ("flat", &report.flat), ("slope 10°", &report.slope10)] {
             let wp = t.waypoint_errors_m.map(|v| format!("{v:.3}")).join("/");
             println!(
-                "{name:>9}: foot error {:.3} m, waypoints {wp} m, falls {:.1} %, joint-limit stops {:.1} % of {}, rock: peak force {:.1} N, displacement {:.3} m, touched {:.0} % of {}, base drift in the push {:.3} m, foot up to {:.3} m (command {:.3} m)",
+                "{name:>9}: foot error {:.3} m, waypoints {wp} m, falls {:.1} %, joint-limit stops {:.1} % of {}, trunk or thigh on the rock {:.1} %, rock: peak force {:.1} N, displacement {:.3} m, touched {:.0} % of {}, base drift in the push {:.3} m, foot up to {:.3} m (command {:.3} m)",
                 t.foot_error_m,
                 100.0 * t.fall_rate,
                 100.0 * t.joint_limit_rate,
                 t.episodes,
+                100.0 * t.body_rock_rate,
                 t.max_force_n,
                 t.displacement_m,
                 100.0 * t.touch_rate,

@@ -64,6 +64,9 @@ pub struct TerrainEval {
     pub waypoint_errors_m: [f64; 4],
     /// Fraction of episodes that fell.
     pub fall_rate: f64,
+    /// Fraction of episodes in which the trunk, a hip or a thigh touched the rock (training ends an
+    /// episode there; the robot still stands, so the evaluation goes on; not a fall).
+    pub body_rock_rate: f64,
     /// Fraction of episodes in which a joint left the robot's monitor limits (the deployed
     /// controller would have gone to EmergencySitting; the episode ends there).
     pub joint_limit_rate: f64,
@@ -138,6 +141,8 @@ struct EpisodeResult {
     wp_min: [f64; 4],
     fell: bool,
     limit: bool,
+    /// The trunk, a hip or a thigh touched the rock at some step.
+    body_on_rock: bool,
     rock: Option<(f64, f64)>,
     /// Base position (world xy) at the spline's start, and the largest distance from it since.
     spline_start_xy_w: Option<[f64; 2]>,
@@ -150,6 +155,7 @@ struct EpisodeResult {
 /// The step ended the episode: a joint left the monitor limits (`limit`), or the robot fell.
 fn ended(task: &PedipulationTask, terminated: bool, r: &mut EpisodeResult) -> bool {
     let t = task.world().truth();
+    r.body_on_rock |= t.body_on_rock;
     if crate::control::posture::check_joint_limits(&t.q, &t.dq).hard_violation.is_some() {
         r.limit = true;
     } else if terminated {
@@ -205,6 +211,9 @@ fn episode(
     let mut task = PedipulationTask::new(cfg.clone(), slope_deg.to_radians(), slope_dir, rock)?;
     task.randomize = false;
     task.noiseless = true;
+    // A bump of the trunk or a thigh against the rock ends a training episode, but the robot still
+    // stands: the evaluation goes on and counts it apart (`body_rock_rate`).
+    task.set_bump_ends(false);
     let s = &cfg.spline;
     let mut push = PAPER_BOX.sample(&mut rng);
     push[2] = rng.random_range(PUSH_Z_M[0]..PUSH_Z_M[1]);
@@ -224,7 +233,7 @@ fn episode(
     }
     let mut obs = vec![0.0f32; task.obs_dim()];
     let mut terms = vec![0.0f32; task.term_names().len()];
-    let mut r = EpisodeResult { trace: Vec::new(), err_sum: 0.0, samples: 0, wp_min: [f64::INFINITY; 4], fell: false, limit: false, rock: None, spline_start_xy_w: None, drift_max: 0.0, foot_z_max: f64::NEG_INFINITY, cmd_z_max: f64::NEG_INFINITY };
+    let mut r = EpisodeResult { trace: Vec::new(), err_sum: 0.0, samples: 0, wp_min: [f64::INFINITY; 4], fell: false, limit: false, body_on_rock: false, rock: None, spline_start_xy_w: None, drift_max: 0.0, foot_z_max: f64::NEG_INFINITY, cmd_z_max: f64::NEG_INFINITY };
     // The start hold: the base settles on three legs (it moves while it does).
     for _ in 0..(START_HOLD_S / go2::POLICY_DT).round() as usize {
         task.observe(&mut obs);
@@ -309,6 +318,7 @@ fn summarise(results: &[EpisodeResult]) -> TerrainEval {
         foot_error_m: results.iter().map(|r| r.err_sum).sum::<f64>() / samples as f64,
         waypoint_errors_m: std::array::from_fn(|k| reached.iter().map(|r| r.wp_min[k]).sum::<f64>() / n_reached),
         fall_rate: results.iter().filter(|r| r.fell).count() as f64 / results.len().max(1) as f64,
+        body_rock_rate: results.iter().filter(|r| r.body_on_rock).count() as f64 / results.len().max(1) as f64,
         joint_limit_rate: results.iter().filter(|r| r.limit).count() as f64 / results.len().max(1) as f64,
         max_force_n: rocks.iter().map(|r| r.0).sum::<f64>() / n_rocks,
         displacement_m: rocks.iter().map(|r| r.1).sum::<f64>() / n_rocks,
@@ -361,6 +371,7 @@ mod tests {
             wp_min: [wp; 4],
             fell: false,
             limit: false,
+            body_on_rock: false,
             rock,
             spline_start_xy_w: Some([0.0, 0.0]),
             drift_max: 0.1,
@@ -377,7 +388,10 @@ mod tests {
         fell.samples = 0;
         fell.err_sum = 0.0;
         fell.fell = true;
-        let s = summarise(&[result(0.04, 0.02, Some((30.0, 0.02)), 0.022), result(0.08, 0.04, None, 0.062), fell]);
+        let mut bumped = result(0.04, 0.02, Some((30.0, 0.02)), 0.022);
+        bumped.body_on_rock = true;
+        let s = summarise(&[bumped, result(0.08, 0.04, None, 0.062), fell]);
+        assert!((s.body_rock_rate - 1.0 / 3.0).abs() < 1e-12, "a bump is counted apart: {}", s.body_rock_rate);
         assert!((s.foot_error_m - 0.06).abs() < 1e-12, "{}", s.foot_error_m);
         assert!((s.waypoint_errors_m[2] - 0.03).abs() < 1e-12);
         assert!((s.fall_rate - 1.0 / 3.0).abs() < 1e-12);

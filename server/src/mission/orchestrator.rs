@@ -290,6 +290,8 @@ pub struct Mission {
     last_perception_s: f64,
     perceptions: usize,
     replans: usize,
+    /// The trunk or a thigh has touched the rock (logged once; not a fall).
+    body_touched_rock: bool,
     plan: Option<Plan>,
     p_goal_w: Option<[f64; 3]>,
     goal_yaw_w: f64,
@@ -360,6 +362,7 @@ impl Mission {
             last_perception_s: f64::NEG_INFINITY,
             perceptions: 0,
             replans: 0,
+            body_touched_rock: false,
             plan: None,
             p_goal_w: None,
             goal_yaw_w: 0.0,
@@ -675,9 +678,14 @@ impl Mission {
         let moving = matches!(self.phase, Phase::Navigate | Phase::Settle | Phase::Pedipulate | Phase::Push | Phase::ReturnHome);
         if moving && self.tick.is_multiple_of(POLICY_DECIMATION as u64) {
             let t = self.robot.truth();
-            if crate::train::legged::fallen(self.robot.world(), &t) {
+            if t.body_on_rock && !self.body_touched_rock {
+                // No fall: the robot stands, and the real robot's controller would go on.
+                self.body_touched_rock = true;
+                tracing::info!(phase = ?self.phase, "the trunk or a thigh touched the rock");
+            }
+            if let Some(why) = crate::train::legged::fall_reason(self.robot.world(), &t) {
                 let phase = self.phase;
-                self.fail_stop(Failure::Fell { phase });
+                self.fail_stop(Failure::Fell { phase, why });
             }
         }
     }

@@ -127,10 +127,12 @@ pub enum Failure {
         good_stand: bool,
     },
     /// The robot fell.
-    #[error("the robot fell in {phase:?}")]
+    #[error("the robot fell in {phase:?}: {why}")]
     Fell {
         /// Phase it fell in.
         phase: Phase,
+        /// What made it a fall (`train::legged::fall_reason`).
+        why: String,
     },
     /// The controller's supervisor forced a safe mode.
     #[error("fault in {phase:?}: {cause} (controller went to {mode})")]

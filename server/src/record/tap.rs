@@ -184,6 +184,8 @@ mod tests {
             p_rock_w: None,
             q_rock_w: None,
             fallen_contact: false,
+            body_on_rock: false,
+            body_on_terrain: false,
         }
     }
 

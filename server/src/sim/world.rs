@@ -31,7 +31,8 @@ pub struct Ids {
     pub foot_geoms: [usize; NUM_FEET],
     /// Foot sites (foot sphere centres), SDK leg order.
     pub foot_sites: [usize; NUM_FEET],
-    /// Geoms whose contact with the ground means a fall (trunk, head, hips, thighs).
+    /// Geoms whose contact with the world ends a training episode (trunk, head, hips, thighs): on
+    /// the terrain a fall, on the rock a bump.
     pub fall_geoms: Vec<usize>,
     /// The terrain plane.
     pub terrain_geom: usize,
@@ -219,8 +220,12 @@ pub struct Truth {
     pub p_rock_w: Option<[f64; 3]>,
     /// Rock orientation, world frame, quaternion (w, x, y, z).
     pub q_rock_w: Option<[f64; 4]>,
-    /// A robot geom other than a lower leg touches the terrain or the rock.
+    /// A robot geom other than a lower leg touches the terrain or the rock (training's termination).
     pub fallen_contact: bool,
+    /// Of those, one touches the rock: the trunk or a thigh bumping it, which alone is no fall.
+    pub body_on_rock: bool,
+    /// Of those, one touches the terrain: a fall.
+    pub body_on_terrain: bool,
 }
 
 /// Contact forces of one instant.
@@ -234,6 +239,10 @@ pub struct ContactForces {
     pub fr_rock_w: [f64; 3],
     /// A robot geom other than a lower leg touches the terrain or the rock.
     pub fallen: bool,
+    /// Of those, one touches the rock (the trunk or a thigh bumping it: no fall by itself).
+    pub body_on_rock: bool,
+    /// Of those, one touches the terrain (the trunk, a hip or a thigh down: a fall).
+    pub body_on_terrain: bool,
 }
 
 impl ContactForces {
@@ -473,10 +482,40 @@ impl World {
                     }
                 }
             }
-            let world_side = |g: usize| g == self.ids.terrain_geom || Some(g) == rock_geom;
             let robot_fall = self.ids.fall_geoms.iter().any(|&g| g1 == g || g2 == g);
-            if robot_fall && (world_side(g1) || world_side(g2)) {
-                out.fallen = true;
+            if robot_fall {
+                let on = |g: Option<usize>| g.is_some_and(|g| g1 == g || g2 == g);
+                out.body_on_terrain |= on(Some(self.ids.terrain_geom));
+                out.body_on_rock |= on(rock_geom);
+                out.fallen = out.body_on_terrain || out.body_on_rock;
+            }
+        }
+        out
+    }
+
+    /// The contacts that make `contact_forces().fallen` true: for each, the robot body that touches
+    /// and what it touches (`terrain` or `rock`). Names a fall in a failure report.
+    pub fn fall_contacts(&self) -> Vec<(String, &'static str)> {
+        let model = self.data.model();
+        let geom_body = model.geom_bodyid();
+        let rock_geom = self.ids.rock.map(|r| r.geom);
+        let mut out = Vec::new();
+        for c in self.data.contact() {
+            let (g1, g2) = (c.geom[0] as usize, c.geom[1] as usize);
+            for (robot, other) in [(g1, g2), (g2, g1)] {
+                let what = if other == self.ids.terrain_geom {
+                    "terrain"
+                } else if Some(other) == rock_geom {
+                    "rock"
+                } else {
+                    continue;
+                };
+                if self.ids.fall_geoms.contains(&robot) {
+                    let body = model.id_to_name(mujoco_rs::mujoco_c::_mjtObjBase::mjOBJ_BODY, geom_body[robot] as usize).unwrap_or("?").to_string();
+                    if !out.contains(&(body.clone(), what)) {
+                        out.push((body, what));
+                    }
+                }
             }
         }
         out
@@ -525,6 +564,8 @@ impl World {
             p_rock_w,
             q_rock_w,
             fallen_contact: contacts.fallen,
+            body_on_rock: contacts.body_on_rock,
+            body_on_terrain: contacts.body_on_terrain,
         }
     }
 

@@ -41,10 +41,31 @@ pub struct EpisodeStats {
     pub return_sum: f64,
     /// Sum of their lengths (steps).
     pub length_sum: f64,
-    /// Sum per reward term.
+    /// Sum per reward term of those episodes (each term's share of an episode's return).
     pub term_sums: Vec<f64>,
     /// Of them, terminated by failure.
     pub terminated: usize,
+    /// Env steps taken since the last `take_stats`, finished episodes or not.
+    pub steps: usize,
+    /// Sum per reward term over those steps: divided by `steps`, each term's mean per step, which
+    /// does not depend on which episodes happened to end (less noisy than `term_sums`).
+    pub step_term_sums: Vec<f64>,
+}
+
+impl EpisodeStats {
+    fn empty(n_terms: usize) -> Self {
+        Self { term_sums: vec![0.0; n_terms], step_term_sums: vec![0.0; n_terms], ..Default::default() }
+    }
+
+    /// Each term's mean per finished episode (NaN when none finished).
+    pub fn term_means_per_episode(&self) -> Vec<f64> {
+        self.term_sums.iter().map(|s| if self.episodes > 0 { s / self.episodes as f64 } else { f64::NAN }).collect()
+    }
+
+    /// Each term's mean per env step (NaN before any step).
+    pub fn term_means_per_step(&self) -> Vec<f64> {
+        self.step_term_sums.iter().map(|s| if self.steps > 0 { s / self.steps as f64 } else { f64::NAN }).collect()
+    }
 }
 
 struct Slot<T> {
@@ -82,7 +103,7 @@ impl<T: Task> VecEnv<T> {
             })
             .collect();
         slots.par_iter_mut().for_each(|s| s.task.reset(&mut s.rng));
-        Self { slots, obs_dim, act_dim, n_terms, stats: EpisodeStats { term_sums: vec![0.0; n_terms], ..Default::default() } }
+        Self { slots, obs_dim, act_dim, n_terms, stats: EpisodeStats::empty(n_terms) }
     }
 
     /// Number of envs.
@@ -123,7 +144,7 @@ impl<T: Task> VecEnv<T> {
     pub fn step(&mut self, actions: &[f32]) -> (Vec<f32>, Vec<bool>, Vec<bool>) {
         let act_dim = self.act_dim;
         let n_terms = self.n_terms;
-        let results: Vec<(StepResult, Option<(f64, usize, Vec<f64>)>)> = self
+        let results: Vec<(StepResult, Vec<f32>, Option<(f64, usize, Vec<f64>)>)> = self
             .slots
             .par_iter_mut()
             .zip(actions.par_chunks_exact(act_dim))
@@ -144,13 +165,17 @@ impl<T: Task> VecEnv<T> {
                 } else {
                     None
                 };
-                (r, finished)
+                (r, terms, finished)
             })
             .collect();
         let mut rewards = Vec::with_capacity(results.len());
         let mut terminated = Vec::with_capacity(results.len());
         let mut timeouts = Vec::with_capacity(results.len());
-        for (r, finished) in results {
+        for (r, step_terms, finished) in results {
+            self.stats.steps += 1;
+            for (acc, t) in self.stats.step_term_sums.iter_mut().zip(&step_terms) {
+                *acc += *t as f64;
+            }
             if let Some((ret, len, terms)) = finished {
                 self.stats.episodes += 1;
                 self.stats.return_sum += ret;
@@ -169,7 +194,7 @@ impl<T: Task> VecEnv<T> {
 
     /// Takes the episode statistics gathered so far.
     pub fn take_stats(&mut self) -> EpisodeStats {
-        std::mem::replace(&mut self.stats, EpisodeStats { term_sums: vec![0.0; self.n_terms], ..Default::default() })
+        std::mem::replace(&mut self.stats, EpisodeStats::empty(self.n_terms))
     }
 
     /// The tasks (for evaluation).

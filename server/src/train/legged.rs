@@ -54,6 +54,34 @@ pub fn fallen(world: &World, t: &Truth) -> bool {
     t.fallen_contact || !world.is_finite() || t.p_base_w[2] - ground < 0.12 || t.g_proj_b[2] > -0.3
 }
 
+/// A fall as missions and evaluations count it: [`fallen`] without the trunk or a thigh merely
+/// touching the rock (a bump, which ends a training episode but leaves the robot standing: the
+/// real robot's controller would go on).
+pub fn fell(world: &World, t: &Truth) -> bool {
+    let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
+    t.body_on_terrain || !world.is_finite() || t.p_base_w[2] - ground < 0.12 || t.g_proj_b[2] > -0.3
+}
+
+/// Why [`fell`] holds, in words (`None` when it does not): the touching bodies, the height or the
+/// tilt. Slower than `fell` (it walks the contacts by name): for failure reports.
+pub fn fall_reason(world: &World, t: &Truth) -> Option<String> {
+    if !fell(world, t) {
+        return None;
+    }
+    let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
+    let mut why: Vec<String> = world.fall_contacts().into_iter().map(|(body, what)| format!("{body} touched the {what}")).collect();
+    if !world.is_finite() {
+        why.push("the state is not finite".into());
+    }
+    if t.p_base_w[2] - ground < 0.12 {
+        why.push(format!("base {:.3} m over the terrain", t.p_base_w[2] - ground));
+    }
+    if t.g_proj_b[2] > -0.3 {
+        why.push(format!("tilted {:.0}°", (-t.g_proj_b[2]).clamp(-1.0, 1.0).acos().to_degrees()));
+    }
+    Some(why.join(", "))
+}
+
 /// A joint is outside the robot's joint-limit monitor range (go2_rl_ws `check_joint_limits` hard
 /// violation): the deployed controller goes to EmergencySitting there.
 pub fn beyond_monitor_limits(t: &Truth) -> bool {
@@ -102,6 +130,9 @@ pub struct Body {
     pub t: f64,
     /// Foot centres after the previous step, world frame, m (`feet_slide`'s velocities).
     pub feet_prev_w: [[f64; 3]; NUM_FEET],
+    /// The trunk or a thigh touching the rock ends the episode ([`fallen`], training); when false
+    /// only a fall does ([`fell`], evaluations).
+    pub bump_ends: bool,
 }
 
 /// What one policy step of a [`Body`] produced.
@@ -120,7 +151,7 @@ impl Body {
     /// A body in `world`, memory cleared.
     pub fn new(world: World) -> Self {
         let feet_prev_w = world.truth().p_feet_w;
-        Self { world, last_action: [0.0; NUM_JOINTS], dq_prev: [0.0; NUM_JOINTS], t: 0.0, feet_prev_w }
+        Self { world, last_action: [0.0; NUM_JOINTS], dq_prev: [0.0; NUM_JOINTS], t: 0.0, feet_prev_w, bump_ends: true }
     }
 
     /// [`reset_robot`] and a cleared memory. Returns the yaw.
@@ -139,7 +170,7 @@ impl Body {
         let targets = crate::policy::action::joint_targets(raw, default_pos).ok()?;
         let tau_rms = step_pd(&mut self.world, targets, go2::GAINS_LOCO, dr, rng);
         let truth = self.world.truth();
-        let terminated = fallen(&self.world, &truth);
+        let terminated = if self.bump_ends { fallen(&self.world, &truth) } else { fell(&self.world, &truth) };
         Some(BodyStep { truth, tau_rms, action: std::array::from_fn(|i| raw[i]), terminated })
     }
 

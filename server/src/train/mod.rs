@@ -57,6 +57,75 @@ mod tests {
         }
     }
 
+    /// Earns its step number as its one term (1, 2, 3), then ends: 3 steps an episode.
+    struct Count {
+        t: usize,
+    }
+
+    impl Task for Count {
+        fn obs_dim(&self) -> usize {
+            1
+        }
+        fn act_dim(&self) -> usize {
+            1
+        }
+        fn term_names(&self) -> Vec<&'static str> {
+            vec!["count"]
+        }
+        fn reset(&mut self, _rng: &mut ChaCha8Rng) {
+            self.t = 0;
+        }
+        fn observe(&self, out: &mut [f32]) {
+            out[0] = self.t as f32;
+        }
+        fn step(&mut self, _a: &[f32], _rng: &mut ChaCha8Rng, terms: &mut [f32]) -> StepResult {
+            self.t += 1;
+            terms[0] = self.t as f32;
+            StepResult { reward: terms[0], terminated: false, timeout: self.t >= 3 }
+        }
+    }
+
+    #[test]
+    fn term_means_per_episode_count_finished_episodes_and_per_step_count_every_step() {
+        let mut env = VecEnv::new(vec![Count { t: 0 }, Count { t: 0 }], 1);
+        // 4 steps per env: each env ends one episode (1 + 2 + 3 = 6) and is one step into the next (1).
+        for _ in 0..4 {
+            env.step(&[0.0, 0.0]);
+        }
+        let s = env.take_stats();
+        assert_eq!((s.episodes, s.steps), (2, 8));
+        assert_eq!(s.term_means_per_episode(), vec![6.0]);
+        assert_eq!(s.term_means_per_step(), vec![(6.0 + 1.0) / 4.0]);
+        // Taken: the next stats start empty.
+        let s = env.take_stats();
+        assert!(s.term_means_per_episode()[0].is_nan() && s.term_means_per_step()[0].is_nan());
+    }
+
+    #[test]
+    fn a_resumed_run_keeps_a_log_of_another_layout_beside_and_starts_a_new_one() {
+        let dir = std::env::temp_dir().join(format!("felis-log-layout-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let tasks = (0..8).map(|_| Reach { x: 0.0, target: 0.0, t: 0 }).collect();
+        let mut env = VecEnv::new(tasks, 3);
+        let opts = |iterations, resume| RunOptions { out_dir: dir.clone(), iterations, steps_per_env: 5, seed: 3, save_every: 1, resume, progress: false, doc: "layout".into() };
+        let cfg = PpoConfig { hidden: vec![8], ..Default::default() };
+        train(&mut env, cfg.clone(), &opts(2, None)).unwrap();
+        // Same layout: appended.
+        train(&mut env, cfg.clone(), &opts(3, Some(dir.join("checkpoint.json")))).unwrap();
+        let log = std::fs::read_to_string(dir.join("log.csv")).unwrap();
+        assert_eq!(log.lines().count(), 1 + 3, "{log}");
+        assert!(log.lines().next().unwrap().ends_with("reward/distance,step/distance"));
+        // An older layout (no step/ columns): kept as it was, a new log for the resumed iterations.
+        let old = "iteration,env_steps,reward/distance\n1,40,-0.5\n";
+        std::fs::write(dir.join("log.csv"), old).unwrap();
+        train(&mut env, cfg, &opts(4, Some(dir.join("checkpoint.json")))).unwrap();
+        assert_eq!(std::fs::read_to_string(dir.join("log-upto-00003.csv")).unwrap(), old);
+        let log = std::fs::read_to_string(dir.join("log.csv")).unwrap();
+        assert_eq!(log.lines().count(), 2, "{log}");
+        assert!(log.lines().nth(1).unwrap().starts_with("4,"), "{log}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
     #[test]
     fn smoke_training_improves_the_return_of_a_trivial_task() {
         let tasks = (0..64).map(|_| Reach { x: 0.0, target: 0.0, t: 0 }).collect();

@@ -308,6 +308,12 @@ impl PedipulationTask {
         &self.body.world
     }
 
+    /// Whether the trunk or a thigh touching the rock ends the episode (training: yes; the
+    /// evaluation counts falls only and turns it off).
+    pub fn set_bump_ends(&mut self, on: bool) {
+        self.body.bump_ends = on;
+    }
+
     /// Replaces the random schedule with a fixed one (evaluation); it restarts at the next reset
     /// and the last segment is held once it ends.
     pub fn set_schedule(&mut self, segments: Vec<Segment>) {

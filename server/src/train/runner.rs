@@ -84,6 +84,33 @@ fn io(e: impl std::fmt::Display) -> TrainError {
     TrainError::Io(e.to_string())
 }
 
+/// The training log's columns: run figures, then per reward term its mean per finished episode
+/// (`reward/NAME`, as Isaac Lab's episode sums) and its mean per env step of the iteration
+/// (`step/NAME`, every step counted, so it does not swing with which episodes ended).
+fn log_header(terms: &[&str]) -> String {
+    let mut header = ["iteration", "env_steps", "wall_s", "steps_per_s", "rollout_s", "update_s", "mean_step_reward", "episodes", "mean_return", "mean_episode_length", "termination_rate", "policy_loss", "value_loss", "entropy", "approx_kl", "clipfrac", "learning_rate", "action_std"]
+        .into_iter()
+        .map(String::from)
+        .collect::<Vec<_>>();
+    header.extend(terms.iter().map(|t| format!("reward/{t}")));
+    header.extend(terms.iter().map(|t| format!("step/{t}")));
+    header.join(",")
+}
+
+/// Whether a resumed run appends to the log already in its folder: yes when its columns are this
+/// run's. Otherwise (an older layout, other reward terms) that log is kept beside as
+/// `log-upto-NNNNN.csv` and a new one starts, so no file mixes two layouts.
+fn log_continues(log_path: &Path, header: &str, iteration: usize) -> Result<bool, TrainError> {
+    let text = std::fs::read_to_string(log_path).map_err(io)?;
+    if text.lines().next() == Some(header) {
+        return Ok(true);
+    }
+    let kept = log_path.with_file_name(format!("log-upto-{iteration:05}.csv"));
+    std::fs::rename(log_path, &kept).map_err(io)?;
+    tracing::warn!(kept = %kept.display(), "the folder's log has other columns: kept beside, a new log starts");
+    Ok(false)
+}
+
 /// Trains `env` with PPO.
 pub fn train<T: Task>(env: &mut VecEnv<T>, ppo_cfg: PpoConfig, opts: &RunOptions) -> Result<(ActorCritic, RunSummary), TrainError> {
     std::fs::create_dir_all(&opts.out_dir).map_err(io)?;
@@ -107,16 +134,11 @@ pub fn train<T: Task>(env: &mut VecEnv<T>, ppo_cfg: PpoConfig, opts: &RunOptions
         }
     };
     let log_path = opts.out_dir.join("log.csv");
-    let fresh_log = opts.resume.is_none() || !log_path.exists();
+    let header = log_header(&env.term_names());
+    let fresh_log = opts.resume.is_none() || !log_path.exists() || !log_continues(&log_path, &header, start)?;
     let mut log = std::fs::OpenOptions::new().create(true).append(!fresh_log).write(true).truncate(fresh_log).open(&log_path).map_err(io)?;
-    let terms = env.term_names();
     if fresh_log {
-        let mut header = vec!["iteration", "env_steps", "wall_s", "steps_per_s", "rollout_s", "update_s", "mean_step_reward", "episodes", "mean_return", "mean_episode_length", "termination_rate", "policy_loss", "value_loss", "entropy", "approx_kl", "clipfrac", "learning_rate", "action_std"]
-            .into_iter()
-            .map(String::from)
-            .collect::<Vec<_>>();
-        header.extend(terms.iter().map(|t| format!("reward/{t}")));
-        writeln!(log, "{}", header.join(",")).map_err(io)?;
+        writeln!(log, "{header}").map_err(io)?;
     }
     let checkpoint_path = opts.out_dir.join("checkpoint.json");
     let bar = opts.progress.then(|| {
@@ -203,7 +225,8 @@ pub fn train<T: Task>(env: &mut VecEnv<T>, ppo_cfg: PpoConfig, opts: &RunOptions
             format!("{:.2e}", stats.learning_rate),
             format!("{:.4}", stats.action_std),
         ];
-        row.extend(ep.term_sums.iter().map(|s| format!("{:.5}", if ep.episodes > 0 { s / episodes } else { f64::NAN })));
+        row.extend(ep.term_means_per_episode().iter().map(|m| format!("{m:.5}")));
+        row.extend(ep.term_means_per_step().iter().map(|m| format!("{m:.7}")));
         writeln!(log, "{}", row.join(",")).map_err(io)?;
         if let Some(bar) = &bar {
             bar.set_position(start as u64);
