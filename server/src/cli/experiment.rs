@@ -228,6 +228,8 @@ struct Summary {
     eff_std: Option<f64>,
     wp: [Option<f64>; 4],
     bumped: usize,
+    /// Trials in which the trunk, a hip or a thigh touched the rock (no fall).
+    body_on_rock: usize,
     failures: BTreeMap<String, usize>,
 }
 
@@ -262,13 +264,14 @@ fn summarise(group: &str, rows: &[&Row]) -> Summary {
         eff_std: std(&effs),
         wp: std::array::from_fn(|k| mean(&col(&|r| r.table.waypoint_errors_m.map(|w| w[k])))),
         bumped: rows.iter().filter(|r| r.report.table.rock_moved_before_push_m.is_some_and(|d| d > BUMPED_M)).count(),
+        body_on_rock: rows.iter().filter(|r| r.report.body_on_rock_in.is_some()).count(),
         failures,
     }
 }
 
 fn write_csv(path: &Path, rows: &[Row]) -> Result<()> {
     let mut f = std::io::BufWriter::new(std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?);
-    writeln!(f, "group,scenario,seed,strategy,navigation,slope_deg,slope_true_deg,position_error_m,yaw_error_deg,touch,wp0_m,wp1_m,wp2_m,wp3_m,max_force_n,displacement_m,efficiency,rock_moved_before_push_m,sim_s,failure_phase,failure")?;
+    writeln!(f, "group,scenario,seed,strategy,navigation,slope_deg,slope_true_deg,position_error_m,yaw_error_deg,touch,wp0_m,wp1_m,wp2_m,wp3_m,max_force_n,displacement_m,efficiency,rock_moved_before_push_m,body_on_rock_in,sim_s,failure_phase,failure")?;
     for r in rows {
         let m = &r.report;
         let t = &m.table;
@@ -277,8 +280,9 @@ fn write_csv(path: &Path, rows: &[Row]) -> Result<()> {
         let (fp, fr) = m.failure.as_ref().map_or((String::new(), String::new()), |f| (format!("{:?}", f.phase), format!("\"{}\"", f.reason.replace('"', "'"))));
         writeln!(
             f,
-            "{},{},{},{},{:?},{},{:.3},{},{},{},{},{},{},{},{},{},{},{},{:.2},{},{}",
-            r.group, m.scenario, m.seed, m.strategy, m.navigation, o(m.slope_deg), m.slope_true_deg, o(t.position_error_m), o(t.yaw_error_deg), t.touch, wp[0], wp[1], wp[2], wp[3], o(t.max_force_n), o(t.displacement_m), o(t.efficiency), o(t.rock_moved_before_push_m), m.sim_s, fp, fr
+            "{},{},{},{},{:?},{},{:.3},{},{},{},{},{},{},{},{},{},{},{},{},{:.2},{},{}",
+            r.group, m.scenario, m.seed, m.strategy, m.navigation, o(m.slope_deg), m.slope_true_deg, o(t.position_error_m), o(t.yaw_error_deg), t.touch, wp[0], wp[1], wp[2], wp[3], o(t.max_force_n), o(t.displacement_m), o(t.efficiency), o(t.rock_moved_before_push_m),
+            m.body_on_rock_in.map_or(String::new(), |p| format!("{p:?}")), m.sim_s, fp, fr
         )?;
     }
     Ok(())
@@ -298,6 +302,11 @@ fn write_markdown(path: &Path, name: &str, sums: &[Summary], navigation: Navigat
     }
     s.push_str("\nPosition and yaw errors: at the switch to pedipulation, over the trials that got there.\n");
     s.push_str(&format!("\n*bumped*: trials whose rock moved more than {:.0} cm before the push (the approach hit it).\n", 100.0 * BUMPED_M));
+    let leaned: Vec<String> = sums.iter().filter(|m| m.body_on_rock > 0).map(|m| format!("{} {} of {}", m.group, m.body_on_rock, m.n)).collect();
+    s.push_str(&format!(
+        "\nTrunk, hip or thigh on the rock (no fall: the trial went on; CSV column `body_on_rock_in`, the phase): {}.\n",
+        if leaned.is_empty() { "none".to_string() } else { leaned.join(", ") }
+    ));
     s.push_str("\nFailures (kind in phase: count):\n\n");
     for m in sums {
         for (k, v) in &m.failures {

@@ -178,6 +178,9 @@ pub struct MissionReport {
     pub perceptions: usize,
     /// Goal changes after re-perceiving.
     pub replans: usize,
+    /// The phase in which the trunk, a hip or a thigh first touched the rock (no fall: the robot
+    /// stood on; `None` when it never did).
+    pub body_on_rock_in: Option<Phase>,
     /// Intermediate navigation goals of the last route planned (`mission::approach`).
     pub route_waypoints: usize,
     /// Policy status ("ok" or the reason).
@@ -290,8 +293,8 @@ pub struct Mission {
     last_perception_s: f64,
     perceptions: usize,
     replans: usize,
-    /// The trunk or a thigh has touched the rock (logged once; not a fall).
-    body_touched_rock: bool,
+    /// The phase in which the trunk or a thigh first touched the rock (not a fall).
+    body_on_rock_in: Option<Phase>,
     plan: Option<Plan>,
     p_goal_w: Option<[f64; 3]>,
     goal_yaw_w: f64,
@@ -362,7 +365,7 @@ impl Mission {
             last_perception_s: f64::NEG_INFINITY,
             perceptions: 0,
             replans: 0,
-            body_touched_rock: false,
+            body_on_rock_in: None,
             plan: None,
             p_goal_w: None,
             goal_yaw_w: 0.0,
@@ -678,9 +681,9 @@ impl Mission {
         let moving = matches!(self.phase, Phase::Navigate | Phase::Settle | Phase::Pedipulate | Phase::Push | Phase::ReturnHome);
         if moving && self.tick.is_multiple_of(POLICY_DECIMATION as u64) {
             let t = self.robot.truth();
-            if t.body_on_rock && !self.body_touched_rock {
+            if t.body_on_rock && self.body_on_rock_in.is_none() {
                 // No fall: the robot stands, and the real robot's controller would go on.
-                self.body_touched_rock = true;
+                self.body_on_rock_in = Some(self.phase);
                 tracing::info!(phase = ?self.phase, "the trunk or a thigh touched the rock");
             }
             if let Some(why) = crate::train::legged::fall_reason(self.robot.world(), &t) {
@@ -1161,6 +1164,7 @@ impl Mission {
             push_point_c: self.push_point_c,
             perceptions: self.perceptions,
             replans: self.replans,
+            body_on_rock_in: self.body_on_rock_in,
             route_waypoints: self.route_planned,
             policies: self.policies.status().into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
         }
