@@ -228,6 +228,8 @@ struct Summary {
     eff_std: Option<f64>,
     wp: [Option<f64>; 4],
     bumped: usize,
+    /// Trials whose push moved the rock at least [`MOVED_M`], touch or not.
+    moved: usize,
     /// Trials in which the trunk, a hip or a thigh touched the rock (no fall).
     body_on_rock: usize,
     failures: BTreeMap<String, usize>,
@@ -235,6 +237,8 @@ struct Summary {
 
 /// The rock moved more than this before the push: the approach bumped it.
 const BUMPED_M: f64 = 0.02;
+/// The push moved the rock at least this far (from the push's start to the trial's end).
+const MOVED_M: f64 = 0.02;
 
 fn summarise(group: &str, rows: &[&Row]) -> Summary {
     let col = |f: &dyn Fn(&MissionReport) -> Option<f64>| rows.iter().filter_map(|r| f(&r.report)).collect::<Vec<f64>>();
@@ -265,6 +269,7 @@ fn summarise(group: &str, rows: &[&Row]) -> Summary {
         wp: std::array::from_fn(|k| mean(&col(&|r| r.table.waypoint_errors_m.map(|w| w[k])))),
         bumped: rows.iter().filter(|r| r.report.table.rock_moved_before_push_m.is_some_and(|d| d > BUMPED_M)).count(),
         body_on_rock: rows.iter().filter(|r| r.report.body_on_rock_in.is_some()).count(),
+        moved: rows.iter().filter(|r| r.report.table.displacement_m.is_some_and(|d| d >= MOVED_M)).count(),
         failures,
     }
 }
@@ -290,17 +295,21 @@ fn write_csv(path: &Path, rows: &[Row]) -> Result<()> {
 
 fn write_markdown(path: &Path, name: &str, sums: &[Summary], navigation: NavigationMode, note: &str) -> Result<()> {
     let mut s = format!("# felis experiment {name}\n\nNavigation: {navigation:?}. {note}\n\n");
-    s.push_str("| group | trials | done | touch | bumped | pos err (m) | yaw err (°) | WP0–3 (m) | max force (N) | disp (m) | efficiency (±sd) | paper force / disp / eff |\n");
-    s.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    s.push_str("| group | trials | done | touch | moved | bumped | pos err (m) | yaw err (°) | WP0–3 (m) | max force (N) | disp (m) | efficiency (±sd) | paper force / disp / eff |\n");
+    s.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for m in sums {
         let wp = m.wp.iter().map(|v| fmt(*v, 3)).collect::<Vec<_>>().join(" / ");
         let p = paper(name, &m.group).map_or("-".to_string(), |(f, d, e)| format!("{f:.2} / {d:.4} / {e:.4}"));
         s.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} ± {} | {} |\n",
-            m.group, m.n, m.done, m.touch, m.bumped, fmt(m.pos, 3), fmt(m.yaw, 2), wp, fmt(m.force, 1), fmt(m.disp, 3), fmt(m.eff, 3), fmt(m.eff_std, 3), p
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} ± {} | {} |\n",
+            m.group, m.n, m.done, m.touch, m.moved, m.bumped, fmt(m.pos, 3), fmt(m.yaw, 2), wp, fmt(m.force, 1), fmt(m.disp, 3), fmt(m.eff, 3), fmt(m.eff_std, 3), p
         ));
     }
     s.push_str("\nPosition and yaw errors: at the switch to pedipulation, over the trials that got there.\n");
+    s.push_str(&format!(
+        "\n*touch*: peak FR-leg/rock force above 25 N (paper V). *moved*: trials whose push moved the rock at least {:.0} cm, touch or not (a light rock slides before the force reaches 25 N).\n",
+        100.0 * MOVED_M
+    ));
     s.push_str(&format!("\n*bumped*: trials whose rock moved more than {:.0} cm before the push (the approach hit it).\n", 100.0 * BUMPED_M));
     let leaned: Vec<String> = sums.iter().filter(|m| m.body_on_rock > 0).map(|m| format!("{} {} of {}", m.group, m.body_on_rock, m.n)).collect();
     s.push_str(&format!(

@@ -150,6 +150,7 @@ mod tests {
             push_point_c: None,
             perceptions: 3,
             replans: 0,
+            body_on_rock_in: None,
             route_waypoints: 0,
             policies: Default::default(),
         }

@@ -50,16 +50,28 @@ pub fn step_pd(world: &mut World, targets: [f64; NUM_JOINTS], gains: Gains, dr: 
 /// The episode ends by failure: a robot geom other than a lower leg touches the world, the state is
 /// not finite, the base is below 0.12 m over the terrain, or it is tilted past about 72°.
 pub fn fallen(world: &World, t: &Truth) -> bool {
-    let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
-    t.fallen_contact || !world.is_finite() || t.p_base_w[2] - ground < 0.12 || t.g_proj_b[2] > -0.3
+    t.fallen_contact || down(world, t)
 }
 
 /// A fall as missions and evaluations count it: [`fallen`] without the trunk or a thigh merely
 /// touching the rock (a bump, which ends a training episode but leaves the robot standing: the
 /// real robot's controller would go on).
 pub fn fell(world: &World, t: &Truth) -> bool {
-    let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
-    t.body_on_terrain || !world.is_finite() || t.p_base_w[2] - ground < 0.12 || t.g_proj_b[2] > -0.3
+    t.body_on_terrain || down(world, t)
+}
+
+/// Base clearance over the terrain under it, m.
+fn clearance(world: &World, t: &Truth) -> f64 {
+    t.p_base_w[2] - world.spec.ground_height(t.p_base_w[0], t.p_base_w[1])
+}
+
+/// Lowest base clearance and largest tilt (g_z of the projected gravity) that still count as up.
+const MIN_CLEARANCE_M: f64 = 0.12;
+const MAX_G_Z: f64 = -0.3;
+
+/// The state is not finite, or the base is too low or tilted (both fall rules share this).
+fn down(world: &World, t: &Truth) -> bool {
+    !world.is_finite() || clearance(world, t) < MIN_CLEARANCE_M || t.g_proj_b[2] > MAX_G_Z
 }
 
 /// Why [`fell`] holds, in words (`None` when it does not): the touching bodies, the height or the
@@ -68,15 +80,15 @@ pub fn fall_reason(world: &World, t: &Truth) -> Option<String> {
     if !fell(world, t) {
         return None;
     }
-    let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
     let mut why: Vec<String> = world.fall_contacts().into_iter().map(|(body, what)| format!("{body} touched the {what}")).collect();
     if !world.is_finite() {
         why.push("the state is not finite".into());
     }
-    if t.p_base_w[2] - ground < 0.12 {
-        why.push(format!("base {:.3} m over the terrain", t.p_base_w[2] - ground));
+    let h = clearance(world, t);
+    if h < MIN_CLEARANCE_M {
+        why.push(format!("base {h:.3} m over the terrain"));
     }
-    if t.g_proj_b[2] > -0.3 {
+    if t.g_proj_b[2] > MAX_G_Z {
         why.push(format!("tilted {:.0}°", (-t.g_proj_b[2]).clamp(-1.0, 1.0).acos().to_degrees()));
     }
     Some(why.join(", "))
