@@ -73,6 +73,14 @@ pub struct BasePoseConfig {
     /// thing as "a robot morphology-dependent translational offset ... keeping the object in
     /// robot's reach".
     pub p_ee_d_b: Option<[f64; 3]>,
+    /// Not in the paper (off: `None`): p_ee,d's x grows with the object, by how far its near face
+    /// (toward the base, along ψ) lies from its centre beyond this reference depth, m; so a large
+    /// object's face, not its centre, keeps its distance from the trunk (`p_ee_d_for`). Tried on
+    /// 100 `felis experiment trials` (`[pipeline.affordance.base_pose] size_aware_ref_m = R` in
+    /// `--config`): R = 0.08 / 0.10 / 0.12 / 0.14 m gave 54 / 63 / 57 / 52 touches against 61 with
+    /// the fixed offset, and on seeds 100–199 R = 0.10 gave 57 against 59; the trunk still
+    /// touched the rock in 3–6 trials. No gain, so off.
+    pub size_aware_ref_m: Option<f64>,
 }
 
 impl Default for BasePoseConfig {
@@ -84,6 +92,7 @@ impl Default for BasePoseConfig {
             push_sense: PushSense::Downhill,
             min_slope_rad: 1f64.to_radians(),
             p_ee_d_b: Some([0.35, -0.20, 0.15]),
+            size_aware_ref_m: None,
         }
     }
 }
@@ -96,6 +105,16 @@ impl BasePoseConfig {
             return Vector3::from(p);
         }
         (Vector3::from(self.command_box_min_b) + Vector3::from(self.command_box_max_b)) / 2.0
+    }
+
+    /// p_ee,d for an object with centre `o_w` and points `points_w` pushed along ψ: [`Self::p_ee_d_b`],
+    /// its x moved by the near face's depth beyond `size_aware_ref_m` when that is set.
+    pub fn p_ee_d_for(&self, points_w: &[Point3<f64>], o_w: &Point3<f64>, psi: f64) -> Vector3<f64> {
+        let mut p = self.p_ee_d_b();
+        if let Some(reference) = self.size_aware_ref_m {
+            p.x += near_face_depth(points_w, o_w, psi) - reference;
+        }
+        p
     }
 
     /// q_ee as a unit quaternion (normalised; identity if degenerate).
@@ -126,6 +145,13 @@ pub fn push_heading(
             (wrap_to_pi(d.y.atan2(d.x)), HeadingSource::Bearing)
         }
     }
+}
+
+/// How far the object reaches from its centre back toward a base that pushes it along ψ: the
+/// largest planar extent of its points against the heading, m (0 without points).
+pub fn near_face_depth(points_w: &[Point3<f64>], o_w: &Point3<f64>, psi: f64) -> f64 {
+    let h = Vector2::new(psi.cos(), psi.sin());
+    points_w.iter().map(|p| -(p.xy() - o_w.xy()).dot(&h)).fold(0.0, f64::max)
 }
 
 /// The base-pose goal 𝓟 = (p_g^{x,y}, ψ_g) in the current base frame, and the same goal in the world.
@@ -166,6 +192,22 @@ mod tests {
     use super::*;
     use nalgebra::Unit;
     use std::f64::consts::{FRAC_PI_2, PI};
+
+    #[test]
+    fn a_size_aware_p_ee_d_moves_by_the_near_face_depth_beyond_the_reference() {
+        // A 0.30 m wide object centred at (1, 0), pushed along +x (ψ = 0): its near face lies
+        // 0.15 m behind the centre; along +y (ψ = π/2) 0.05 m (it is 0.10 m deep in y).
+        let o = Point3::new(1.0, 0.0, 0.1);
+        let pts = [Point3::new(0.85, -0.05, 0.0), Point3::new(1.15, 0.05, 0.2), Point3::new(1.0, -0.05, 0.1)];
+        assert!((near_face_depth(&pts, &o, 0.0) - 0.15).abs() < 1e-12);
+        assert!((near_face_depth(&pts, &o, FRAC_PI_2) - 0.05).abs() < 1e-12);
+        assert_eq!(near_face_depth(&[], &o, 0.0), 0.0);
+        let off = BasePoseConfig::default();
+        assert_eq!(off.p_ee_d_for(&pts, &o, 0.0), off.p_ee_d_b(), "off by default: the paper's fixed offset");
+        let on = BasePoseConfig { size_aware_ref_m: Some(0.10), ..BasePoseConfig::default() };
+        assert!((on.p_ee_d_for(&pts, &o, 0.0) - Vector3::new(0.40, -0.20, 0.15)).norm() < 1e-12);
+        assert!((on.p_ee_d_for(&pts, &o, FRAC_PI_2) - Vector3::new(0.30, -0.20, 0.15)).norm() < 1e-12);
+    }
 
     /// Algorithm 1 with the paper's p_ee,d (the box mean, 0.45, −0.20, 0.15): the hand-computed
     /// numbers below use it.

@@ -92,6 +92,9 @@ mod tests {
         assert!(PipelineConfig::from_toml_str("[perception.segment]\ncosine = 0.9\n").is_err());
         let err = PipelineConfig::from_toml_str("[affordance.spline]\nduration_s = -1.0\n").unwrap_err();
         assert!(err.to_string().contains("duration_s"), "{err}");
+        let err = PipelineConfig::from_toml_str("[affordance.base_pose]\nsize_aware_ref_m = -0.1\n").unwrap_err();
+        assert!(err.to_string().contains("size_aware_ref_m"), "{err}");
+        assert!(PipelineConfig::from_toml_str("[affordance.base_pose]\nsize_aware_ref_m = 0.1\n").is_ok());
         assert_eq!(PipelineConfig::from_toml_str("").unwrap(), PipelineConfig::default());
     }
 

@@ -60,6 +60,9 @@ impl AffordanceConfig {
         if b.p_ee_d_b.is_some_and(|p| !finite(&p)) {
             return bad("affordance.base_pose.p_ee_d_b", "must be three finite numbers (m, base frame)");
         }
+        if b.size_aware_ref_m.is_some_and(|r| !(r.is_finite() && (0.0..=0.5).contains(&r))) {
+            return bad("affordance.base_pose.size_aware_ref_m", "must be a depth in [0, 0.5] m");
+        }
         if !finite(&b.q_ee_wxyz) || b.q_ee_wxyz.iter().map(|v| v * v).sum::<f64>() < 1e-12 {
             return bad("affordance.base_pose.q_ee_wxyz", "must be a finite, non-zero quaternion");
         }
@@ -122,7 +125,7 @@ pub fn plan(perception: &Perception, robot: &RobotPose, cfg: &AffordanceConfig) 
     let o_w = cluster.centre;
     let (slope_rad, ascent) = cluster.ground.map_or((0.0, None), |g| (g.slope_rad(), g.ascent_dir_xy()));
     let (psi, heading_source) = base_pose::push_heading(ascent, slope_rad, &o_w, &robot.p_w, &cfg.base_pose);
-    let goal = base_pose::base_pose_goal(psi, &robot.p_w, &robot.q_w, &o_w, &cfg.base_pose.p_ee_d_b(), &cfg.base_pose.q_ee());
+    let goal = base_pose::base_pose_goal(psi, &robot.p_w, &robot.q_w, &o_w, &cfg.base_pose.p_ee_d_for(&points, &o_w, psi), &cfg.base_pose.q_ee());
 
     // Heights: above the local plane when known, else above the object's lowest point.
     let floor_z = cluster.features.aabb.min.z;

@@ -242,7 +242,7 @@ pub fn plan_with_heading(run: &PipelineRun, robot: &RobotPose, cfg: &crate::affo
     let points = cluster.points(&run.perception.cloud.points);
     let o_w = cluster.centre;
     let psi = wrap_angle(psi);
-    let goal = crate::affordance::base_pose_goal(psi, &robot.p_w, &robot.q_w, &o_w, &cfg.base_pose.p_ee_d_b(), &cfg.base_pose.q_ee());
+    let goal = crate::affordance::base_pose_goal(psi, &robot.p_w, &robot.q_w, &o_w, &cfg.base_pose.p_ee_d_for(&points, &o_w, psi), &cfg.base_pose.q_ee());
     let floor_z = cluster.features.aabb.min.z;
     let ground_z = |x: f64, y: f64| cluster.ground.map_or(floor_z, |g| g.z_at(x, y));
     let height = |p: &Point3<f64>| cluster.ground.map_or(p.z - floor_z, |g| g.height_of(p));
