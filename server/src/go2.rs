@@ -102,10 +102,13 @@ pub const MONITOR_SOFT_MARGIN: f64 = 0.10;
 /// Posture tolerance for good_stand / good_sit, rad (go2_rl_ws `position_tolerance`).
 pub const POSTURE_TOLERANCE: f64 = 0.3;
 
-/// Mechanical joint ranges of the model, SDK order, rad (Unitree MJCF).
+/// Mechanical joint ranges of the model, SDK order, rad (Unitree MJCF), digit for digit as the
+/// MJCF prints them (which is why they are not `FRAC_PI_3` and friends).
+#[allow(clippy::approx_constant)]
 pub const JOINT_RANGE_MIN: [f64; NUM_JOINTS] =
     per_leg([-1.0472, -1.5708, -2.7227], [-1.0472, -1.5708, -2.7227], [-1.0472, -0.5236, -2.7227], [-1.0472, -0.5236, -2.7227]);
 /// See [`JOINT_RANGE_MIN`].
+#[allow(clippy::approx_constant)]
 pub const JOINT_RANGE_MAX: [f64; NUM_JOINTS] =
     per_leg([1.0472, 3.4907, -0.83776], [1.0472, 3.4907, -0.83776], [1.0472, 4.5379, -0.83776], [1.0472, 4.5379, -0.83776]);
 

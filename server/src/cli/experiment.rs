@@ -509,6 +509,29 @@ mod tests {
     }
 
     #[test]
+    fn a_summary_counts_touches_moved_rocks_bumps_and_leaning_apart() {
+        use crate::mission::orchestrator::test_support::report;
+        // A touch that moved the rock 0.2 m; a push under 25 N that moved it 0.05 m with the
+        // trunk on the rock; a push that left it (1 cm) after the approach had bumped it 3 cm.
+        let touch = report(None);
+        let mut slid = report(None);
+        slid.table.touch = false;
+        slid.table.max_force_n = Some(18.0);
+        slid.table.displacement_m = Some(0.05);
+        slid.table.efficiency = None;
+        slid.body_on_rock_in = Some(Phase::Push);
+        let mut stuck = slid.clone();
+        stuck.body_on_rock_in = None;
+        stuck.table.displacement_m = Some(0.01);
+        stuck.table.rock_moved_before_push_m = Some(0.03);
+        let rows: Vec<Row> = [touch, slid, stuck].into_iter().map(|report| Row { group: "all".into(), report }).collect();
+        let s = summarise("all", &rows.iter().collect::<Vec<_>>());
+        assert_eq!((s.n, s.done, s.touch, s.moved, s.bumped, s.body_on_rock), (3, 3, 1, 2, 1, 1));
+        // Efficiency is the touches' only (the paper prints "-" for the others).
+        assert_eq!(s.eff, Some(0.5));
+    }
+
+    #[test]
     fn the_mean_of_a_column_skips_failed_trials_instead_of_counting_zeros() {
         assert_eq!(mean(&[]), None);
         assert_eq!(mean(&[1.0, 3.0]), Some(2.0));

@@ -119,42 +119,9 @@ pub fn trial_metrics(report: &MissionReport, arrival: Option<&TraceSample>, obje
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mission::metrics::TableRow;
-    use crate::mission::orchestrator::{FailureReport, Goal, NavigationMode};
+    use crate::mission::orchestrator::test_support::report;
+    use crate::mission::orchestrator::FailureReport;
     use crate::mission::phase::Failure;
-
-    fn report(failure: Option<FailureReport>) -> MissionReport {
-        MissionReport {
-            scenario: "flat".into(),
-            seed: 7,
-            strategy: "closest-to-foot".into(),
-            auto: true,
-            navigation: NavigationMode::Teleport,
-            slope_deg: Some(0.4),
-            slope_true_deg: 0.0,
-            table: TableRow {
-                position_error_m: Some(0.02),
-                yaw_error_deg: Some(1.0),
-                touch: true,
-                waypoint_errors_m: Some([0.01, 0.02, 0.03, 0.04]),
-                max_force_n: Some(40.0),
-                displacement_m: Some(0.2),
-                efficiency: Some(0.5),
-                rock_moved_before_push_m: Some(0.0),
-            },
-            phases: Vec::new(),
-            failure,
-            final_mode: "STANDING".into(),
-            sim_s: 12.5,
-            goal: Some(Goal { x_m: 1.0, y_m: -0.5, yaw_deg: 90.0, distance_m: 1.2 }),
-            push_point_c: None,
-            perceptions: 3,
-            replans: 0,
-            body_on_rock_in: None,
-            route_waypoints: 0,
-            policies: Default::default(),
-        }
-    }
 
     #[test]
     fn the_index_row_of_a_done_and_of_a_failed_trial() {

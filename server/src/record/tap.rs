@@ -92,19 +92,19 @@ impl SimTap {
             self.rock_start.get_or_insert(p);
             self.rock_now = Some(p);
         }
-        if k % self.rates.state_every.max(1) == 0 {
+        if k.is_multiple_of(self.rates.state_every.max(1)) {
             rec.put(t, Sample::Joints(JointStates::from_truth(truth, cmd)));
             rec.put(t, Sample::Feet(FootForces::from_truth(truth)));
             rec.put(t, Sample::Odometry(OdomSource::Truth, WorldPose { p_w: truth.p_base_w, q_wxyz: truth.q_base_w }));
             rec.put(t, Sample::Twist(BaseTwist::from_truth(truth)));
         }
-        if k % self.rates.tf_every.max(1) == 0 {
+        if k.is_multiple_of(self.rates.tf_every.max(1)) {
             rec.put(t, Sample::Frames(Frames::from_truth(truth)));
         }
         // A change counts as recorded only once the sink took it: a change refused (a full queue,
         // or no file open yet) is offered again next tick, so a mode never goes missing.
         let changed = self.last_control.as_ref() != Some(control);
-        if changed || k % self.rates.control_every.max(1) == 0 {
+        if changed || k.is_multiple_of(self.rates.control_every.max(1)) {
             let taken = rec.put(t, Sample::Control(control.clone()));
             if changed && taken {
                 self.last_control = Some(control.clone());

@@ -68,6 +68,9 @@ impl EpisodeStats {
     }
 }
 
+/// An episode that ended this step: its return, length (steps) and per-term sums.
+type Finished = (f64, usize, Vec<f64>);
+
 struct Slot<T> {
     task: T,
     rng: ChaCha8Rng,
@@ -144,7 +147,7 @@ impl<T: Task> VecEnv<T> {
     pub fn step(&mut self, actions: &[f32]) -> (Vec<f32>, Vec<bool>, Vec<bool>) {
         let act_dim = self.act_dim;
         let n_terms = self.n_terms;
-        let results: Vec<(StepResult, Vec<f32>, Option<(f64, usize, Vec<f64>)>)> = self
+        let results: Vec<(StepResult, Vec<f32>, Option<Finished>)> = self
             .slots
             .par_iter_mut()
             .zip(actions.par_chunks_exact(act_dim))
