@@ -233,6 +233,9 @@ pub fn run(args: Args) -> Result<()> {
         );
         let phases: Vec<String> = report.phases.iter().map(|p| format!("{:?} {:.2} s", p.phase, p.duration_s)).collect();
         println!("  phases: {}", phases.join(" → "));
+        if let Some(phase) = report.body_on_rock_in {
+            println!("  the trunk or a thigh touched the rock in {phase:?} (no fall: the trial went on)");
+        }
         match &report.failure {
             None => println!("  done, controller in {}", report.final_mode),
             Some(f) => println!("  FAILED in {:?}: {} (controller in {})", f.phase, f.reason, report.final_mode),
