@@ -145,7 +145,7 @@ fn the_trunk_against_the_rock_is_a_bump_and_the_trunk_on_the_ground_a_fall() {
     let mut robot = SimRobot::from_scenario(&scenario, 1).unwrap();
     stand_for(&mut robot, 1.0);
     let t = robot.truth();
-    assert!(!t.fallen_contact && !legged::fallen(robot.world(), &t), "standing: no contact");
+    assert!(!t.fallen_contact() && !legged::fallen(robot.world(), &t), "standing: no contact");
     // The rock's centroid 0.25 m ahead of the trunk's centre at its height: it overlaps the head.
     let p = t.p_base_w;
     let yaw = robot.world().base_rotation().euler_angles().2;

@@ -183,7 +183,6 @@ mod tests {
             fr_rock_force_w: [0.0; 3],
             p_rock_w: None,
             q_rock_w: None,
-            fallen_contact: false,
             body_on_rock: false,
             body_on_terrain: false,
         }

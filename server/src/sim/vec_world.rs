@@ -52,7 +52,7 @@ impl VecWorld {
                 for _ in 0..substeps {
                     w.step();
                 }
-                let fallen = !w.is_finite() || w.contact_forces().fallen;
+                let fallen = !w.is_finite() || w.contact_forces().fallen();
                 if fallen {
                     w.reset();
                 }

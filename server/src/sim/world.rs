@@ -220,12 +220,18 @@ pub struct Truth {
     pub p_rock_w: Option<[f64; 3]>,
     /// Rock orientation, world frame, quaternion (w, x, y, z).
     pub q_rock_w: Option<[f64; 4]>,
-    /// A robot geom other than a lower leg touches the terrain or the rock (training's termination).
-    pub fallen_contact: bool,
-    /// Of those, one touches the rock: the trunk or a thigh bumping it, which alone is no fall.
+    /// A robot geom other than a lower leg touches the rock: the trunk or a thigh bumping it,
+    /// which alone is no fall.
     pub body_on_rock: bool,
-    /// Of those, one touches the terrain: a fall.
+    /// A robot geom other than a lower leg touches the terrain: a fall.
     pub body_on_terrain: bool,
+}
+
+impl Truth {
+    /// A robot geom other than a lower leg touches the terrain or the rock (training's termination).
+    pub fn fallen_contact(&self) -> bool {
+        self.body_on_rock || self.body_on_terrain
+    }
 }
 
 /// Contact forces of one instant.
@@ -237,15 +243,19 @@ pub struct ContactForces {
     pub feet_normal: [f64; NUM_FEET],
     /// Force the rock exerts on the front-right lower leg (foot or calf), world frame, N.
     pub fr_rock_w: [f64; 3],
-    /// A robot geom other than a lower leg touches the terrain or the rock.
-    pub fallen: bool,
-    /// Of those, one touches the rock (the trunk or a thigh bumping it: no fall by itself).
+    /// A robot geom other than a lower leg touches the rock (the trunk or a thigh bumping it: no
+    /// fall by itself).
     pub body_on_rock: bool,
-    /// Of those, one touches the terrain (the trunk, a hip or a thigh down: a fall).
+    /// A robot geom other than a lower leg touches the terrain (the trunk, a hip or a thigh down: a fall).
     pub body_on_terrain: bool,
 }
 
 impl ContactForces {
+    /// A robot geom other than a lower leg touches the terrain or the rock.
+    pub fn fallen(&self) -> bool {
+        self.body_on_rock || self.body_on_terrain
+    }
+
     /// Normal force per foot, N: what the Go2's foot pressure sensors report (`foot_force`).
     pub fn foot_force(&self) -> [f64; NUM_FEET] {
         self.feet_normal
@@ -487,13 +497,12 @@ impl World {
                 let on = |g: Option<usize>| g.is_some_and(|g| g1 == g || g2 == g);
                 out.body_on_terrain |= on(Some(self.ids.terrain_geom));
                 out.body_on_rock |= on(rock_geom);
-                out.fallen = out.body_on_terrain || out.body_on_rock;
             }
         }
         out
     }
 
-    /// The contacts that make `contact_forces().fallen` true: for each, the robot body that touches
+    /// The contacts that make `contact_forces().fallen()` true: for each, the robot body that touches
     /// and what it touches (`terrain` or `rock`). Names a fall in a failure report.
     pub fn fall_contacts(&self) -> Vec<(String, &'static str)> {
         let model = self.data.model();
@@ -563,7 +572,6 @@ impl World {
             fr_rock_force_w: contacts.fr_rock_w,
             p_rock_w,
             q_rock_w,
-            fallen_contact: contacts.fallen,
             body_on_rock: contacts.body_on_rock,
             body_on_terrain: contacts.body_on_terrain,
         }

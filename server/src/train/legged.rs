@@ -50,7 +50,7 @@ pub fn step_pd(world: &mut World, targets: [f64; NUM_JOINTS], gains: Gains, dr: 
 /// The episode ends by failure: a robot geom other than a lower leg touches the world, the state is
 /// not finite, the base is below 0.12 m over the terrain, or it is tilted past about 72°.
 pub fn fallen(world: &World, t: &Truth) -> bool {
-    t.fallen_contact || down(world, t)
+    t.fallen_contact() || down(world, t)
 }
 
 /// A fall as missions and evaluations count it: [`fallen`] without the trunk or a thigh merely

@@ -101,8 +101,9 @@ fn log_header(terms: &[&str]) -> String {
 /// run's. Otherwise (an older layout, other reward terms) that log is kept beside as
 /// `log-upto-NNNNN.csv` and a new one starts, so no file mixes two layouts.
 fn log_continues(log_path: &Path, header: &str, iteration: usize) -> Result<bool, TrainError> {
-    let text = std::fs::read_to_string(log_path).map_err(io)?;
-    if text.lines().next() == Some(header) {
+    let mut first = String::new();
+    std::io::BufRead::read_line(&mut std::io::BufReader::new(std::fs::File::open(log_path).map_err(io)?), &mut first).map_err(io)?;
+    if first.trim_end_matches(['\n', '\r']) == header {
         return Ok(true);
     }
     let kept = log_path.with_file_name(format!("log-upto-{iteration:05}.csv"));
