@@ -274,26 +274,64 @@ fn summarise(group: &str, rows: &[&Row]) -> Summary {
     }
 }
 
+/// The pushed trials whose rock needs a steady push in `[lo_n, hi_n)` N to slide
+/// (`metrics::RockFacts::slide_force_n`), and how many of them touched (peak ≥ 25 N) and moved it.
+#[derive(Debug, Clone, PartialEq)]
+struct SlideBucket {
+    lo_n: f64,
+    hi_n: f64,
+    pushed: usize,
+    touch: usize,
+    moved: usize,
+    force: Option<f64>,
+}
+
+/// Edges of [`SlideBucket`]s, N: the touch threshold (25 N) is one of them.
+const SLIDE_EDGES_N: [f64; 4] = [0.0, 12.5, 25.0, f64::INFINITY];
+
+/// Touches by how hard the rock is to slide, over the trials that pushed.
+fn by_slide_force(rows: &[&Row]) -> Vec<SlideBucket> {
+    SLIDE_EDGES_N
+        .windows(2)
+        .map(|e| {
+            let in_bucket: Vec<&MissionReport> = rows
+                .iter()
+                .map(|r| &r.report)
+                .filter(|m| m.table.max_force_n.is_some() && m.rock.is_some_and(|k| k.slide_force_n >= e[0] && k.slide_force_n < e[1]))
+                .collect();
+            SlideBucket {
+                lo_n: e[0],
+                hi_n: e[1],
+                pushed: in_bucket.len(),
+                touch: in_bucket.iter().filter(|m| m.table.touch).count(),
+                moved: in_bucket.iter().filter(|m| m.table.displacement_m.is_some_and(|d| d >= MOVED_M)).count(),
+                force: mean(&in_bucket.iter().filter_map(|m| m.table.max_force_n).collect::<Vec<_>>()),
+            }
+        })
+        .collect()
+}
+
 fn write_csv(path: &Path, rows: &[Row]) -> Result<()> {
     let mut f = std::io::BufWriter::new(std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?);
-    writeln!(f, "group,scenario,seed,strategy,navigation,slope_deg,slope_true_deg,position_error_m,yaw_error_deg,touch,wp0_m,wp1_m,wp2_m,wp3_m,max_force_n,displacement_m,efficiency,rock_moved_before_push_m,body_on_rock_in,sim_s,failure_phase,failure")?;
+    writeln!(f, "group,scenario,seed,strategy,navigation,slope_deg,slope_true_deg,position_error_m,yaw_error_deg,touch,wp0_m,wp1_m,wp2_m,wp3_m,max_force_n,displacement_m,efficiency,rock_moved_before_push_m,body_on_rock_in,rock_mass_kg,rock_size_m,rock_height_m,rock_friction,slide_force_n,sim_s,failure_phase,failure")?;
     for r in rows {
         let m = &r.report;
         let t = &m.table;
         let wp = t.waypoint_errors_m.map_or(["".to_string(), "".into(), "".into(), "".into()], |w| w.map(|v| format!("{v:.4}")));
         let o = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.4}"));
+        let rock = m.rock.map_or(vec![String::new(); 5], |k| [k.mass_kg, k.size_m, k.height_m, k.friction, k.slide_force_n].iter().map(|v| format!("{v:.3}")).collect());
         let (fp, fr) = m.failure.as_ref().map_or((String::new(), String::new()), |f| (format!("{:?}", f.phase), format!("\"{}\"", f.reason.replace('"', "'"))));
         writeln!(
             f,
-            "{},{},{},{},{:?},{},{:.3},{},{},{},{},{},{},{},{},{},{},{},{},{:.2},{},{}",
+            "{},{},{},{},{:?},{},{:.3},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.2},{},{}",
             r.group, m.scenario, m.seed, m.strategy, m.navigation, o(m.slope_deg), m.slope_true_deg, o(t.position_error_m), o(t.yaw_error_deg), t.touch, wp[0], wp[1], wp[2], wp[3], o(t.max_force_n), o(t.displacement_m), o(t.efficiency), o(t.rock_moved_before_push_m),
-            m.body_on_rock_in.map_or(String::new(), |p| format!("{p:?}")), m.sim_s, fp, fr
+            m.body_on_rock_in.map_or(String::new(), |p| format!("{p:?}")), rock.join(","), m.sim_s, fp, fr
         )?;
     }
     Ok(())
 }
 
-fn write_markdown(path: &Path, name: &str, sums: &[Summary], navigation: NavigationMode, note: &str) -> Result<()> {
+fn write_markdown(path: &Path, name: &str, sums: &[Summary], slide: &[SlideBucket], navigation: NavigationMode, note: &str) -> Result<()> {
     let mut s = format!("# felis experiment {name}\n\nNavigation: {navigation:?}. {note}\n\n");
     s.push_str("| group | trials | done | touch | moved | bumped | pos err (m) | yaw err (°) | WP0–3 (m) | max force (N) | disp (m) | efficiency (±sd) | paper force / disp / eff |\n");
     s.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -316,6 +354,12 @@ fn write_markdown(path: &Path, name: &str, sums: &[Summary], navigation: Navigat
         "\nTrunk, hip or thigh on the rock (no fall: the trial went on; CSV column `body_on_rock_in`, the phase): {}.\n",
         if leaned.is_empty() { "none".to_string() } else { leaned.join(", ") }
     ));
+    s.push_str("\nTouches by the force a steady push needs to slide the rock (μ·m·g·cos slope, sim truth; CSV column `slide_force_n`), all groups, trials that pushed:\n\n");
+    s.push_str("| slides at (N) | pushed | touch | moved | mean peak force (N) |\n|---|---|---|---|---|\n");
+    for b in slide {
+        let range = if b.hi_n.is_finite() { format!("{:.1}–{:.1}", b.lo_n, b.hi_n) } else { format!("≥ {:.1}", b.lo_n) };
+        s.push_str(&format!("| {range} | {} | {} | {} | {} |\n", b.pushed, b.touch, b.moved, fmt(b.force, 1)));
+    }
     s.push_str("\nFailures (kind in phase: count):\n\n");
     for m in sums {
         for (k, v) in &m.failures {
@@ -450,7 +494,8 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
         (_, "default") => "Scenario default: slopes 4–10°, random rocks.".to_string(),
         (_, sc) => format!("Scenario {sc}."),
     };
-    write_markdown(&out.join(format!("{name}.md")), name, &sums, c.navigation, &note)?;
+    let slide = by_slide_force(&rows.iter().collect::<Vec<_>>());
+    write_markdown(&out.join(format!("{name}.md")), name, &sums, &slide, c.navigation, &note)?;
     write_png(&out.join(format!("{name}.png")), name, &sums)?;
     for m in &sums {
         println!("{:>16}: {}/{} done, {} touches, efficiency {} (paper {})", m.group, m.done, m.n, m.touch, fmt(m.eff, 3), paper(name, &m.group).map_or("-".into(), |p| format!("{:.4}", p.2)));
@@ -529,6 +574,30 @@ mod tests {
         assert_eq!((s.n, s.done, s.touch, s.moved, s.bumped, s.body_on_rock), (3, 3, 1, 2, 1, 1));
         // Efficiency is the touches' only (the paper prints "-" for the others).
         assert_eq!(s.eff, Some(0.5));
+    }
+
+    #[test]
+    fn touches_are_counted_by_the_force_that_slides_the_rock() {
+        use crate::mission::orchestrator::test_support::report;
+        let with = |slide: f64, force: Option<f64>, disp: f64| {
+            let mut r = report(None);
+            r.rock.as_mut().unwrap().slide_force_n = slide;
+            r.table.max_force_n = force;
+            r.table.touch = force.is_some_and(|f| f > 25.0);
+            r.table.displacement_m = force.map(|_| disp);
+            Row { group: "all".into(), report: r }
+        };
+        // Light (8 N): one slid 5 cm at 15 N, one touched at 30 N; middle (20 N): one touched at
+        // 40 N, one never pushed (aborted: not counted); heavy (25 N, on the edge): pressed at
+        // 28 N, moved 1 cm. A trial without a rock is in no bucket.
+        let mut none = report(None);
+        none.rock = None;
+        let rows = [with(8.0, Some(15.0), 0.05), with(8.0, Some(30.0), 0.1), with(20.0, Some(40.0), 0.0), with(20.0, None, 0.0), with(25.0, Some(28.0), 0.01), Row { group: "all".into(), report: none }];
+        let b = by_slide_force(&rows.iter().collect::<Vec<_>>());
+        assert_eq!(b.len(), 3);
+        assert_eq!((b[0].pushed, b[0].touch, b[0].moved, b[0].force), (2, 1, 2, Some(22.5)));
+        assert_eq!((b[1].pushed, b[1].touch, b[1].moved, b[1].force), (1, 1, 0, Some(40.0)));
+        assert_eq!((b[2].lo_n, b[2].pushed, b[2].touch, b[2].moved), (25.0, 1, 1, 0));
     }
 
     #[test]

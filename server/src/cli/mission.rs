@@ -233,6 +233,9 @@ pub fn run(args: Args) -> Result<()> {
         );
         let phases: Vec<String> = report.phases.iter().map(|p| format!("{:?} {:.2} s", p.phase, p.duration_s)).collect();
         println!("  phases: {}", phases.join(" → "));
+        if let Some(k) = report.rock {
+            println!("  rock: {:.2} kg, {:.2} m across, {:.2} m high, friction {:.2}: a steady push slides it at {:.1} N", k.mass_kg, k.size_m, k.height_m, k.friction, k.slide_force_n);
+        }
         if let Some(phase) = report.body_on_rock_in {
             println!("  the trunk or a thigh touched the rock in {phase:?} (no fall: the trial went on)");
         }

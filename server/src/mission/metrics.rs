@@ -14,6 +14,8 @@
 //!   otherwise).
 //! * `rock_moved_before_push_m` (not in the paper): planar travel of the rock centre from the first
 //!   sample to the push's start — the approach bumped the rock when it is more than a few mm.
+//! * [`RockFacts`] (not in the paper): the trial's rock as simulated — mass, size, friction and the
+//!   force a steady push needs to slide it, which decides whether a push can reach the 25 N touch.
 
 use serde::Serialize;
 
@@ -72,6 +74,48 @@ pub struct TableRow {
     pub efficiency: Option<f64>,
     /// Rock centre's planar travel before the push (the approach bumped it), m.
     pub rock_moved_before_push_m: Option<f64>,
+}
+
+/// Standard gravity, m/s².
+const G_MPS2: f64 = 9.81;
+
+/// The trial's rock as the simulator holds it (sim truth; the real robot knows none of it).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RockFacts {
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Largest extent along its own axes, m.
+    pub size_m: f64,
+    /// Height of its own z extent, m.
+    pub height_m: f64,
+    /// The friction coefficient of its contact with the terrain: MuJoCo takes the larger of the
+    /// two geoms' coefficients.
+    pub friction: f64,
+    /// μ·m·g·cos(slope), N: what a steady horizontal push must overcome to slide it (the slope's
+    /// own pull, ±m·g·sin(slope) depending on the push's direction, left out). Below 25 N a steady
+    /// push slides the rock before the force can reach paper V's touch threshold.
+    pub slide_force_n: f64,
+}
+
+impl RockFacts {
+    /// The facts of a world's rock; `None` without one.
+    pub fn of(spec: &crate::sim::scenario::WorldSpec) -> Option<Self> {
+        let rock = spec.rock.as_ref()?;
+        let extent = rock.extent();
+        let friction = rock.friction.max(spec.ground_friction);
+        Some(Self {
+            mass_kg: rock.mass_kg,
+            size_m: extent[0].max(extent[1]).max(extent[2]),
+            height_m: extent[2],
+            friction,
+            slide_force_n: slide_force(rock.mass_kg, friction, spec.slope_rad),
+        })
+    }
+}
+
+/// μ·m·g·cos(slope), N.
+pub fn slide_force(mass_kg: f64, friction: f64, slope_rad: f64) -> f64 {
+    friction * mass_kg * G_MPS2 * slope_rad.cos()
 }
 
 fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
@@ -188,6 +232,27 @@ mod tests {
             s(9.0, Phase::ReturnHome, [1.03, 0.04], 95.0, home, 10.0, [1.3, 0.4]),
         ];
         (t, Targets { goal_w: Some(([1.0, 0.0], 100f64.to_radians())), waypoints_c: Some(wp) })
+    }
+
+    #[test]
+    fn the_slide_force_is_friction_times_weight_on_the_slope() {
+        // 2 kg, μ 0.75 on 60°: 0.75 · 2 · 9.81 · 0.5 = 7.3575 N.
+        assert!((slide_force(2.0, 0.75, 60f64.to_radians()) - 7.3575).abs() < 1e-9);
+        let mut spec = crate::sim::scenario::WorldSpec::flat();
+        assert_eq!(RockFacts::of(&spec), None);
+        spec.ground_friction = 0.9;
+        spec.rock = Some(crate::sim::rock::RockSpec {
+            shape: crate::sim::rock::RockShape::Hull,
+            vertices: vec![[0.1, 0.0, 0.0], [-0.1, 0.0, 0.0], [0.0, 0.05, 0.04], [0.0, -0.05, -0.04]],
+            mass_kg: 1.0,
+            friction: 0.6,
+            yaw: 0.0,
+        });
+        let f = RockFacts::of(&spec).unwrap();
+        assert!((f.size_m - 0.2).abs() < 1e-12 && (f.height_m - 0.08).abs() < 1e-12, "{f:?}");
+        // The terrain's 0.9 beats the rock's 0.6; flat: 0.9 · 1 · 9.81.
+        assert_eq!(f.friction, 0.9);
+        assert!((f.slide_force_n - 8.829).abs() < 1e-9);
     }
 
     #[test]

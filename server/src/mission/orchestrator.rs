@@ -181,6 +181,8 @@ pub struct MissionReport {
     /// The phase in which the trunk, a hip or a thigh first touched the rock (no fall: the robot
     /// stood on; `None` when it never did).
     pub body_on_rock_in: Option<Phase>,
+    /// The rock as simulated (mass, size, friction, the force that slides it); `None` without one.
+    pub rock: Option<metrics::RockFacts>,
     /// Intermediate navigation goals of the last route planned (`mission::approach`).
     pub route_waypoints: usize,
     /// Policy status ("ok" or the reason).
@@ -1165,6 +1167,7 @@ impl Mission {
             perceptions: self.perceptions,
             replans: self.replans,
             body_on_rock_in: self.body_on_rock_in,
+            rock: metrics::RockFacts::of(&self.robot.world().spec),
             route_waypoints: self.route_planned,
             policies: self.policies.status().into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
         }
@@ -1206,6 +1209,7 @@ pub(crate) mod test_support {
             perceptions: 3,
             replans: 0,
             body_on_rock_in: None,
+            rock: Some(metrics::RockFacts { mass_kg: 1.5, size_m: 0.25, height_m: 0.15, friction: 0.8, slide_force_n: 11.8 }),
             route_waypoints: 0,
             policies: Default::default(),
         }

@@ -61,6 +61,12 @@ pub struct PedipulationEnvConfig {
     pub rock_ahead_m: [f64; 2],
     /// Rock centre beside the base (heading frame y, right negative), m.
     pub rock_side_m: [f64; 2],
+    /// Rock sliding friction (the rock's own; MuJoCo takes the larger of rock and ground).
+    pub rock_friction: [f64; 2],
+    /// When set, a rock placed in front is moved straight ahead until its footprint circle clears
+    /// the front-right foot by this much, m, so a large rock is never spawned on the standing foot
+    /// (the mission's rocks, up to 0.35 m across, would be at Algorithm 1's p_ee,d).
+    pub rock_foot_clearance_m: Option<f64>,
     /// With the rock in front, share of the splines whose push point is the rock's surface facing
     /// the foot (the contact point as the mission takes it), so Algorithm 2's push → offset segment
     /// drives the foot into the rock.
@@ -97,6 +103,8 @@ impl Default for PedipulationEnvConfig {
             rock_mass_kg: [0.5, 3.0],
             rock_ahead_m: [0.50, 0.70],
             rock_side_m: [-0.32, -0.12],
+            rock_friction: [0.4, 0.8],
+            rock_foot_clearance_m: None,
             rock_push_fraction: 0.0,
             start_from_default_fraction: 0.5,
             start_lifted_fraction: 0.0,
@@ -286,7 +294,8 @@ impl PedipulationTask {
         let size = rng.random_range(cfg.rock_size_m[0]..=cfg.rock_size_m[1]);
         let aspect = [rng.random_range(0.6..1.0), rng.random_range(0.5..1.0)];
         let mass = rng.random_range(cfg.rock_mass_kg[0]..=cfg.rock_mass_kg[1]);
-        RockSpec::generate(shape, size, aspect, mass, rng.random_range(0.4..0.8), 0.0, rng)
+        let friction = rng.random_range(cfg.rock_friction[0]..=cfg.rock_friction[1]);
+        RockSpec::generate(shape, size, aspect, mass, friction, 0.0, rng)
     }
 
     /// The envs of a training run: terrains from `env.slopes_deg` in turn, random directions, rocks in
@@ -433,8 +442,12 @@ impl PedipulationTask {
         let yaw = self.yaw();
         self.rock_in_front = rng.random_bool(e.rock_in_front_fraction.clamp(0.0, 1.0));
         let xy = if self.rock_in_front {
-            let ahead = rng.random_range(e.rock_ahead_m[0]..=e.rock_ahead_m[1]);
+            let mut ahead = rng.random_range(e.rock_ahead_m[0]..=e.rock_ahead_m[1]);
             let side = rng.random_range(e.rock_side_m[0]..=e.rock_side_m[1]);
+            if let (Some(clearance), Some(rock)) = (e.rock_foot_clearance_m, self.body.world.spec.rock.as_ref()) {
+                let foot_c = self.foot_c(&truth);
+                ahead = ahead_clear_of_foot([ahead, side], footprint_radius(rock), [foot_c[0], foot_c[1]], clearance);
+            }
             let p = foot_target::command_to_world(&[ahead, side, 0.0], &truth.p_base_w, yaw, 0.0);
             [p[0], p[1]]
         } else {
@@ -558,6 +571,25 @@ impl Task for PedipulationTask {
     }
 }
 
+/// The largest horizontal distance of a rock's vertices from its centre, m: the radius of a circle
+/// that holds its footprint at any yaw.
+pub fn footprint_radius(rock: &RockSpec) -> f64 {
+    rock.vertices.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max)
+}
+
+/// How far ahead (heading-frame x) a rock centred at `centre_c` with footprint radius `radius_m`
+/// must lie so that its footprint circle stays `clearance_m` clear of the foot at `foot_c`: the
+/// drawn `centre_c[0]` when it already does, else the nearest x ahead of the foot that does.
+pub fn ahead_clear_of_foot(centre_c: [f64; 2], radius_m: f64, foot_c: [f64; 2], clearance_m: f64) -> f64 {
+    let reach = radius_m + clearance_m;
+    let dy = centre_c[1] - foot_c[1];
+    if dy.abs() >= reach {
+        return centre_c[0];
+    }
+    let dx_min = (reach * reach - dy * dy).sqrt();
+    centre_c[0].max(foot_c[0] + dx_min)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -566,6 +598,47 @@ mod tests {
     fn config() -> Arc<PedipulationConfig> {
         let path = crate::sim::scenario::assets_dir().join("train/pedipulation.toml");
         Arc::new(crate::train::config::load_toml(&path).unwrap())
+    }
+
+    #[test]
+    fn a_rock_on_the_standing_foot_is_moved_ahead_until_it_clears_it() {
+        // Radius 0.15 + clearance 0.03 = 0.18 from the foot at (0.19, -0.14); the centre 0.06 to its
+        // right needs dx = sqrt(0.18^2 - 0.06^2) = 0.16971 ahead of the foot.
+        let ahead = ahead_clear_of_foot([0.30, -0.20], 0.15, [0.19, -0.14], 0.03);
+        assert!((ahead - (0.19 + 0.169_705)).abs() < 1e-5, "{ahead}");
+        // Already clear: the drawn x stays.
+        assert_eq!(ahead_clear_of_foot([0.45, -0.20], 0.15, [0.19, -0.14], 0.03), 0.45);
+        // Far enough to the side: the drawn x stays, even beside the foot.
+        assert_eq!(ahead_clear_of_foot([0.19, -0.40], 0.15, [0.19, -0.14], 0.03), 0.19);
+    }
+
+    #[test]
+    fn the_footprint_radius_is_the_farthest_vertex_in_the_plane() {
+        let rock = RockSpec { shape: RockShape::Hull, vertices: vec![[0.1, 0.0, 0.3], [0.0, -0.2, 0.0], [-0.03, 0.04, -0.3]], mass_kg: 1.0, friction: 0.5, yaw: 0.0 };
+        assert!((footprint_radius(&rock) - 0.2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn with_a_clearance_no_rock_in_front_starts_on_the_front_right_foot() {
+        let mut env = PedipulationConfig::clone(&config());
+        env.env.rock_size_m = [0.34, 0.35];
+        env.env.rock_ahead_m = [0.25, 0.30];
+        env.env.rock_in_front_fraction = 1.0;
+        env.env.rock_foot_clearance_m = Some(0.03);
+        let cfg = Arc::new(env);
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..4 {
+            let rock = PedipulationTask::draw_rock(&cfg.env, &mut rng);
+            let radius = footprint_radius(&rock);
+            let mut task = PedipulationTask::new(cfg.clone(), 0.0, 0.3, Some(rock)).unwrap();
+            task.randomize = false;
+            task.reset(&mut rng);
+            let truth = task.world().truth();
+            let foot_w = truth.p_feet_w[go2::FR_FOOT];
+            let rock_w = truth.p_rock_w.unwrap();
+            let d = (rock_w[0] - foot_w[0]).hypot(rock_w[1] - foot_w[1]);
+            assert!(d >= radius + 0.03 - 0.005, "rock centre {d:.3} m from the foot, radius {radius:.3}");
+        }
     }
 
     #[test]
