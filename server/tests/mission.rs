@@ -86,7 +86,7 @@ fn no_rock_fails_after_scanning_and_stays_standing() {
     assert_eq!(f.phase, Phase::Perceive);
     assert!(matches!(f.detail, Failure::NoObject { .. }), "{f:?}");
     assert_eq!(r.final_mode, "STANDING");
-    assert!(r.goal.is_none() && r.table.touch == false);
+    assert!(r.goal.is_none() && !r.table.touch);
 }
 
 #[test]

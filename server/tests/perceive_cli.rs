@@ -22,7 +22,7 @@ fn felis(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_felis")).args(args).output().expect("run felis")
 }
 
-fn perceive_json(file: &PathBuf, extra: &[&str]) -> serde_json::Value {
+fn perceive_json(file: &std::path::Path, extra: &[&str]) -> serde_json::Value {
     let path = file.to_str().expect("utf-8 path");
     let out = felis(&[&["perceive", "--cloud", path, "--json"], extra].concat());
     assert!(out.status.success(), "stderr: {}", String::from_utf8_lossy(&out.stderr));

@@ -177,7 +177,7 @@ fn a_recorded_push_trial_has_every_channel_at_its_rate() {
         assert_eq!(c(t), ticks, "{t} at 200 Hz over {ticks} ticks");
     }
     assert_eq!(c("/tf"), ticks.div_ceil(4), "/tf at 50 Hz");
-    assert!(c("/control/state") >= 1 + r.sim_s.floor() as u64, "/control/state: changes and a 1 Hz heartbeat");
+    assert!(c("/control/state") > r.sim_s.floor() as u64, "/control/state: changes and a 1 Hz heartbeat");
     // The LiDAR while scanning (until Pedipulation), 10 Hz.
     near(c("/lidar/points"), tick_of(r, Phase::Pedipulate) / 20, "/lidar/points");
     // The pedipulation policy at 50 Hz from Settle to the end; no locomotion or navigation (teleport).

@@ -164,7 +164,7 @@ fn interleaved_loop(scenario: &str, ticks_each: usize, dir: &std::path::Path) ->
         if block > 0 {
             let report = lp.tick(&mut robot, &mut walking, &mut pedi)?;
             sim_tick += 1;
-            let scan = (sim_tick % lidar_every == 0).then(|| robot.lidar_scan());
+            let scan = sim_tick.is_multiple_of(lidar_every).then(|| robot.lidar_scan());
             if block == 2 {
                 // The truth is the simulator's to compute (the real robot has none): only the
                 // record calls are timed.

@@ -131,7 +131,7 @@ pub fn stand_observed(scenario_name: &str, seed: u64, seconds: f64, mut observer
     let p1 = robot.truth().p_base_w;
     let scan = last_scan.unwrap_or_else(|| {
         let scan = robot.lidar_scan();
-        if let Some(o) = observer.as_deref_mut() {
+        if let Some(o) = observer {
             o.scan(&scan);
         }
         scan

@@ -655,15 +655,15 @@ impl Mission {
 
     /// Faults, refusals and falls seen in this tick's report.
     fn check_controller(&mut self, r: &TickReport) {
-        if let Some(f) = &r.fault {
-            if matches!(f.to, Mode::Damping | Mode::EmergencySitting | Mode::Killed) {
-                let failure = match f.cause {
-                    crate::control::supervisor::FaultCause::Kill(_) => Failure::Aborted(f.cause.to_string()),
-                    _ => Failure::Fault { phase: self.phase, cause: f.cause.to_string(), mode: f.to.label().to_string() },
-                };
-                self.fail(failure);
-                return;
-            }
+        if let Some(f) = &r.fault
+            && matches!(f.to, Mode::Damping | Mode::EmergencySitting | Mode::Killed)
+        {
+            let failure = match f.cause {
+                crate::control::supervisor::FaultCause::Kill(_) => Failure::Aborted(f.cause.to_string()),
+                _ => Failure::Fault { phase: self.phase, cause: f.cause.to_string(), mode: f.to.label().to_string() },
+            };
+            self.fail(failure);
+            return;
         }
         if let Some(req) = self.requested {
             if let Some((_, why)) = r.decision.refused.iter().find(|(s, _)| s.request == req && s.source == RequestSource::Autonomy) {
@@ -710,38 +710,38 @@ impl Mission {
                 self.navigation_step(&truth);
             }
         }
-        if walking_needed && self.injected != Some(InjectedFault::LocomotionSilent) {
-            if let Ok(loco) = &self.policies.locomotion {
-                let obs = self.walker.observation(self.robot.world(), &truth, &self.vel_cmd);
-                let raw = loco.act(&obs);
-                if let Some(rec) = &mut self.rec {
-                    rec.policy(now, "locomotion", &obs, raw.as_deref().ok());
-                }
-                let out = raw.map_err(ActionError::Inference).and_then(|raw| {
-                    self.walker.targets(&raw).ok_or_else(|| ActionError::Inference("locomotion action refused (non-finite or out of range)".into()))
-                });
-                self.walk_src.0 = Some(out.map(|t| Action { time_s: now, targets: t.to_vec() }));
+        if walking_needed && self.injected != Some(InjectedFault::LocomotionSilent)
+            && let Ok(loco) = &self.policies.locomotion
+        {
+            let obs = self.walker.observation(self.robot.world(), &truth, &self.vel_cmd);
+            let raw = loco.act(&obs);
+            if let Some(rec) = &mut self.rec {
+                rec.policy(now, "locomotion", &obs, raw.as_deref().ok());
             }
+            let out = raw.map_err(ActionError::Inference).and_then(|raw| {
+                self.walker.targets(&raw).ok_or_else(|| ActionError::Inference("locomotion action refused (non-finite or out of range)".into()))
+            });
+            self.walk_src.0 = Some(out.map(|t| Action { time_s: now, targets: t.to_vec() }));
         }
         let pedi_needed = matches!(self.phase, Phase::Settle | Phase::Pedipulate | Phase::Push | Phase::ReturnHome);
-        if pedi_needed && self.injected != Some(InjectedFault::PedipulationSilent) {
-            if let Ok(pedi) = &self.policies.pedipulation {
-                let (target, _) = self.foot.command(now);
-                let p = crate::policy::driver::proprio_from_truth(self.robot.world(), &truth, self.pedi_last);
-                let obs = observation::pedipulation(&p, &target, &IDENTITY_QUAT);
-                let raw = pedi.act(&obs);
-                if let Some(rec) = &mut self.rec {
-                    rec.policy(now, "pedipulation", &obs, raw.as_deref().ok());
-                }
-                let out = raw.map_err(ActionError::Inference).and_then(|raw| match action::joint_targets(&raw, &go2::PEDIPULATION_DEFAULT_POS) {
-                    Ok(t) => {
-                        self.pedi_last = std::array::from_fn(|i| raw[i]);
-                        Ok(t)
-                    }
-                    Err(e) => Err(ActionError::Inference(e.to_string())),
-                });
-                self.pedi_src.0 = Some(out.map(|t| Action { time_s: now, targets: t.to_vec() }));
+        if pedi_needed && self.injected != Some(InjectedFault::PedipulationSilent)
+            && let Ok(pedi) = &self.policies.pedipulation
+        {
+            let (target, _) = self.foot.command(now);
+            let p = crate::policy::driver::proprio_from_truth(self.robot.world(), &truth, self.pedi_last);
+            let obs = observation::pedipulation(&p, &target, &IDENTITY_QUAT);
+            let raw = pedi.act(&obs);
+            if let Some(rec) = &mut self.rec {
+                rec.policy(now, "pedipulation", &obs, raw.as_deref().ok());
             }
+            let out = raw.map_err(ActionError::Inference).and_then(|raw| match action::joint_targets(&raw, &go2::PEDIPULATION_DEFAULT_POS) {
+                Ok(t) => {
+                    self.pedi_last = std::array::from_fn(|i| raw[i]);
+                    Ok(t)
+                }
+                Err(e) => Err(ActionError::Inference(e.to_string())),
+            });
+            self.pedi_src.0 = Some(out.map(|t| Action { time_s: now, targets: t.to_vec() }));
         }
     }
 
@@ -1027,11 +1027,11 @@ impl Mission {
                 if r.mode != Mode::Pedipulation || self.in_phase_s() < self.cfg.pedipulate_hold_s {
                     return;
                 }
-                if self.spline.is_none() {
-                    if let Err(f) = self.build_spline() {
-                        self.fail_stop(f);
-                        return;
-                    }
+                if self.spline.is_none()
+                    && let Err(f) = self.build_spline()
+                {
+                    self.fail_stop(f);
+                    return;
                 }
                 if !self.confirmation(Confirmation::TriggerPush) {
                     return;

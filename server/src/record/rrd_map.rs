@@ -183,7 +183,7 @@ pub fn label_color(label: u8) -> Rgba {
 }
 
 fn rgba(c: &Option<fg::Color>) -> Rgba {
-    let c = c.clone().unwrap_or(fg::Color { r: 1.0, g: 1.0, b: 1.0, a: 1.0 });
+    let c = (*c).unwrap_or(fg::Color { r: 1.0, g: 1.0, b: 1.0, a: 1.0 });
     [c.r, c.g, c.b, c.a].map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8)
 }
 
@@ -194,8 +194,8 @@ pub fn cloud_points(c: &fg::PointCloud) -> Vec<([f32; 3], u8)> {
 }
 
 fn pose_parts(p: &Option<fg::Pose>) -> (Vector3<f64>, UnitQuaternion<f64>) {
-    let t = p.as_ref().and_then(|p| p.position.clone()).map_or(Vector3::zeros(), |v| Vector3::new(v.x, v.y, v.z));
-    let q = p.as_ref().and_then(|p| p.orientation.clone()).map_or(UnitQuaternion::identity(), |q| {
+    let t = p.as_ref().and_then(|p| p.position).map_or(Vector3::zeros(), |v| Vector3::new(v.x, v.y, v.z));
+    let q = p.as_ref().and_then(|p| p.orientation).map_or(UnitQuaternion::identity(), |q| {
         let q = Quaternion::new(q.w, q.x, q.y, q.z);
         if q.norm() > 1e-9 && q.coords.iter().all(|v| v.is_finite()) { UnitQuaternion::from_quaternion(q) } else { UnitQuaternion::identity() }
     });
@@ -223,7 +223,7 @@ pub fn scene_items(root: &str, s: &fg::SceneUpdate) -> Vec<Item> {
             let (mut centers, mut half_sizes, mut rotations_xyzw, mut colors) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
             for c in &e.cubes {
                 let (t, q) = pose_parts(&c.pose);
-                let size = c.size.clone().map_or([0.0; 3], |s| [s.x, s.y, s.z]);
+                let size = c.size.map_or([0.0; 3], |s| [s.x, s.y, s.z]);
                 centers.push(f3(&t));
                 half_sizes.push(size.map(|v| (0.5 * v) as f32));
                 rotations_xyzw.push(xyzw(&q));
@@ -233,7 +233,7 @@ pub fn scene_items(root: &str, s: &fg::SceneUpdate) -> Vec<Item> {
         }
         if !e.spheres.is_empty() {
             let positions = e.spheres.iter().map(|s| f3(&pose_parts(&s.pose).0)).collect();
-            let radii = e.spheres.iter().map(|s| s.size.clone().map_or(0.02, |v| 0.5 * v.x) as f32).collect();
+            let radii = e.spheres.iter().map(|s| s.size.map_or(0.02, |v| 0.5 * v.x) as f32).collect();
             let colors = e.spheres.iter().map(|s| rgba(&s.color)).collect();
             out.push(Item::Points { path: format!("{base}/spheres"), positions, colors, radii, labels: Vec::new() });
         }
@@ -339,8 +339,8 @@ pub fn message_items(m: &RecordedMessage, st: &mut MapState) -> Vec<Item> {
     match (topic, decoded) {
         (Topic::Tf, Decoded::Frames(f)) => {
             for t in &f.transforms {
-                let tr = t.translation.clone().map_or([0.0; 3], |v| [v.x as f32, v.y as f32, v.z as f32]);
-                let q = t.rotation.clone().map_or([0.0, 0.0, 0.0, 1.0], |q| [q.x as f32, q.y as f32, q.z as f32, q.w as f32]);
+                let tr = t.translation.map_or([0.0; 3], |v| [v.x as f32, v.y as f32, v.z as f32]);
+                let q = t.rotation.map_or([0.0, 0.0, 0.0, 1.0], |q| [q.x as f32, q.y as f32, q.z as f32, q.w as f32]);
                 out.push(Item::Transform { path: frame_path(&t.child_frame_id), translation: tr, rotation_xyzw: q });
             }
         }

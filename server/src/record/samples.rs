@@ -583,6 +583,9 @@ impl TrialMetrics {
 
 /// One thing to record at one time.
 #[derive(Debug, Clone, PartialEq)]
+// The largest variant, `Joints`, is also the most frequent (every control tick): boxing it would
+// allocate per tick to shrink the rare ones.
+#[allow(clippy::large_enum_variant)]
 pub enum Sample {
     /// `/joint_states`.
     Joints(JointStates),

@@ -119,6 +119,8 @@ impl Shared {
 /// How long the writer sleeps when its channel is empty.
 const POLL: std::time::Duration = std::time::Duration::from_millis(2);
 
+// Mostly `Sample`s (see `Sample`'s note): boxing them would allocate per tick.
+#[allow(clippy::large_enum_variant)]
 enum Envelope {
     Sample(u64, Sample),
     Finish(Option<Box<TrialMetrics>>),
@@ -613,7 +615,7 @@ mod tests {
         assert_eq!(r.per_topic["/trial/metrics"], 1);
         assert_eq!(r.time_range_ns, Some((0, 1_000_000_000)));
         let bytes = sink.0.lock().unwrap().get_ref().clone();
-        let n = mcap::MessageStream::new(&bytes).unwrap().map(|m| m.unwrap()).count();
+        let n = mcap::MessageStream::new(&bytes).unwrap().collect::<Result<Vec<_>, _>>().unwrap().len();
         assert_eq!(n, 102);
     }
 

@@ -86,6 +86,8 @@ pub struct TfFrames {
 
 /// One decoded message the console can use.
 #[derive(Debug, Clone, PartialEq)]
+// The largest variant, `Joints`, is also the most frequent; boxing it would allocate per message.
+#[allow(clippy::large_enum_variant)]
 pub enum ReplayEvent {
     /// `/joint_states`.
     Joints(JointStates),
@@ -385,7 +387,7 @@ impl ReplayModel {
                 }
                 clusters.push(b);
             }
-            clusters.sort_by(|a, b| b.points.cmp(&a.points));
+            clusters.sort_by_key(|c| std::cmp::Reverse(c.points));
         }
         if clusters.is_empty()
             && let Some(o) = &self.object
