@@ -79,6 +79,10 @@ pub struct TerrainEval {
     /// How far the base moved horizontally from where it stood when the spline began, at the most
     /// during the spline, mean over episodes, m (the push only reaches a rock the base stays at).
     pub base_drift_m: f64,
+    /// How far the base turned from its heading when the spline began, at the most during the
+    /// spline, mean over episodes, degrees (a base that yaws swings a push point held in the world
+    /// toward the body, where the command box clamps it: the foot then passes beside the rock).
+    pub base_yaw_change_deg: f64,
     /// Highest the front-right foot's centre rose above the terrain under it during the spline, mean
     /// over episodes, m (the foot sphere's radius, 0.022 m, when it never leaves the ground); beside
     /// `command_height_m`, the spline's own peak, it shows whether the foot lifts or slides.
@@ -147,6 +151,9 @@ struct EpisodeResult {
     /// Base position (world xy) at the spline's start, and the largest distance from it since.
     spline_start_xy_w: Option<[f64; 2]>,
     drift_max: f64,
+    /// Base yaw at the spline's start, and the largest turn from it since, rad.
+    spline_start_yaw: Option<f64>,
+    yaw_change_max: f64,
     /// Highest foot centre over the terrain under it and highest command z during the spline, m.
     foot_z_max: f64,
     cmd_z_max: f64,
@@ -233,7 +240,7 @@ fn episode(
     }
     let mut obs = vec![0.0f32; task.obs_dim()];
     let mut terms = vec![0.0f32; task.term_names().len()];
-    let mut r = EpisodeResult { trace: Vec::new(), err_sum: 0.0, samples: 0, wp_min: [f64::INFINITY; 4], fell: false, limit: false, body_on_rock: false, rock: None, spline_start_xy_w: None, drift_max: 0.0, foot_z_max: f64::NEG_INFINITY, cmd_z_max: f64::NEG_INFINITY };
+    let mut r = EpisodeResult { trace: Vec::new(), err_sum: 0.0, samples: 0, wp_min: [f64::INFINITY; 4], fell: false, limit: false, body_on_rock: false, rock: None, spline_start_xy_w: None, drift_max: 0.0, spline_start_yaw: None, yaw_change_max: 0.0, foot_z_max: f64::NEG_INFINITY, cmd_z_max: f64::NEG_INFINITY };
     // The start hold: the base settles on three legs (it moves while it does).
     for _ in 0..(START_HOLD_S / go2::POLICY_DT).round() as usize {
         task.observe(&mut obs);
@@ -286,6 +293,9 @@ fn episode(
                 rock_start = rock_start.or(truth.p_rock_w);
                 let start = *r.spline_start_xy_w.get_or_insert([truth.p_base_w[0], truth.p_base_w[1]]);
                 r.drift_max = r.drift_max.max(crate::train::rewards::base_drift_l2(&truth.p_base_w, &start).sqrt());
+                let yaw = task.world().base_rotation().euler_angles().2;
+                let yaw0 = *r.spline_start_yaw.get_or_insert(yaw);
+                r.yaw_change_max = r.yaw_change_max.max(crate::sim::scenario::wrap_angle(yaw - yaw0).abs());
                 let p_foot_w = truth.p_feet_w[go2::FR_FOOT];
                 r.foot_z_max = r.foot_z_max.max(p_foot_w[2] - task.world().spec.ground_height(p_foot_w[0], p_foot_w[1]));
                 r.cmd_z_max = r.cmd_z_max.max(task.target_c[2]);
@@ -324,6 +334,7 @@ fn summarise(results: &[EpisodeResult]) -> TerrainEval {
         displacement_m: rocks.iter().map(|r| r.1).sum::<f64>() / n_rocks,
         touch_rate: rocks.iter().filter(|r| r.0 >= 25.0).count() as f64 / n_rocks,
         base_drift_m: reached.iter().map(|r| r.drift_max).sum::<f64>() / n_reached,
+        base_yaw_change_deg: reached.iter().map(|r| r.yaw_change_max.to_degrees()).sum::<f64>() / n_reached,
         foot_height_m: reached.iter().map(|r| r.foot_z_max).sum::<f64>() / n_reached,
         command_height_m: reached.iter().map(|r| r.cmd_z_max).sum::<f64>() / n_reached,
         episodes: results.len(),
@@ -375,6 +386,8 @@ mod tests {
             rock,
             spline_start_xy_w: Some([0.0, 0.0]),
             drift_max: 0.1,
+            spline_start_yaw: Some(0.0),
+            yaw_change_max: 0.2,
             foot_z_max: foot_z,
             cmd_z_max: 0.075,
         }
@@ -397,5 +410,7 @@ mod tests {
         assert!((s.fall_rate - 1.0 / 3.0).abs() < 1e-12);
         assert_eq!((s.rock_episodes, s.touch_rate, s.max_force_n, s.displacement_m), (1, 1.0, 30.0, 0.02));
         assert!((s.foot_height_m - 0.042).abs() < 1e-12 && (s.command_height_m - 0.075).abs() < 1e-12, "{s:?}");
+        // 0.2 rad in both reached episodes (the fall never began its spline).
+        assert!((s.base_yaw_change_deg - 0.2f64.to_degrees()).abs() < 1e-9, "{}", s.base_yaw_change_deg);
     }
 }
