@@ -71,6 +71,10 @@ pub struct PedipulationEnvConfig {
     /// the foot (the contact point as the mission takes it), so Algorithm 2's push → offset segment
     /// drives the foot into the rock.
     pub rock_push_fraction: f64,
+    /// Of those pushes, the share whose push point is instead the rock's surface toward the base
+    /// (the missions' default closest-to-base contact point, farther left than the one facing the
+    /// foot, so the foot sweeps across toward the body as it does in a mission).
+    pub rock_push_toward_base_fraction: f64,
     /// Start from the pedipulation default pose (else the walking stand, as after locomotion).
     pub start_from_default_fraction: f64,
     /// Share of episodes that start instead with the front-right foot lifted ([`LIFTED_START_POS`])
@@ -106,6 +110,7 @@ impl Default for PedipulationEnvConfig {
             rock_friction: [0.4, 0.8],
             rock_foot_clearance_m: None,
             rock_push_fraction: 0.0,
+            rock_push_toward_base_fraction: 0.0,
             start_from_default_fraction: 0.5,
             start_lifted_fraction: 0.0,
             joint_noise_rad: 0.1,
@@ -167,10 +172,11 @@ pub struct PedipulationConfig {
 /// The reward terms of R^p in log order, then eight that are not in R^p: `is_terminated` (see the
 /// locomotion task), `base_height_l2` (posture), `joint_pos_limits` (the soft zone of the robot's
 /// joint-limit monitor), `base_drift_l2` (the base stays where the command found it), `feet_slide`
-/// (no foot slides along the ground), `foot_height_l1` (the foot's height error on its own) and
-/// `foot_grounded` (the front-right foot stands on the ground away from its target) and `rock_push`
-/// (the leg pushes the rock away from the foot); weight 0 on these gives the paper's sum.
-pub const TERMS: [&str; 15] = [
+/// (no foot slides along the ground), `foot_height_l1` (the foot's height error on its own),
+/// `foot_grounded` (the front-right foot stands on the ground away from its target), `rock_push`
+/// (the leg pushes the rock away from the foot) and `base_turn_l2` (the base keeps the heading the
+/// command found it at); weight 0 on these gives the paper's sum.
+pub const TERMS: [&str; 16] = [
     "foot_bonus",
     "foot_tracking",
     "lin_vel_l2",
@@ -186,6 +192,7 @@ pub const TERMS: [&str; 15] = [
     "foot_height_l1",
     "foot_grounded",
     "rock_push",
+    "base_turn_l2",
 ];
 
 /// A start pose with the front-right foot lifted, SDK order, rad: the pedipulation default with the
@@ -247,6 +254,8 @@ pub struct PedipulationTask {
     time_in_range: f64,
     /// Base position (world xy) when the running segment began: `base_drift_l2`'s anchor.
     anchor_xy_w: [f64; 2],
+    /// Base yaw when the running segment began: `base_turn_l2`'s anchor, rad.
+    anchor_yaw: f64,
     obs: Vec<f32>,
     /// Rock centroid at the episode start, world frame.
     pub rock_start_w: Option<[f64; 3]>,
@@ -280,6 +289,7 @@ impl PedipulationTask {
             target_clamped: false,
             time_in_range: 0.0,
             anchor_xy_w: [0.0; 2],
+            anchor_yaw: 0.0,
             obs: vec![0.0; observation::PEDIPULATION_DIM],
             rock_start_w: None,
             rock_in_front: false,
@@ -356,6 +366,19 @@ impl PedipulationTask {
     /// above the terrain, clamped into the executor's push ranges: the contact point as the mission
     /// takes it. `None` without a rock.
     pub fn rock_surface_toward_foot(&self, z: f64) -> Option<[f64; 3]> {
+        let foot_c = self.foot_c(&self.body.world.truth());
+        self.rock_surface_toward([foot_c[0], foot_c[1]], z)
+    }
+
+    /// The same toward the base's centre (the command frame's origin): the missions' default
+    /// closest-to-base contact point.
+    pub fn rock_surface_toward_base(&self, z: f64) -> Option<[f64; 3]> {
+        self.rock_surface_toward([0.0, 0.0], z)
+    }
+
+    /// The rock's surface point in the horizontal direction from its centre toward `toward_c`
+    /// (command frame xy), at height `z`, clamped into the executor's push ranges.
+    fn rock_surface_toward(&self, toward_c: [f64; 2], z: f64) -> Option<[f64; 3]> {
         let world = &self.body.world;
         let t = world.truth();
         let (p_rock_w, q_rock_w) = (t.p_rock_w?, t.q_rock_w?);
@@ -363,8 +386,7 @@ impl PedipulationTask {
         let yaw = self.yaw();
         let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
         let c = foot_target::world_to_command(&p_rock_w, &t.p_base_w, yaw, ground);
-        let foot_c = self.foot_c(&t);
-        let (dx, dy) = (foot_c[0] - c[0], foot_c[1] - c[1]);
+        let (dx, dy) = (toward_c[0] - c[0], toward_c[1] - c[1]);
         let n = (dx * dx + dy * dy).sqrt().max(1e-9);
         let u_c = [dx / n, dy / n];
         // The same direction in the world frame, and the hull's support distance along it.
@@ -381,11 +403,12 @@ impl PedipulationTask {
         if rng.random_bool(e.spline_fraction.clamp(0.0, 1.0)) {
             let mut push = PAPER_BOX.sample(rng);
             push[2] = rng.random_range(e.push_point_z_m[0]..=e.push_point_z_m[1]);
-            if self.rock_in_front
-                && rng.random_bool(e.rock_push_fraction.clamp(0.0, 1.0))
-                && let Some(p) = self.rock_surface_toward_foot(push[2])
-            {
-                push = p;
+            if self.rock_in_front && rng.random_bool(e.rock_push_fraction.clamp(0.0, 1.0)) {
+                let toward_base = e.rock_push_toward_base_fraction > 0.0 && rng.random_bool(e.rock_push_toward_base_fraction.clamp(0.0, 1.0));
+                let surface = if toward_base { self.rock_surface_toward_base(push[2]) } else { self.rock_surface_toward_foot(push[2]) };
+                if let Some(p) = surface {
+                    push = p;
+                }
             }
             let s = &self.cfg.spline;
             match PushSpline::new(&Vector3::from(s.home), &Vector3::from(push), &Vector3::from(s.offset), s.duration_s, s.z_cap_m) {
@@ -477,6 +500,7 @@ impl PedipulationTask {
     fn anchor_here(&mut self) {
         let p = self.body.world.truth().p_base_w;
         self.anchor_xy_w = [p[0], p[1]];
+        self.anchor_yaw = self.yaw();
     }
 
     fn refresh_obs(&mut self, truth: &Truth, rng: &mut ChaCha8Rng) {
@@ -560,6 +584,7 @@ impl Task for PedipulationTask {
             rewards::foot_height_l1(foot[2], self.target_c[2]),
             rewards::foot_grounded(legged::bears_on_terrain(truth, go2::FR_FOOT), d, p.delta_ee_m),
             truth.p_rock_w.map_or(0.0, |p_rock_w| rewards::rock_push(&truth.fr_rock_force_w, &truth.p_feet_w[go2::FR_FOOT], &p_rock_w, p.rock_push_cap_n)),
+            rewards::base_turn_l2(self.yaw(), self.anchor_yaw),
         ];
         let reward = legged::weigh(&values, &self.weights, terms);
         let timeout = self.body.finish(&s, self.cfg.env.episode_s);
@@ -738,6 +763,12 @@ mod tests {
         );
         assert!(d_cp > 0.02 && d_cp <= radius + 1e-6, "{d_cp} vs radius {radius}");
         assert!(d_pf < d_cf, "the point faces the foot: {p:?}, centre {c:?}, foot {foot:?}");
+        // Toward the base: on the base's side of the centre, and left of the foot's point (the base
+        // lies left of the line from the rock to the foot).
+        let b = task.rock_surface_toward_base(0.05).unwrap();
+        let (d_cb, d_b0) = (((b[0] - c[0]).powi(2) + (b[1] - c[1]).powi(2)).sqrt(), b[0].hypot(b[1]));
+        assert!(d_cb > 0.02 && d_cb <= radius + 1e-6 && d_b0 < c[0].hypot(c[1]), "{b:?}, centre {c:?}");
+        assert!(b[1] > p[1], "closest-to-base {b:?} lies left of the foot's point {p:?}");
         // No rock, no point.
         let mut bare = PedipulationTask::new(cfg, 0.0, 0.0, None).unwrap();
         bare.reset(&mut rng);

@@ -76,6 +76,15 @@ pub fn base_drift_l2(p_base_w: &[f64; 3], anchor_xy_w: &[f64; 2]) -> f64 {
     (p_base_w[0] - anchor_xy_w[0]).powi(2) + (p_base_w[1] - anchor_xy_w[1]).powi(2)
 }
 
+/// Penalty on the base's turn from its heading when the current foot command began:
+/// `wrap(ψ − ψ_anchor)²`, rad² (not in R^p). In the missions the push point is held in the world;
+/// a base that turns 20° during the push swings it toward the body, where the command box clamps it,
+/// and the foot passes beside the rock (measured: 5 touches in 29 missions against 21 at 13°).
+pub fn base_turn_l2(yaw: f64, anchor_yaw: f64) -> f64 {
+    let d = (yaw - anchor_yaw + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+    d * d
+}
+
 /// Penalty on feet that slide while they stand on the ground (Isaac Lab `mdp.feet_slide`):
 /// `Σ_i ‖v_xy,i‖ · c_i`, m/s, with `c_i` whether foot i bears on the terrain (not in R^p). Added because
 /// the pedipulation policy slid the front-right foot forward along the ground instead of lifting it,
@@ -165,6 +174,15 @@ pub fn yaw_command_l1(cmd: &[f64; 3]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn base_turn_is_the_wrapped_heading_change_squared() {
+        assert!((base_turn_l2(0.3, 0.1) - 0.04).abs() < 1e-12);
+        // Across ±π: from 179° to −179° is a 2° turn, not 358°.
+        let d = 2f64.to_radians();
+        assert!((base_turn_l2((-179f64).to_radians(), 179f64.to_radians()) - d * d).abs() < 1e-12);
+        assert_eq!(base_turn_l2(1.0, 1.0), 0.0);
+    }
 
     #[test]
     fn tracking_terms() {
