@@ -91,6 +91,8 @@ struct TraceRow {
     rock_x: Option<f64>,
     rock_y: Option<f64>,
     fr_rock_force_n: f64,
+    /// The largest over the 5 ms ticks since the previous row, N.
+    fr_rock_peak_n: f64,
 }
 
 fn write_trace(path: &std::path::Path, trace: &[crate::mission::metrics::TraceSample]) -> Result<()> {
@@ -117,6 +119,7 @@ fn write_trace(path: &std::path::Path, trace: &[crate::mission::metrics::TraceSa
             rock_x: rock.map(|r| r.0),
             rock_y: rock.map(|r| r.1),
             fr_rock_force_n: s.fr_rock_force_n,
+            fr_rock_peak_n: s.fr_rock_peak_n,
         })?;
     }
     w.flush()?;

@@ -9,8 +9,9 @@
 //! 0.5 s into each static hold (the foot needs that long to cross to a new target);
 //! `waypoint_errors_m` is, for WP0..WP3 (the clamped waypoints the policy is commanded), the
 //! minimum distance the foot came to it during the spline, as the paper's Table III measures it;
-//! `max_force_n` and `displacement_m` are the peak FR-leg/rock force and the rock's planar travel
-//! from the start of the spline (after it settled) to the end of the episode.
+//! `max_force_n` and `displacement_m` are the peak FR-leg/rock force (over every 5 ms physics step,
+//! as the missions take it) and the rock's planar travel from the start of the spline (after it
+//! settled) to the end of the episode.
 
 use std::sync::Arc;
 
@@ -70,7 +71,7 @@ pub struct TerrainEval {
     /// Fraction of episodes in which a joint left the robot's monitor limits (the deployed
     /// controller would have gone to EmergencySitting; the episode ends there).
     pub joint_limit_rate: f64,
-    /// Peak FR-leg/rock force, mean over rock episodes, N.
+    /// Peak FR-leg/rock force over every physics step, mean over rock episodes, N.
     pub max_force_n: f64,
     /// Rock planar displacement, mean over rock episodes, m.
     pub displacement_m: f64,
@@ -221,6 +222,7 @@ fn episode(
     // A bump of the trunk or a thigh against the rock ends a training episode, but the robot still
     // stands: the evaluation goes on and counts it apart (`body_rock_rate`).
     task.set_bump_ends(false);
+    task.track_rock_peak();
     let s = &cfg.spline;
     let mut push = PAPER_BOX.sample(&mut rng);
     push[2] = rng.random_range(PUSH_Z_M[0]..PUSH_Z_M[1]);
@@ -268,6 +270,8 @@ fn episode(
     ]);
     let steps = ((s.duration_s + RETURN_HOLD_S + STATIC_HOLD_S) / go2::POLICY_DT).round() as usize;
     let mut max_force: f64 = 0.0;
+    // The rock's force on the leg counts from the spline's start.
+    task.take_rock_peak();
     let mut rock_start = None;
     for _ in 0..steps {
         task.observe(&mut obs);
@@ -285,7 +289,8 @@ fn episode(
             };
             r.trace.push(trace_row(&task, slope_deg, index, with_rock, name));
         }
-        max_force = max_force.max(truth.fr_rock_force_n);
+        // Every physics step, as the missions measure it (a 50 Hz sample misses an impact's peak).
+        max_force = max_force.max(task.take_rock_peak().unwrap_or(truth.fr_rock_force_n));
         let foot = task.foot_c(&truth);
         match task.segment() {
             Some(Segment::Spline(_)) => {

@@ -7,8 +7,10 @@
 //!   frame), the minimum distance the FR foot came to it during Push (the paper: "the minimum
 //!   distance between the end effector and each intermediate waypoint during a full execution
 //!   cycle").
-//! * `max_force_n`: the peak FR-foot/rock contact force during Push and ReturnHome; `touch`: that
-//!   peak above [`TOUCH_FORCE_N`] (25 N, paper V).
+//! * `max_force_n`: the peak FR-foot/rock contact force during Push and ReturnHome over every 5 ms
+//!   control tick (200 Hz: the rate at which go2_rl_ws' loop reads the robot's `/lowstate` foot
+//!   forces; the 50 Hz samples alone miss the short peaks of an impact); `touch`: that peak above
+//!   [`TOUCH_FORCE_N`] (25 N, paper V).
 //! * `displacement_m`: planar travel of the rock centre from the push's start to the last sample.
 //! * `efficiency`: 100 · displacement / max force (paper IV), only for a touch (the paper prints "-"
 //!   otherwise).
@@ -40,8 +42,11 @@ pub struct TraceSample {
     pub foot_c: [f64; 3],
     /// The foot command in force, command frame, m (Pedipulate, Push, ReturnHome).
     pub foot_cmd_c: Option<[f64; 3]>,
-    /// FR-foot / rock contact force, N.
+    /// FR-foot / rock contact force at this instant, N.
     pub fr_rock_force_n: f64,
+    /// The largest FR-foot / rock contact force over the 5 ms control ticks since the previous
+    /// sample, this instant included, N.
+    pub fr_rock_peak_n: f64,
     /// Rock centre, world, m.
     pub p_rock_w: Option<[f64; 3]>,
 }
@@ -141,9 +146,9 @@ pub fn waypoint_errors(trace: &[TraceSample], waypoints_c: &[[f64; 3]; 4]) -> Op
     Some(std::array::from_fn(|k| push.iter().map(|s| dist(&s.foot_c, &waypoints_c[k])).fold(f64::INFINITY, f64::min)))
 }
 
-/// Peak force over Push and ReturnHome.
+/// Peak force over Push and ReturnHome, every control tick.
 pub fn max_force(trace: &[TraceSample]) -> Option<f64> {
-    let v: Vec<f64> = trace.iter().filter(|s| matches!(s.phase, Phase::Push | Phase::ReturnHome)).map(|s| s.fr_rock_force_n).collect();
+    let v: Vec<f64> = trace.iter().filter(|s| matches!(s.phase, Phase::Push | Phase::ReturnHome)).map(|s| s.fr_rock_peak_n).collect();
     (!v.is_empty()).then(|| v.iter().copied().fold(0.0, f64::max))
 }
 
@@ -207,6 +212,7 @@ mod tests {
             foot_c: foot,
             foot_cmd_c: None,
             fr_rock_force_n: force,
+            fr_rock_peak_n: force,
             p_rock_w: Some([rock[0], rock[1], 0.1]),
         }
     }
@@ -278,10 +284,25 @@ mod tests {
     }
 
     #[test]
+    fn the_peak_between_samples_decides_the_touch() {
+        // Every 50 Hz sample reads at most 20 N, but one sample's 5 ms ticks peaked at 31 N.
+        let (mut t, targets) = trace();
+        for x in t.iter_mut() {
+            x.fr_rock_force_n = x.fr_rock_force_n.min(20.0);
+            x.fr_rock_peak_n = x.fr_rock_force_n;
+        }
+        t[7].fr_rock_peak_n = 31.0;
+        let row = table_row(&t, &targets);
+        assert_eq!(row.max_force_n, Some(31.0));
+        assert!(row.touch);
+    }
+
+    #[test]
     fn no_touch_no_efficiency_and_an_aborted_trial_has_no_push_columns() {
         let (mut t, targets) = trace();
         for x in t.iter_mut() {
             x.fr_rock_force_n = x.fr_rock_force_n.min(20.0);
+            x.fr_rock_peak_n = x.fr_rock_peak_n.min(20.0);
         }
         let row = table_row(&t, &targets);
         assert!(!row.touch);

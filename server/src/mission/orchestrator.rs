@@ -297,6 +297,8 @@ pub struct Mission {
     replans: usize,
     /// The phase in which the trunk or a thigh first touched the rock (not a fall).
     body_on_rock_in: Option<Phase>,
+    /// The largest FR-leg/rock force since the last trace sample, over every control tick, N.
+    fr_rock_peak_n: f64,
     plan: Option<Plan>,
     p_goal_w: Option<[f64; 3]>,
     goal_yaw_w: f64,
@@ -368,6 +370,7 @@ impl Mission {
             perceptions: 0,
             replans: 0,
             body_on_rock_in: None,
+            fr_rock_peak_n: 0.0,
             plan: None,
             p_goal_w: None,
             goal_yaw_w: 0.0,
@@ -622,6 +625,7 @@ impl Mission {
             }
         };
         self.tick += 1;
+        self.fr_rock_peak_n = self.fr_rock_peak_n.max(self.robot.world().contact_forces().fr_rock_n());
         if let Some(rec) = &mut self.rec {
             rec.tick(&self.robot.truth(), &report, self.ctl.controller.last_fault());
         }
@@ -817,8 +821,10 @@ impl Mission {
             foot_c,
             foot_cmd_c,
             fr_rock_force_n: t.fr_rock_force_n,
+            fr_rock_peak_n: self.fr_rock_peak_n.max(t.fr_rock_force_n),
             p_rock_w: t.p_rock_w,
         });
+        self.fr_rock_peak_n = 0.0;
     }
 
     /// Runs the pipeline on the latest cloud from the current base pose.

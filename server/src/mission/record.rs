@@ -133,6 +133,7 @@ mod tests {
             foot_c: [0.0; 3],
             foot_cmd_c: None,
             fr_rock_force_n: 0.0,
+            fr_rock_peak_n: 0.0,
             p_rock_w: None,
         };
         let m = trial_metrics(&report(None), Some(&arrival), None, Some([1.4, -0.5, 0.1]));

@@ -392,6 +392,7 @@ impl SimLoop {
                 if let Some(r) = &mut self.record {
                     r.tick(&self.robot.truth(), &report, self.controller.last_fault());
                 }
+                self.note_rock_force();
                 if self.tick.is_multiple_of(TELEMETRY_DECIMATION) {
                     self.publish_telemetry(&report, now_s);
                 }
@@ -475,6 +476,7 @@ impl SimLoop {
             }
         }
         let now_s = m.now_s();
+        self.note_rock_force();
         self.stream_mission_perception();
         if let Some(report) = &report
             && self.tick.is_multiple_of(TELEMETRY_DECIMATION)
@@ -563,6 +565,16 @@ impl SimLoop {
             }
             Err(TrySendError::Disconnected(_)) => {}
         }
+    }
+
+    /// The FR-leg/rock force of this tick into the streamed peak: every 5 ms tick, as the mission's
+    /// report takes it, not only the telemetry ticks.
+    fn note_rock_force(&mut self) {
+        let world = match &self.mission {
+            Some(m) => m.robot().world(),
+            None => self.robot.world(),
+        };
+        self.peak_fr_force_n = self.peak_fr_force_n.max(world.contact_forces().fr_rock_n());
     }
 
     fn publish_telemetry(&mut self, report: &TickReport, now_s: f64) {

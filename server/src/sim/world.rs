@@ -260,6 +260,11 @@ impl ContactForces {
     pub fn foot_force(&self) -> [f64; NUM_FEET] {
         self.feet_normal
     }
+
+    /// Size of the rock's force on the front-right lower leg, N.
+    pub fn fr_rock_n(&self) -> f64 {
+        norm3(&self.fr_rock_w)
+    }
 }
 
 fn norm3(v: &[f64; 3]) -> f64 {
@@ -568,7 +573,7 @@ impl World {
             p_feet_w: std::array::from_fn(|i| site_xpos[self.ids.foot_sites[i]]),
             foot_force: contacts.foot_force(),
             foot_force_w: contacts.feet_w,
-            fr_rock_force_n: norm3(&contacts.fr_rock_w),
+            fr_rock_force_n: contacts.fr_rock_n(),
             fr_rock_force_w: contacts.fr_rock_w,
             p_rock_w,
             q_rock_w,

@@ -32,6 +32,11 @@ pub fn proprio(world: &World, t: &Truth, last_action: &[f32; NUM_JOINTS], rng: O
 /// One policy step: joint targets held with `gains` for `POLICY_DECIMATION` physics steps, with
 /// the paper's random pushes when `dr` is given. Returns the RMS of each joint's applied torque.
 pub fn step_pd(world: &mut World, targets: [f64; NUM_JOINTS], gains: Gains, dr: Option<&DomainRandomization>, rng: &mut ChaCha8Rng) -> [f64; NUM_JOINTS] {
+    step_pd_observed(world, targets, gains, dr, rng, |_| {})
+}
+
+/// [`step_pd`], calling `after_substep` on the world after each physics step.
+pub fn step_pd_observed(world: &mut World, targets: [f64; NUM_JOINTS], gains: Gains, dr: Option<&DomainRandomization>, rng: &mut ChaCha8Rng, mut after_substep: impl FnMut(&World)) -> [f64; NUM_JOINTS] {
     world.set_command(&LowCmd::pd(targets, gains)).ok();
     if let Some(push) = dr.and_then(|dr| dr.maybe_push(rng, go2::POLICY_DT)) {
         world.push(push);
@@ -39,6 +44,7 @@ pub fn step_pd(world: &mut World, targets: [f64; NUM_JOINTS], gains: Gains, dr: 
     let mut tau_sq = [0.0; NUM_JOINTS];
     for _ in 0..go2::POLICY_DECIMATION {
         world.step();
+        after_substep(world);
         let t = world.applied_torques();
         for j in 0..NUM_JOINTS {
             tau_sq[j] += t[j] * t[j] / go2::POLICY_DECIMATION as f64;
@@ -145,6 +151,9 @@ pub struct Body {
     /// The trunk or a thigh touching the rock ends the episode ([`fallen`], training); when false
     /// only a fall does ([`fell`], evaluations).
     pub bump_ends: bool,
+    /// When set, the largest FR-leg/rock force over the physics steps (5 ms) since it was last
+    /// taken, N (evaluations, as the missions measure it); `None` in training, which skips the work.
+    pub fr_rock_peak_n: Option<f64>,
 }
 
 /// What one policy step of a [`Body`] produced.
@@ -163,7 +172,7 @@ impl Body {
     /// A body in `world`, memory cleared.
     pub fn new(world: World) -> Self {
         let feet_prev_w = world.truth().p_feet_w;
-        Self { world, last_action: [0.0; NUM_JOINTS], dq_prev: [0.0; NUM_JOINTS], t: 0.0, feet_prev_w, bump_ends: true }
+        Self { world, last_action: [0.0; NUM_JOINTS], dq_prev: [0.0; NUM_JOINTS], t: 0.0, feet_prev_w, bump_ends: true, fr_rock_peak_n: None }
     }
 
     /// [`reset_robot`] and a cleared memory. Returns the yaw.
@@ -180,7 +189,13 @@ impl Body {
     /// when the action is refused (NaN, wrong length), which the task ends as a failure.
     pub fn step(&mut self, raw: &[f32], default_pos: &[f64; NUM_JOINTS], dr: Option<&DomainRandomization>, rng: &mut ChaCha8Rng) -> Option<BodyStep> {
         let targets = crate::policy::action::joint_targets(raw, default_pos).ok()?;
-        let tau_rms = step_pd(&mut self.world, targets, go2::GAINS_LOCO, dr, rng);
+        let mut peak = self.fr_rock_peak_n;
+        let tau_rms = step_pd_observed(&mut self.world, targets, go2::GAINS_LOCO, dr, rng, |w| {
+            if let Some(p) = peak.as_mut() {
+                *p = p.max(w.contact_forces().fr_rock_n());
+            }
+        });
+        self.fr_rock_peak_n = peak;
         let truth = self.world.truth();
         let terminated = if self.bump_ends { fallen(&self.world, &truth) } else { fell(&self.world, &truth) };
         Some(BodyStep { truth, tau_rms, action: std::array::from_fn(|i| raw[i]), terminated })

@@ -333,6 +333,17 @@ impl PedipulationTask {
         self.body.bump_ends = on;
     }
 
+    /// Starts tracking the largest FR-leg/rock force over every physics step (evaluation).
+    pub fn track_rock_peak(&mut self) {
+        self.body.fr_rock_peak_n = Some(0.0);
+    }
+
+    /// The largest FR-leg/rock force over the physics steps since the last call (tracking on),
+    /// N, and restarts the count; `None` when not tracking.
+    pub fn take_rock_peak(&mut self) -> Option<f64> {
+        self.body.fr_rock_peak_n.as_mut().map(std::mem::take)
+    }
+
     /// Replaces the random schedule with a fixed one (evaluation); it restarts at the next reset
     /// and the last segment is held once it ends.
     pub fn set_schedule(&mut self, segments: Vec<Segment>) {
@@ -635,6 +646,35 @@ mod tests {
         assert_eq!(ahead_clear_of_foot([0.45, -0.20], 0.15, [0.19, -0.14], 0.03), 0.45);
         // Far enough to the side: the drawn x stays, even beside the foot.
         assert_eq!(ahead_clear_of_foot([0.19, -0.40], 0.15, [0.19, -0.14], 0.03), 0.19);
+    }
+
+    #[test]
+    fn the_rock_force_peak_is_tracked_only_when_asked_and_restarts_when_taken() {
+        let cfg = config();
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let rock = PedipulationTask::draw_rock(&cfg.env, &mut rng);
+        let mut task = PedipulationTask::new(cfg.clone(), 0.0, 0.0, Some(rock)).unwrap();
+        task.randomize = false;
+        task.reset(&mut rng);
+        let mut terms = vec![0.0f32; TERMS.len()];
+        let zero = [0.0f32; NUM_JOINTS];
+        task.step(&zero, &mut rng, &mut terms);
+        assert_eq!(task.take_rock_peak(), None, "training does not track it");
+        task.track_rock_peak();
+        // A rock put onto the front-right foot: the leg bears on it from the first step.
+        let t = task.world().truth();
+        let foot = t.p_feet_w[go2::FR_FOOT];
+        let yaw = task.world().base_rotation().euler_angles().2;
+        assert!(task.put_rock([foot[0] + 0.03 * yaw.cos(), foot[1] + 0.03 * yaw.sin()], 0.0));
+        let mut peak: f64 = 0.0;
+        let mut instant: f64 = 0.0;
+        for _ in 0..10 {
+            task.step(&zero, &mut rng, &mut terms);
+            instant = instant.max(task.world().truth().fr_rock_force_n);
+            peak = peak.max(task.take_rock_peak().unwrap());
+        }
+        assert!(peak > 0.0 && peak >= instant, "peak {peak} N, policy-rate samples {instant} N");
+        assert_eq!(task.take_rock_peak(), Some(0.0), "taking it restarts the count");
     }
 
     #[test]
