@@ -297,7 +297,9 @@ pub struct Mission {
     replans: usize,
     /// The phase in which the trunk or a thigh first touched the rock (not a fall).
     body_on_rock_in: Option<Phase>,
-    /// The largest FR-leg/rock force since the last trace sample, over every control tick, N.
+    /// The FR-leg/rock force after the last control tick, and the largest since the last trace
+    /// sample, N.
+    fr_rock_n: f64,
     fr_rock_peak_n: f64,
     plan: Option<Plan>,
     p_goal_w: Option<[f64; 3]>,
@@ -370,6 +372,7 @@ impl Mission {
             perceptions: 0,
             replans: 0,
             body_on_rock_in: None,
+            fr_rock_n: 0.0,
             fr_rock_peak_n: 0.0,
             plan: None,
             p_goal_w: None,
@@ -481,6 +484,11 @@ impl Mission {
     /// same FSM checks; one the FSM applies ends the mission (`check_controller`).
     pub fn operator_request(&mut self, r: Request) {
         self.ctl.controller.submit(r, RequestSource::Operator);
+    }
+
+    /// The rock's force on the front-right lower leg after the last tick, N.
+    pub fn fr_rock_force_n(&self) -> f64 {
+        self.fr_rock_n
     }
 
     /// The controller's report of the last tick (`None` before the first).
@@ -625,7 +633,8 @@ impl Mission {
             }
         };
         self.tick += 1;
-        self.fr_rock_peak_n = self.fr_rock_peak_n.max(self.robot.world().contact_forces().fr_rock_n());
+        self.fr_rock_n = self.robot.world().contact_forces().fr_rock_n();
+        self.fr_rock_peak_n = self.fr_rock_peak_n.max(self.fr_rock_n);
         if let Some(rec) = &mut self.rec {
             rec.tick(&self.robot.truth(), &report, self.ctl.controller.last_fault());
         }

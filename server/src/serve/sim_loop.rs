@@ -570,11 +570,11 @@ impl SimLoop {
     /// The FR-leg/rock force of this tick into the streamed peak: every 5 ms tick, as the mission's
     /// report takes it, not only the telemetry ticks.
     fn note_rock_force(&mut self) {
-        let world = match &self.mission {
-            Some(m) => m.robot().world(),
-            None => self.robot.world(),
+        let now_n = match &self.mission {
+            Some(m) => m.fr_rock_force_n(),
+            None => self.robot.world().contact_forces().fr_rock_n(),
         };
-        self.peak_fr_force_n = self.peak_fr_force_n.max(world.contact_forces().fr_rock_n());
+        self.peak_fr_force_n = self.peak_fr_force_n.max(now_n);
     }
 
     fn publish_telemetry(&mut self, report: &TickReport, now_s: f64) {

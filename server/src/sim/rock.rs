@@ -67,6 +67,12 @@ impl RockSpec {
         axis_extent(&self.vertices)
     }
 
+    /// The largest horizontal distance of a vertex from the centre, m: the radius of a circle that
+    /// holds the footprint at any yaw.
+    pub fn footprint_radius(&self) -> f64 {
+        self.vertices.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max)
+    }
+
     /// Vertices rotated by the spawn yaw (world orientation, rock frame origin at the centroid).
     pub fn vertices_yawed(&self) -> Vec<[f64; 3]> {
         let (s, c) = self.yaw.sin_cos();

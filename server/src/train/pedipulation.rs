@@ -480,7 +480,7 @@ impl PedipulationTask {
             let side = rng.random_range(e.rock_side_m[0]..=e.rock_side_m[1]);
             if let (Some(clearance), Some(rock)) = (e.rock_foot_clearance_m, self.body.world.spec.rock.as_ref()) {
                 let foot_c = self.foot_c(&truth);
-                ahead = ahead_clear_of_foot([ahead, side], footprint_radius(rock), [foot_c[0], foot_c[1]], clearance);
+                ahead = ahead_clear_of_foot([ahead, side], rock.footprint_radius(), [foot_c[0], foot_c[1]], clearance);
             }
             let p = foot_target::command_to_world(&[ahead, side, 0.0], &truth.p_base_w, yaw, 0.0);
             [p[0], p[1]]
@@ -607,12 +607,6 @@ impl Task for PedipulationTask {
     }
 }
 
-/// The largest horizontal distance of a rock's vertices from its centre, m: the radius of a circle
-/// that holds its footprint at any yaw.
-pub fn footprint_radius(rock: &RockSpec) -> f64 {
-    rock.vertices.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max)
-}
-
 /// How far ahead (heading-frame x) a rock centred at `centre_c` with footprint radius `radius_m`
 /// must lie so that its footprint circle stays `clearance_m` clear of the foot at `foot_c`: the
 /// drawn `centre_c[0]` when it already does, else the nearest x ahead of the foot that does.
@@ -680,7 +674,7 @@ mod tests {
     #[test]
     fn the_footprint_radius_is_the_farthest_vertex_in_the_plane() {
         let rock = RockSpec { shape: RockShape::Hull, vertices: vec![[0.1, 0.0, 0.3], [0.0, -0.2, 0.0], [-0.03, 0.04, -0.3]], mass_kg: 1.0, friction: 0.5, yaw: 0.0 };
-        assert!((footprint_radius(&rock) - 0.2).abs() < 1e-12);
+        assert!((rock.footprint_radius() - 0.2).abs() < 1e-12);
     }
 
     #[test]
@@ -694,7 +688,7 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         for _ in 0..4 {
             let rock = PedipulationTask::draw_rock(&cfg.env, &mut rng);
-            let radius = footprint_radius(&rock);
+            let radius = rock.footprint_radius();
             let mut task = PedipulationTask::new(cfg.clone(), 0.0, 0.3, Some(rock)).unwrap();
             task.randomize = false;
             task.reset(&mut rng);

@@ -81,8 +81,7 @@ pub fn base_drift_l2(p_base_w: &[f64; 3], anchor_xy_w: &[f64; 2]) -> f64 {
 /// a base that turns 20° during the push swings it toward the body, where the command box clamps it,
 /// and the foot passes beside the rock (measured: 5 touches in 29 missions against 21 at 13°).
 pub fn base_turn_l2(yaw: f64, anchor_yaw: f64) -> f64 {
-    let d = (yaw - anchor_yaw + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
-    d * d
+    crate::sim::scenario::wrap_angle(yaw - anchor_yaw).powi(2)
 }
 
 /// Penalty on feet that slide while they stand on the ground (Isaac Lab `mdp.feet_slide`):
