@@ -12,6 +12,7 @@ use std::str::FromStr;
 use nalgebra::{Point3, Rotation2, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
+use super::spline::PushSplineConfig;
 use crate::perception::cluster::closest_point;
 
 /// How the contact point on the object is chosen.
@@ -60,11 +61,36 @@ impl FromStr for ContactStrategy {
     }
 }
 
-/// Where the base and the foot will be at the goal pose, world frame.
+/// Where the base and the foot will be at the goal pose, world frame, and (optionally) the
+/// region the surface strategies choose from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactQueries {
     pub p_base_w: Point3<f64>,
     pub p_foot_w: Point3<f64>,
+    /// Surface points outside it are passed over while any lies inside.
+    pub within: Option<PushBox>,
+}
+
+/// The executor's push box (x, y of `push_min` … `push_max`, goal base frame) placed at a goal pose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PushBox {
+    p_goal_xy_w: Vector2<f64>,
+    yaw_w: f64,
+    min_b: [f64; 2],
+    max_b: [f64; 2],
+}
+
+impl PushBox {
+    /// The box of `cfg` for a goal at `p_goal_xy_w` with world yaw `yaw_w`.
+    pub fn at_goal(p_goal_xy_w: &Vector2<f64>, yaw_w: f64, cfg: &PushSplineConfig) -> Self {
+        Self { p_goal_xy_w: *p_goal_xy_w, yaw_w, min_b: [cfg.push_min[0], cfg.push_min[1]], max_b: [cfg.push_max[0], cfg.push_max[1]] }
+    }
+
+    /// Whether `p_w`'s x, y in the goal base frame lie inside the box (edges included).
+    pub fn contains(&self, p_w: &Point3<f64>) -> bool {
+        let p_b = Rotation2::new(-self.yaw_w) * (p_w.coords.xy() - self.p_goal_xy_w);
+        (0..2).all(|i| (self.min_b[i]..=self.max_b[i]).contains(&p_b[i]))
+    }
 }
 
 impl ContactQueries {
@@ -81,7 +107,13 @@ impl ContactQueries {
         Self {
             p_base_w: Point3::new(p_goal_xy_w.x, p_goal_xy_w.y, ground_z(p_goal_xy_w.x, p_goal_xy_w.y) + base_height_m),
             p_foot_w: Point3::new(foot_xy.x, foot_xy.y, ground_z(foot_xy.x, foot_xy.y) + p_foot_home_b.z),
+            within: None,
         }
+    }
+
+    /// The same queries, choosing surface points inside `push_box` while there are any.
+    pub fn within(self, push_box: PushBox) -> Self {
+        Self { within: Some(push_box), ..self }
     }
 }
 
@@ -93,9 +125,11 @@ pub fn contact_point(
     centroid: &Point3<f64>,
     queries: &ContactQueries,
 ) -> Option<Point3<f64>> {
+    let inside: Vec<Point3<f64>> = queries.within.map_or_else(Vec::new, |b| points.iter().copied().filter(|p| b.contains(p)).collect());
+    let surface = if inside.is_empty() { points } else { &inside[..] };
     match strategy {
-        ContactStrategy::ClosestToBase => closest_point(points, &queries.p_base_w),
-        ContactStrategy::ClosestToFoot => closest_point(points, &queries.p_foot_w),
+        ContactStrategy::ClosestToBase => closest_point(surface, &queries.p_base_w),
+        ContactStrategy::ClosestToFoot => closest_point(surface, &queries.p_foot_w),
         ContactStrategy::Centre => Some(*centroid),
     }
 }
@@ -129,11 +163,43 @@ mod tests {
         // A bar of points along y at x = 2; the base is level with y = 0, the foot with y = −0.5.
         let pts: Vec<Point3<f64>> = (-10..=10).map(|i| Point3::new(2.0, i as f64 * 0.1, 0.0)).collect();
         let centroid = Point3::new(2.1, 0.0, 0.05);
-        let q = ContactQueries { p_base_w: Point3::new(1.0, 0.02, 0.3), p_foot_w: Point3::new(1.7, -0.48, 0.0) };
+        let q = ContactQueries { p_base_w: Point3::new(1.0, 0.02, 0.3), p_foot_w: Point3::new(1.7, -0.48, 0.0), within: None };
         let at = |s| contact_point(s, &pts, &centroid, &q).unwrap();
         assert!((at(ContactStrategy::ClosestToBase) - Point3::new(2.0, 0.0, 0.0)).norm() < 1e-12);
         assert!((at(ContactStrategy::ClosestToFoot) - Point3::new(2.0, -0.5, 0.0)).norm() < 1e-12);
         assert_eq!(at(ContactStrategy::Centre), centroid);
         assert!(contact_point(ContactStrategy::ClosestToBase, &[], &centroid, &q).is_none());
+    }
+
+    /// A bar along y at x = 2 (points every 1/16 m, exact in binary) seen from a goal at (1.7, 0)
+    /// facing +x: the default push box (x 0.20–0.50, y −0.30 … −0.15 in that frame) holds only the
+    /// points at y = −0.1875 and −0.25. Closest to the base (1.0, 0.02) among them: −0.1875 (the
+    /// bar's nearest, y = 0, lies outside); closest to the foot (1.7, −0.48): −0.25 (the bar's
+    /// nearest, −0.5, lies outside).
+    #[test]
+    fn within_the_push_box_the_nearest_inside_wins() {
+        let pts: Vec<Point3<f64>> = (-16..=16).map(|i| Point3::new(2.0, i as f64 * 0.0625, 0.0)).collect();
+        let centroid = Point3::new(2.1, 0.0, 0.05);
+        let b = PushBox::at_goal(&Vector2::new(1.7, 0.0), 0.0, &PushSplineConfig::default());
+        let q = ContactQueries { p_base_w: Point3::new(1.0, 0.02, 0.3), p_foot_w: Point3::new(1.7, -0.48, 0.0), within: Some(b) };
+        let at = |s| contact_point(s, &pts, &centroid, &q).unwrap();
+        assert_eq!(at(ContactStrategy::ClosestToBase), Point3::new(2.0, -0.1875, 0.0));
+        assert_eq!(at(ContactStrategy::ClosestToFoot), Point3::new(2.0, -0.25, 0.0));
+        assert_eq!(at(ContactStrategy::Centre), centroid, "the centre is no surface point");
+        // No point inside: all of them again.
+        let far = ContactQueries { within: Some(PushBox::at_goal(&Vector2::new(-5.0, 0.0), 0.0, &PushSplineConfig::default())), ..q };
+        assert_eq!(contact_point(ContactStrategy::ClosestToBase, &pts, &centroid, &far), Some(Point3::new(2.0, 0.0, 0.0)));
+    }
+
+    /// At the origin the box's edges count as inside; a goal facing +y turns the box with it (0.3 m
+    /// ahead is +y, the right side is +x).
+    #[test]
+    fn the_push_box_has_closed_edges_and_turns_with_the_goal() {
+        let b = PushBox::at_goal(&Vector2::zeros(), 0.0, &PushSplineConfig::default());
+        assert!(b.contains(&Point3::new(0.2, -0.15, 0.3)) && b.contains(&Point3::new(0.5, -0.3, 0.0)));
+        assert!(!b.contains(&Point3::new(0.3, -0.1, 0.0)) && !b.contains(&Point3::new(0.51, -0.2, 0.0)));
+        let b = PushBox::at_goal(&Vector2::zeros(), FRAC_PI_2, &PushSplineConfig::default());
+        assert!(b.contains(&Point3::new(0.2, 0.3, 0.0)));
+        assert!(!b.contains(&Point3::new(-0.2, 0.3, 0.0)) && !b.contains(&Point3::new(0.35, 0.1, 0.0)));
     }
 }

@@ -6,7 +6,7 @@ use nalgebra::{Point3, Rotation2, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::base_pose::{self, BasePoseConfig, BasePoseGoal, HeadingSource};
-use super::contact::{self, ContactQueries, ContactStrategy};
+use super::contact::{self, ContactQueries, ContactStrategy, PushBox};
 use super::spline::{self, PushSpline, PushSplineConfig, SplineError};
 use crate::perception::{ConfigError, Perception};
 
@@ -18,11 +18,23 @@ pub struct ContactConfig {
     pub strategy: ContactStrategy,
     /// Base height above the ground at the goal, for the closest-to-base query, m (Go2 stance).
     pub base_height_m: f64,
+    /// Not in the paper (off): the surface strategies choose among the points whose x, y at the goal
+    /// lie inside the executor's push box (`spline.push_min` … `push_max`), the points it can command
+    /// unclamped; with none inside, among all. go2_rl_ws clamps the closest surface point into that
+    /// box, which moves it into the rock when it lies left of y = −0.15 m or nearer than x = 0.20 m
+    /// (most pushes: 8 of 20 missions clamp it to the corner (0.20, −0.15)). Measured on 100 `felis
+    /// experiment trials` (`[pipeline.affordance.contact] within_push_box = true` in `--config`,
+    /// twelfth session, shipped policies): touches 77 against 77, displacement 0.071 against 0.061 m,
+    /// efficiency 0.231 against 0.194, but WP1 0.077 against 0.067 m and WP2 0.096 against 0.068 m:
+    /// the points inside the box lie higher on the rock (WP1's z is capped at 0.075 m) and the foot,
+    /// which slides on the ground, reached them horizontally (0.01–0.04 m in 10 traced missions) but
+    /// not in height. With p_ee,d y = −0.25 as well: 72 touches, WP1 0.074 m.
+    pub within_push_box: bool,
 }
 
 impl Default for ContactConfig {
     fn default() -> Self {
-        Self { strategy: ContactStrategy::ClosestToBase, base_height_m: 0.27 }
+        Self { strategy: ContactStrategy::ClosestToBase, base_height_m: 0.27, within_push_box: false }
     }
 }
 
@@ -126,18 +138,37 @@ pub fn plan(perception: &Perception, robot: &RobotPose, cfg: &AffordanceConfig) 
     let (slope_rad, ascent) = cluster.ground.map_or((0.0, None), |g| (g.slope_rad(), g.ascent_dir_xy()));
     let (psi, heading_source) = base_pose::push_heading(ascent, slope_rad, &o_w, &robot.p_w, &cfg.base_pose);
     let goal = base_pose::base_pose_goal(psi, &robot.p_w, &robot.q_w, &o_w, &cfg.base_pose.p_ee_d_for(&points, &o_w, psi), &cfg.base_pose.q_ee());
+    plan_at_goal(perception, choice.index, psi, heading_source, goal, cfg)
+}
 
+/// The contact points at `goal` on target `target` (pushed along `psi`), and the spline of the
+/// configured strategy's point; `Ok(None)` when that strategy finds no point. Shared by [`plan`]
+/// and plans with a forced heading (`felis experiment approach`).
+pub fn plan_at_goal(
+    perception: &Perception,
+    target: usize,
+    psi: f64,
+    heading_source: HeadingSource,
+    goal: BasePoseGoal,
+    cfg: &AffordanceConfig,
+) -> Result<Option<Plan>, SplineError> {
+    let cluster = &perception.clusters[target];
+    let points = cluster.points(&perception.cloud.points);
+    let o_w = cluster.centre;
     // Heights: above the local plane when known, else above the object's lowest point.
     let floor_z = cluster.features.aabb.min.z;
     let ground_z = |x: f64, y: f64| cluster.ground.map_or(floor_z, |g| g.z_at(x, y));
     let height = |p: &Point3<f64>| cluster.ground.map_or(p.z - floor_z, |g| g.height_of(p));
-    let queries = ContactQueries::at_goal(
+    let mut queries = ContactQueries::at_goal(
         &goal.p_goal_w.xy(),
         goal.yaw_goal_w,
         ground_z,
         cfg.contact.base_height_m,
         &Vector3::from(cfg.spline.home),
     );
+    if cfg.contact.within_push_box {
+        queries = queries.within(PushBox::at_goal(&goal.p_goal_w.xy(), goal.yaw_goal_w, &cfg.spline));
+    }
     let contacts: Vec<(ContactStrategy, Point3<f64>)> = ContactStrategy::ALL
         .into_iter()
         .filter_map(|s| contact::contact_point(s, &points, &o_w, &queries).map(|p| (s, p)))
@@ -148,16 +179,7 @@ pub fn plan(perception: &Perception, robot: &RobotPose, cfg: &AffordanceConfig) 
     let xy_b = Rotation2::new(-goal.yaw_goal_w) * (p_contact_w.coords.xy() - goal.p_goal_w.xy());
     let p_push_b = spline::clamp_push_point(&Vector3::new(xy_b.x, xy_b.y, height(&p_contact_w)), &cfg.spline);
     let spline = PushSpline::from_config(&p_push_b, &cfg.spline)?;
-    Ok(Some(Plan {
-        target: choice.index,
-        push_heading_w: psi,
-        heading_source,
-        goal,
-        contacts,
-        strategy: cfg.contact.strategy,
-        p_push_b,
-        spline,
-    }))
+    Ok(Some(Plan { target, push_heading_w: psi, heading_source, goal, contacts, strategy: cfg.contact.strategy, p_push_b, spline }))
 }
 
 #[cfg(test)]
@@ -210,6 +232,22 @@ mod tests {
         let expect: Vector2<f64> = rotate(foot.contact(ContactStrategy::ClosestToFoot).unwrap(), &foot.goal);
         let clamped = spline::clamp_push_point(&Vector3::new(expect.x, expect.y, 0.0), &cfg.spline);
         assert!((foot.p_push_b.xy() - clamped.xy()).norm() < 1e-12);
+    }
+
+    /// On the slope scene the closest-to-base point lies outside the push box and is clamped into
+    /// the rock; inside the box, the chosen point is one the executor commands as it is.
+    #[test]
+    fn within_the_push_box_the_contact_point_needs_no_clamp() {
+        let in_goal_frame = |plan: &Plan| {
+            let c = plan.contact(ContactStrategy::ClosestToBase).unwrap();
+            Rotation2::new(-plan.goal.yaw_goal_w) * (c.coords.xy() - plan.goal.p_goal_w.xy())
+        };
+        let (_, _, plain) = scene_plan(&AffordanceConfig::default());
+        assert!((plain.p_push_b.xy() - in_goal_frame(&plain)).norm() > 0.01, "clamped by default: {:?} from {:?}", plain.p_push_b, in_goal_frame(&plain));
+        let cfg = AffordanceConfig { contact: ContactConfig { within_push_box: true, ..ContactConfig::default() }, ..AffordanceConfig::default() };
+        let (_, _, inside) = scene_plan(&cfg);
+        assert!((inside.p_push_b.xy() - in_goal_frame(&inside)).norm() < 1e-12, "{:?}", inside.p_push_b);
+        assert_eq!(inside.goal, plain.goal, "the base-pose goal does not depend on it");
     }
 
     #[test]

@@ -227,6 +227,8 @@ struct Summary {
     eff: Option<f64>,
     eff_std: Option<f64>,
     wp: [Option<f64>; 4],
+    /// The same, horizontal distance only.
+    wp_xy: [Option<f64>; 4],
     bumped: usize,
     /// Trials whose push moved the rock at least [`MOVED_M`], touch or not.
     moved: usize,
@@ -267,6 +269,7 @@ fn summarise(group: &str, rows: &[&Row]) -> Summary {
         eff: mean(&effs),
         eff_std: std(&effs),
         wp: std::array::from_fn(|k| mean(&col(&|r| r.table.waypoint_errors_m.map(|w| w[k])))),
+        wp_xy: std::array::from_fn(|k| mean(&col(&|r| r.table.waypoint_errors_xy_m.map(|w| w[k])))),
         bumped: rows.iter().filter(|r| r.report.table.rock_moved_before_push_m.is_some_and(|d| d > BUMPED_M)).count(),
         body_on_rock: rows.iter().filter(|r| r.report.body_on_rock_in.is_some()).count(),
         moved: rows.iter().filter(|r| r.report.table.displacement_m.is_some_and(|d| d >= MOVED_M)).count(),
@@ -313,18 +316,18 @@ fn by_slide_force(rows: &[&Row]) -> Vec<SlideBucket> {
 
 fn write_csv(path: &Path, rows: &[Row]) -> Result<()> {
     let mut f = std::io::BufWriter::new(std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?);
-    writeln!(f, "group,scenario,seed,strategy,navigation,slope_deg,slope_true_deg,position_error_m,yaw_error_deg,touch,wp0_m,wp1_m,wp2_m,wp3_m,max_force_n,displacement_m,efficiency,rock_moved_before_push_m,body_on_rock_in,rock_mass_kg,rock_size_m,rock_height_m,rock_friction,slide_force_n,sim_s,failure_phase,failure")?;
+    writeln!(f, "group,scenario,seed,strategy,navigation,slope_deg,slope_true_deg,position_error_m,yaw_error_deg,touch,wp0_m,wp1_m,wp2_m,wp3_m,wp0_xy_m,wp1_xy_m,wp2_xy_m,wp3_xy_m,max_force_n,displacement_m,efficiency,rock_moved_before_push_m,body_on_rock_in,rock_mass_kg,rock_size_m,rock_height_m,rock_friction,slide_force_n,sim_s,failure_phase,failure")?;
     for r in rows {
         let m = &r.report;
         let t = &m.table;
-        let wp = t.waypoint_errors_m.map_or(["".to_string(), "".into(), "".into(), "".into()], |w| w.map(|v| format!("{v:.4}")));
+        let four = |w: Option<[f64; 4]>| w.map_or(["".to_string(), "".into(), "".into(), "".into()], |w| w.map(|v| format!("{v:.4}"))).join(",");
         let o = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.4}"));
         let rock = m.rock.map_or(vec![String::new(); 5], |k| [k.mass_kg, k.size_m, k.height_m, k.friction, k.slide_force_n].iter().map(|v| format!("{v:.3}")).collect());
         let (fp, fr) = m.failure.as_ref().map_or((String::new(), String::new()), |f| (format!("{:?}", f.phase), format!("\"{}\"", f.reason.replace('"', "'"))));
         writeln!(
             f,
-            "{},{},{},{},{:?},{},{:.3},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.2},{},{}",
-            r.group, m.scenario, m.seed, m.strategy, m.navigation, o(m.slope_deg), m.slope_true_deg, o(t.position_error_m), o(t.yaw_error_deg), t.touch, wp[0], wp[1], wp[2], wp[3], o(t.max_force_n), o(t.displacement_m), o(t.efficiency), o(t.rock_moved_before_push_m),
+            "{},{},{},{},{:?},{},{:.3},{},{},{},{},{},{},{},{},{},{},{},{:.2},{},{}",
+            r.group, m.scenario, m.seed, m.strategy, m.navigation, o(m.slope_deg), m.slope_true_deg, o(t.position_error_m), o(t.yaw_error_deg), t.touch, four(t.waypoint_errors_m), four(t.waypoint_errors_xy_m), o(t.max_force_n), o(t.displacement_m), o(t.efficiency), o(t.rock_moved_before_push_m),
             m.body_on_rock_in.map_or(String::new(), |p| format!("{p:?}")), rock.join(","), m.sim_s, fp, fr
         )?;
     }
@@ -344,6 +347,11 @@ fn write_markdown(path: &Path, name: &str, sums: &[Summary], slide: &[SlideBucke
         ));
     }
     s.push_str("\nPosition and yaw errors: at the switch to pedipulation, over the trials that got there.\n");
+    let wp_xy: Vec<String> = sums.iter().map(|m| format!("{} {}", m.group, m.wp_xy.iter().map(|v| fmt(*v, 3)).collect::<Vec<_>>().join(" / "))).collect();
+    s.push_str(&format!(
+        "\nWP0–3 horizontally (the foot's x, y against the waypoint's; CSV columns `wp*_xy_m`), m: {}. Where WP1 is much larger than this, the foot got under or beside the push point but not up to its height.\n",
+        wp_xy.join("; ")
+    ));
     s.push_str(&format!(
         "\n*touch*: peak FR-leg/rock force above 25 N (paper V). *moved*: trials whose push moved the rock at least {:.0} cm, touch or not (a light rock slides before the force reaches 25 N).\n",
         100.0 * MOVED_M

@@ -7,6 +7,9 @@
 //!   frame), the minimum distance the FR foot came to it during Push (the paper: "the minimum
 //!   distance between the end effector and each intermediate waypoint during a full execution
 //!   cycle").
+//! * `waypoint_errors_xy_m` (not in the paper): the same minimum over the horizontal distance only
+//!   (command-frame x, y), so a researcher can tell a foot that reached the point but stayed low
+//!   from one that never got there.
 //! * `max_force_n`: the peak FR-foot/rock contact force during Push and ReturnHome over every 5 ms
 //!   control tick (200 Hz: the rate at which go2_rl_ws' loop reads the robot's `/lowstate` foot
 //!   forces; the 50 Hz samples alone miss the short peaks of an impact); `touch`: that peak above
@@ -71,6 +74,8 @@ pub struct TableRow {
     pub touch: bool,
     /// Minimum foot distance to WP0..WP3 during the push, m.
     pub waypoint_errors_m: Option<[f64; 4]>,
+    /// Minimum horizontal (x, y) foot distance to WP0..WP3 during the push, m.
+    pub waypoint_errors_xy_m: Option<[f64; 4]>,
     /// Peak FR-foot / rock force during Push and ReturnHome, N.
     pub max_force_n: Option<f64>,
     /// Rock centre's planar travel from the push's start, m.
@@ -127,6 +132,10 @@ fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt()
 }
 
+fn dist_xy(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
 /// Position and heading error of a sample against a goal.
 pub fn pose_error(s: &TraceSample, goal_xy_w: [f64; 2], goal_yaw: f64) -> (f64, f64) {
     ((s.p_base_w[0] - goal_xy_w[0]).hypot(s.p_base_w[1] - goal_xy_w[1]), wrap_angle(goal_yaw - s.yaw).abs())
@@ -139,11 +148,21 @@ pub fn arrival_sample(trace: &[TraceSample]) -> Option<&TraceSample> {
 
 /// Minimum foot distance to each waypoint over the Push samples.
 pub fn waypoint_errors(trace: &[TraceSample], waypoints_c: &[[f64; 3]; 4]) -> Option<[f64; 4]> {
+    closest_approach(trace, waypoints_c, dist)
+}
+
+/// Minimum horizontal foot distance to each waypoint over the Push samples.
+pub fn waypoint_errors_xy(trace: &[TraceSample], waypoints_c: &[[f64; 3]; 4]) -> Option<[f64; 4]> {
+    closest_approach(trace, waypoints_c, dist_xy)
+}
+
+/// The minimum of `d(foot, waypoint)` over the Push samples, per waypoint; `None` without a push.
+fn closest_approach(trace: &[TraceSample], waypoints_c: &[[f64; 3]; 4], d: fn(&[f64; 3], &[f64; 3]) -> f64) -> Option<[f64; 4]> {
     let push: Vec<&TraceSample> = trace.iter().filter(|s| s.phase == Phase::Push).collect();
     if push.is_empty() {
         return None;
     }
-    Some(std::array::from_fn(|k| push.iter().map(|s| dist(&s.foot_c, &waypoints_c[k])).fold(f64::INFINITY, f64::min)))
+    Some(std::array::from_fn(|k| push.iter().map(|s| d(&s.foot_c, &waypoints_c[k])).fold(f64::INFINITY, f64::min)))
 }
 
 /// Peak force over Push and ReturnHome, every control tick.
@@ -189,6 +208,7 @@ pub fn table_row(trace: &[TraceSample], targets: &Targets) -> TableRow {
         yaw_error_deg,
         touch,
         waypoint_errors_m: targets.waypoints_c.as_ref().and_then(|w| waypoint_errors(trace, w)),
+        waypoint_errors_xy_m: targets.waypoints_c.as_ref().and_then(|w| waypoint_errors_xy(trace, w)),
         max_force_n,
         displacement_m,
         efficiency: match (displacement_m, max_force_n) {
@@ -261,6 +281,24 @@ mod tests {
         assert!((f.slide_force_n - 8.829).abs() < 1e-9);
     }
 
+    /// A foot that slides on the ground under WP1 (0.075 m up) and stops 0.03 m short of it
+    /// horizontally: 0.03 m in x, y, √(0.03² + 0.075²) ≈ 0.0808 m in all; no push, no errors.
+    #[test]
+    fn horizontal_waypoint_errors_leave_the_height_out() {
+        let wp = [[0.20, -0.30, 0.0], [0.30, -0.20, 0.075], [0.45, -0.30, 0.075], [0.20, -0.30, 0.0]];
+        let t = vec![
+            s(0.0, Phase::Push, [0.0, 0.0], 0.0, [0.20, -0.30, 0.0], 0.0, [0.5, -0.2]),
+            s(1.0, Phase::Push, [0.0, 0.0], 0.0, [0.27, -0.20, 0.0], 0.0, [0.5, -0.2]),
+        ];
+        let xy = waypoint_errors_xy(&t, &wp).unwrap();
+        let all = waypoint_errors(&t, &wp).unwrap();
+        assert!(xy[0].abs() < 1e-12 && (xy[1] - 0.03).abs() < 1e-12, "{xy:?}");
+        assert!((all[1] - 0.03f64.hypot(0.075)).abs() < 1e-12, "{all:?}");
+        assert!((xy[2] - 0.18f64.hypot(0.10)).abs() < 1e-12, "WP2 from (0.27, −0.20): {xy:?}");
+        let before: Vec<TraceSample> = t.iter().map(|x| TraceSample { phase: Phase::Settle, ..*x }).collect();
+        assert_eq!(waypoint_errors_xy(&before, &wp), None);
+    }
+
     #[test]
     fn table_row_of_a_hand_made_trace() {
         let (t, targets) = trace();
@@ -269,6 +307,7 @@ mod tests {
         assert!((row.yaw_error_deg.unwrap() - 5.0).abs() < 1e-9);
         let wp = row.waypoint_errors_m.unwrap();
         assert!(wp[0].abs() < 1e-12 && (wp[1] - 0.01).abs() < 1e-12 && wp[2].abs() < 1e-12 && wp[3].abs() < 1e-12, "{wp:?}");
+        assert_eq!(row.waypoint_errors_xy_m.map(|w| w.map(|e| (e * 1e9).round())), Some([0.0, 1e7, 0.0, 0.0]), "the foot passed at WP1's height");
         assert_eq!(row.max_force_n, Some(40.0), "the 3 N in Pedipulate does not count; the push's 40 N does");
         assert!(row.touch);
         assert!((row.displacement_m.unwrap() - 0.5).abs() < 1e-12);

@@ -238,26 +238,13 @@ pub fn decide_target(run: &PipelineRun, require_single_object: bool, same_object
 /// The plan of `plan::plan` for the same target with the pushing heading forced to `psi` (world,
 /// rad): Algorithm 1 for ψ, the contact points at that goal, the spline of the chosen one.
 pub fn plan_with_heading(run: &PipelineRun, robot: &RobotPose, cfg: &crate::affordance::AffordanceConfig, psi: f64) -> Option<Plan> {
-    use crate::affordance::contact::{self, ContactQueries};
     let base = run.plan.as_ref()?;
     let cluster = &run.perception.clusters[base.target];
     let points = cluster.points(&run.perception.cloud.points);
     let o_w = cluster.centre;
     let psi = wrap_angle(psi);
     let goal = crate::affordance::base_pose_goal(psi, &robot.p_w, &robot.q_w, &o_w, &cfg.base_pose.p_ee_d_for(&points, &o_w, psi), &cfg.base_pose.q_ee());
-    let floor_z = cluster.features.aabb.min.z;
-    let ground_z = |x: f64, y: f64| cluster.ground.map_or(floor_z, |g| g.z_at(x, y));
-    let height = |p: &Point3<f64>| cluster.ground.map_or(p.z - floor_z, |g| g.height_of(p));
-    let queries = ContactQueries::at_goal(&goal.p_goal_w.xy(), goal.yaw_goal_w, ground_z, cfg.contact.base_height_m, &Vector3::from(cfg.spline.home));
-    let contacts: Vec<_> = crate::affordance::ContactStrategy::ALL
-        .into_iter()
-        .filter_map(|s| contact::contact_point(s, &points, &o_w, &queries).map(|p| (s, p)))
-        .collect();
-    let c = contacts.iter().find(|(s, _)| *s == cfg.contact.strategy)?.1;
-    let xy_b = nalgebra::Rotation2::new(-goal.yaw_goal_w) * (c.coords.xy() - goal.p_goal_w.xy());
-    let p_push_b = spline::clamp_push_point(&Vector3::new(xy_b.x, xy_b.y, height(&c)), &cfg.spline);
-    let spline = PushSpline::from_config(&p_push_b, &cfg.spline).ok()?;
-    Some(Plan { target: base.target, push_heading_w: psi, heading_source: base.heading_source, goal, contacts, strategy: cfg.contact.strategy, p_push_b, spline })
+    crate::affordance::plan::plan_at_goal(&run.perception, base.target, psi, base.heading_source, goal, cfg).ok().flatten()
 }
 
 /// A running mission.
@@ -1210,6 +1197,7 @@ pub(crate) mod test_support {
                 yaw_error_deg: Some(1.0),
                 touch: true,
                 waypoint_errors_m: Some([0.01, 0.02, 0.03, 0.04]),
+                waypoint_errors_xy_m: Some([0.01, 0.01, 0.02, 0.04]),
                 max_force_n: Some(40.0),
                 displacement_m: Some(0.2),
                 efficiency: Some(0.5),
