@@ -349,7 +349,7 @@ fn write_markdown(path: &Path, name: &str, sums: &[Summary], slide: &[SlideBucke
     s.push_str("\nPosition and yaw errors: at the switch to pedipulation, over the trials that got there.\n");
     let wp_xy: Vec<String> = sums.iter().map(|m| format!("{} {}", m.group, m.wp_xy.iter().map(|v| fmt(*v, 3)).collect::<Vec<_>>().join(" / "))).collect();
     s.push_str(&format!(
-        "\nWP0–3 horizontally (the foot's x, y against the waypoint's; CSV columns `wp*_xy_m`), m: {}. Where WP1 is much larger than this, the foot got under or beside the push point but not up to its height.\n",
+        "\nWP0–3 horizontally (the foot's x, y against the waypoint's; CSV columns `wp*_xy_m`), m: {}. Where a waypoint's error above is much larger than this, the foot came under (or over) the point but not to its height.\n",
         wp_xy.join("; ")
     ));
     s.push_str(&format!(
