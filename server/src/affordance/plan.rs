@@ -22,7 +22,7 @@ pub struct ContactConfig {
     /// lie inside the executor's push box (`spline.push_min` … `push_max`), the points it can command
     /// unclamped; with none inside, among all. go2_rl_ws clamps the closest surface point into that
     /// box, which moves it into the rock when it lies left of y = −0.15 m or nearer than x = 0.20 m
-    /// (most pushes: 8 of 20 missions clamp it to the corner (0.20, −0.15)). Measured on 100 `felis
+    /// (14 of 19 pushes in 20 missions, 8 of them to the corner (0.20, −0.15)). Measured on 100 `felis
     /// experiment trials` (`[pipeline.affordance.contact] within_push_box = true` in `--config`,
     /// twelfth session, shipped policies): touches 77 against 77, displacement 0.071 against 0.061 m,
     /// efficiency 0.231 against 0.194, but WP1 0.077 against 0.067 m and WP2 0.096 against 0.068 m:
