@@ -6,6 +6,7 @@
 //! yaw-only (gravity aligned), its origin `base_height_m` above the local ground, and the foot at
 //! the executor's home position in that frame (x, y in the base frame, z above ground).
 
+use std::borrow::Cow;
 use std::fmt;
 use std::str::FromStr;
 
@@ -61,14 +62,11 @@ impl FromStr for ContactStrategy {
     }
 }
 
-/// Where the base and the foot will be at the goal pose, world frame, and (optionally) the
-/// region the surface strategies choose from.
+/// Where the base and the foot will be at the goal pose, world frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactQueries {
     pub p_base_w: Point3<f64>,
     pub p_foot_w: Point3<f64>,
-    /// Surface points outside it are passed over while any lies inside.
-    pub within: Option<PushBox>,
 }
 
 /// The executor's push box (x, y of `push_min` … `push_max`, goal base frame) placed at a goal pose.
@@ -91,6 +89,13 @@ impl PushBox {
         let p_b = Rotation2::new(-self.yaw_w) * (p_w.coords.xy() - self.p_goal_xy_w);
         (0..2).all(|i| (self.min_b[i]..=self.max_b[i]).contains(&p_b[i]))
     }
+
+    /// The surface points inside the box, or all of `points` when none is: the surface the
+    /// strategies choose from with `within_push_box`.
+    pub fn surface<'a>(&self, points: &'a [Point3<f64>]) -> Cow<'a, [Point3<f64>]> {
+        let inside: Vec<Point3<f64>> = points.iter().copied().filter(|p| self.contains(p)).collect();
+        if inside.is_empty() { Cow::Borrowed(points) } else { Cow::Owned(inside) }
+    }
 }
 
 impl ContactQueries {
@@ -107,13 +112,7 @@ impl ContactQueries {
         Self {
             p_base_w: Point3::new(p_goal_xy_w.x, p_goal_xy_w.y, ground_z(p_goal_xy_w.x, p_goal_xy_w.y) + base_height_m),
             p_foot_w: Point3::new(foot_xy.x, foot_xy.y, ground_z(foot_xy.x, foot_xy.y) + p_foot_home_b.z),
-            within: None,
         }
-    }
-
-    /// The same queries, choosing surface points inside `push_box` while there are any.
-    pub fn within(self, push_box: PushBox) -> Self {
-        Self { within: Some(push_box), ..self }
     }
 }
 
@@ -125,11 +124,9 @@ pub fn contact_point(
     centroid: &Point3<f64>,
     queries: &ContactQueries,
 ) -> Option<Point3<f64>> {
-    let inside: Vec<Point3<f64>> = queries.within.map_or_else(Vec::new, |b| points.iter().copied().filter(|p| b.contains(p)).collect());
-    let surface = if inside.is_empty() { points } else { &inside[..] };
     match strategy {
-        ContactStrategy::ClosestToBase => closest_point(surface, &queries.p_base_w),
-        ContactStrategy::ClosestToFoot => closest_point(surface, &queries.p_foot_w),
+        ContactStrategy::ClosestToBase => closest_point(points, &queries.p_base_w),
+        ContactStrategy::ClosestToFoot => closest_point(points, &queries.p_foot_w),
         ContactStrategy::Centre => Some(*centroid),
     }
 }
@@ -163,7 +160,7 @@ mod tests {
         // A bar of points along y at x = 2; the base is level with y = 0, the foot with y = −0.5.
         let pts: Vec<Point3<f64>> = (-10..=10).map(|i| Point3::new(2.0, i as f64 * 0.1, 0.0)).collect();
         let centroid = Point3::new(2.1, 0.0, 0.05);
-        let q = ContactQueries { p_base_w: Point3::new(1.0, 0.02, 0.3), p_foot_w: Point3::new(1.7, -0.48, 0.0), within: None };
+        let q = ContactQueries { p_base_w: Point3::new(1.0, 0.02, 0.3), p_foot_w: Point3::new(1.7, -0.48, 0.0) };
         let at = |s| contact_point(s, &pts, &centroid, &q).unwrap();
         assert!((at(ContactStrategy::ClosestToBase) - Point3::new(2.0, 0.0, 0.0)).norm() < 1e-12);
         assert!((at(ContactStrategy::ClosestToFoot) - Point3::new(2.0, -0.5, 0.0)).norm() < 1e-12);
@@ -181,14 +178,17 @@ mod tests {
         let pts: Vec<Point3<f64>> = (-16..=16).map(|i| Point3::new(2.0, i as f64 * 0.0625, 0.0)).collect();
         let centroid = Point3::new(2.1, 0.0, 0.05);
         let b = PushBox::at_goal(&Vector2::new(1.7, 0.0), 0.0, &PushSplineConfig::default());
-        let q = ContactQueries { p_base_w: Point3::new(1.0, 0.02, 0.3), p_foot_w: Point3::new(1.7, -0.48, 0.0), within: Some(b) };
-        let at = |s| contact_point(s, &pts, &centroid, &q).unwrap();
+        let q = ContactQueries { p_base_w: Point3::new(1.0, 0.02, 0.3), p_foot_w: Point3::new(1.7, -0.48, 0.0) };
+        let surface = b.surface(&pts);
+        assert_eq!(surface.len(), 2);
+        let at = |s| contact_point(s, &surface, &centroid, &q).unwrap();
         assert_eq!(at(ContactStrategy::ClosestToBase), Point3::new(2.0, -0.1875, 0.0));
         assert_eq!(at(ContactStrategy::ClosestToFoot), Point3::new(2.0, -0.25, 0.0));
         assert_eq!(at(ContactStrategy::Centre), centroid, "the centre is no surface point");
         // No point inside: all of them again.
-        let far = ContactQueries { within: Some(PushBox::at_goal(&Vector2::new(-5.0, 0.0), 0.0, &PushSplineConfig::default())), ..q };
-        assert_eq!(contact_point(ContactStrategy::ClosestToBase, &pts, &centroid, &far), Some(Point3::new(2.0, 0.0, 0.0)));
+        let far = PushBox::at_goal(&Vector2::new(-5.0, 0.0), 0.0, &PushSplineConfig::default()).surface(&pts);
+        assert!(matches!(far, Cow::Borrowed(_)) && far.len() == pts.len());
+        assert_eq!(contact_point(ContactStrategy::ClosestToBase, &far, &centroid, &q), Some(Point3::new(2.0, 0.0, 0.0)));
     }
 
     /// At the origin the box's edges count as inside; a goal facing +y turns the box with it (0.3 m

@@ -2,6 +2,8 @@
 //! heading from the target's local slope, the base-pose goal (Algorithm 1), the contact point for
 //! each strategy at that goal, and the push spline (Algorithm 2) for the selected one.
 
+use std::borrow::Cow;
+
 use nalgebra::{Point3, Rotation2, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -159,19 +161,21 @@ pub fn plan_at_goal(
     let floor_z = cluster.features.aabb.min.z;
     let ground_z = |x: f64, y: f64| cluster.ground.map_or(floor_z, |g| g.z_at(x, y));
     let height = |p: &Point3<f64>| cluster.ground.map_or(p.z - floor_z, |g| g.height_of(p));
-    let mut queries = ContactQueries::at_goal(
+    let queries = ContactQueries::at_goal(
         &goal.p_goal_w.xy(),
         goal.yaw_goal_w,
         ground_z,
         cfg.contact.base_height_m,
         &Vector3::from(cfg.spline.home),
     );
-    if cfg.contact.within_push_box {
-        queries = queries.within(PushBox::at_goal(&goal.p_goal_w.xy(), goal.yaw_goal_w, &cfg.spline));
-    }
+    let surface = if cfg.contact.within_push_box {
+        PushBox::at_goal(&goal.p_goal_w.xy(), goal.yaw_goal_w, &cfg.spline).surface(&points)
+    } else {
+        Cow::Borrowed(&points[..])
+    };
     let contacts: Vec<(ContactStrategy, Point3<f64>)> = ContactStrategy::ALL
         .into_iter()
-        .filter_map(|s| contact::contact_point(s, &points, &o_w, &queries).map(|p| (s, p)))
+        .filter_map(|s| contact::contact_point(s, &surface, &o_w, &queries).map(|p| (s, p)))
         .collect();
     let Some(p_contact_w) = contacts.iter().find(|(s, _)| *s == cfg.contact.strategy).map(|(_, p)| *p) else {
         return Ok(None);
