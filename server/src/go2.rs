@@ -5,6 +5,8 @@
 //! speak the **Isaac Lab order** (all hips FL, FR, RL, RR, then all thighs, then all calves); the two
 //! maps below convert between them and nothing else does.
 
+pub mod reach;
+
 /// Number of actuated joints.
 pub const NUM_JOINTS: usize = 12;
 /// Number of feet.

@@ -11,7 +11,10 @@
 //! minimum distance the foot came to it during the spline, as the paper's Table III measures it;
 //! `max_force_n` and `displacement_m` are the peak FR-leg/rock force (over every 5 ms physics step,
 //! as the missions take it) and the rock's planar travel from the start of the spline (after it
-//! settled) to the end of the episode.
+//! settled) to the end of the episode. `reach_floor_m` and `waypoint_floors_m` are the same means
+//! for the least error any policy could have had: each command's distance to where the front-right
+//! foot can be with the trunk where it was (`go2::reach`, inside the monitor's hard limits, the
+//! foot's centre a sphere's radius above the terrain).
 
 use std::sync::Arc;
 
@@ -23,6 +26,7 @@ use serde::Serialize;
 
 use crate::affordance::spline::PushSpline;
 use crate::go2;
+use crate::go2::reach::FrontRightReach;
 use crate::policy::foot_target::{self, COMMAND_BOX, PAPER_BOX};
 use crate::policy::onnx::OnnxPolicy;
 use crate::train::env::Task;
@@ -53,6 +57,8 @@ pub const SETTLE_S: f64 = 0.5;
 /// Rock placement error around Algorithm 1's p_ee,d, each planar axis, m (the navigation
 /// policy's flat-ground position error is about 0.05 m).
 pub const ROCK_PLACEMENT_ERROR_M: f64 = 0.05;
+/// Grid points per joint of the reachable set (60³ foot positions, ~1 cm apart).
+pub const REACH_GRID_STEPS: usize = 60;
 /// Push-point height range, m (below the spline's δ_h cap).
 pub const PUSH_Z_M: [f64; 2] = [0.02, 0.075];
 
@@ -63,6 +69,12 @@ pub struct TerrainEval {
     pub foot_error_m: f64,
     /// Minimum foot distance to WP0..WP3 during the spline, mean over episodes, m.
     pub waypoint_errors_m: [f64; 4],
+    /// The least `foot_error_m` any policy could have had with the trunk where it was: each
+    /// command's distance to the front-right foot's reachable set (`go2::reach`), same samples, m.
+    pub reach_floor_m: f64,
+    /// The same for `waypoint_errors_m`: per episode the least, over the spline, of each waypoint's
+    /// distance to the reachable set, mean over episodes, m.
+    pub waypoint_floors_m: [f64; 4],
     /// Fraction of episodes that fell.
     pub fall_rate: f64,
     /// Fraction of episodes in which the trunk, a hip or a thigh touched the rock (training ends an
@@ -142,8 +154,10 @@ pub struct TraceRow {
 struct EpisodeResult {
     trace: Vec<TraceRow>,
     err_sum: f64,
+    floor_sum: f64,
     samples: usize,
     wp_min: [f64; 4],
+    wp_floor_min: [f64; 4],
     fell: bool,
     limit: bool,
     /// The trunk, a hip or a thigh touched the rock at some step.
@@ -176,6 +190,16 @@ fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt()
 }
 
+/// The least foot error at command `p_c` with the trunk where it is now ([`FrontRightReach::floor_w`]).
+fn reach_floor(reach: &FrontRightReach, task: &PedipulationTask, p_c: &[f64; 3]) -> f64 {
+    let world = task.world();
+    let t = world.truth();
+    let r_wb = world.base_rotation();
+    let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
+    let p_w = foot_target::command_to_world(p_c, &t.p_base_w, r_wb.euler_angles().2, ground);
+    reach.floor_w(&p_w, &t.p_base_w, &r_wb, world.spec.ground_height(p_w[0], p_w[1]), world.spec.slope_rad)
+}
+
 fn trace_row(task: &PedipulationTask, slope_deg: f64, episode: usize, with_rock: bool, segment: &'static str) -> TraceRow {
     let world = task.world();
     let t = world.truth();
@@ -206,6 +230,7 @@ fn trace_row(task: &PedipulationTask, slope_deg: f64, episode: usize, with_rock:
 #[allow(clippy::too_many_arguments)]
 fn episode(
     policy: &OnnxPolicy,
+    reach: &FrontRightReach,
     cfg: &Arc<PedipulationConfig>,
     slope_deg: f64,
     with_rock: bool,
@@ -242,7 +267,7 @@ fn episode(
     }
     let mut obs = vec![0.0f32; task.obs_dim()];
     let mut terms = vec![0.0f32; task.term_names().len()];
-    let mut r = EpisodeResult { trace: Vec::new(), err_sum: 0.0, samples: 0, wp_min: [f64::INFINITY; 4], fell: false, limit: false, body_on_rock: false, rock: None, spline_start_xy_w: None, drift_max: 0.0, spline_start_yaw: None, yaw_change_max: 0.0, foot_z_max: f64::NEG_INFINITY, cmd_z_max: f64::NEG_INFINITY };
+    let mut r = EpisodeResult { trace: Vec::new(), err_sum: 0.0, floor_sum: 0.0, samples: 0, wp_min: [f64::INFINITY; 4], wp_floor_min: [f64::INFINITY; 4], fell: false, limit: false, body_on_rock: false, rock: None, spline_start_xy_w: None, drift_max: 0.0, spline_start_yaw: None, yaw_change_max: 0.0, foot_z_max: f64::NEG_INFINITY, cmd_z_max: f64::NEG_INFINITY };
     // The start hold: the base settles on three legs (it moves while it does).
     for _ in 0..(START_HOLD_S / go2::POLICY_DT).round() as usize {
         task.observe(&mut obs);
@@ -304,14 +329,17 @@ fn episode(
                 let p_foot_w = truth.p_feet_w[go2::FR_FOOT];
                 r.foot_z_max = r.foot_z_max.max(p_foot_w[2] - task.world().spec.ground_height(p_foot_w[0], p_foot_w[1]));
                 r.cmd_z_max = r.cmd_z_max.max(task.target_c[2]);
-                for (m, w) in r.wp_min.iter_mut().zip(&waypoints) {
+                for ((m, f), w) in r.wp_min.iter_mut().zip(r.wp_floor_min.iter_mut()).zip(&waypoints) {
                     *m = m.min(dist(&foot, w));
+                    *f = f.min(reach_floor(reach, &task, w));
                 }
                 r.err_sum += dist(&foot, &task.target_c);
+                r.floor_sum += reach_floor(reach, &task, &task.target_c);
                 r.samples += 1;
             }
             Some(Segment::Hold { .. }) if task.segment_time() >= SETTLE_S => {
                 r.err_sum += dist(&foot, &task.target_c);
+                r.floor_sum += reach_floor(reach, &task, &task.target_c);
                 r.samples += 1;
             }
             _ => {}
@@ -332,6 +360,8 @@ fn summarise(results: &[EpisodeResult]) -> TerrainEval {
     TerrainEval {
         foot_error_m: results.iter().map(|r| r.err_sum).sum::<f64>() / samples as f64,
         waypoint_errors_m: std::array::from_fn(|k| reached.iter().map(|r| r.wp_min[k]).sum::<f64>() / n_reached),
+        reach_floor_m: results.iter().map(|r| r.floor_sum).sum::<f64>() / samples as f64,
+        waypoint_floors_m: std::array::from_fn(|k| reached.iter().map(|r| r.wp_floor_min[k]).sum::<f64>() / n_reached),
         fall_rate: results.iter().filter(|r| r.fell).count() as f64 / results.len().max(1) as f64,
         body_rock_rate: results.iter().filter(|r| r.body_on_rock).count() as f64 / results.len().max(1) as f64,
         joint_limit_rate: results.iter().filter(|r| r.limit).count() as f64 / results.len().max(1) as f64,
@@ -347,10 +377,10 @@ fn summarise(results: &[EpisodeResult]) -> TerrainEval {
     }
 }
 
-fn terrain(policy: &OnnxPolicy, cfg: &Arc<PedipulationConfig>, slope_deg: f64, episodes: usize, seed: u64, trace: bool) -> Result<Vec<EpisodeResult>, EvalError> {
+fn terrain(policy: &OnnxPolicy, reach: &FrontRightReach, cfg: &Arc<PedipulationConfig>, slope_deg: f64, episodes: usize, seed: u64, trace: bool) -> Result<Vec<EpisodeResult>, EvalError> {
     (0..episodes)
         .into_par_iter()
-        .map(|i| episode(policy, cfg, slope_deg, i % 2 == 1, seed.wrapping_mul(1000).wrapping_add(i as u64), i, trace))
+        .map(|i| episode(policy, reach, cfg, slope_deg, i % 2 == 1, seed.wrapping_mul(1000).wrapping_add(i as u64), i, trace))
         .collect()
 }
 
@@ -367,8 +397,9 @@ pub fn evaluate_traced(
     seed: u64,
     trace: bool,
 ) -> Result<(PedipulationEval, Vec<TraceRow>), EvalError> {
-    let flat = terrain(policy, cfg, 0.0, episodes, seed, trace)?;
-    let slope = terrain(policy, cfg, 10.0, episodes, seed + 1, trace)?;
+    let reach = FrontRightReach::monitor_limits(REACH_GRID_STEPS);
+    let flat = terrain(policy, &reach, cfg, 0.0, episodes, seed, trace)?;
+    let slope = terrain(policy, &reach, cfg, 10.0, episodes, seed + 1, trace)?;
     let mut all: Vec<EpisodeResult> = flat.into_iter().chain(slope).collect();
     let rows = all.iter_mut().flat_map(|r| std::mem::take(&mut r.trace)).collect();
     let (f, s) = all.split_at(episodes);
@@ -383,8 +414,10 @@ mod tests {
         EpisodeResult {
             trace: Vec::new(),
             err_sum: err * 100.0,
+            floor_sum: 0.5 * err * 100.0,
             samples: 100,
             wp_min: [wp; 4],
+            wp_floor_min: [0.5 * wp; 4],
             fell: false,
             limit: false,
             body_on_rock: false,
@@ -412,6 +445,8 @@ mod tests {
         assert!((s.body_rock_rate - 1.0 / 3.0).abs() < 1e-12, "a bump is counted apart: {}", s.body_rock_rate);
         assert!((s.foot_error_m - 0.06).abs() < 1e-12, "{}", s.foot_error_m);
         assert!((s.waypoint_errors_m[2] - 0.03).abs() < 1e-12);
+        // The floors take the same samples and episodes (half the errors here, by construction).
+        assert!((s.reach_floor_m - 0.03).abs() < 1e-12 && (s.waypoint_floors_m[2] - 0.015).abs() < 1e-12, "{s:?}");
         assert!((s.fall_rate - 1.0 / 3.0).abs() < 1e-12);
         assert_eq!((s.rock_episodes, s.touch_rate, s.max_force_n, s.displacement_m), (1, 1.0, 30.0, 0.02));
         assert!((s.foot_height_m - 0.042).abs() < 1e-12 && (s.command_height_m - 0.075).abs() < 1e-12, "{s:?}");

@@ -154,6 +154,9 @@ pub struct Body {
     /// When set, the largest FR-leg/rock force over the physics steps (5 ms) since it was last
     /// taken, N (evaluations, as the missions measure it); `None` in training, which skips the work.
     pub fr_rock_peak_n: Option<f64>,
+    /// When true, every [`BodyStep`] carries the largest FR-leg/rock force over its own physics
+    /// steps (`rock_touch`); off unless a reward needs it.
+    pub step_peak: bool,
 }
 
 /// What one policy step of a [`Body`] produced.
@@ -166,13 +169,16 @@ pub struct BodyStep {
     pub action: [f32; NUM_JOINTS],
     /// The episode ended by failure.
     pub terminated: bool,
+    /// The largest FR-leg/rock force over this step's physics steps (5 ms), N, when
+    /// [`Body::step_peak`] is on; else the force at the step's end.
+    pub fr_rock_step_peak_n: f64,
 }
 
 impl Body {
     /// A body in `world`, memory cleared.
     pub fn new(world: World) -> Self {
         let feet_prev_w = world.truth().p_feet_w;
-        Self { world, last_action: [0.0; NUM_JOINTS], dq_prev: [0.0; NUM_JOINTS], t: 0.0, feet_prev_w, bump_ends: true, fr_rock_peak_n: None }
+        Self { world, last_action: [0.0; NUM_JOINTS], dq_prev: [0.0; NUM_JOINTS], t: 0.0, feet_prev_w, bump_ends: true, fr_rock_peak_n: None, step_peak: false }
     }
 
     /// [`reset_robot`] and a cleared memory. Returns the yaw.
@@ -190,15 +196,23 @@ impl Body {
     pub fn step(&mut self, raw: &[f32], default_pos: &[f64; NUM_JOINTS], dr: Option<&DomainRandomization>, rng: &mut ChaCha8Rng) -> Option<BodyStep> {
         let targets = crate::policy::action::joint_targets(raw, default_pos).ok()?;
         let mut peak = self.fr_rock_peak_n;
+        let mut step_peak = 0.0_f64;
+        let track_step = self.step_peak;
         let tau_rms = step_pd_observed(&mut self.world, targets, go2::GAINS_LOCO, dr, rng, |w| {
-            if let Some(p) = peak.as_mut() {
-                *p = p.max(w.contact_forces().fr_rock_n());
+            if peak.is_none() && !track_step {
+                return;
             }
+            let f = w.contact_forces().fr_rock_n();
+            if let Some(p) = peak.as_mut() {
+                *p = p.max(f);
+            }
+            step_peak = step_peak.max(f);
         });
         self.fr_rock_peak_n = peak;
         let truth = self.world.truth();
         let terminated = if self.bump_ends { fallen(&self.world, &truth) } else { fell(&self.world, &truth) };
-        Some(BodyStep { truth, tau_rms, action: std::array::from_fn(|i| raw[i]), terminated })
+        let fr_rock_step_peak_n = if track_step { step_peak.max(truth.fr_rock_force_n) } else { truth.fr_rock_force_n };
+        Some(BodyStep { truth, tau_rms, action: std::array::from_fn(|i| raw[i]), terminated, fr_rock_step_peak_n })
     }
 
     /// Proprioception of `truth` with this body's last action (noisy with `rng`).

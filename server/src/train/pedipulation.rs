@@ -135,11 +135,13 @@ pub struct PedipulationRewardParams {
     pub base_height_target_m: f64,
     /// Push force along the foot-to-rock direction at which `rock_push` saturates, N.
     pub rock_push_cap_n: f64,
+    /// Force on the rock at which `rock_touch` pays, N (paper V's touch).
+    pub rock_touch_force_n: f64,
 }
 
 impl Default for PedipulationRewardParams {
     fn default() -> Self {
-        Self { delta_ee_m: 0.04, t_min_s: 0.25, sigma_ee_m: 0.1, base_height_target_m: 0.25, rock_push_cap_n: 40.0 }
+        Self { delta_ee_m: 0.04, t_min_s: 0.25, sigma_ee_m: 0.1, base_height_target_m: 0.25, rock_push_cap_n: 40.0, rock_touch_force_n: 25.0 }
     }
 }
 
@@ -174,9 +176,10 @@ pub struct PedipulationConfig {
 /// joint-limit monitor), `base_drift_l2` (the base stays where the command found it), `feet_slide`
 /// (no foot slides along the ground), `foot_height_l1` (the foot's height error on its own),
 /// `foot_grounded` (the front-right foot stands on the ground away from its target), `rock_push`
-/// (the leg pushes the rock away from the foot) and `base_turn_l2` (the base keeps the heading the
-/// command found it at); weight 0 on these gives the paper's sum.
-pub const TERMS: [&str; 16] = [
+/// (the leg pushes the rock away from the foot), `base_turn_l2` (the base keeps the heading the
+/// command found it at) and `rock_touch` (the leg hits the rock with paper V's touch force); weight
+/// 0 on these gives the paper's sum.
+pub const TERMS: [&str; 17] = [
     "foot_bonus",
     "foot_tracking",
     "lin_vel_l2",
@@ -193,6 +196,7 @@ pub const TERMS: [&str; 16] = [
     "foot_grounded",
     "rock_push",
     "base_turn_l2",
+    "rock_touch",
 ];
 
 /// A start pose with the front-right foot lifted, SDK order, rad: the pedipulation default with the
@@ -277,10 +281,12 @@ impl PedipulationTask {
         let has_rock = rock.is_some();
         spec.rock = rock;
         let world = World::new(spec)?;
+        let mut body = legged::Body::new(world);
+        body.step_peak = TERMS.iter().zip(&weights).any(|(term, w)| *term == "rock_touch" && *w != 0.0);
         Ok(Self {
             cfg,
             weights,
-            body: legged::Body::new(world),
+            body,
             has_rock,
             schedule: Default::default(),
             seg_t: 0.0,
@@ -596,6 +602,7 @@ impl Task for PedipulationTask {
             rewards::foot_grounded(legged::bears_on_terrain(truth, go2::FR_FOOT), d, p.delta_ee_m),
             truth.p_rock_w.map_or(0.0, |p_rock_w| rewards::rock_push(&truth.fr_rock_force_w, &truth.p_feet_w[go2::FR_FOOT], &p_rock_w, p.rock_push_cap_n)),
             rewards::base_turn_l2(self.yaw(), self.anchor_yaw),
+            rewards::rock_touch(s.fr_rock_step_peak_n, p.rock_touch_force_n),
         ];
         let reward = legged::weigh(&values, &self.weights, terms);
         let timeout = self.body.finish(&s, self.cfg.env.episode_s);
@@ -669,6 +676,36 @@ mod tests {
         }
         assert!(peak > 0.0 && peak >= instant, "peak {peak} N, policy-rate samples {instant} N");
         assert_eq!(task.take_rock_peak(), Some(0.0), "taking it restarts the count");
+    }
+
+    #[test]
+    fn rock_touch_pays_for_the_legs_peak_force_on_the_rock_over_each_step() {
+        let mut cfg = (*config()).clone();
+        assert!(!PedipulationTask::new(Arc::new(cfg.clone()), 0.0, 0.0, None).unwrap().body.step_peak, "off at weight 0");
+        cfg.rewards.0.insert("rock_touch".into(), 1.0);
+        let k = TERMS.iter().position(|t| *t == "rock_touch").unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let rock = PedipulationTask::draw_rock(&cfg.env, &mut rng);
+        // A leg bearing on the rock meets a threshold of 0.5 N at once; nothing meets 1 MN.
+        for (threshold, pays) in [(0.5, true), (1.0e6, false)] {
+            cfg.reward_params.rock_touch_force_n = threshold;
+            let mut task = PedipulationTask::new(Arc::new(cfg.clone()), 0.0, 0.0, Some(rock.clone())).unwrap();
+            assert!(task.body.step_peak);
+            task.randomize = false;
+            task.reset(&mut rng);
+            let t = task.world().truth();
+            let foot = t.p_feet_w[go2::FR_FOOT];
+            let yaw = task.world().base_rotation().euler_angles().2;
+            assert!(task.put_rock([foot[0] + 0.03 * yaw.cos(), foot[1] + 0.03 * yaw.sin()], 0.0));
+            let mut terms = vec![0.0f32; TERMS.len()];
+            let mut paid = 0.0;
+            for _ in 0..10 {
+                task.step(&[0.0f32; NUM_JOINTS], &mut rng, &mut terms);
+                paid += f64::from(terms[k]);
+            }
+            assert_eq!(paid > 0.0, pays, "threshold {threshold} N: paid {paid}");
+            assert!(paid <= 10.0 * go2::POLICY_DT + 1e-6, "at most 1 per step, times dt: {paid}");
+        }
     }
 
     #[test]

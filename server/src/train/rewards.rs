@@ -130,6 +130,16 @@ pub fn rock_push(f_rock_on_leg_w: &[f64; 3], p_foot_w: &[f64; 3], p_rock_w: &[f6
     along.clamp(0.0, cap_n) / cap_n
 }
 
+/// Reward for paper V's touch: 1 when the largest force between the front-right leg and the rock
+/// over the policy step's physics steps (5 ms, as the missions measure it) reaches `threshold_n`
+/// (25 N), else 0 (not in R^p). In the missions most pushes that count no touch press on the rock
+/// with 1–25 N and slide it: a steady push cannot exceed the rock's slide force (μ m g, 12.9 N on
+/// average for the default rocks), only a blow can. `rock_push` paid for the steady push and the
+/// missions' touches fell; this pays for what paper V counts.
+pub fn rock_touch(peak_n: f64, threshold_n: f64) -> f64 {
+    f64::from(u8::from(peak_n.is_finite() && peak_n >= threshold_n))
+}
+
 /// Penalty on joints outside the soft zone of the robot's joint-limit monitor: the sum over joints of
 /// how far each lies below `min + margin` or above `max − margin`, rad (Isaac Lab
 /// `mdp.joint_pos_limits` with go2_rl_ws' limits and soft margin).
@@ -264,6 +274,15 @@ mod tests {
         // Sideways force pays nothing; no force, nothing.
         assert!(rock_push(&[8.0, -6.0, 0.0], &foot, &rock, 40.0).abs() < 1e-12);
         assert_eq!(rock_push(&[0.0; 3], &foot, &rock, 40.0), 0.0);
+    }
+
+    #[test]
+    fn rock_touch_pays_only_at_or_above_the_threshold() {
+        assert_eq!(rock_touch(25.0, 25.0), 1.0);
+        assert_eq!(rock_touch(24.99, 25.0), 0.0);
+        assert_eq!(rock_touch(80.0, 25.0), 1.0);
+        assert_eq!(rock_touch(0.0, 25.0), 0.0);
+        assert_eq!(rock_touch(f64::NAN, 25.0), 0.0);
     }
 
     #[test]
