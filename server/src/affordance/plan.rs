@@ -140,7 +140,7 @@ pub fn plan(perception: &Perception, robot: &RobotPose, cfg: &AffordanceConfig) 
     let (slope_rad, ascent) = cluster.ground.map_or((0.0, None), |g| (g.slope_rad(), g.ascent_dir_xy()));
     let (psi, heading_source) = base_pose::push_heading(ascent, slope_rad, &o_w, &robot.p_w, &cfg.base_pose);
     let goal = base_pose::base_pose_goal(psi, &robot.p_w, &robot.q_w, &o_w, &cfg.base_pose.p_ee_d_for(&points, &o_w, psi), &cfg.base_pose.q_ee());
-    plan_at_goal(perception, choice.index, psi, heading_source, goal, cfg)
+    plan_on_points(perception, choice.index, &points, psi, heading_source, goal, cfg)
 }
 
 /// The contact points at `goal` on target `target` (pushed along `psi`), and the spline of the
@@ -154,8 +154,21 @@ pub fn plan_at_goal(
     goal: BasePoseGoal,
     cfg: &AffordanceConfig,
 ) -> Result<Option<Plan>, SplineError> {
+    let points = perception.clusters[target].points(&perception.cloud.points);
+    plan_on_points(perception, target, &points, psi, heading_source, goal, cfg)
+}
+
+/// [`plan_at_goal`] on the target's points, already collected (`plan` has them for p_ee,d).
+fn plan_on_points(
+    perception: &Perception,
+    target: usize,
+    points: &[Point3<f64>],
+    psi: f64,
+    heading_source: HeadingSource,
+    goal: BasePoseGoal,
+    cfg: &AffordanceConfig,
+) -> Result<Option<Plan>, SplineError> {
     let cluster = &perception.clusters[target];
-    let points = cluster.points(&perception.cloud.points);
     let o_w = cluster.centre;
     // Heights: above the local plane when known, else above the object's lowest point.
     let floor_z = cluster.features.aabb.min.z;
@@ -169,9 +182,9 @@ pub fn plan_at_goal(
         &Vector3::from(cfg.spline.home),
     );
     let surface = if cfg.contact.within_push_box {
-        PushBox::at_goal(&goal.p_goal_w.xy(), goal.yaw_goal_w, &cfg.spline).surface(&points)
+        PushBox::at_goal(&goal.p_goal_w.xy(), goal.yaw_goal_w, &cfg.spline).surface(points)
     } else {
-        Cow::Borrowed(&points[..])
+        Cow::Borrowed(points)
     };
     let contacts: Vec<(ContactStrategy, Point3<f64>)> = ContactStrategy::ALL
         .into_iter()
