@@ -135,7 +135,10 @@ pub fn rock_push(f_rock_on_leg_w: &[f64; 3], p_foot_w: &[f64; 3], p_rock_w: &[f6
 /// (25 N), else 0 (not in R^p). In the missions most pushes that count no touch press on the rock
 /// with 1–25 N and slide it: a steady push cannot exceed the rock's slide force (μ m g, 12.9 N on
 /// average for the default rocks), only a blow can. `rock_push` paid for the steady push and the
-/// missions' touches fell; this pays for what paper V counts.
+/// missions' touches fell; this pays for what paper V counts. Tried at +30 and +200 in the fourteenth
+/// session (pedipulation card, phases 12 and 13): at +200 the policy struck the rock in training but
+/// not in the missions (37–42 touches of 50 against 40) and fell in up to 11 of them; weight 0 in the
+/// shipped config.
 pub fn rock_touch(peak_n: f64, threshold_n: f64) -> f64 {
     f64::from(u8::from(peak_n.is_finite() && peak_n >= threshold_n))
 }
