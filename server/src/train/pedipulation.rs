@@ -81,6 +81,10 @@ pub struct PedipulationEnvConfig {
     /// and a static target from the paper's box, so the policy meets standing on three legs from
     /// the first step.
     pub start_lifted_fraction: f64,
+    /// When set, a spline is held in the world at the base pose where it began, each sample moved
+    /// at most this far, m (the missions' `push_frame = "world"` and `push_max_shift_m`); else it
+    /// moves with the base (the robot executor's way).
+    pub spline_world_max_shift_m: Option<f64>,
     /// Joint noise at reset, rad.
     pub joint_noise_rad: f64,
     /// Add Isaac Lab's uniform observation noise.
@@ -113,6 +117,7 @@ impl Default for PedipulationEnvConfig {
             rock_push_toward_base_fraction: 0.0,
             start_from_default_fraction: 0.5,
             start_lifted_fraction: 0.0,
+            spline_world_max_shift_m: None,
             joint_noise_rad: 0.1,
             obs_noise: true,
             terminate_on_joint_limits: false,
@@ -256,10 +261,9 @@ pub struct PedipulationTask {
     /// The command had to be clamped.
     pub target_clamped: bool,
     time_in_range: f64,
-    /// Base position (world xy) when the running segment began: `base_drift_l2`'s anchor.
-    anchor_xy_w: [f64; 2],
-    /// Base yaw when the running segment began: `base_turn_l2`'s anchor, rad.
-    anchor_yaw: f64,
+    /// Base pose (position, yaw, terrain height under it) when the running segment began: the anchor
+    /// of `base_drift_l2` and `base_turn_l2`, and the pose a spline held in the world is fixed at.
+    anchor: foot_target::CommandPose,
     obs: Vec<f32>,
     /// Rock centroid at the episode start, world frame.
     pub rock_start_w: Option<[f64; 3]>,
@@ -294,8 +298,7 @@ impl PedipulationTask {
             target_c: foot_target::NEUTRAL,
             target_clamped: false,
             time_in_range: 0.0,
-            anchor_xy_w: [0.0; 2],
-            anchor_yaw: 0.0,
+            anchor: ([0.0; 3], 0.0, 0.0),
             obs: vec![0.0; observation::PEDIPULATION_DIM],
             rock_start_w: None,
             rock_in_front: false,
@@ -467,7 +470,16 @@ impl PedipulationTask {
             let next = self.random_segment(rng);
             self.schedule.push_back(next);
         }
-        let raw = self.schedule.front().map_or(foot_target::NEUTRAL, |s| s.target(self.seg_t));
+        let raw = match (self.schedule.front(), self.cfg.env.spline_world_max_shift_m) {
+            (Some(seg @ Segment::Spline(_)), Some(max_shift_m)) => {
+                // Held in the world at the pose the spline began at, as the missions hold it.
+                let t = self.body.world.truth();
+                let now = (t.p_base_w, self.yaw(), self.body.world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]));
+                foot_target::rebase_bounded(&seg.target(self.seg_t), &self.anchor, &now, max_shift_m)
+            }
+            (Some(seg), _) => seg.target(self.seg_t),
+            (None, _) => foot_target::NEUTRAL,
+        };
         (self.target_c, self.target_clamped) = COMMAND_BOX.clamp(&raw);
     }
 
@@ -516,8 +528,7 @@ impl PedipulationTask {
     /// The base's position now becomes `base_drift_l2`'s anchor.
     fn anchor_here(&mut self) {
         let p = self.body.world.truth().p_base_w;
-        self.anchor_xy_w = [p[0], p[1]];
-        self.anchor_yaw = self.yaw();
+        self.anchor = (p, self.yaw(), self.body.world.spec.ground_height(p[0], p[1]));
     }
 
     fn refresh_obs(&mut self, truth: &Truth, rng: &mut ChaCha8Rng) {
@@ -596,12 +607,12 @@ impl Task for PedipulationTask {
             rewards::is_terminated(s.terminated),
             rewards::base_height_l2(truth.p_base_w[2] - self.body.world.spec.ground_height(truth.p_base_w[0], truth.p_base_w[1]), p.base_height_target_m),
             legged::monitor_limit_penalty(truth),
-            rewards::base_drift_l2(&truth.p_base_w, &self.anchor_xy_w),
+            rewards::base_drift_l2(&truth.p_base_w, &[self.anchor.0[0], self.anchor.0[1]]),
             self.body.feet_slide(truth),
             rewards::foot_height_l1(foot[2], self.target_c[2]),
             rewards::foot_grounded(legged::bears_on_terrain(truth, go2::FR_FOOT), d, p.delta_ee_m),
             truth.p_rock_w.map_or(0.0, |p_rock_w| rewards::rock_push(&truth.fr_rock_force_w, &truth.p_feet_w[go2::FR_FOOT], &p_rock_w, p.rock_push_cap_n)),
-            rewards::base_turn_l2(self.yaw(), self.anchor_yaw),
+            rewards::base_turn_l2(self.yaw(), self.anchor.1),
             rewards::rock_touch(s.fr_rock_step_peak_n, p.rock_touch_force_n),
         ];
         let reward = legged::weigh(&values, &self.weights, terms);
@@ -804,6 +815,37 @@ mod tests {
         assert!(seen_push, "the push waypoint was never commanded");
         let home = COMMAND_BOX.clamp(&s.home).0;
         assert!((0..3).all(|i| (task.target_c[i] - home[i]).abs() < 1e-9), "the spline's end (home) is held: {:?}", task.target_c);
+    }
+
+    #[test]
+    fn a_spline_held_in_the_world_keeps_its_world_point_as_the_base_moves() {
+        let mut cfg = (*config()).clone();
+        cfg.env.spline_world_max_shift_m = Some(1.0);
+        let s = cfg.spline.clone();
+        let spline = PushSpline::new(&Vector3::from(s.home), &Vector3::new(0.40, -0.2, 0.05), &Vector3::from(s.offset), 4.0, s.z_cap_m).unwrap();
+        let mut task = PedipulationTask::new(Arc::new(cfg), 0.0, 0.0, None).unwrap();
+        task.randomize = false;
+        task.noiseless = true;
+        task.set_schedule(vec![Segment::Spline(spline.clone())]);
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        task.reset(&mut rng);
+        let t0 = task.world().truth();
+        let pose0 = (t0.p_base_w, task.yaw(), 0.0);
+        let mut terms = vec![0.0f32; TERMS.len()];
+        // A crouch on the rear legs moves and pitches the base; the push waypoint (inside the box)
+        // must still be commanded at the same world point.
+        let mut action = [0.0f32; NUM_JOINTS];
+        action[4..8].copy_from_slice(&[1.5; 4]);
+        let steps = (4.0 / 3.0 / go2::POLICY_DT).round() as usize;
+        for _ in 0..steps {
+            task.step(&action, &mut rng, &mut terms);
+        }
+        let t = task.world().truth();
+        let moved = ((t.p_base_w[0] - t0.p_base_w[0]).powi(2) + (t.p_base_w[1] - t0.p_base_w[1]).powi(2)).sqrt();
+        let want_w = foot_target::command_to_world(&spline.at(steps as f64 * go2::POLICY_DT).into(), &pose0.0, pose0.1, pose0.2);
+        let got_w = foot_target::command_to_world(&task.target_c, &t.p_base_w, task.yaw(), 0.0);
+        assert!(moved > 0.005 || (task.yaw() - pose0.1).abs() > 0.01, "the base hardly moved ({moved} m): no test");
+        assert!((0..3).all(|i| (got_w[i] - want_w[i]).abs() < 1e-9), "commanded {got_w:?}, the spline's world point {want_w:?}");
     }
 
     #[test]
