@@ -143,9 +143,9 @@ impl Default for Teleop {
 impl Teleop {
     /// Clamps the speed settings into the protocol's bounds (NaN → 0).
     pub fn clamp_speed(&mut self) {
-        for k in 0..3 {
-            let v = if self.speed[k].is_finite() { self.speed[k].abs() } else { 0.0 };
-            self.speed[k] = v.min(MAX_VELOCITY[k]);
+        for (speed, max) in self.speed.iter_mut().zip(MAX_VELOCITY) {
+            let v = if speed.is_finite() { speed.abs() } else { 0.0 };
+            *speed = v.min(max);
         }
     }
 

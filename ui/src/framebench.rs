@@ -54,11 +54,11 @@ impl FrameBench {
     /// Records a frame that started at `now_ms` and took `build_ms` to build; true once done.
     pub fn record(&mut self, now_ms: f64, build_ms: f64) -> bool {
         self.seen += 1;
-        if self.seen > WARMUP_FRAMES {
-            if let Some(last) = self.last_ms {
-                self.interval_ms.push(now_ms - last);
-                self.build_ms.push(build_ms);
-            }
+        if self.seen > WARMUP_FRAMES
+            && let Some(last) = self.last_ms
+        {
+            self.interval_ms.push(now_ms - last);
+            self.build_ms.push(build_ms);
         }
         self.last_ms = Some(now_ms);
         self.done()
