@@ -81,6 +81,10 @@ pub struct PedipulationEnvConfig {
     /// and a static target from the paper's box, so the policy meets standing on three legs from
     /// the first step.
     pub start_lifted_fraction: f64,
+    /// When set, the walking-stand starts begin from this posture, SDK order, rad (else go2_rl_ws'
+    /// `StandPos`): the stance the shipped locomotion policy leaves at the missions' switch to
+    /// Pedipulation, which differs from `StandPos` by up to 0.23 rad per joint on average.
+    pub walking_stand_pos: Option<[f64; NUM_JOINTS]>,
     /// When set, a spline is held in the world at the base pose where it began, each sample moved
     /// at most this far, m (the missions' `push_frame = "world"` and `push_max_shift_m`); else it
     /// moves with the base (the robot executor's way).
@@ -117,6 +121,7 @@ impl Default for PedipulationEnvConfig {
             rock_push_toward_base_fraction: 0.0,
             start_from_default_fraction: 0.5,
             start_lifted_fraction: 0.0,
+            walking_stand_pos: None,
             spline_world_max_shift_m: None,
             joint_noise_rad: 0.1,
             obs_noise: true,
@@ -560,7 +565,7 @@ impl Task for PedipulationTask {
         } else if rng.random_bool(e.start_from_default_fraction.clamp(0.0, 1.0)) {
             go2::PEDIPULATION_DEFAULT_POS
         } else {
-            go2::LOCOMOTION_DEFAULT_POS
+            e.walking_stand_pos.unwrap_or(go2::LOCOMOTION_DEFAULT_POS)
         };
         self.body.reset(&self.cfg.randomization, self.randomize, &pose, e.joint_noise_rad, rng);
         self.place_rock(rng);
@@ -815,6 +820,23 @@ mod tests {
         assert!(seen_push, "the push waypoint was never commanded");
         let home = COMMAND_BOX.clamp(&s.home).0;
         assert!((0..3).all(|i| (task.target_c[i] - home[i]).abs() < 1e-9), "the spline's end (home) is held: {:?}", task.target_c);
+    }
+
+    #[test]
+    fn walking_stand_starts_begin_from_the_configured_stance() {
+        let mut cfg = (*config()).clone();
+        cfg.env.start_from_default_fraction = 0.0;
+        cfg.env.start_lifted_fraction = 0.0;
+        cfg.env.joint_noise_rad = 0.0;
+        let stance = [0.004, 0.759, -1.325, -0.051, 0.566, -1.378, 0.113, 1.018, -1.411, 0.160, 0.776, -1.294];
+        for (pos, want) in [(None, go2::LOCOMOTION_DEFAULT_POS), (Some(stance), stance)] {
+            cfg.env.walking_stand_pos = pos;
+            let mut task = PedipulationTask::new(Arc::new(cfg.clone()), 0.0, 0.0, None).unwrap();
+            task.randomize = false;
+            task.reset(&mut ChaCha8Rng::seed_from_u64(5));
+            let q = task.world().truth().q;
+            assert!((0..NUM_JOINTS).all(|j| (q[j] - want[j]).abs() < 1e-9), "{q:?} against {want:?}");
+        }
     }
 
     #[test]
