@@ -89,6 +89,9 @@ pub struct PedipulationEnvConfig {
     /// at most this far, m (the missions' `push_frame = "world"` and `push_max_shift_m`); else it
     /// moves with the base (the robot executor's way).
     pub spline_world_max_shift_m: Option<f64>,
+    /// When set, each spline's duration T is drawn uniformly from this range, s (else the
+    /// `[spline]` section's `duration_s`): the missions may push faster than the authors' 4 s.
+    pub spline_duration_s: Option<[f64; 2]>,
     /// Joint noise at reset, rad.
     pub joint_noise_rad: f64,
     /// Add Isaac Lab's uniform observation noise.
@@ -123,6 +126,7 @@ impl Default for PedipulationEnvConfig {
             start_lifted_fraction: 0.0,
             walking_stand_pos: None,
             spline_world_max_shift_m: None,
+            spline_duration_s: None,
             joint_noise_rad: 0.1,
             obs_noise: true,
             terminate_on_joint_limits: false,
@@ -436,7 +440,8 @@ impl PedipulationTask {
                 }
             }
             let s = &self.cfg.spline;
-            match PushSpline::new(&Vector3::from(s.home), &Vector3::from(push), &Vector3::from(s.offset), s.duration_s, s.z_cap_m) {
+            let duration_s = e.spline_duration_s.map_or(s.duration_s, |[lo, hi]| rng.random_range(lo..=hi));
+            match PushSpline::new(&Vector3::from(s.home), &Vector3::from(push), &Vector3::from(s.offset), duration_s, s.z_cap_m) {
                 Ok(spline) => return Segment::Spline(spline),
                 Err(e) => tracing::warn!("spline refused ({e}); holding a static target"),
             }
@@ -820,6 +825,23 @@ mod tests {
         assert!(seen_push, "the push waypoint was never commanded");
         let home = COMMAND_BOX.clamp(&s.home).0;
         assert!((0..3).all(|i| (task.target_c[i] - home[i]).abs() < 1e-9), "the spline's end (home) is held: {:?}", task.target_c);
+    }
+
+    #[test]
+    fn spline_durations_are_drawn_from_the_configured_range() {
+        let mut cfg = (*config()).clone();
+        cfg.env.spline_fraction = 1.0;
+        let durations = |cfg: &PedipulationConfig| {
+            let task = PedipulationTask::new(Arc::new(cfg.clone()), 0.0, 0.0, None).unwrap();
+            let mut rng = ChaCha8Rng::seed_from_u64(9);
+            (0..200).map(|_| task.random_segment(&mut rng).duration_s()).collect::<Vec<_>>()
+        };
+        assert!(durations(&cfg).iter().all(|&t| t == cfg.spline.duration_s), "unset: the [spline] section's T");
+        cfg.env.spline_duration_s = Some([1.5, 4.0]);
+        let t = durations(&cfg);
+        assert!(t.iter().all(|&t| (1.5..=4.0).contains(&t)), "{t:?}");
+        let (lo, hi) = (t.iter().copied().fold(f64::MAX, f64::min), t.iter().copied().fold(f64::MIN, f64::max));
+        assert!(lo < 1.7 && hi > 3.8, "spread over the range: {lo}..{hi}");
     }
 
     #[test]
