@@ -39,13 +39,25 @@ pub enum ExperimentTarget {
     Approach(Common),
     /// Figure 5: efficiency per contact-point strategy on flat ground.
     ContactPoint(Common),
+    /// Not in the paper: touches and efficiency against Algorithm 2's duration T, the same worlds
+    /// for each T (default 100 per T; `--config` sets the rest of the mission).
+    SplineDuration(Common),
+}
+
+/// The spline durations T the `spline-duration` experiment compares, s: the authors' launch value
+/// (4 s, go2_rl_ws `push_duration_sec`) and faster pushes.
+const SPLINE_DURATIONS_S: [f64; 5] = [1.5, 2.0, 2.5, 3.0, 4.0];
+
+/// The group name of a spline duration (sorts in T's order for T < 10 s).
+fn duration_group(t_s: f64) -> String {
+    format!("T{t_s:.1}s")
 }
 
 /// Options every experiment has.
 #[derive(clap::Args, Clone)]
 pub struct Common {
     /// Trials (default: trials 100; contact-point 50 per strategy; approach 224 in all, spread over
-    /// the 8 buckets).
+    /// the 8 buckets; spline-duration 100 per T).
     #[arg(long)]
     pub trials: Option<usize>,
     /// First world seed; trial i uses seed + i.
@@ -180,6 +192,18 @@ fn specs(name: &str, c: &Common) -> Result<(Vec<Spec>, Option<Scenario>)> {
                     let mut cfg = base.clone();
                     cfg.pipeline.affordance.contact.strategy = s;
                     v.push(Spec { group: s.name().into(), scenario: scenario("flat"), seed: c.seed + i as u64, cfg });
+                }
+            }
+            (v, None)
+        }
+        "spline-duration" => {
+            let n = c.trials.unwrap_or(100);
+            let mut v = Vec::new();
+            for t_s in SPLINE_DURATIONS_S {
+                for i in 0..n {
+                    let mut cfg = base.clone();
+                    cfg.pipeline.affordance.spline.duration_s = t_s;
+                    v.push(Spec { group: duration_group(t_s), scenario: scenario("default"), seed: c.seed + i as u64, cfg });
                 }
             }
             (v, None)
@@ -427,6 +451,7 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
         ExperimentTarget::Trials(c) => ("trials", c),
         ExperimentTarget::Approach(c) => ("approach", c),
         ExperimentTarget::ContactPoint(c) => ("contact-point", c),
+        ExperimentTarget::SplineDuration(c) => ("spline-duration", c),
     };
     anyhow::ensure!(c.trials != Some(0), "--trials must be at least 1");
     let (specs, custom) = specs(name, &c)?;
@@ -499,6 +524,9 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
         ("approach", _) => "Slope vector (the ground normal's horizontal part, downhill) at 225°: the plane rises toward 45°. Pushing heading forced into each 45° bucket (world frame), closest-to-base contact. Algorithm 1's heading, the downhill push, is 225°: the border of buckets 180-225 and 225-270.".to_string(),
         ("contact-point", "flat") => "Flat ground, the same worlds for each strategy.".to_string(),
         ("contact-point", sc) => format!("Scenario {sc}, the same worlds for each strategy."),
+        ("spline-duration", sc) => format!(
+            "Scenario {sc}, the same worlds for each spline duration T (group TN.Ns; Algorithm 2's knots at 0, T/3, 2T/3, T). Not in the paper: the authors' launch pushes in 4 s; a faster push hits the rock harder, so more trials pass the 25 N touch, at some cost in efficiency."
+        ),
         (_, "default") => "Scenario default: slopes 4–10°, random rocks.".to_string(),
         (_, sc) => format!("Scenario {sc}."),
     };
@@ -559,6 +587,23 @@ mod tests {
         assert!(specs("approach", &slope8).is_err());
         let refused = specs("contact-point", &foot).err().expect("contact-point refuses --strategy");
         assert!(refused.to_string().contains("--strategy"), "{refused}");
+    }
+
+    #[test]
+    fn spline_duration_specs_run_the_same_worlds_at_each_duration() {
+        let c = Common { trials: Some(3), seed: 7, jobs: None, out: None, navigation: NavigationMode::Policy, navigation_onnx: None, locomotion_onnx: None, pedipulation_onnx: None, strategy: None, config: None, scenario: None, quiet: true, record: None };
+        let (v, custom) = specs("spline-duration", &c).unwrap();
+        assert!(custom.is_none());
+        assert_eq!(v.len(), 3 * SPLINE_DURATIONS_S.len());
+        for (k, t_s) in SPLINE_DURATIONS_S.iter().enumerate() {
+            let group = &v[3 * k..3 * (k + 1)];
+            assert!(group.iter().all(|s| s.group == duration_group(*t_s) && s.cfg.pipeline.affordance.spline.duration_s == *t_s && s.scenario == "default"));
+            assert_eq!(group.iter().map(|s| s.seed).collect::<Vec<_>>(), vec![7, 8, 9], "the same worlds for every T");
+        }
+        assert_eq!(duration_group(1.5), "T1.5s");
+        let mut names: Vec<String> = SPLINE_DURATIONS_S.iter().map(|t| duration_group(*t)).collect();
+        names.sort();
+        assert_eq!(names, SPLINE_DURATIONS_S.iter().map(|t| duration_group(*t)).collect::<Vec<_>>(), "groups sort in T's order");
     }
 
     #[test]
