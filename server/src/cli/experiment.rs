@@ -423,14 +423,16 @@ fn write_png(path: &Path, name: &str, sums: &[Summary]) -> Result<()> {
         .x_label_area_size(40)
         .y_label_area_size(60)
         .build_cartesian_2d(0f64..n as f64, 0f64..top)?;
-    let labels: Vec<String> = sums.iter().map(|m| m.group.clone()).collect();
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .x_labels(n)
-        .x_label_formatter(&|x| labels.get(x.floor() as usize).cloned().unwrap_or_default())
-        .y_desc("efficiency")
-        .draw()?;
+    // Group names centred under their bars (the mesh's own x ticks fall where plotters puts them).
+    chart.configure_mesh().disable_x_mesh().x_labels(0).y_desc("efficiency").draw()?;
+    let label_style = TextStyle::from(("sans-serif", 14)).pos(plotters::style::text_anchor::Pos::new(
+        plotters::style::text_anchor::HPos::Center,
+        plotters::style::text_anchor::VPos::Top,
+    ));
+    for (i, m) in sums.iter().enumerate() {
+        let (px, py) = chart.backend_coord(&(i as f64 + 0.5, 0.0));
+        root.draw(&Text::new(m.group.clone(), (px, py + 6), label_style.clone()))?;
+    }
     for (i, m) in sums.iter().enumerate() {
         let x = i as f64;
         chart.draw_series(std::iter::once(Rectangle::new([(x + 0.15, 0.0), (x + 0.5, ours[i])], BLUE.filled())))?;
@@ -525,7 +527,7 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
         ("contact-point", "flat") => "Flat ground, the same worlds for each strategy.".to_string(),
         ("contact-point", sc) => format!("Scenario {sc}, the same worlds for each strategy."),
         ("spline-duration", sc) => format!(
-            "Scenario {sc}, the same worlds for each spline duration T (group TN.Ns; Algorithm 2's knots at 0, T/3, 2T/3, T). Not in the paper: the authors' launch pushes in 4 s; a faster push hits the rock harder, so more trials pass the 25 N touch, at some cost in efficiency."
+            "Scenario {sc}, the same worlds for each spline duration T (group TN.Ns; Algorithm 2's knots at 0, T/3, 2T/3, T). Not in the paper: the authors' launch pushes in 4 s (go2_rl_ws `push_duration_sec`); a shorter T meets the rock faster, which decides how many light rocks reach the 25 N touch before they slide."
         ),
         (_, "default") => "Scenario default: slopes 4–10°, random rocks.".to_string(),
         (_, sc) => format!("Scenario {sc}."),
