@@ -4,6 +4,7 @@
 use felis_server::go2;
 use felis_server::robot::{LowCmd, Robot};
 use felis_server::sim::lidar::HitObject;
+use felis_server::sim::rock::RockShape;
 use felis_server::sim::{Scenario, SimRobot, World, WorldSpec};
 
 fn stand_for(robot: &mut SimRobot, seconds: f64) {
@@ -127,9 +128,20 @@ fn a_scenario_world_starts_with_its_rock_at_rest() {
         still += usize::from(moved < 0.005);
     }
     assert!(unsettled_max > 0.01, "the drawn rocks never moved ({unsettled_max:.4} m): the check is void");
-    // Measured: 9 of 10 lie still (2 mm: the drop gap); seed 2 is an ellipsoid that rolls down its
-    // slope in any attitude (0.80 m in 2 s), so no attitude settles it.
-    assert!(still >= 9, "only {still} of 10 settled rocks lay still");
+    // Seed 2 draws an ellipsoid that rolls down its slope in any attitude (0.80 m in 2 s): a hull
+    // of its extents takes its place, and every settled rock lies still (2 mm: the drop gap).
+    assert_eq!(still, 10, "only {still} of 10 settled rocks lay still");
+    let drawn = scenario.draw(2).rock.unwrap();
+    let placed = felis_server::sim::world::settle_rock(scenario.draw(2)).unwrap().rock.unwrap();
+    assert_eq!((drawn.shape, placed.shape), (RockShape::Ellipsoid, RockShape::Hull), "the rolling rock is replaced");
+    assert_eq!((placed.mass_kg, placed.friction), (drawn.mass_kg, drawn.friction));
+    let diameter = |r: &felis_server::sim::rock::RockSpec| {
+        r.vertices.iter().flat_map(|a| r.vertices.iter().map(move |b| (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt())).fold(0.0, f64::max)
+    };
+    let (d0, d1) = (diameter(&drawn), diameter(&placed));
+    assert!((d1 / d0 - 1.0).abs() < 0.15, "a rock of the same size: {d0:.3} m drawn, {d1:.3} m placed");
+    let other = felis_server::sim::world::settle_rock(scenario.draw(3)).unwrap().rock.unwrap();
+    assert_eq!(other.shape, scenario.draw(3).rock.unwrap().shape, "a rock that rests keeps its shape");
     // The robot's world is the settled one.
     let robot = SimRobot::from_scenario(&scenario, 3).unwrap();
     let settled = felis_server::sim::world::settle_rock(scenario.draw(3)).unwrap();

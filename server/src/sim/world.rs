@@ -9,6 +9,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 use super::mjcf::{self, SPAWN_HEIGHT};
 use super::motor::motor_torques;
 use super::randomization::{BodyRandomization, Push};
+use super::rock::{RockShape, RockSpec};
 use super::scenario::WorldSpec;
 use super::SimError;
 use crate::go2::{self, NUM_FEET, NUM_JOINTS};
@@ -145,11 +146,43 @@ pub const ROCK_SETTLE_S: f64 = 3.0;
 /// `default`). The rock is simulated in the world (the robot stands 0.8 m or more away) until its
 /// speed stays below 5 mm/s and 0.05 rad/s for 0.2 s, or for [`ROCK_SETTLE_S`]; its vertices are
 /// then turned into the attitude it came to rest in (yaw 0), so it is dropped onto that face at the
-/// scenario's spot. Deterministic: the same spec gives the same rock. A rock that rolls on its slope
-/// in every attitude (an ellipsoid across the fall line) does not settle: seed 2 of `default` rolls
-/// on (0.80 m in 2 s).
-pub fn settle_rock(mut spec: WorldSpec) -> Result<WorldSpec, SimError> {
-    let Some(mut rock) = spec.rock.clone() else { return Ok(spec) };
+/// scenario's spot. Deterministic: the same spec gives the same rock.
+///
+/// A rock that does not come to rest in that time (a near-round ellipsoid rolls down its slope in
+/// any attitude: seed 2 of `default` rolled 0.80 m in 2 s, and 10 m over its trial while the robot
+/// chased it) is replaced by a hull rock of the same extents, mass and friction
+/// ([`rest_hull`]), settled the same way: rocks in the field lie still.
+pub fn settle_rock(spec: WorldSpec) -> Result<WorldSpec, SimError> {
+    let (settled, at_rest) = drop_to_rest(spec.clone())?;
+    if at_rest {
+        return Ok(settled);
+    }
+    let Some(rolling) = spec.rock.as_ref() else { return Ok(settled) };
+    let mut hull = spec.clone();
+    hull.rock = Some(rest_hull(rolling, spec.seed));
+    let (settled_hull, at_rest) = drop_to_rest(hull)?;
+    if at_rest {
+        tracing::debug!(seed = spec.seed, "the drawn rock rolls on its slope; a hull rock of its extents in its place");
+    } else {
+        tracing::warn!(seed = spec.seed, "neither the drawn rock nor a hull of its extents comes to rest on this slope");
+    }
+    Ok(settled_hull)
+}
+
+/// A hull rock with the extents, mass, friction and yaw of `rock`, its points drawn from `seed`.
+pub fn rest_hull(rock: &RockSpec, seed: u64) -> RockSpec {
+    use rand::SeedableRng;
+    let mut e = rock.extent();
+    e.sort_by(|a, b| b.total_cmp(a));
+    let aspect = if e[0] > 0.0 { [e[1] / e[0], e[2] / e[0]] } else { [1.0, 1.0] };
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_4a11);
+    RockSpec::generate(RockShape::Hull, e[0], aspect, rock.mass_kg, rock.friction, rock.yaw, &mut rng)
+}
+
+/// Drops the rock of `spec` and returns the spec with the rock turned into the attitude it came
+/// to rest in, and whether it did come to rest within [`ROCK_SETTLE_S`].
+fn drop_to_rest(mut spec: WorldSpec) -> Result<(WorldSpec, bool), SimError> {
+    let Some(mut rock) = spec.rock.clone() else { return Ok((spec, true)) };
     let mut world = World::new(spec.clone())?;
     let dt = go2::PHYSICS_DT;
     let (mut last, mut still_s) = (world.truth(), 0.0);
@@ -165,12 +198,13 @@ pub fn settle_rock(mut spec: WorldSpec) -> Result<WorldSpec, SimError> {
             break;
         }
     }
-    let Some(q) = last.q_rock_w else { return Ok(spec) };
+    let at_rest = still_s >= 0.2;
+    let Some(q) = last.q_rock_w else { return Ok((spec, at_rest)) };
     let rot = quat(&q);
     rock.vertices = rock.vertices.iter().map(|v| (rot * Vector3::from(*v)).into()).collect();
     rock.yaw = 0.0;
     spec.rock = Some(rock);
-    Ok(spec)
+    Ok((spec, at_rest))
 }
 
 fn quat(q_wxyz: &[f64; 4]) -> UnitQuaternion<f64> {
