@@ -71,7 +71,10 @@ pub struct BasePoseConfig {
     /// (`felis mission --navigation teleport --p-ee-d X,Y,Z`, seeds 11–40 of `default` and
     /// `slope8`; 0.30 gave 34, 0.40 gave 27). The paper's real-robot section describes the same
     /// thing as "a robot morphology-dependent translational offset ... keeping the object in
-    /// robot's reach".
+    /// robot's reach". Rerun with the policies shipped since the eleventh session (100 `felis
+    /// experiment trials`, seeds 0–99, `--config` with this key): x = 0.25 / 0.30 / 0.35 / 0.38 /
+    /// 0.42 / 0.45 m gave 75 / 81 / 78 / 66 / 38 / 27 touches, y = −0.15 / −0.25 m (x 0.35) 73 / 74:
+    /// the default stays.
     pub p_ee_d_b: Option<[f64; 3]>,
     /// Not in the paper (off: `None`): p_ee,d's x grows with the object, by how far its near face
     /// (toward the base, along ψ) lies from its centre beyond this reference depth, m; so a large

@@ -398,6 +398,9 @@ fn write_markdown(path: &Path, name: &str, sums: &[Summary], slide: &[SlideBucke
             s.push_str(&format!("- {}: {k}: {v}\n", m.group));
         }
     }
+    if sums.iter().all(|m| m.failures.is_empty()) {
+        s.push_str("- none\n");
+    }
     if name == "trials" {
         s.push_str("\nPaper (Table III, 14 real trials): pos err 0.12 m, yaw err 16.37°, touch 12/14 (86 %), WP 0.04 / 0.10 / 0.06 / 0.04 m, max force 33 N, displacement 0.17 m, efficiency 0.51.\n");
     }
