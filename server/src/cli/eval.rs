@@ -116,6 +116,7 @@ fn pedipulation(args: PedipulationArgs) -> Result<()> {
     let policy = OnnxPolicy::load(&path, crate::policy::observation::PEDIPULATION_DIM, 12)?;
     let config_path = args.config.unwrap_or_else(|| assets_dir().join("train/pedipulation.toml"));
     let cfg: crate::train::pedipulation::PedipulationConfig = crate::train::config::load_toml(&config_path).map_err(anyhow::Error::msg)?;
+    cfg.env.validate().map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
     let (report, rows) = pedipulation::evaluate_traced(&policy, &std::sync::Arc::new(cfg), args.common.episodes, args.common.seed, args.trace.is_some())?;
     if let Some(file) = &args.trace {
         let mut w = csv::Writer::from_path(file).with_context(|| format!("writing {}", file.display()))?;

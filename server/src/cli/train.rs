@@ -84,6 +84,7 @@ fn pedipulation(args: Args) -> Result<()> {
     let config_path = args.config.clone().unwrap_or_else(|| assets_dir().join("train/pedipulation.toml"));
     let mut cfg: PedipulationConfig = load_toml(&config_path).map_err(anyhow::Error::msg)?;
     cfg.rewards.resolve(&crate::train::pedipulation::TERMS).map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
+    cfg.env.validate().map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
     if let Some(n) = args.num_envs {
         cfg.env.num_envs = n;
     }

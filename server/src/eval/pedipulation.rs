@@ -287,7 +287,9 @@ fn episode(
         }
     }
     let spline = PushSpline::new(&Vector3::from(s.home), &Vector3::from(push), &Vector3::from(s.offset), s.duration_s, s.z_cap_m)?;
-    let waypoints = spline.waypoints().map(|w| COMMAND_BOX.clamp(&w.into()).0);
+    // In the spline's command frame at its start; each sample takes them into the frame of now, as
+    // the command (held in the world when the config says so).
+    let waypoints_start: [[f64; 3]; 4] = spline.waypoints().map(|w| w.into());
     task.set_schedule(vec![
         Segment::Spline(spline),
         Segment::Hold { target: s.home, duration_s: RETURN_HOLD_S },
@@ -329,9 +331,10 @@ fn episode(
                 let p_foot_w = truth.p_feet_w[go2::FR_FOOT];
                 r.foot_z_max = r.foot_z_max.max(p_foot_w[2] - task.world().spec.ground_height(p_foot_w[0], p_foot_w[1]));
                 r.cmd_z_max = r.cmd_z_max.max(task.target_c[2]);
-                for ((m, f), w) in r.wp_min.iter_mut().zip(r.wp_floor_min.iter_mut()).zip(&waypoints) {
-                    *m = m.min(dist(&foot, w));
-                    *f = f.min(reach_floor(reach, &task, w));
+                for ((m, f), w) in r.wp_min.iter_mut().zip(r.wp_floor_min.iter_mut()).zip(&waypoints_start) {
+                    let w = COMMAND_BOX.clamp(&task.spline_point_now(w)).0;
+                    *m = m.min(dist(&foot, &w));
+                    *f = f.min(reach_floor(reach, &task, &w));
                 }
                 r.err_sum += dist(&foot, &task.target_c);
                 r.floor_sum += reach_floor(reach, &task, &task.target_c);

@@ -4,10 +4,12 @@
 //! its reachable set inside the joint-limit monitor's hard limits, which end a pedipulation episode.
 //! The distance from a foot target to that set, with the trunk where it is, is the least error any
 //! policy could have there: the evaluation reports it beside its foot error, so a reader can tell
-//! geometry from tracking. Hand-written: a three-joint chain on a grid over joint space; the MuJoCo
-//! model is its check (tests). The k-d tree is perception's.
+//! geometry from tracking. Hand-written: a three-joint chain on a grid over joint space, each query
+//! refined from its nearest grid points by a few damped Gauss–Newton steps held inside the limits
+//! (the grid alone is a few mm off for a reachable target); the MuJoCo model is its check (tests).
+//! The k-d tree is perception's.
 
-use nalgebra::{Point3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Point3, UnitQuaternion, Vector3};
 
 use crate::perception::tree::PointTree;
 
@@ -41,8 +43,17 @@ pub fn fr_foot_b(q_hip: f64, q_thigh: f64, q_calf: f64) -> Vector3<f64> {
 /// ranges, in a k-d tree.
 pub struct FrontRightReach {
     points: Vec<Point3<f64>>,
+    /// Joint angles (hip, thigh, calf) of each point, rad.
+    angles: Vec<[f64; 3]>,
+    lo: [f64; 3],
+    hi: [f64; 3],
     tree: PointTree,
 }
+
+/// Grid points a query refines from (the nearest few: a target may lie nearer another branch).
+const REFINE_FROM: usize = 4;
+/// Damped Gauss–Newton steps per refinement.
+const REFINE_STEPS: usize = 12;
 
 impl FrontRightReach {
     /// The set inside go2_rl_ws' monitor hard limits (hip ±1.047, thigh [−0.35, 2.0], calf [−2.90,
@@ -58,23 +69,59 @@ impl FrontRightReach {
         let n = steps.max(2);
         let at = |j: usize, i: usize| lo[j] + (hi[j] - lo[j]) * i as f64 / (n - 1) as f64;
         let mut points = Vec::with_capacity(n * n * n);
+        let mut angles = Vec::with_capacity(n * n * n);
         for i in 0..n {
             for k in 0..n {
                 for m in 0..n {
-                    points.push(Point3::from(fr_foot_b(at(0, i), at(1, k), at(2, m))));
+                    let q = [at(0, i), at(1, k), at(2, m)];
+                    points.push(Point3::from(fr_foot_b(q[0], q[1], q[2])));
+                    angles.push(q);
                 }
             }
         }
         let tree = PointTree::new(&points);
-        Self { points, tree }
+        Self { points, angles, lo, hi, tree }
     }
 
-    /// Distance from `p_b` (base frame) to the nearest point of the set, m.
+    /// Distance from `p_b` (base frame) to the nearest point of the set, m: the nearest grid
+    /// points, each refined inside the limits; never more than the grid's own distance.
     pub fn distance_b(&self, p_b: &Vector3<f64>) -> f64 {
-        let mut out = Vec::with_capacity(1);
+        let mut out = Vec::with_capacity(REFINE_FROM);
         let q = Point3::from(*p_b);
-        self.tree.nearest(&q, 1, &mut out);
-        out.first().map_or(f64::INFINITY, |&i| (self.points[i] - q).norm())
+        self.tree.nearest(&q, REFINE_FROM, &mut out);
+        out.iter().map(|&i| self.refine(self.angles[i], &self.points[i], p_b)).fold(f64::INFINITY, f64::min)
+    }
+
+    /// The foot's distance to `p_b` after damped Gauss–Newton steps from joint angles `q0` (foot at
+    /// `p0_b`), each clamped into the limits and kept only when it brings the foot nearer.
+    fn refine(&self, q0: [f64; 3], p0_b: &Point3<f64>, p_b: &Vector3<f64>) -> f64 {
+        let fk = |q: &[f64; 3]| fr_foot_b(q[0], q[1], q[2]);
+        let clamp = |q: [f64; 3]| std::array::from_fn::<f64, 3, _>(|j| q[j].clamp(self.lo[j], self.hi[j]));
+        let (mut q, mut r) = (q0, p_b - p0_b.coords);
+        let mut damping = 1e-4;
+        for _ in 0..REFINE_STEPS {
+            let f = fk(&q);
+            let h = 1e-6;
+            let jac = Matrix3::from_columns(&std::array::from_fn::<Vector3<f64>, 3, _>(|j| {
+                let mut qh = q;
+                qh[j] += h;
+                (fk(&qh) - f) / h
+            }));
+            let lhs = jac.transpose() * jac + Matrix3::identity() * damping;
+            let Some(step) = lhs.try_inverse().map(|inv| inv * jac.transpose() * r) else { break };
+            let next = clamp(std::array::from_fn(|j| q[j] + step[j]));
+            let r_next = p_b - fk(&next);
+            if r_next.norm() < r.norm() {
+                (q, r) = (next, r_next);
+                damping = (damping * 0.3).max(1e-9);
+            } else {
+                damping *= 10.0;
+            }
+            if r.norm() < 1e-7 {
+                break;
+            }
+        }
+        r.norm()
     }
 
     /// The least foot error at a world target `p_w` with the trunk at `p_base_w`, `r_wb`: the
@@ -128,6 +175,26 @@ mod tests {
         let target = [base[0] + stand.x, base[1] + stand.y, base[2] + stand.z - 0.05];
         let f = reach.floor_w(&target, &base, &r, base[2] + stand.z - FOOT_RADIUS_M, 0.0);
         assert!((f - 0.05).abs() < 1e-9, "{f}");
+    }
+
+    #[test]
+    fn a_reachable_target_off_the_grid_is_at_distance_zero_and_an_unreachable_one_is_not() {
+        // Joint angles between grid points, inside the limits: their foot is in the set, so its
+        // distance is ~0 (the coarse grid's nearest point alone is millimetres off).
+        let reach = FrontRightReach::monitor_limits(20);
+        for q in [[0.11, 0.73, -1.43], [-0.6, 1.37, -2.21], [0.9, -0.2, -1.05], [0.03, 0.41, -0.95]] {
+            let p = fr_foot_b(q[0], q[1], q[2]);
+            let grid = reach.points.iter().map(|g| (g - Point3::from(p)).norm()).fold(f64::INFINITY, f64::min);
+            let d = reach.distance_b(&p);
+            assert!(d < 1e-4, "q {q:?}: {d} (grid alone {grid})");
+            assert!(grid > 1e-3, "q {q:?} lies on the grid: no test");
+        }
+        // 0.05 m straight beyond the fully stretched leg's reach below the hip: about 0.05 m away.
+        let hip = Vector3::from(FR_HIP_B) + Vector3::from(FR_THIGH_H);
+        let stretched = fr_foot_b(0.0, 0.0, -0.84);
+        let dir = (stretched - hip).normalize();
+        let d = reach.distance_b(&(stretched + dir * 0.05));
+        assert!(d > 0.03 && d < 0.06, "{d}");
     }
 
     #[test]

@@ -148,12 +148,17 @@ pub const ROCK_SETTLE_S: f64 = 3.0;
 /// then turned into the attitude it came to rest in (yaw 0), so it is dropped onto that face at the
 /// scenario's spot. Deterministic: the same spec gives the same rock.
 ///
-/// A rock that does not come to rest in that time (a near-round ellipsoid rolls down its slope in
-/// any attitude: seed 2 of `default` rolled 0.80 m in 2 s, and 10 m over its trial while the robot
-/// chased it) is replaced by a hull rock of the same extents, mass and friction
-/// ([`rest_hull`]), settled the same way: rocks in the field lie still.
+/// A rock still moving then is dropped once more, from the attitude it reached; one that does not
+/// come to rest that time either (a near-round ellipsoid rolls down its slope in any attitude: seed
+/// 2 of `default` rolled 0.80 m in 2 s, and 10 m over its trial while the robot chased it; the only
+/// one of seeds 0–199 of `default` and `heavy`) is replaced by a hull rock of the same extents, mass
+/// and friction ([`rest_hull`]), settled the same way: rocks in the field lie still.
 pub fn settle_rock(spec: WorldSpec) -> Result<WorldSpec, SimError> {
     let (settled, at_rest) = drop_to_rest(spec.clone())?;
+    if at_rest {
+        return Ok(settled);
+    }
+    let (settled, at_rest) = drop_to_rest(settled)?;
     if at_rest {
         return Ok(settled);
     }

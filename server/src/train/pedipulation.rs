@@ -134,6 +134,35 @@ impl Default for PedipulationEnvConfig {
     }
 }
 
+impl PedipulationEnvConfig {
+    /// Every drawn range finite with its low end at most its high end (and durations positive), so a
+    /// config cannot make a draw panic mid-run; the error names the key.
+    pub fn validate(&self) -> Result<(), String> {
+        let ranges = [
+            ("static_hold_s", Some(self.static_hold_s), true),
+            ("push_point_z_m", Some(self.push_point_z_m), false),
+            ("home_hold_s", Some(self.home_hold_s), true),
+            ("rock_size_m", Some(self.rock_size_m), true),
+            ("rock_mass_kg", Some(self.rock_mass_kg), true),
+            ("rock_ahead_m", Some(self.rock_ahead_m), false),
+            ("rock_side_m", Some(self.rock_side_m), false),
+            ("rock_friction", Some(self.rock_friction), false),
+            ("spline_duration_s", self.spline_duration_s, true),
+        ];
+        for (key, range, positive) in ranges {
+            let Some([lo, hi]) = range else { continue };
+            if !(lo.is_finite() && hi.is_finite() && lo <= hi) || (positive && lo <= 0.0) {
+                let want = if positive { "finite, 0 < low <= high" } else { "finite, low <= high" };
+                return Err(format!("[env] {key} = [{lo}, {hi}]: want {want}"));
+            }
+        }
+        if self.slopes_deg.is_empty() || self.slopes_deg.iter().any(|d| !d.is_finite()) {
+            return Err(format!("[env] slopes_deg = {:?}: want at least one finite slope", self.slopes_deg));
+        }
+        Ok(())
+    }
+}
+
 /// Reward shape parameters of R^p.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -185,7 +214,7 @@ pub struct PedipulationConfig {
     pub train: TrainSection,
 }
 
-/// The reward terms of R^p in log order, then eight that are not in R^p: `is_terminated` (see the
+/// The reward terms of R^p in log order, then ten that are not in R^p: `is_terminated` (see the
 /// locomotion task), `base_height_l2` (posture), `joint_pos_limits` (the soft zone of the robot's
 /// joint-limit monitor), `base_drift_l2` (the base stays where the command found it), `feet_slide`
 /// (no foot slides along the ground), `foot_height_l1` (the foot's height error on its own),
@@ -368,6 +397,22 @@ impl PedipulationTask {
         self.schedule = segments.into();
         self.seg_t = 0.0;
         self.scripted = true;
+        // The new front segment begins here: a spline held in the world is held where the base is now.
+        self.anchor_here();
+    }
+
+    /// A point of the running spline's command frame (where the segment began) in the command frame
+    /// now, as the command is given: held in the world when `spline_world_max_shift_m` is set and a
+    /// spline runs, else unchanged. Not clamped.
+    pub fn spline_point_now(&self, p_c: &[f64; 3]) -> [f64; 3] {
+        match (self.schedule.front(), self.cfg.env.spline_world_max_shift_m) {
+            (Some(Segment::Spline(_)), Some(max_shift_m)) => {
+                let t = self.body.world.truth();
+                let now = (t.p_base_w, self.yaw(), self.body.world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]));
+                foot_target::rebase_bounded(p_c, &self.anchor, &now, max_shift_m)
+            }
+            _ => *p_c,
+        }
     }
 
     /// The segment running now.
@@ -480,15 +525,10 @@ impl PedipulationTask {
             let next = self.random_segment(rng);
             self.schedule.push_back(next);
         }
-        let raw = match (self.schedule.front(), self.cfg.env.spline_world_max_shift_m) {
-            (Some(seg @ Segment::Spline(_)), Some(max_shift_m)) => {
-                // Held in the world at the pose the spline began at, as the missions hold it.
-                let t = self.body.world.truth();
-                let now = (t.p_base_w, self.yaw(), self.body.world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]));
-                foot_target::rebase_bounded(&seg.target(self.seg_t), &self.anchor, &now, max_shift_m)
-            }
-            (Some(seg), _) => seg.target(self.seg_t),
-            (None, _) => foot_target::NEUTRAL,
+        // A spline is held in the world at the pose it began at when so configured, as the missions hold it.
+        let raw = match self.schedule.front() {
+            Some(seg) => self.spline_point_now(&seg.target(self.seg_t)),
+            None => foot_target::NEUTRAL,
         };
         (self.target_c, self.target_clamped) = COMMAND_BOX.clamp(&raw);
     }
@@ -727,6 +767,21 @@ mod tests {
             assert_eq!(paid > 0.0, pays, "threshold {threshold} N: paid {paid}");
             assert!(paid <= 10.0 * go2::POLICY_DT + 1e-6, "at most 1 per step, times dt: {paid}");
         }
+        // What it pays on is the peak over the step's physics steps, not the force at its end: never
+        // below it, and above it in some step while the leg settles against the rock.
+        let mut task = PedipulationTask::new(Arc::new(cfg.clone()), 0.0, 0.0, Some(rock)).unwrap();
+        task.randomize = false;
+        task.reset(&mut rng);
+        let t = task.world().truth();
+        let (foot, yaw) = (t.p_feet_w[go2::FR_FOOT], task.world().base_rotation().euler_angles().2);
+        assert!(task.put_rock([foot[0] + 0.03 * yaw.cos(), foot[1] + 0.03 * yaw.sin()], 0.0));
+        let mut above = 0;
+        for _ in 0..10 {
+            let s = task.body.step(&[0.0f32; NUM_JOINTS], &go2::PEDIPULATION_DEFAULT_POS, None, &mut rng).unwrap();
+            assert!(s.fr_rock_step_peak_n >= s.truth.fr_rock_force_n, "peak {} below the end's {}", s.fr_rock_step_peak_n, s.truth.fr_rock_force_n);
+            above += usize::from(s.fr_rock_step_peak_n > s.truth.fr_rock_force_n + 1e-6);
+        }
+        assert!(above > 0, "the step peak never exceeded the end-of-step force: it is not the peak");
     }
 
     #[test]
@@ -759,10 +814,28 @@ mod tests {
     }
 
     #[test]
+    fn a_reversed_or_non_finite_range_is_refused_by_key() {
+        let mut cfg = (*config()).clone();
+        assert_eq!(cfg.env.validate(), Ok(()));
+        cfg.env.spline_duration_s = Some([4.0, 1.5]);
+        let err = cfg.env.validate().unwrap_err();
+        assert!(err.contains("spline_duration_s"), "{err}");
+        cfg.env.spline_duration_s = Some([0.0, 2.0]);
+        assert!(cfg.env.validate().unwrap_err().contains("spline_duration_s"));
+        cfg.env.spline_duration_s = None;
+        cfg.env.rock_mass_kg = [f64::NAN, 2.0];
+        assert!(cfg.env.validate().unwrap_err().contains("rock_mass_kg"));
+        cfg.env.rock_mass_kg = [0.5, 2.0];
+        cfg.env.rock_side_m = [-0.3, -0.1];
+        assert_eq!(cfg.env.validate(), Ok(()), "negative ranges are fine where positions are drawn");
+    }
+
+    #[test]
     fn shipped_config_parses_and_names_known_terms() {
         let cfg = config();
         let w = cfg.rewards.resolve(&TERMS).unwrap();
         assert!(w[1] > 0.0, "foot tracking must pay");
+        cfg.env.validate().unwrap();
     }
 
     #[test]
@@ -876,8 +949,8 @@ mod tests {
         let t0 = task.world().truth();
         let pose0 = (t0.p_base_w, task.yaw(), 0.0);
         let mut terms = vec![0.0f32; TERMS.len()];
-        // A crouch on the rear legs moves and pitches the base; the push waypoint (inside the box)
-        // must still be commanded at the same world point.
+        // The four thighs bent (Isaac order: actions 4..8) move and pitch the base; the push
+        // waypoint (inside the box) must still be commanded at the same world point.
         let mut action = [0.0f32; NUM_JOINTS];
         action[4..8].copy_from_slice(&[1.5; 4]);
         let steps = (4.0 / 3.0 / go2::POLICY_DT).round() as usize;
@@ -890,6 +963,48 @@ mod tests {
         let got_w = foot_target::command_to_world(&task.target_c, &t.p_base_w, task.yaw(), 0.0);
         assert!(moved > 0.005 || (task.yaw() - pose0.1).abs() > 0.01, "the base hardly moved ({moved} m): no test");
         assert!((0..3).all(|i| (got_w[i] - want_w[i]).abs() < 1e-9), "commanded {got_w:?}, the spline's world point {want_w:?}");
+    }
+
+    #[test]
+    fn a_spline_set_after_the_base_moved_is_held_where_the_base_was_when_it_was_set() {
+        // The evaluation's way: a start hold, then the spline set while the base stands elsewhere
+        // than at the reset. The spline's frame is the base pose at `set_schedule`, not at the reset.
+        let mut cfg = (*config()).clone();
+        cfg.env.spline_world_max_shift_m = Some(1.0);
+        let s = cfg.spline.clone();
+        let spline = PushSpline::new(&Vector3::from(s.home), &Vector3::new(0.40, -0.2, 0.05), &Vector3::from(s.offset), 4.0, s.z_cap_m).unwrap();
+        let mut task = PedipulationTask::new(Arc::new(cfg), 0.0, 0.0, None).unwrap();
+        task.randomize = false;
+        task.noiseless = true;
+        task.set_schedule(vec![Segment::Hold { target: s.home, duration_s: 1.0 }]);
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        task.reset(&mut rng);
+        let t_reset = task.world().truth();
+        let mut terms = vec![0.0f32; TERMS.len()];
+        let mut action = [0.0f32; NUM_JOINTS];
+        action[4..8].copy_from_slice(&[1.5; 4]);
+        for _ in 0..25 {
+            task.step(&action, &mut rng, &mut terms);
+        }
+        let t_set = task.world().truth();
+        let pose_set = (t_set.p_base_w, task.yaw(), 0.0);
+        let moved = (t_set.p_base_w[0] - t_reset.p_base_w[0]).hypot(t_set.p_base_w[1] - t_reset.p_base_w[1]);
+        assert!(moved > 0.005, "the base hardly moved before the spline ({moved} m): no test");
+        task.set_schedule(vec![Segment::Spline(spline.clone())]);
+        // At the push waypoint (inside the command box, so the command is not clamped).
+        let steps = (4.0 / 3.0 / go2::POLICY_DT).round() as usize;
+        for _ in 0..steps {
+            task.step(&action, &mut rng, &mut terms);
+        }
+        let t = task.world().truth();
+        let want_w = foot_target::command_to_world(&spline.at(steps as f64 * go2::POLICY_DT).into(), &pose_set.0, pose_set.1, pose_set.2);
+        let got_w = foot_target::command_to_world(&task.target_c, &t.p_base_w, task.yaw(), 0.0);
+        assert!((0..3).all(|i| (got_w[i] - want_w[i]).abs() < 1e-9), "commanded {got_w:?}, the spline's world point {want_w:?}");
+        // The evaluation's waypoints go through the same rebase: WP0 now is the home point of then.
+        let wp0_now = task.spline_point_now(&s.home);
+        let wp0_w = foot_target::command_to_world(&wp0_now, &t.p_base_w, task.yaw(), 0.0);
+        let home_w = foot_target::command_to_world(&s.home, &pose_set.0, pose_set.1, pose_set.2);
+        assert!((0..3).all(|i| (wp0_w[i] - home_w[i]).abs() < 1e-9), "{wp0_w:?} against {home_w:?}");
     }
 
     #[test]
