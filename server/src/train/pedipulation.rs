@@ -934,8 +934,9 @@ mod tests {
         }
     }
 
-    #[test]
-    fn a_spline_held_in_the_world_keeps_its_world_point_as_the_base_moves() {
+    /// A task whose splines are held in the world (no randomisation, no noise) and a spline with
+    /// its push waypoint inside the command box.
+    fn world_held_task() -> (PedipulationTask, PushSpline, PushSplineConfig) {
         let mut cfg = (*config()).clone();
         cfg.env.spline_world_max_shift_m = Some(1.0);
         let s = cfg.spline.clone();
@@ -943,66 +944,67 @@ mod tests {
         let mut task = PedipulationTask::new(Arc::new(cfg), 0.0, 0.0, None).unwrap();
         task.randomize = false;
         task.noiseless = true;
+        (task, spline, s)
+    }
+
+    /// `steps` policy steps with the four thighs bent (Isaac order: actions 4..8), which move and
+    /// pitch the base.
+    fn step_thighs_bent(task: &mut PedipulationTask, steps: usize, rng: &mut ChaCha8Rng) {
+        let mut terms = vec![0.0f32; TERMS.len()];
+        let mut action = [0.0f32; NUM_JOINTS];
+        action[4..8].copy_from_slice(&[1.5; 4]);
+        for _ in 0..steps {
+            task.step(&action, rng, &mut terms);
+        }
+    }
+
+    /// The command now is the spline's point `steps` policy steps in, in the world frame of the
+    /// base pose `pose` (flat ground).
+    fn assert_commanded_at(task: &PedipulationTask, spline: &PushSpline, steps: usize, pose: &([f64; 3], f64, f64)) {
+        let t = task.world().truth();
+        let want_w = foot_target::command_to_world(&spline.at(steps as f64 * go2::POLICY_DT).into(), &pose.0, pose.1, pose.2);
+        let got_w = foot_target::command_to_world(&task.target_c, &t.p_base_w, task.yaw(), 0.0);
+        assert!((0..3).all(|i| (got_w[i] - want_w[i]).abs() < 1e-9), "commanded {got_w:?}, the spline's world point {want_w:?}");
+    }
+
+    /// Steps to the push waypoint at T/3 (inside the command box, so the command is not clamped).
+    const TO_PUSH_STEPS: usize = 67;
+
+    #[test]
+    fn a_spline_held_in_the_world_keeps_its_world_point_as_the_base_moves() {
+        let (mut task, spline, _) = world_held_task();
         task.set_schedule(vec![Segment::Spline(spline.clone())]);
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         task.reset(&mut rng);
         let t0 = task.world().truth();
         let pose0 = (t0.p_base_w, task.yaw(), 0.0);
-        let mut terms = vec![0.0f32; TERMS.len()];
-        // The four thighs bent (Isaac order: actions 4..8) move and pitch the base; the push
-        // waypoint (inside the box) must still be commanded at the same world point.
-        let mut action = [0.0f32; NUM_JOINTS];
-        action[4..8].copy_from_slice(&[1.5; 4]);
-        let steps = (4.0 / 3.0 / go2::POLICY_DT).round() as usize;
-        for _ in 0..steps {
-            task.step(&action, &mut rng, &mut terms);
-        }
+        step_thighs_bent(&mut task, TO_PUSH_STEPS, &mut rng);
         let t = task.world().truth();
-        let moved = ((t.p_base_w[0] - t0.p_base_w[0]).powi(2) + (t.p_base_w[1] - t0.p_base_w[1]).powi(2)).sqrt();
-        let want_w = foot_target::command_to_world(&spline.at(steps as f64 * go2::POLICY_DT).into(), &pose0.0, pose0.1, pose0.2);
-        let got_w = foot_target::command_to_world(&task.target_c, &t.p_base_w, task.yaw(), 0.0);
+        let moved = (t.p_base_w[0] - t0.p_base_w[0]).hypot(t.p_base_w[1] - t0.p_base_w[1]);
         assert!(moved > 0.005 || (task.yaw() - pose0.1).abs() > 0.01, "the base hardly moved ({moved} m): no test");
-        assert!((0..3).all(|i| (got_w[i] - want_w[i]).abs() < 1e-9), "commanded {got_w:?}, the spline's world point {want_w:?}");
+        assert_commanded_at(&task, &spline, TO_PUSH_STEPS, &pose0);
     }
 
     #[test]
     fn a_spline_set_after_the_base_moved_is_held_where_the_base_was_when_it_was_set() {
         // The evaluation's way: a start hold, then the spline set while the base stands elsewhere
         // than at the reset. The spline's frame is the base pose at `set_schedule`, not at the reset.
-        let mut cfg = (*config()).clone();
-        cfg.env.spline_world_max_shift_m = Some(1.0);
-        let s = cfg.spline.clone();
-        let spline = PushSpline::new(&Vector3::from(s.home), &Vector3::new(0.40, -0.2, 0.05), &Vector3::from(s.offset), 4.0, s.z_cap_m).unwrap();
-        let mut task = PedipulationTask::new(Arc::new(cfg), 0.0, 0.0, None).unwrap();
-        task.randomize = false;
-        task.noiseless = true;
+        let (mut task, spline, s) = world_held_task();
         task.set_schedule(vec![Segment::Hold { target: s.home, duration_s: 1.0 }]);
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         task.reset(&mut rng);
         let t_reset = task.world().truth();
-        let mut terms = vec![0.0f32; TERMS.len()];
-        let mut action = [0.0f32; NUM_JOINTS];
-        action[4..8].copy_from_slice(&[1.5; 4]);
-        for _ in 0..25 {
-            task.step(&action, &mut rng, &mut terms);
-        }
+        step_thighs_bent(&mut task, 25, &mut rng);
         let t_set = task.world().truth();
         let pose_set = (t_set.p_base_w, task.yaw(), 0.0);
         let moved = (t_set.p_base_w[0] - t_reset.p_base_w[0]).hypot(t_set.p_base_w[1] - t_reset.p_base_w[1]);
         assert!(moved > 0.005, "the base hardly moved before the spline ({moved} m): no test");
         task.set_schedule(vec![Segment::Spline(spline.clone())]);
-        // At the push waypoint (inside the command box, so the command is not clamped).
-        let steps = (4.0 / 3.0 / go2::POLICY_DT).round() as usize;
-        for _ in 0..steps {
-            task.step(&action, &mut rng, &mut terms);
-        }
-        let t = task.world().truth();
-        let want_w = foot_target::command_to_world(&spline.at(steps as f64 * go2::POLICY_DT).into(), &pose_set.0, pose_set.1, pose_set.2);
-        let got_w = foot_target::command_to_world(&task.target_c, &t.p_base_w, task.yaw(), 0.0);
-        assert!((0..3).all(|i| (got_w[i] - want_w[i]).abs() < 1e-9), "commanded {got_w:?}, the spline's world point {want_w:?}");
+        step_thighs_bent(&mut task, TO_PUSH_STEPS, &mut rng);
+        assert_commanded_at(&task, &spline, TO_PUSH_STEPS, &pose_set);
         // The evaluation's waypoints go through the same rebase: WP0 now is the home point of then.
-        let wp0_now = task.spline_point_now(&s.home);
-        let wp0_w = foot_target::command_to_world(&wp0_now, &t.p_base_w, task.yaw(), 0.0);
+        let t = task.world().truth();
+        let wp0_w = foot_target::command_to_world(&task.spline_point_now(&s.home), &t.p_base_w, task.yaw(), 0.0);
         let home_w = foot_target::command_to_world(&s.home, &pose_set.0, pose_set.1, pose_set.2);
         assert!((0..3).all(|i| (wp0_w[i] - home_w[i]).abs() < 1e-9), "{wp0_w:?} against {home_w:?}");
     }
