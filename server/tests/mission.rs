@@ -208,15 +208,17 @@ fn waiting_for_pedipulate_the_base_holds_the_goal_with_the_shipped_policies() {
 
 #[test]
 fn the_route_goes_around_the_rock_that_the_direct_way_walks_into() {
-    // `default` seed 23 (shipped policies): the robot sees the rock from the side opposite the
-    // pushing heading. Sent straight to the goal it walks into the rock (0.32 m in `felis
-    // experiment trials`); the route (`mission::approach`) brings it in from behind the goal.
+    // `default` seed 10 (shipped policies): the robot sees the rock from the side opposite the
+    // pushing heading. Sent straight to the goal it walks into the rock (0.34 m in `felis
+    // experiment trials --config` with `[approach] enabled = false`; seed 23 until perception's
+    // base band went to 0.03 m); the route (`mission::approach`) brings it in from behind the goal
+    // (0.001 m).
     let s = Scenario::load("default").unwrap();
     let run = |enabled: bool| {
         let mut cfg = MissionConfig { auto_confirm: true, ..MissionConfig::default() };
         cfg.approach.enabled = enabled;
         let policies = Policies::load(&cfg);
-        mission(&s, 23, cfg, policies, NavigationMode::Policy).run()
+        mission(&s, 10, cfg, policies, NavigationMode::Policy).run()
     };
     let routed = run(true);
     assert_eq!(routed.failure, None, "{:?}", routed.failure);

@@ -106,12 +106,47 @@ pub fn reachable(points: &[Point3<f64>], seeds: &[usize], candidates: &[usize], 
     candidates.iter().zip(reached).filter(|(_, r)| *r).map(|(&i, _)| i).collect()
 }
 
+/// The largest part of `indices` (into `points`) whose points are linked by chains of links
+/// shorter than `eps_m`, in the order of `indices`: a cluster that lost the points that joined it
+/// (an object's foot, given back to the ground) keeps its body and drops the strays that only
+/// that foot had joined to it.
+pub fn largest_connected(points: &[Point3<f64>], indices: &[usize], eps_m: f64) -> Vec<usize> {
+    use std::collections::HashSet;
+    let mut left: Vec<usize> = indices.to_vec();
+    let mut best: HashSet<usize> = HashSet::new();
+    while let Some(&seed) = left.first() {
+        if left.len() <= best.len() {
+            break;
+        }
+        let mut part: HashSet<usize> = reachable(points, &[seed], &left, eps_m).into_iter().collect();
+        part.insert(seed);
+        left.retain(|i| !part.contains(i));
+        if part.len() > best.len() {
+            best = part;
+        }
+    }
+    indices.iter().copied().filter(|i| best.contains(i)).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn blob(cx: f64, cy: f64, n: usize) -> Vec<Point3<f64>> {
         (0..n).map(|i| Point3::new(cx + 0.01 * (i % 10) as f64, cy + 0.01 * (i / 10) as f64, 0.0)).collect()
+    }
+
+    #[test]
+    fn the_largest_connected_part_keeps_the_body_and_drops_strays() {
+        // A 100-point body, a 3-point stray 0.3 m off (the link between them removed), and a lone point.
+        let mut pts = blob(0.0, 0.0, 100);
+        pts.extend([Point3::new(0.4, 0.0, 0.0), Point3::new(0.41, 0.0, 0.0), Point3::new(0.42, 0.0, 0.0), Point3::new(-1.0, 0.0, 0.0)]);
+        // Strays first, so the first seed is not the body.
+        let indices: Vec<usize> = (100..104).chain(0..100).collect();
+        let kept = largest_connected(&pts, &indices, 0.05);
+        assert_eq!(kept, (0..100).collect::<Vec<_>>());
+        assert!(largest_connected(&pts, &[], 0.05).is_empty());
+        assert_eq!(largest_connected(&pts, &[103], 0.05), vec![103], "one point is its own part");
     }
 
     #[test]

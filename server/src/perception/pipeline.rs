@@ -191,13 +191,15 @@ pub fn perceive(raw: &[Point3<f64>], p_robot: &Point3<f64>, cfg: &PerceptionConf
                 indices.push(i);
             }
         }
-        // Its foot, lying on the local plane, is ground.
+        // Its foot, lying on the local plane, is ground; what only that foot joined to the object
+        // (noisy ground beside it, a few cm up) is no longer part of it.
         if let (Some(g), Some(band)) = (fg.ground, cfg.slope.base_band_m) {
             indices.retain(|&i| {
                 let on_ground = g.height_of(&pts[i]) < band;
                 is_ground[i] |= on_ground;
                 !on_ground
             });
+            indices = dbscan::largest_connected(pts, &indices, cfg.dbscan.eps_m);
         }
         found.push((indices, fg.ground));
     }

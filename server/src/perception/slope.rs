@@ -54,13 +54,18 @@ pub struct SlopeConfig {
     pub ground_band_m: Option<f64>,
     /// Object points lower than this above the local plane are ground, m (none keeps them): at an
     /// object's foot the ground's neighbourhoods reach up the object, their normals tilt past the
-    /// ground test, and DBSCAN would count that ring of ground as part of the object.
+    /// ground test, and DBSCAN would count that ring of ground as part of the object. 0.03 m is
+    /// three times the simulated L1's range noise (1 cm, `[lidar] range_noise_m`; the L1's own
+    /// accuracy is ±2 cm): under the chin the rays fall steeply, noise lifts ground returns up to
+    /// ~3 cm, and the 3 cm voxel grid keeps such a return alone in the voxel above the others. At
+    /// 0.02 m those returns stayed object points beside the rock, and the closest-to-base contact
+    /// point was one of them, up to 0.2 m in front of the rock (seed 64 of `default`).
     pub base_band_m: Option<f64>,
 }
 
 impl Default for SlopeConfig {
     fn default() -> Self {
-        Self { method: SlopeMethod::PlaneFit, footprint_margin_m: 0.3, min_ground_points: 10, cap_height_m: Some(0.03), ground_band_m: Some(0.05), base_band_m: Some(0.02) }
+        Self { method: SlopeMethod::PlaneFit, footprint_margin_m: 0.3, min_ground_points: 10, cap_height_m: Some(0.03), ground_band_m: Some(0.05), base_band_m: Some(0.03) }
     }
 }
 
