@@ -191,15 +191,8 @@ pub fn perceive(raw: &[Point3<f64>], p_robot: &Point3<f64>, cfg: &PerceptionConf
                 indices.push(i);
             }
         }
-        // Its foot, lying on the local plane, is ground; what only that foot joined to the object
-        // (noisy ground beside it, a few cm up) is no longer part of it.
         if let (Some(g), Some(band)) = (fg.ground, cfg.slope.base_band_m) {
-            indices.retain(|&i| {
-                let on_ground = g.height_of(&pts[i]) < band;
-                is_ground[i] |= on_ground;
-                !on_ground
-            });
-            indices = dbscan::largest_connected(pts, &indices, cfg.dbscan.eps_m);
+            indices = without_foot(pts, &indices, &g, band, cfg.dbscan.eps_m, &mut is_ground);
         }
         found.push((indices, fg.ground));
     }
@@ -225,6 +218,22 @@ pub fn perceive(raw: &[Point3<f64>], p_robot: &Point3<f64>, cfg: &PerceptionConf
     timings.clustering_ms += ms_since(t);
 
     Perception { cloud, normals, n_ground_ref: split.n_ground_ref, is_ground, clusters, target, timings }
+}
+
+/// A cluster without its foot: its points lower than `band_m` over the local plane `ground` become
+/// ground, and of the rest only the largest part linked by links shorter than `eps_m` stays, so what
+/// only that foot joined to the object (noisy ground beside it, a few cm up) is no longer part of it.
+fn without_foot(pts: &[Point3<f64>], indices: &[usize], ground: &LocalGround, band_m: f64, eps_m: f64, is_ground: &mut [bool]) -> Vec<usize> {
+    let above: Vec<usize> = indices
+        .iter()
+        .copied()
+        .filter(|&i| {
+            let on_ground = ground.height_of(&pts[i]) < band_m;
+            is_ground[i] |= on_ground;
+            !on_ground
+        })
+        .collect();
+    dbscan::largest_connected(pts, &above, eps_m)
 }
 
 #[cfg(test)]
@@ -324,6 +333,26 @@ mod tests {
         }
         let t = p.target.unwrap();
         assert!((p.clusters[t.index].features.centroid.x - 1.2).abs() < 0.1, "the nearer rock");
+    }
+
+    #[test]
+    fn a_cluster_without_its_foot_drops_the_strays_only_the_foot_joined() {
+        // Level ground. A body of 10 × 10 points 0.05–0.14 m up at x, y ∈ [0, 0.09]; its foot, a row
+        // at 0.01 m running from the body out to x = 0.30; at its end three noisy ground returns
+        // 0.025 m up (above a 0.02 m band). With the foot gone the strays are 0.16 m from the body.
+        let mut pts: Vec<Point3<f64>> = (0..100).map(|i| Point3::new(0.01 * (i % 10) as f64, 0.01 * (i / 10) as f64, 0.05 + 0.01 * (i % 10) as f64)).collect();
+        let foot: Vec<Point3<f64>> = (0..16).map(|i| Point3::new(0.10 + 0.0125 * i as f64, 0.0, 0.01)).collect();
+        pts.extend(foot);
+        pts.extend([Point3::new(0.25, 0.0, 0.025), Point3::new(0.27, 0.0, 0.025), Point3::new(0.29, 0.0, 0.025)]);
+        let ground = LocalGround { n_ground: UnitVector3::new_normalize(nalgebra::Vector3::z()), p_origin: Point3::origin(), ground_points: 100 };
+        let indices: Vec<usize> = (0..pts.len()).collect();
+        let mut is_ground = vec![false; pts.len()];
+        let kept = without_foot(&pts, &indices, &ground, 0.02, 0.05, &mut is_ground);
+        assert_eq!(kept, (0..100).collect::<Vec<_>>(), "the body alone");
+        assert!(is_ground[100..116].iter().all(|&g| g), "the foot is ground");
+        assert!(!is_ground[116..].iter().any(|&g| g), "the strays are not ground, only not the object");
+        // The band alone (no connectivity) would have kept them: they are above it.
+        assert!(pts[116..].iter().all(|p| ground.height_of(p) > 0.02));
     }
 
     #[test]
