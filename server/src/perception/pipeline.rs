@@ -338,7 +338,7 @@ mod tests {
     #[test]
     fn a_cluster_without_its_foot_drops_the_strays_only_the_foot_joined() {
         // Level ground. A body of 10 × 10 points 0.05–0.14 m up at x, y ∈ [0, 0.09]; its foot, a row
-        // at 0.01 m running from the body out to x = 0.30; at its end three noisy ground returns
+        // at 0.01 m running from the body out to x = 0.29; at its end three noisy ground returns
         // 0.025 m up (above a 0.02 m band). With the foot gone the strays are 0.16 m from the body.
         let mut pts: Vec<Point3<f64>> = (0..100).map(|i| Point3::new(0.01 * (i % 10) as f64, 0.01 * (i / 10) as f64, 0.05 + 0.01 * (i % 10) as f64)).collect();
         let foot: Vec<Point3<f64>> = (0..16).map(|i| Point3::new(0.10 + 0.0125 * i as f64, 0.0, 0.01)).collect();
