@@ -154,13 +154,13 @@ pub const ROCK_SETTLE_S: f64 = 3.0;
 /// one of seeds 0–199 of `default` and `heavy`) is replaced by a hull rock of the same extents, mass
 /// and friction ([`rest_hull`]), settled the same way: rocks in the field lie still.
 pub fn settle_rock(spec: WorldSpec) -> Result<WorldSpec, SimError> {
-    let (settled, at_rest) = drop_to_rest(spec.clone())?;
-    if at_rest {
-        return Ok(settled);
-    }
-    let (settled, at_rest) = drop_to_rest(settled)?;
-    if at_rest {
-        return Ok(settled);
+    let mut settled = spec.clone();
+    for _ in 0..2 {
+        let at_rest;
+        (settled, at_rest) = drop_to_rest(settled)?;
+        if at_rest {
+            return Ok(settled);
+        }
     }
     let Some(rolling) = spec.rock.as_ref() else { return Ok(settled) };
     let mut hull = spec.clone();

@@ -739,6 +739,18 @@ mod tests {
         assert_eq!(task.take_rock_peak(), Some(0.0), "taking it restarts the count");
     }
 
+    /// A task (no randomisation) with `rock` put 0.03 m ahead of the front-right foot, so the leg
+    /// bears on it from the first step.
+    fn task_with_rock_at_the_foot(cfg: &PedipulationConfig, rock: RockSpec, rng: &mut ChaCha8Rng) -> PedipulationTask {
+        let mut task = PedipulationTask::new(Arc::new(cfg.clone()), 0.0, 0.0, Some(rock)).unwrap();
+        task.randomize = false;
+        task.reset(rng);
+        let t = task.world().truth();
+        let (foot, yaw) = (t.p_feet_w[go2::FR_FOOT], task.world().base_rotation().euler_angles().2);
+        assert!(task.put_rock([foot[0] + 0.03 * yaw.cos(), foot[1] + 0.03 * yaw.sin()], 0.0));
+        task
+    }
+
     #[test]
     fn rock_touch_pays_for_the_legs_peak_force_on_the_rock_over_each_step() {
         let mut cfg = (*config()).clone();
@@ -750,14 +762,8 @@ mod tests {
         // A leg bearing on the rock meets a threshold of 0.5 N at once; nothing meets 1 MN.
         for (threshold, pays) in [(0.5, true), (1.0e6, false)] {
             cfg.reward_params.rock_touch_force_n = threshold;
-            let mut task = PedipulationTask::new(Arc::new(cfg.clone()), 0.0, 0.0, Some(rock.clone())).unwrap();
+            let mut task = task_with_rock_at_the_foot(&cfg, rock.clone(), &mut rng);
             assert!(task.body.step_peak);
-            task.randomize = false;
-            task.reset(&mut rng);
-            let t = task.world().truth();
-            let foot = t.p_feet_w[go2::FR_FOOT];
-            let yaw = task.world().base_rotation().euler_angles().2;
-            assert!(task.put_rock([foot[0] + 0.03 * yaw.cos(), foot[1] + 0.03 * yaw.sin()], 0.0));
             let mut terms = vec![0.0f32; TERMS.len()];
             let mut paid = 0.0;
             for _ in 0..10 {
@@ -769,12 +775,7 @@ mod tests {
         }
         // What it pays on is the peak over the step's physics steps, not the force at its end: never
         // below it, and above it in some step while the leg settles against the rock.
-        let mut task = PedipulationTask::new(Arc::new(cfg.clone()), 0.0, 0.0, Some(rock)).unwrap();
-        task.randomize = false;
-        task.reset(&mut rng);
-        let t = task.world().truth();
-        let (foot, yaw) = (t.p_feet_w[go2::FR_FOOT], task.world().base_rotation().euler_angles().2);
-        assert!(task.put_rock([foot[0] + 0.03 * yaw.cos(), foot[1] + 0.03 * yaw.sin()], 0.0));
+        let mut task = task_with_rock_at_the_foot(&cfg, rock, &mut rng);
         let mut above = 0;
         for _ in 0..10 {
             let s = task.body.step(&[0.0f32; NUM_JOINTS], &go2::PEDIPULATION_DEFAULT_POS, None, &mut rng).unwrap();
