@@ -234,6 +234,13 @@ fn std(v: &[f64]) -> Option<f64> {
     Some((v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt())
 }
 
+/// Standard error of the mean (sample standard deviation / √n); `None` under two values.
+fn std_err(v: &[f64]) -> Option<f64> {
+    let m = mean(v)?;
+    let n = v.len() as f64;
+    (v.len() >= 2).then(|| (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt() / n.sqrt())
+}
+
 fn fmt(v: Option<f64>, d: usize) -> String {
     v.map_or("-".into(), |x| format!("{x:.d$}"))
 }
@@ -250,6 +257,8 @@ struct Summary {
     disp: Option<f64>,
     eff: Option<f64>,
     eff_std: Option<f64>,
+    /// Standard error of `eff`.
+    eff_se: Option<f64>,
     wp: [Option<f64>; 4],
     /// The same, horizontal distance only.
     wp_xy: [Option<f64>; 4],
@@ -259,6 +268,32 @@ struct Summary {
     /// Trials in which the trunk, a hip or a thigh touched the rock (no fall).
     body_on_rock: usize,
     failures: BTreeMap<String, usize>,
+}
+
+/// The groups by mean efficiency, best first, each gap to the next with the standard error of the
+/// difference: a gap under two of them is written as "≈", not as an ordering (Table I and Figure 5
+/// are orderings of means).
+fn efficiency_ordering(sums: &[Summary]) -> String {
+    let mut ranked: Vec<&Summary> = sums.iter().filter(|m| m.eff.is_some()).collect();
+    ranked.sort_by(|a, b| b.eff.partial_cmp(&a.eff).unwrap_or(std::cmp::Ordering::Equal));
+    // The gap between two groups, whether it decides their order, and how many standard errors it is.
+    let compare = |a: &Summary, b: &Summary| {
+        let gap = a.eff.unwrap_or(0.0) - b.eff.unwrap_or(0.0);
+        let se = a.eff_se.zip(b.eff_se).map(|(x, y)| (x * x + y * y).sqrt());
+        let decided = se.is_some_and(|se| gap > 2.0 * se);
+        let sigmas = se.filter(|se| *se > 0.0).map_or("-".into(), |se| format!("{:.1}", gap / se));
+        (if decided { ">" } else { "≈" }, format!("gap {gap:.3}, {sigmas} se"))
+    };
+    let mut s = ranked.first().map_or(String::new(), |m| m.group.clone());
+    for w in ranked.windows(2) {
+        let (sign, gap) = compare(w[0], w[1]);
+        s.push_str(&format!(" {sign} {} ({gap})", w[1].group));
+    }
+    if let [first, _, .., last] = ranked.as_slice() {
+        let (sign, gap) = compare(first, last);
+        s.push_str(&format!("; first against last: {} {sign} {} ({gap})", first.group, last.group));
+    }
+    s
 }
 
 /// The rock moved more than this before the push: the approach bumped it.
@@ -292,6 +327,7 @@ fn summarise(group: &str, rows: &[&Row]) -> Summary {
         disp: mean(&col(&|r| r.table.displacement_m)),
         eff: mean(&effs),
         eff_std: std(&effs),
+        eff_se: std_err(&effs),
         wp: std::array::from_fn(|k| mean(&col(&|r| r.table.waypoint_errors_m.map(|w| w[k])))),
         wp_xy: std::array::from_fn(|k| mean(&col(&|r| r.table.waypoint_errors_xy_m.map(|w| w[k])))),
         bumped: rows.iter().filter(|r| r.report.table.rock_moved_before_push_m.is_some_and(|d| d > BUMPED_M)).count(),
@@ -368,6 +404,12 @@ fn write_markdown(path: &Path, name: &str, sums: &[Summary], slide: &[SlideBucke
         s.push_str(&format!(
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} ± {} | {} |\n",
             m.group, m.n, m.done, m.touch, m.moved, m.bumped, fmt(m.pos, 3), fmt(m.yaw, 2), wp, fmt(m.force, 1), fmt(m.disp, 3), fmt(m.eff, 3), fmt(m.eff_std, 3), p
+        ));
+    }
+    if sums.iter().filter(|m| m.eff.is_some()).count() >= 2 {
+        s.push_str(&format!(
+            "\nEfficiency ordering (means over the touches; \">\" where the gap exceeds two standard errors of the difference, else \"≈\"): {}.\n",
+            efficiency_ordering(sums)
         ));
     }
     s.push_str("\nPosition and yaw errors: at the switch to pedipulation, over the trials that got there.\n");
@@ -659,10 +701,40 @@ mod tests {
     }
 
     #[test]
+    fn an_efficiency_gap_within_two_standard_errors_is_no_ordering() {
+        use crate::mission::orchestrator::test_support::report;
+        let group = |name: &str, effs: &[f64]| {
+            let rows: Vec<Row> = effs
+                .iter()
+                .map(|e| {
+                    let mut r = report(None);
+                    r.table.efficiency = Some(*e);
+                    Row { group: name.into(), report: r }
+                })
+                .collect();
+            summarise(name, &rows.iter().collect::<Vec<_>>())
+        };
+        // Means 0.30, 0.20 (se 0.01 each: a gap of 7 se) and 0.19 (se 0.01: under one).
+        let a = group("a", &[0.29, 0.31]);
+        let b = group("b", &[0.19, 0.21]);
+        let c = group("c", &[0.18, 0.20]);
+        assert_eq!(
+            efficiency_ordering(&[c, a, b]),
+            "a > b (gap 0.100, 7.1 se) ≈ c (gap 0.010, 0.7 se); first against last: a > c (gap 0.110, 7.8 se)"
+        );
+        let (a, b) = (group("a", &[0.29, 0.31]), group("b", &[0.19, 0.21]));
+        assert_eq!(efficiency_ordering(&[b, a]), "a > b (gap 0.100, 7.1 se)", "two groups: no first-against-last");
+        assert_eq!(efficiency_ordering(&[]), "");
+    }
+
+    #[test]
     fn the_mean_of_a_column_skips_failed_trials_instead_of_counting_zeros() {
         assert_eq!(mean(&[]), None);
         assert_eq!(mean(&[1.0, 3.0]), Some(2.0));
         assert_eq!(std(&[1.0, 3.0]), Some(1.0));
+        // Sample sd √2 over √2 values.
+        assert!((std_err(&[1.0, 3.0]).unwrap() - 1.0).abs() < 1e-12);
+        assert_eq!(std_err(&[1.0]), None);
         assert_eq!(fmt(None, 2), "-");
     }
 }
