@@ -151,6 +151,7 @@ impl Job {
             resume: args.resume.then_some(resume),
             progress: !args.quiet,
             doc: format!("{}; seed {seed}", self.doc),
+            critic_warmup_iterations: self.train.critic_warmup_iterations,
         };
         let (_, summary) = train(&mut env, self.ppo, &opts)?;
         println!("{}", serde_json::to_string_pretty(&summary)?);

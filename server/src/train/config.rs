@@ -33,11 +33,14 @@ pub struct TrainSection {
     pub seed: u64,
     /// Checkpoint and export every this many iterations.
     pub save_every: usize,
+    /// Iterations a fresh critic trains alone when a resumed checkpoint's critic took other
+    /// privileged observations (`runner::RunOptions::critic_warmup_iterations`).
+    pub critic_warmup_iterations: usize,
 }
 
 impl Default for TrainSection {
     fn default() -> Self {
-        Self { iterations: 1500, seed: 1, save_every: 25 }
+        Self { iterations: 1500, seed: 1, save_every: 25, critic_warmup_iterations: 25 }
     }
 }
 

@@ -28,6 +28,12 @@ pub trait Task: Send {
     fn reset(&mut self, rng: &mut ChaCha8Rng);
     /// Writes the observation into `out` (`obs_dim` numbers).
     fn observe(&self, out: &mut [f32]);
+    /// Width of the privileged observations only the critic sees (0: none).
+    fn privileged_dim(&self) -> usize {
+        0
+    }
+    /// Writes the privileged observations into `out` (`privileged_dim` numbers).
+    fn observe_privileged(&self, _out: &mut [f32]) {}
     /// Applies an action for one policy step; writes each term's weighted, dt-scaled value.
     fn step(&mut self, action: &[f32], rng: &mut ChaCha8Rng, terms: &mut [f32]) -> StepResult;
 }
@@ -83,6 +89,7 @@ struct Slot<T> {
 pub struct VecEnv<T: Task> {
     slots: Vec<Slot<T>>,
     obs_dim: usize,
+    priv_dim: usize,
     act_dim: usize,
     n_terms: usize,
     stats: EpisodeStats,
@@ -92,6 +99,7 @@ impl<T: Task> VecEnv<T> {
     /// Wraps tasks; env `i` draws from a stream seeded by `seed` and `i`.
     pub fn new(tasks: Vec<T>, seed: u64) -> Self {
         let obs_dim = tasks[0].obs_dim();
+        let priv_dim = tasks[0].privileged_dim();
         let act_dim = tasks[0].act_dim();
         let n_terms = tasks[0].term_names().len();
         let mut slots: Vec<Slot<T>> = tasks
@@ -106,7 +114,7 @@ impl<T: Task> VecEnv<T> {
             })
             .collect();
         slots.par_iter_mut().for_each(|s| s.task.reset(&mut s.rng));
-        Self { slots, obs_dim, act_dim, n_terms, stats: EpisodeStats::empty(n_terms) }
+        Self { slots, obs_dim, priv_dim, act_dim, n_terms, stats: EpisodeStats::empty(n_terms) }
     }
 
     /// Number of envs.
@@ -127,6 +135,21 @@ impl<T: Task> VecEnv<T> {
     /// Action width.
     pub fn act_dim(&self) -> usize {
         self.act_dim
+    }
+
+    /// Privileged observation width (the critic's extra input).
+    pub fn privileged_dim(&self) -> usize {
+        self.priv_dim
+    }
+
+    /// All privileged observations, `n × privileged_dim` (nothing when 0).
+    pub fn observe_privileged(&self, out: &mut [f32]) {
+        if self.priv_dim == 0 {
+            return;
+        }
+        for (o, s) in out.chunks_exact_mut(self.priv_dim).zip(&self.slots) {
+            s.task.observe_privileged(o);
+        }
     }
 
     /// Reward term names.

@@ -57,6 +57,64 @@ mod tests {
         }
     }
 
+    /// `Reach` whose critic also sees the target's square (a privileged observation).
+    struct PrivilegedReach(Reach);
+
+    impl Task for PrivilegedReach {
+        fn obs_dim(&self) -> usize {
+            self.0.obs_dim()
+        }
+        fn act_dim(&self) -> usize {
+            self.0.act_dim()
+        }
+        fn term_names(&self) -> Vec<&'static str> {
+            self.0.term_names()
+        }
+        fn reset(&mut self, rng: &mut ChaCha8Rng) {
+            self.0.reset(rng)
+        }
+        fn observe(&self, out: &mut [f32]) {
+            self.0.observe(out)
+        }
+        fn privileged_dim(&self) -> usize {
+            1
+        }
+        fn observe_privileged(&self, out: &mut [f32]) {
+            out[0] = self.0.target * self.0.target;
+        }
+        fn step(&mut self, a: &[f32], rng: &mut ChaCha8Rng, terms: &mut [f32]) -> StepResult {
+            self.0.step(a, rng, terms)
+        }
+    }
+
+    #[test]
+    fn a_checkpoint_resumed_with_privileged_observations_gets_a_fresh_critic_that_trains_alone_first() {
+        use super::runner::Checkpoint;
+        let dir = std::env::temp_dir().join(format!("felis-privileged-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let reach = || Reach { x: 0.0, target: 0.0, t: 0 };
+        let opts = |iterations, resume, warmup| RunOptions { out_dir: dir.clone(), iterations, steps_per_env: 5, seed: 3, save_every: 1, resume, progress: false, doc: "privileged".into(), critic_warmup_iterations: warmup };
+        let cfg = PpoConfig { hidden: vec![8], ..Default::default() };
+        let load = || serde_json::from_str::<Checkpoint>(&std::fs::read_to_string(dir.join("checkpoint.json")).unwrap()).unwrap();
+        let actor = |ck: &Checkpoint| serde_json::to_value((&ck.ac.actor, &ck.ac.log_std)).unwrap();
+        train(&mut VecEnv::new((0..8).map(|_| reach()).collect(), 3), cfg.clone(), &opts(2, None, 0)).unwrap();
+        let symmetric = load();
+        assert_eq!((symmetric.ac.priv_dim(), symmetric.ac.critic.n_in()), (0, 2));
+        // Two warm-up iterations: the critic now takes obs + 1 and the actor is as it was.
+        let mut env = VecEnv::new((0..8).map(|_| PrivilegedReach(reach())).collect(), 3);
+        train(&mut env, cfg.clone(), &opts(4, Some(dir.join("checkpoint.json")), 2)).unwrap();
+        let warmed = load();
+        assert_eq!((warmed.iteration, warmed.ac.priv_dim(), warmed.ac.critic.n_in()), (4, 1, 3));
+        assert_eq!(actor(&warmed), actor(&symmetric), "the actor does not move while the fresh critic warms up");
+        assert!(warmed.ac.priv_norm.as_ref().is_some_and(|n| n.count > 1.0), "the privileged statistics are gathered");
+        // Resumed again with the same privileged width: no new critic, no warm-up, the actor trains.
+        train(&mut env, cfg, &opts(5, Some(dir.join("checkpoint.json")), 2)).unwrap();
+        let trained = load();
+        assert_eq!(trained.ac.critic.n_in(), 3);
+        assert_ne!(actor(&trained), actor(&symmetric), "after the warm-up the actor trains");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
     /// Earns its step number as its one term (1, 2, 3), then ends: 3 steps an episode.
     struct Count {
         t: usize,
@@ -107,7 +165,7 @@ mod tests {
         let _ = std::fs::remove_dir_all(&dir);
         let tasks = (0..8).map(|_| Reach { x: 0.0, target: 0.0, t: 0 }).collect();
         let mut env = VecEnv::new(tasks, 3);
-        let opts = |iterations, resume| RunOptions { out_dir: dir.clone(), iterations, steps_per_env: 5, seed: 3, save_every: 1, resume, progress: false, doc: "layout".into() };
+        let opts = |iterations, resume| RunOptions { out_dir: dir.clone(), iterations, steps_per_env: 5, seed: 3, save_every: 1, resume, progress: false, doc: "layout".into(), critic_warmup_iterations: 0 };
         let cfg = PpoConfig { hidden: vec![8], ..Default::default() };
         train(&mut env, cfg.clone(), &opts(2, None)).unwrap();
         // Same layout: appended.
@@ -131,7 +189,7 @@ mod tests {
         let tasks = (0..64).map(|_| Reach { x: 0.0, target: 0.0, t: 0 }).collect();
         let mut env = VecEnv::new(tasks, 3);
         let dir = std::env::temp_dir().join(format!("felis-smoke-{}", std::process::id()));
-        let opts = |iterations| RunOptions { out_dir: dir.clone(), iterations, steps_per_env: 20, seed: 3, save_every: 1000, resume: None, progress: false, doc: "smoke".into() };
+        let opts = |iterations| RunOptions { out_dir: dir.clone(), iterations, steps_per_env: 20, seed: 3, save_every: 1000, resume: None, progress: false, doc: "smoke".into(), critic_warmup_iterations: 0 };
         let cfg = PpoConfig { hidden: vec![32, 32], init_noise_std: 0.5, ..Default::default() };
         let (_, first) = train(&mut env, cfg.clone(), &opts(2)).unwrap();
         let (_, later) = train(&mut env, cfg, &opts(40)).unwrap();

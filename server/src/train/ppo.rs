@@ -4,6 +4,11 @@
 //!
 //! Reads like CleanRL's ppo_continuous_action: `PpoConfig` (every hyperparameter, documented), the
 //! `ActorCritic`, then `update` = epochs × minibatches of loss → gradient → clip → Adam.
+//!
+//! The critic may also see privileged observations that the actor does not (an asymmetric
+//! actor-critic, as rsl_rl's separate "critic" observation group): simulator truth that the robot
+//! cannot sense, such as where the rock is and how hard the foot presses on it. Only the actor is
+//! exported, so the deployed contract does not change.
 
 use rand::Rng;
 use rand::seq::SliceRandom;
@@ -75,7 +80,7 @@ impl Default for PpoConfig {
 pub struct ActorCritic {
     /// Mean action from normalised observations.
     pub actor: Mlp,
-    /// Value from normalised observations.
+    /// Value from normalised observations, followed by the normalised privileged ones if any.
     pub critic: Mlp,
     /// Log standard deviation per action.
     pub log_std: Vec<f32>,
@@ -83,19 +88,60 @@ pub struct ActorCritic {
     pub norm: RunningNorm,
     /// Whether `norm` is applied.
     pub normalize_obs: bool,
+    /// Statistics of the critic's privileged observations (`None`: a symmetric critic, as every
+    /// checkpoint written before they existed).
+    #[serde(default)]
+    pub priv_norm: Option<RunningNorm>,
 }
 
 impl ActorCritic {
     /// Fresh networks for `obs_dim` → `act_dim`.
     pub fn new(obs_dim: usize, act_dim: usize, cfg: &PpoConfig, rng: &mut impl Rng) -> Self {
-        let widths = |out: usize| [vec![obs_dim], cfg.hidden.clone(), vec![out]].concat();
+        Self::with_privileged(obs_dim, 0, act_dim, cfg, rng)
+    }
+
+    /// Fresh networks whose critic also sees `priv_dim` privileged observations.
+    pub fn with_privileged(obs_dim: usize, priv_dim: usize, act_dim: usize, cfg: &PpoConfig, rng: &mut impl Rng) -> Self {
+        let widths = |input: usize, out: usize| [vec![input], cfg.hidden.clone(), vec![out]].concat();
         Self {
-            actor: Mlp::new(&widths(act_dim), 0.01, rng),
-            critic: Mlp::new(&widths(1), 1.0, rng),
+            actor: Mlp::new(&widths(obs_dim, act_dim), 0.01, rng),
+            critic: Mlp::new(&widths(obs_dim + priv_dim, 1), 1.0, rng),
             log_std: vec![cfg.init_noise_std.ln(); act_dim],
             norm: RunningNorm::new(obs_dim),
             normalize_obs: cfg.normalize_obs,
+            priv_norm: (priv_dim > 0).then(|| RunningNorm::new(priv_dim)),
         }
+    }
+
+    /// The same actor (weights, log-std, statistics) with a fresh critic for `priv_dim` privileged
+    /// observations: how a run resumes a checkpoint whose critic had another input.
+    pub fn with_new_critic(self, priv_dim: usize, cfg: &PpoConfig, rng: &mut impl Rng) -> Self {
+        let widths = [vec![self.obs_dim() + priv_dim], cfg.hidden.clone(), vec![1]].concat();
+        Self { critic: Mlp::new(&widths, 1.0, rng), priv_norm: (priv_dim > 0).then(|| RunningNorm::new(priv_dim)), ..self }
+    }
+
+    /// Privileged observation width (0: a symmetric critic).
+    pub fn priv_dim(&self) -> usize {
+        self.critic.n_in() - self.actor.n_in()
+    }
+
+    /// The critic's input for `batch` rows: each row of normalised observations followed by its
+    /// privileged observations, normalised here (`raw_priv` is `batch × priv_dim`, empty when 0).
+    pub fn critic_input(&self, norm_obs: &[f32], raw_priv: &[f32], batch: usize) -> Vec<f32> {
+        let (o, p) = (self.obs_dim(), self.priv_dim());
+        if p == 0 {
+            return norm_obs.to_vec();
+        }
+        let mut priv_obs = raw_priv.to_vec();
+        if let (true, Some(norm)) = (self.normalize_obs, &self.priv_norm) {
+            norm.apply(&mut priv_obs);
+        }
+        let mut out = Vec::with_capacity(batch * (o + p));
+        for (row, prow) in norm_obs.chunks_exact(o).zip(priv_obs.chunks_exact(p)).take(batch) {
+            out.extend_from_slice(row);
+            out.extend_from_slice(prow);
+        }
+        out
     }
 
     /// Observation width.
@@ -150,6 +196,8 @@ pub fn sample_actions(mu: &[f32], log_std: &[f32], rng: &mut impl Rng) -> (Vec<f
 pub struct Batch {
     /// Normalised observations, `n × obs`.
     pub obs: Vec<f32>,
+    /// The critic's input, `n × (obs + privileged)` (`ActorCritic::critic_input`); empty: `obs`.
+    pub critic_obs: Vec<f32>,
     /// Actions taken, `n × act`.
     pub actions: Vec<f32>,
     /// Log-probability of each action under the rollout policy.
@@ -206,9 +254,21 @@ impl Ppo {
 
     /// Epochs × minibatches over `batch`.
     pub fn update(&mut self, ac: &mut ActorCritic, batch: &Batch, rng: &mut impl Rng) -> UpdateStats {
+        self.update_with(ac, batch, rng, true)
+    }
+
+    /// The same, with the actor and its log-std left as they are when `train_actor` is false: a
+    /// fresh critic learns the values of a trained actor before its advantages steer it (no policy
+    /// gradient, no entropy bonus, no change of the learning rate by the KL, which stays 0).
+    pub fn update_with(&mut self, ac: &mut ActorCritic, batch: &Batch, rng: &mut impl Rng, train_actor: bool) -> UpdateStats {
         let cfg = self.cfg.clone();
         let n = batch.values.len();
         let (obs_dim, act) = (ac.obs_dim(), ac.act_dim());
+        let critic_dim = ac.critic.n_in();
+        let critic_src = if batch.critic_obs.is_empty() { &batch.obs } else { &batch.critic_obs };
+        assert_eq!(critic_src.len(), n * critic_dim, "the batch's critic input is not n × the critic's width");
+        // Adam's momentum would move the actor even on zero gradients: it is put back at the end.
+        let frozen = (!train_actor).then(|| (ac.actor.clone(), ac.log_std.clone()));
         // Advantages normalised over the whole batch (rsl_rl default).
         let mean = batch.advantages.iter().sum::<f32>() / n as f32;
         let std = (batch.advantages.iter().map(|a| (a - mean).powi(2)).sum::<f32>() / n as f32).sqrt() + 1e-8;
@@ -221,14 +281,16 @@ impl Ppo {
         let mut agrads = ac.actor.zero_grads();
         let mut cgrads = ac.critic.zero_grads();
         let mut mb_obs = vec![0.0f32; mb_size * obs_dim];
+        let mut mb_cobs = vec![0.0f32; mb_size * critic_dim];
         for _ in 0..cfg.num_learning_epochs {
             indices.shuffle(rng);
             for chunk in indices.chunks_exact(mb_size) {
                 for (r, &i) in chunk.iter().enumerate() {
                     mb_obs[r * obs_dim..(r + 1) * obs_dim].copy_from_slice(&batch.obs[i * obs_dim..(i + 1) * obs_dim]);
+                    mb_cobs[r * critic_dim..(r + 1) * critic_dim].copy_from_slice(&critic_src[i * critic_dim..(i + 1) * critic_dim]);
                 }
                 ac.actor.forward(&mb_obs, mb_size, &mut atape);
-                ac.critic.forward(&mb_obs, mb_size, &mut ctape);
+                ac.critic.forward(&mb_cobs, mb_size, &mut ctape);
                 let sigma: Vec<f32> = ac.log_std.iter().map(|l| l.exp()).collect();
 
                 // KL(old ‖ new) and the adaptive learning rate, before this step (rsl_rl).
@@ -241,7 +303,7 @@ impl Ppo {
                     }
                 }
                 kl /= mb_size as f32;
-                if cfg.schedule == "adaptive" {
+                if cfg.schedule == "adaptive" && train_actor {
                     if kl > 2.0 * cfg.desired_kl {
                         self.learning_rate = (self.learning_rate / 1.5).max(1e-5);
                     } else if kl < 0.5 * cfg.desired_kl && kl > 0.0 {
@@ -297,6 +359,10 @@ impl Ppo {
                 for d in &mut d_log_std {
                     *d -= cfg.entropy_coef;
                 }
+                if !train_actor {
+                    d_mu.iter_mut().for_each(|d| *d = 0.0);
+                    d_log_std.iter_mut().for_each(|d| *d = 0.0);
+                }
                 agrads.zero();
                 cgrads.zero();
                 ac.actor.backward(&atape, &d_mu, &mut agrads);
@@ -320,6 +386,10 @@ impl Ppo {
                 stats.approx_kl = kl;
                 count += 1.0;
             }
+        }
+        if let Some((actor, log_std)) = frozen {
+            ac.actor = actor;
+            ac.log_std = log_std;
         }
         stats.policy_loss /= count.max(1.0);
         stats.value_loss /= count.max(1.0);
@@ -364,11 +434,64 @@ mod tests {
             let rewards: Vec<f32> = actions.chunks(2).map(|a| -((a[0] - target[0]).powi(2) + (a[1] - target[1]).powi(2))).collect();
             let advantages: Vec<f32> = rewards.iter().zip(&values).map(|(r, v)| r - v).collect();
             let sigma = ac.log_std.iter().map(|l| l.exp()).collect();
-            let batch = Batch { obs: obs.clone(), actions, logp, mu, sigma, values, returns: rewards, advantages };
+            let batch = Batch { obs: obs.clone(), actions, logp, mu, sigma, values, returns: rewards, advantages, ..Default::default() };
             ppo.update(&mut ac, &batch, &mut rng);
         }
         let after = reward_of(&ac);
         assert!(after > 0.8 * before && after > -0.02, "mean reward {before} → {after}");
+    }
+
+    /// The value of a state depends on a bit only the critic is shown: with it the critic learns
+    /// each state's value, without it only their mean; a critic-only update leaves the actor.
+    #[test]
+    fn a_privileged_critic_learns_what_the_actor_cannot_see_and_a_critic_only_update_keeps_the_actor() {
+        let cfg = PpoConfig { hidden: vec![16], normalize_obs: false, ..Default::default() };
+        let n = 256;
+        let obs: Vec<f32> = vec![1.0; n];
+        let bits: Vec<f32> = (0..n).map(|i| (i % 2) as f32).collect();
+        let returns: Vec<f32> = bits.iter().map(|b| 2.0 * b - 1.0).collect();
+        let value_error = |privileged: bool| {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+            let mut ac = ActorCritic::with_privileged(1, usize::from(privileged), 1, &cfg, &mut rng);
+            let before = serde_json::to_value((&ac.actor, &ac.log_std)).unwrap();
+            let mut ppo = Ppo::new(cfg.clone(), &ac);
+            let critic_in = |ac: &ActorCritic| ac.critic_input(&obs, if privileged { &bits } else { &[] }, n);
+            for _ in 0..150 {
+                let values = ac.critic.predict(&critic_in(&ac), n);
+                let mu = ac.actor.predict(&obs, n);
+                let (actions, logp) = sample_actions(&mu, &ac.log_std, &mut rng);
+                let advantages = returns.iter().zip(&values).map(|(r, v)| r - v).collect();
+                let sigma = ac.log_std.iter().map(|l| l.exp()).collect();
+                let batch = Batch { obs: obs.clone(), critic_obs: critic_in(&ac), actions, logp, mu, sigma, values, returns: returns.clone(), advantages };
+                ppo.update_with(&mut ac, &batch, &mut rng, false);
+            }
+            assert_eq!(serde_json::to_value((&ac.actor, &ac.log_std)).unwrap(), before, "a critic-only update moved the actor");
+            let v = ac.critic.predict(&critic_in(&ac), n);
+            v.iter().zip(&returns).map(|(v, r)| (v - r).abs()).sum::<f32>() / n as f32
+        };
+        let (with, without) = (value_error(true), value_error(false));
+        assert!(with < 0.15 && without > 0.8, "mean |V − return|: {with} with the bit, {without} without");
+    }
+
+    #[test]
+    fn the_critic_input_is_each_row_then_its_normalised_privileged_row_and_old_checkpoints_have_none() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let mut ac = ActorCritic::with_privileged(2, 1, 1, &PpoConfig::default(), &mut rng);
+        ac.priv_norm.as_mut().unwrap().mean = vec![10.0];
+        ac.priv_norm.as_mut().unwrap().var = vec![4.0];
+        let x = ac.critic_input(&[1.0, 2.0, 3.0, 4.0], &[12.0, 8.0], 2);
+        let expect = [1.0, 2.0, 1.0, 3.0, 4.0, -1.0];
+        assert!(x.iter().zip(expect).all(|(a, b)| (a - b).abs() < 1e-6), "{x:?}");
+        // A checkpoint from before privileged observations (no `priv_norm`) is a symmetric critic.
+        let sym = ActorCritic::new(2, 1, &PpoConfig::default(), &mut rng);
+        let mut json = serde_json::to_value(&sym).unwrap();
+        json.as_object_mut().unwrap().remove("priv_norm");
+        let old: ActorCritic = serde_json::from_value(json).unwrap();
+        assert_eq!((old.priv_dim(), old.critic_input(&[1.0, 2.0], &[], 1)), (0, vec![1.0, 2.0]));
+        // A fresh critic for it keeps the actor and takes the privileged width.
+        let actor = serde_json::to_value(&old.actor).unwrap();
+        let new = old.with_new_critic(3, &PpoConfig::default(), &mut rng);
+        assert_eq!((new.priv_dim(), new.critic.n_in(), serde_json::to_value(&new.actor).unwrap()), (3, 5, actor));
     }
 
     #[test]

@@ -65,6 +65,9 @@ pub struct RunOptions {
     pub progress: bool,
     /// Doc string for the exported ONNX.
     pub doc: String,
+    /// When a resumed checkpoint's critic does not take this env's privileged observations, it is
+    /// replaced by a fresh one that alone trains for this many iterations before the actor does.
+    pub critic_warmup_iterations: usize,
 }
 
 /// What a run achieved.
@@ -121,15 +124,25 @@ pub fn train<T: Task>(env: &mut VecEnv<T>, ppo_cfg: PpoConfig, opts: &RunOptions
         unsafe { std::env::set_var("MATMUL_NUM_THREADS", rayon::current_num_threads().to_string()) };
     }
     let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
-    let (n, obs_dim, act_dim) = (env.len(), env.obs_dim(), env.act_dim());
+    let (n, obs_dim, priv_dim, act_dim) = (env.len(), env.obs_dim(), env.privileged_dim(), env.act_dim());
+    let mut critic_warmup = 0;
     let (mut ac, mut ppo, mut start, mut env_steps, wall0) = match &opts.resume {
         Some(path) => {
             let text = std::fs::read_to_string(path).map_err(|e| TrainError::Io(format!("{}: {e}", path.display())))?;
             let ck: Checkpoint = serde_json::from_str(&text).map_err(|e| TrainError::Io(format!("{}: {e}", path.display())))?;
-            (ck.ac, ck.ppo, ck.iteration, ck.env_steps, ck.wall_s)
+            if ck.ac.priv_dim() == priv_dim {
+                (ck.ac, ck.ppo, ck.iteration, ck.env_steps, ck.wall_s)
+            } else {
+                tracing::info!(from = ck.ac.priv_dim(), to = priv_dim, warmup = opts.critic_warmup_iterations, "the checkpoint's critic takes other privileged observations: a fresh critic, trained alone first");
+                critic_warmup = opts.critic_warmup_iterations;
+                let ac = ck.ac.with_new_critic(priv_dim, &ck.ppo.cfg, &mut rng);
+                let mut ppo = Ppo::new(ck.ppo.cfg.clone(), &ac);
+                ppo.learning_rate = ck.ppo.learning_rate;
+                (ac, ppo, ck.iteration, ck.env_steps, ck.wall_s)
+            }
         }
         None => {
-            let ac = ActorCritic::new(obs_dim, act_dim, &ppo_cfg, &mut rng);
+            let ac = ActorCritic::with_privileged(obs_dim, priv_dim, act_dim, &ppo_cfg, &mut rng);
             let ppo = Ppo::new(ppo_cfg.clone(), &ac);
             (ac, ppo, 0, 0, 0.0)
         }
@@ -152,6 +165,8 @@ pub fn train<T: Task>(env: &mut VecEnv<T>, ppo_cfg: PpoConfig, opts: &RunOptions
     let t = opts.steps_per_env;
     let mut obs = vec![0.0f32; n * obs_dim];
     let mut raw_all = Vec::with_capacity(t * n * obs_dim);
+    let mut priv_obs = vec![0.0f32; n * priv_dim];
+    let mut raw_priv_all = Vec::with_capacity(t * n * priv_dim);
     let mut last_mean_return = f64::NAN;
     let gamma = ppo.cfg.gamma;
     while start < opts.iterations {
@@ -160,12 +175,16 @@ pub fn train<T: Task>(env: &mut VecEnv<T>, ppo_cfg: PpoConfig, opts: &RunOptions
         let mut rewards = Vec::with_capacity(t * n);
         let mut dones = Vec::with_capacity(t * n);
         raw_all.clear();
+        raw_priv_all.clear();
         for _ in 0..t {
             env.observe(&mut obs);
+            env.observe_privileged(&mut priv_obs);
             raw_all.extend_from_slice(&obs);
+            raw_priv_all.extend_from_slice(&priv_obs);
             ac.normalize(&mut obs);
             let mu = ac.actor.predict(&obs, n);
-            let values = ac.critic.predict(&obs, n);
+            let critic_obs = ac.critic_input(&obs, &priv_obs, n);
+            let values = ac.critic.predict(&critic_obs, n);
             let (actions, logp) = sample_actions(&mu, &ac.log_std, &mut rng);
             let (r, terminated, timeouts) = env.step(&actions);
             for e in 0..n {
@@ -174,22 +193,30 @@ pub fn train<T: Task>(env: &mut VecEnv<T>, ppo_cfg: PpoConfig, opts: &RunOptions
                 dones.push(terminated[e] || timeouts[e]);
             }
             batch.obs.extend_from_slice(&obs);
+            if priv_dim > 0 {
+                batch.critic_obs.extend(critic_obs);
+            }
             batch.actions.extend(actions);
             batch.logp.extend(logp);
             batch.mu.extend(mu);
             batch.values.extend(values);
         }
         env.observe(&mut obs);
+        env.observe_privileged(&mut priv_obs);
         ac.normalize(&mut obs);
-        let last_values = ac.critic.predict(&obs, n);
+        let last_values = ac.critic.predict(&ac.critic_input(&obs, &priv_obs, n), n);
         let (adv, ret) = compute_gae(&rewards, &batch.values, &dones, &last_values, n, ppo.cfg.gamma, ppo.cfg.lam);
         batch.advantages = adv;
         batch.returns = ret;
         let rollout_s = it_start.elapsed().as_secs_f64();
         let up_start = Instant::now();
-        let stats = ppo.update(&mut ac, &batch, &mut rng);
+        let stats = ppo.update_with(&mut ac, &batch, &mut rng, critic_warmup == 0);
+        critic_warmup = critic_warmup.saturating_sub(1);
         if ac.normalize_obs {
             ac.norm.update(&raw_all, t * n);
+            if let Some(norm) = &mut ac.priv_norm {
+                norm.update(&raw_priv_all, t * n);
+            }
         }
         let update_s = up_start.elapsed().as_secs_f64();
         start += 1;
