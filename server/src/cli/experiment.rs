@@ -296,7 +296,7 @@ fn efficiency_ordering(sums: &[Summary]) -> String {
     s
 }
 
-/// The rock moved more than this before the push: the approach bumped it.
+/// The rock moved more than this before the push began: the approach, or the foot going home, bumped it.
 const BUMPED_M: f64 = 0.02;
 /// The push moved the rock at least this far (from the push's start to the trial's end).
 const MOVED_M: f64 = 0.02;
@@ -422,7 +422,7 @@ fn write_markdown(path: &Path, name: &str, sums: &[Summary], slide: &[SlideBucke
         "\n*touch*: peak FR-leg/rock force above 25 N (paper V). *moved*: trials whose push moved the rock at least {:.0} cm, touch or not (a light rock slides before the force reaches 25 N).\n",
         100.0 * MOVED_M
     ));
-    s.push_str(&format!("\n*bumped*: trials whose rock moved more than {:.0} cm before the push (the approach hit it).\n", 100.0 * BUMPED_M));
+    s.push_str(&format!("\n*bumped*: trials whose rock moved more than {:.0} cm before the push began: the approach, or the foot on its way to the home waypoint, hit it.\n", 100.0 * BUMPED_M));
     let leaned: Vec<String> = sums.iter().filter(|m| m.body_on_rock > 0).map(|m| format!("{} {} of {}", m.group, m.body_on_rock, m.n)).collect();
     s.push_str(&format!(
         "\nTrunk, hip or thigh on the rock (no fall: the trial went on; CSV column `body_on_rock_in`, the phase): {}.\n",
