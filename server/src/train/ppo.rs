@@ -102,22 +102,16 @@ impl ActorCritic {
 
     /// Fresh networks whose critic also sees `priv_dim` privileged observations.
     pub fn with_privileged(obs_dim: usize, priv_dim: usize, act_dim: usize, cfg: &PpoConfig, rng: &mut impl Rng) -> Self {
-        let widths = |input: usize, out: usize| [vec![input], cfg.hidden.clone(), vec![out]].concat();
-        Self {
-            actor: Mlp::new(&widths(obs_dim, act_dim), 0.01, rng),
-            critic: Mlp::new(&widths(obs_dim + priv_dim, 1), 1.0, rng),
-            log_std: vec![cfg.init_noise_std.ln(); act_dim],
-            norm: RunningNorm::new(obs_dim),
-            normalize_obs: cfg.normalize_obs,
-            priv_norm: (priv_dim > 0).then(|| RunningNorm::new(priv_dim)),
-        }
+        let actor = Mlp::new(&[vec![obs_dim], cfg.hidden.clone(), vec![act_dim]].concat(), 0.01, rng);
+        let (critic, priv_norm) = fresh_critic(obs_dim, priv_dim, cfg, rng);
+        Self { actor, critic, log_std: vec![cfg.init_noise_std.ln(); act_dim], norm: RunningNorm::new(obs_dim), normalize_obs: cfg.normalize_obs, priv_norm }
     }
 
     /// The same actor (weights, log-std, statistics) with a fresh critic for `priv_dim` privileged
     /// observations: how a run resumes a checkpoint whose critic had another input.
     pub fn with_new_critic(self, priv_dim: usize, cfg: &PpoConfig, rng: &mut impl Rng) -> Self {
-        let widths = [vec![self.obs_dim() + priv_dim], cfg.hidden.clone(), vec![1]].concat();
-        Self { critic: Mlp::new(&widths, 1.0, rng), priv_norm: (priv_dim > 0).then(|| RunningNorm::new(priv_dim)), ..self }
+        let (critic, priv_norm) = fresh_critic(self.obs_dim(), priv_dim, cfg, rng);
+        Self { critic, priv_norm, ..self }
     }
 
     /// Privileged observation width (0: a symmetric critic).
@@ -127,10 +121,11 @@ impl ActorCritic {
 
     /// The critic's input for `batch` rows: each row of normalised observations followed by its
     /// privileged observations, normalised here (`raw_priv` is `batch × priv_dim`, empty when 0).
-    pub fn critic_input(&self, norm_obs: &[f32], raw_priv: &[f32], batch: usize) -> Vec<f32> {
+    /// A symmetric critic takes `norm_obs` as it is, uncopied.
+    pub fn critic_input<'a>(&self, norm_obs: &'a [f32], raw_priv: &[f32], batch: usize) -> std::borrow::Cow<'a, [f32]> {
         let (o, p) = (self.obs_dim(), self.priv_dim());
         if p == 0 {
-            return norm_obs.to_vec();
+            return std::borrow::Cow::Borrowed(norm_obs);
         }
         let mut priv_obs = raw_priv.to_vec();
         if let (true, Some(norm)) = (self.normalize_obs, &self.priv_norm) {
@@ -141,7 +136,7 @@ impl ActorCritic {
             out.extend_from_slice(row);
             out.extend_from_slice(prow);
         }
-        out
+        std::borrow::Cow::Owned(out)
     }
 
     /// Observation width.
@@ -172,6 +167,12 @@ impl ActorCritic {
     pub fn is_finite(&self) -> bool {
         self.actor.is_finite() && self.critic.is_finite() && self.log_std.iter().all(|v| v.is_finite())
     }
+}
+
+/// A critic for `obs_dim + priv_dim` inputs and the statistics of the privileged ones (none when 0).
+fn fresh_critic(obs_dim: usize, priv_dim: usize, cfg: &PpoConfig, rng: &mut impl Rng) -> (Mlp, Option<RunningNorm>) {
+    let critic = Mlp::new(&[vec![obs_dim + priv_dim], cfg.hidden.clone(), vec![1]].concat(), 1.0, rng);
+    (critic, (priv_dim > 0).then(|| RunningNorm::new(priv_dim)))
 }
 
 /// Samples `a = μ + σ ε` and its log-probability, per row.
@@ -281,16 +282,20 @@ impl Ppo {
         let mut agrads = ac.actor.zero_grads();
         let mut cgrads = ac.critic.zero_grads();
         let mut mb_obs = vec![0.0f32; mb_size * obs_dim];
-        let mut mb_cobs = vec![0.0f32; mb_size * critic_dim];
+        // A symmetric critic reads the actor's minibatch; only a privileged one needs its own.
+        let asymmetric = !batch.critic_obs.is_empty();
+        let mut mb_cobs = vec![0.0f32; if asymmetric { mb_size * critic_dim } else { 0 }];
         for _ in 0..cfg.num_learning_epochs {
             indices.shuffle(rng);
             for chunk in indices.chunks_exact(mb_size) {
                 for (r, &i) in chunk.iter().enumerate() {
                     mb_obs[r * obs_dim..(r + 1) * obs_dim].copy_from_slice(&batch.obs[i * obs_dim..(i + 1) * obs_dim]);
-                    mb_cobs[r * critic_dim..(r + 1) * critic_dim].copy_from_slice(&critic_src[i * critic_dim..(i + 1) * critic_dim]);
+                    if asymmetric {
+                        mb_cobs[r * critic_dim..(r + 1) * critic_dim].copy_from_slice(&critic_src[i * critic_dim..(i + 1) * critic_dim]);
+                    }
                 }
                 ac.actor.forward(&mb_obs, mb_size, &mut atape);
-                ac.critic.forward(&mb_cobs, mb_size, &mut ctape);
+                ac.critic.forward(if asymmetric { &mb_cobs } else { &mb_obs }, mb_size, &mut ctape);
                 let sigma: Vec<f32> = ac.log_std.iter().map(|l| l.exp()).collect();
 
                 // KL(old ‖ new) and the adaptive learning rate, before this step (rsl_rl).
@@ -462,7 +467,7 @@ mod tests {
                 let (actions, logp) = sample_actions(&mu, &ac.log_std, &mut rng);
                 let advantages = returns.iter().zip(&values).map(|(r, v)| r - v).collect();
                 let sigma = ac.log_std.iter().map(|l| l.exp()).collect();
-                let batch = Batch { obs: obs.clone(), critic_obs: critic_in(&ac), actions, logp, mu, sigma, values, returns: returns.clone(), advantages };
+                let batch = Batch { obs: obs.clone(), critic_obs: critic_in(&ac).into_owned(), actions, logp, mu, sigma, values, returns: returns.clone(), advantages };
                 ppo.update_with(&mut ac, &batch, &mut rng, false);
             }
             assert_eq!(serde_json::to_value((&ac.actor, &ac.log_std)).unwrap(), before, "a critic-only update moved the actor");
@@ -487,7 +492,7 @@ mod tests {
         let mut json = serde_json::to_value(&sym).unwrap();
         json.as_object_mut().unwrap().remove("priv_norm");
         let old: ActorCritic = serde_json::from_value(json).unwrap();
-        assert_eq!((old.priv_dim(), old.critic_input(&[1.0, 2.0], &[], 1)), (0, vec![1.0, 2.0]));
+        assert_eq!((old.priv_dim(), old.critic_input(&[1.0, 2.0], &[], 1).into_owned()), (0, vec![1.0, 2.0]));
         // A fresh critic for it keeps the actor and takes the privileged width.
         let actor = serde_json::to_value(&old.actor).unwrap();
         let new = old.with_new_critic(3, &PpoConfig::default(), &mut rng);

@@ -194,7 +194,7 @@ pub fn train<T: Task>(env: &mut VecEnv<T>, ppo_cfg: PpoConfig, opts: &RunOptions
             }
             batch.obs.extend_from_slice(&obs);
             if priv_dim > 0 {
-                batch.critic_obs.extend(critic_obs);
+                batch.critic_obs.extend_from_slice(&critic_obs);
             }
             batch.actions.extend(actions);
             batch.logp.extend(logp);
