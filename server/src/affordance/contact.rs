@@ -92,9 +92,8 @@ impl PushBox {
 
     /// The surface points inside the box, or all of `points` when none is: the surface the
     /// strategies choose from with `within_push_box`.
-    pub fn surface<'a>(&self, points: &'a [Point3<f64>]) -> Cow<'a, [Point3<f64>]> {
-        let inside: Vec<Point3<f64>> = points.iter().copied().filter(|p| self.contains(p)).collect();
-        if inside.is_empty() { Cow::Borrowed(points) } else { Cow::Owned(inside) }
+    pub fn surface<'a>(&self, points: Cow<'a, [Point3<f64>]>) -> Cow<'a, [Point3<f64>]> {
+        keep_or_all(points, |p| self.contains(p))
     }
 }
 
@@ -114,6 +113,16 @@ impl ContactQueries {
             p_foot_w: Point3::new(foot_xy.x, foot_xy.y, ground_z(foot_xy.x, foot_xy.y) + p_foot_home_b.z),
         }
     }
+}
+
+/// The points that pass `keep`, or all of `points` when none does: how a restricted surface
+/// (`within_push_box`, `within_cap_height`) falls back rather than leaving no contact point.
+pub fn keep_or_all<'a>(points: Cow<'a, [Point3<f64>]>, keep: impl Fn(&Point3<f64>) -> bool) -> Cow<'a, [Point3<f64>]> {
+    if points.iter().all(&keep) {
+        return points;
+    }
+    let kept: Vec<Point3<f64>> = points.iter().copied().filter(|p| keep(p)).collect();
+    if kept.is_empty() { points } else { Cow::Owned(kept) }
 }
 
 /// The contact point for `strategy` on an object with surface `points` and `centroid`, world frame;
@@ -179,16 +188,29 @@ mod tests {
         let centroid = Point3::new(2.1, 0.0, 0.05);
         let b = PushBox::at_goal(&Vector2::new(1.7, 0.0), 0.0, &PushSplineConfig::default());
         let q = ContactQueries { p_base_w: Point3::new(1.0, 0.02, 0.3), p_foot_w: Point3::new(1.7, -0.48, 0.0) };
-        let surface = b.surface(&pts);
+        let surface = b.surface(Cow::Borrowed(&pts));
         assert_eq!(surface.len(), 2);
         let at = |s| contact_point(s, &surface, &centroid, &q).unwrap();
         assert_eq!(at(ContactStrategy::ClosestToBase), Point3::new(2.0, -0.1875, 0.0));
         assert_eq!(at(ContactStrategy::ClosestToFoot), Point3::new(2.0, -0.25, 0.0));
         assert_eq!(at(ContactStrategy::Centre), centroid, "the centre is no surface point");
         // No point inside: all of them again.
-        let far = PushBox::at_goal(&Vector2::new(-5.0, 0.0), 0.0, &PushSplineConfig::default()).surface(&pts);
+        let far = PushBox::at_goal(&Vector2::new(-5.0, 0.0), 0.0, &PushSplineConfig::default()).surface(Cow::Borrowed(&pts));
         assert!(matches!(far, Cow::Borrowed(_)) && far.len() == pts.len());
         assert_eq!(contact_point(ContactStrategy::ClosestToBase, &far, &centroid, &q), Some(Point3::new(2.0, 0.0, 0.0)));
+    }
+
+    /// `keep_or_all` hands back the input untouched when every point passes, the passing points
+    /// when some do, and the input again when none does.
+    #[test]
+    fn keep_or_all_keeps_some_or_falls_back_to_all() {
+        let pts: Vec<Point3<f64>> = (0..5).map(|i| Point3::new(0.0, 0.0, 0.05 * i as f64)).collect();
+        let all = keep_or_all(Cow::Borrowed(&pts), |p| p.z <= 1.0);
+        assert!(matches!(all, Cow::Borrowed(_)) && all.len() == 5);
+        let low = keep_or_all(Cow::Borrowed(&pts), |p| p.z <= 0.075);
+        assert_eq!(low.iter().map(|p| p.z).collect::<Vec<_>>(), vec![0.0, 0.05]);
+        let none = keep_or_all(Cow::Borrowed(&pts), |p| p.z < 0.0);
+        assert!(matches!(none, Cow::Borrowed(_)) && none.len() == 5);
     }
 
     /// At the origin the box's edges count as inside; a goal facing +y turns the box with it (0.3 m

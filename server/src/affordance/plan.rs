@@ -32,11 +32,22 @@ pub struct ContactConfig {
     /// which slides on the ground, reached them horizontally (0.01–0.04 m in 10 traced missions) but
     /// not in height. With p_ee,d y = −0.25 as well: 72 touches, WP1 0.074 m.
     pub within_push_box: bool,
+    /// Not in the paper: the surface strategies choose among the points no higher above the ground
+    /// than the spline's cap δ_h (`spline.z_cap_m`), the points of the surface the capped spline can
+    /// reach; with none that low, among all. Without it a point high on the rock (the closest to a
+    /// base 0.27 m up usually is) keeps its x, y while its z is capped, which puts WP1 inside a rock
+    /// whose face bulges out below that point. Measured on 100 `felis experiment trials`
+    /// (`[pipeline.affordance.contact] within_cap_height = true` in `--config`, nineteenth session,
+    /// shipped files): at T = 4 s WP1 0.076 → 0.067 m, but touches 81 → 78 and efficiency 0.600 →
+    /// 0.477; at T = 1.5 s WP1 0.077 → 0.068 m, touches 95 → 91. The foot still meets the rock low:
+    /// traces show it sliding on the ground toward the point and rising only 0.3–0.5 s after the
+    /// command does, so it is off.
+    pub within_cap_height: bool,
 }
 
 impl Default for ContactConfig {
     fn default() -> Self {
-        Self { strategy: ContactStrategy::ClosestToBase, base_height_m: 0.27, within_push_box: false }
+        Self { strategy: ContactStrategy::ClosestToBase, base_height_m: 0.27, within_push_box: false, within_cap_height: false }
     }
 }
 
@@ -181,11 +192,13 @@ fn plan_on_points(
         cfg.contact.base_height_m,
         &Vector3::from(cfg.spline.home),
     );
-    let surface = if cfg.contact.within_push_box {
-        PushBox::at_goal(&goal.p_goal_w.xy(), goal.yaw_goal_w, &cfg.spline).surface(points)
-    } else {
-        Cow::Borrowed(points)
-    };
+    let mut surface = Cow::Borrowed(points);
+    if cfg.contact.within_push_box {
+        surface = PushBox::at_goal(&goal.p_goal_w.xy(), goal.yaw_goal_w, &cfg.spline).surface(surface);
+    }
+    if cfg.contact.within_cap_height {
+        surface = contact::keep_or_all(surface, |p| height(p) <= cfg.spline.z_cap_m);
+    }
     let contacts: Vec<(ContactStrategy, Point3<f64>)> = ContactStrategy::ALL
         .into_iter()
         .filter_map(|s| contact::contact_point(s, &surface, &o_w, &queries).map(|p| (s, p)))
@@ -265,6 +278,24 @@ mod tests {
         let (_, _, inside) = scene_plan(&cfg);
         assert!((inside.p_push_b.xy() - in_goal_frame(&inside)).norm() < 1e-12, "{:?}", inside.p_push_b);
         assert_eq!(inside.goal, plain.goal, "the base-pose goal does not depend on it");
+    }
+
+    /// On the slope scene the closest-to-base point lies above δ_h, so WP1 keeps its x, y at a capped
+    /// z; within the cap height the chosen point is a surface point the spline reaches as it is, on
+    /// the same rock and nearer the ground.
+    #[test]
+    fn within_the_cap_height_the_contact_point_is_not_capped() {
+        let (_, _, plain) = scene_plan(&AffordanceConfig::default());
+        let cap = AffordanceConfig::default().spline.z_cap_m;
+        assert!(plain.p_push_b.z > cap, "the default point is above the cap: {:?}", plain.p_push_b);
+        let cfg = AffordanceConfig { contact: ContactConfig { within_cap_height: true, ..ContactConfig::default() }, ..AffordanceConfig::default() };
+        let (_, p, low) = scene_plan(&cfg);
+        assert!(low.p_push_b.z <= cap && low.p_push_b.z > cap - 0.03, "the highest allowed band is nearest the base: {:?}", low.p_push_b);
+        assert!((low.spline.waypoints()[1] - low.p_push_b).norm() < 1e-12, "WP1 is the point itself");
+        let c = low.contact(ContactStrategy::ClosestToBase).unwrap();
+        assert!(p.target_cluster().unwrap().points(&p.cloud.points).contains(&c), "a surface point");
+        assert_eq!(low.goal, plain.goal, "the base-pose goal does not depend on it");
+        assert_eq!(low.contact(ContactStrategy::Centre), plain.contact(ContactStrategy::Centre));
     }
 
     #[test]

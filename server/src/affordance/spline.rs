@@ -4,9 +4,11 @@
 //! the world frame (height above the ground), as the paper notes.
 //!
 //! Defaults follow the robot's push executor (go2-facts.md §1.7): home (0.20, −0.30, 0.0), offset
-//! (+0.15, −0.15, 0), T = 4 s, δ_h = 0.075 m, and the contact point clamped into x ∈ [0.20, 0.50],
-//! y ∈ [−0.30, −0.15], z ∈ [0, 0.30] before the spline is built. The knots are exact thirds as in
-//! the paper (the executor rounds them to 0.33 T and 0.66 T).
+//! (+0.15, −0.15, 0), δ_h = 0.075 m, and the contact point clamped into x ∈ [0.20, 0.50],
+//! y ∈ [−0.30, −0.15], z ∈ [0, 0.30] before the spline is built; all but T, which is
+//! [`DEFAULT_DURATION_S`] (1.5 s) rather than the executor's [`EXECUTOR_DURATION_S`] (4 s; the
+//! pedipulation training and evaluation keep that one, [`PushSplineConfig::executor`]). The knots
+//! are exact thirds as in the paper (the executor rounds them to 0.33 T and 0.66 T).
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -96,6 +98,17 @@ impl ClampedCubicSpline {
     }
 }
 
+/// T of the robot's push executor, s (go2_rl_ws `push_duration_sec`; go2-facts.md §1.7).
+pub const EXECUTOR_DURATION_S: f64 = 4.0;
+
+/// T of a push by default (missions, the console), s: a faster push meets a light rock hard enough
+/// for paper V's 25 N touch before it slides. Measured with the shipped files (`felis experiment
+/// spline-duration`, T = 4 / 3 / 2.5 / 2 / 1.5 s): touches 81 / 83 / 86 / 91 / 95 of 100 missions
+/// and 73 / 74 / 83 / 88 / 95 on seeds 100–199, no failure at any T, WP2 0.068 → 0.056 m, the
+/// efficiency level (0.600 → 0.615); heavy rocks (`--scenario heavy`) 93 → 95 done, touches 93 → 95.
+/// The peak force rises from 31.9 to 39.6 N (paper V: 33 N).
+pub const DEFAULT_DURATION_S: f64 = 1.5;
+
 /// Push-trajectory settings (go2-facts.md §1.7, paper δ_h).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -104,7 +117,7 @@ pub struct PushSplineConfig {
     pub home: [f64; 3],
     /// p_offset − p_push, m (paper: (0.15, −0.15, 0)).
     pub offset: [f64; 3],
-    /// T, s.
+    /// T, s ([`DEFAULT_DURATION_S`] unless set).
     pub duration_s: f64,
     /// δ_h: cap on the commanded z, m.
     pub z_cap_m: f64,
@@ -118,11 +131,19 @@ impl Default for PushSplineConfig {
         Self {
             home: [0.20, -0.30, 0.0],
             offset: [0.15, -0.15, 0.0],
-            duration_s: 4.0,
+            duration_s: DEFAULT_DURATION_S,
             z_cap_m: 0.075,
             push_min: [0.20, -0.30, 0.0],
             push_max: [0.50, -0.15, 0.30],
         }
+    }
+}
+
+impl PushSplineConfig {
+    /// The robot executor's settings, T = 4 s included: what the pedipulation policy is trained and
+    /// evaluated on (issue: `felis eval pedipulation` follows 4 s splines).
+    pub fn executor() -> Self {
+        Self { duration_s: EXECUTOR_DURATION_S, ..Self::default() }
     }
 }
 
@@ -262,14 +283,20 @@ mod tests {
         assert!(xs.iter().all(|p| p.z <= 0.075 + 1e-15));
     }
 
-    /// With the default T = 4 s the shape only stretches in time: z still peaks at 0.125·(push z / 0.1).
+    /// With the executor's T = 4 s the shape only stretches in time: z still peaks at 0.125·(push z /
+    /// 0.1). The default differs from it in T alone, and the same curve runs at 1.5 / 4 of the time.
     #[test]
-    fn default_duration_and_clamping() {
-        let s = PushSpline::from_config(&Vector3::new(0.9, 0.4, 0.04), &PushSplineConfig::default()).unwrap();
+    fn executor_and_default_duration_and_clamping() {
+        let p_push = Vector3::new(0.9, 0.4, 0.04);
+        let s = PushSpline::from_config(&p_push, &PushSplineConfig::executor()).unwrap();
         let wp = s.waypoints();
         assert!((wp[1] - Vector3::new(0.50, -0.15, 0.04)).norm() < 1e-12, "clamped into the command box");
         assert!((wp[2] - Vector3::new(0.65, -0.30, 0.04)).norm() < 1e-12, "offset from the clamped point");
         assert!(close(s.at(2.0).z, 0.05), "0.04 × 1.25 at T/2");
         assert!(close(s.duration_s(), 4.0));
+        assert_eq!(PushSplineConfig { duration_s: 4.0, ..PushSplineConfig::default() }, PushSplineConfig::executor());
+        let fast = PushSpline::from_config(&p_push, &PushSplineConfig::default()).unwrap();
+        assert!(close(fast.duration_s(), 1.5));
+        assert!((0..=8).all(|k| (fast.at(1.5 * k as f64 / 8.0) - s.at(4.0 * k as f64 / 8.0)).norm() < 1e-12));
     }
 }

@@ -572,7 +572,7 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
         ("contact-point", "flat") => "Flat ground, the same worlds for each strategy.".to_string(),
         ("contact-point", sc) => format!("Scenario {sc}, the same worlds for each strategy."),
         ("spline-duration", sc) => format!(
-            "Scenario {sc}, the same worlds for each spline duration T (group TN.Ns; Algorithm 2's knots at 0, T/3, 2T/3, T). Not in the paper: the authors' launch pushes in 4 s (go2_rl_ws `push_duration_sec`); a shorter T meets the rock faster, which decides how many light rocks reach the 25 N touch before they slide."
+            "Scenario {sc}, the same worlds for each spline duration T (group TN.Ns; Algorithm 2's knots at 0, T/3, 2T/3, T). Not in the paper: the authors' launch pushes in 4 s (go2_rl_ws `push_duration_sec`); a shorter T meets the rock faster, which decides how many light rocks reach the 25 N touch before they slide. The missions' default is 1.5 s (`affordance::spline::DEFAULT_DURATION_S`), chosen from this experiment."
         ),
         (_, "default") => "Scenario default: slopes 4–10°, random rocks.".to_string(),
         (_, sc) => format!("Scenario {sc}."),

@@ -205,8 +205,9 @@ pub struct PedipulationConfig {
     /// Reward parameters.
     #[serde(default)]
     pub reward_params: PedipulationRewardParams,
-    /// Algorithm-2 constants (home, offset, T, δ_h).
-    #[serde(default)]
+    /// Algorithm-2 constants (home, offset, T, δ_h); without a `[spline]` table the executor's
+    /// (T = 4 s, not the missions' 1.5 s).
+    #[serde(default = "PushSplineConfig::executor")]
     pub spline: PushSplineConfig,
     /// Domain randomisation.
     #[serde(default)]
