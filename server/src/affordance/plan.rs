@@ -181,10 +181,14 @@ fn plan_on_points(
 ) -> Result<Option<Plan>, SplineError> {
     let cluster = &perception.clusters[target];
     let o_w = cluster.centre;
-    // Heights: above the local plane when known, else above the object's lowest point.
+    // The ground: the local plane when known, else the object's lowest point. Heights are the
+    // command frame's z (`policy::foot_target`), above the ground under the goal base, not under
+    // the point: where the base stands uphill of the rock, as Algorithm 1 puts it, the rock's
+    // ground lies lower by the distance times the slope's tangent.
     let floor_z = cluster.features.aabb.min.z;
     let ground_z = |x: f64, y: f64| cluster.ground.map_or(floor_z, |g| g.z_at(x, y));
-    let height = |p: &Point3<f64>| cluster.ground.map_or(p.z - floor_z, |g| g.height_of(p));
+    let z_ground_base = ground_z(goal.p_goal_w.x, goal.p_goal_w.y);
+    let height = |p: &Point3<f64>| p.z - z_ground_base;
     let queries = ContactQueries::at_goal(
         &goal.p_goal_w.xy(),
         goal.yaw_goal_w,
@@ -280,15 +284,17 @@ mod tests {
         assert_eq!(inside.goal, plain.goal, "the base-pose goal does not depend on it");
     }
 
-    /// On the slope scene the closest-to-base point lies above δ_h, so WP1 keeps its x, y at a capped
-    /// z; within the cap height the chosen point is a surface point the spline reaches as it is, on
-    /// the same rock and nearer the ground.
+    /// With δ_h at 0.04 m the slope scene's closest-to-base point lies above it, so WP1 keeps its x, y
+    /// at a capped z; within the cap height the chosen point is a surface point the spline reaches
+    /// as it is, on the same rock and nearer the ground.
     #[test]
     fn within_the_cap_height_the_contact_point_is_not_capped() {
-        let (_, _, plain) = scene_plan(&AffordanceConfig::default());
-        let cap = AffordanceConfig::default().spline.z_cap_m;
+        let cap = 0.04;
+        let mut base = AffordanceConfig::default();
+        base.spline.z_cap_m = cap;
+        let (_, _, plain) = scene_plan(&base);
         assert!(plain.p_push_b.z > cap, "the default point is above the cap: {:?}", plain.p_push_b);
-        let cfg = AffordanceConfig { contact: ContactConfig { within_cap_height: true, ..ContactConfig::default() }, ..AffordanceConfig::default() };
+        let cfg = AffordanceConfig { contact: ContactConfig { within_cap_height: true, ..ContactConfig::default() }, ..base };
         let (_, p, low) = scene_plan(&cfg);
         assert!(low.p_push_b.z <= cap && low.p_push_b.z > cap - 0.03, "the highest allowed band is nearest the base: {:?}", low.p_push_b);
         assert!((low.spline.waypoints()[1] - low.p_push_b).norm() < 1e-12, "WP1 is the point itself");
@@ -296,6 +302,18 @@ mod tests {
         assert!(p.target_cluster().unwrap().points(&p.cloud.points).contains(&c), "a surface point");
         assert_eq!(low.goal, plain.goal, "the base-pose goal does not depend on it");
         assert_eq!(low.contact(ContactStrategy::Centre), plain.contact(ContactStrategy::Centre));
+    }
+
+    /// p_push's z is the command frame's: the contact point's height above the ground under the goal
+    /// base, not above the plane under the point (on the 8° scene the two differ).
+    #[test]
+    fn the_push_height_is_above_the_ground_under_the_goal_base() {
+        let (_, p, plan) = scene_plan(&AffordanceConfig::default());
+        let c = plan.contact(ContactStrategy::ClosestToBase).unwrap();
+        let g = p.target_cluster().unwrap().ground.unwrap();
+        let z = c.z - g.z_at(plan.goal.p_goal_w.x, plan.goal.p_goal_w.y);
+        assert!((plan.p_push_b.z - z.clamp(0.0, 0.30)).abs() < 1e-12, "{} against {z}", plan.p_push_b.z);
+        assert!((g.height_of(&c) - z).abs() > 0.01, "the heights differ on the slope: {} against {z}", g.height_of(&c));
     }
 
     #[test]
