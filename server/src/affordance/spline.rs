@@ -103,10 +103,11 @@ pub const EXECUTOR_DURATION_S: f64 = 4.0;
 
 /// T of a push by default (missions, the console), s: a faster push meets a light rock hard enough
 /// for paper V's 25 N touch before it slides. Measured with the shipped files (`felis experiment
-/// spline-duration`, T = 4 / 3 / 2.5 / 2 / 1.5 s): touches 81 / 83 / 86 / 91 / 95 of 100 missions
-/// and 73 / 74 / 83 / 88 / 95 on seeds 100–199, no failure at any T, WP2 0.068 → 0.056 m, the
-/// efficiency level (0.600 → 0.615); heavy rocks (`--scenario heavy`) 93 → 95 done, touches 93 → 95.
-/// The peak force rises from 31.9 to 39.6 N (paper V: 33 N).
+/// spline-duration`, T = 4 / 3 / 2.5 / 2 / 1.5 s): touches 72 / 87 / 84 / 89 / 93 of 100 missions
+/// and 65 / 75 / 81 / 88 / 94 on seeds 100–199, no failure at any T, WP2 0.070 → 0.050 m, the
+/// efficiency level (0.489 → 0.567, 1.2 standard errors); heavy rocks (`--scenario heavy`, before
+/// the push height's fix in `affordance::plan`) 93 → 95 done. The peak force rises from 31.8 to
+/// 39.8 N (paper V: 33 N).
 pub const DEFAULT_DURATION_S: f64 = 1.5;
 
 /// Push-trajectory settings (go2-facts.md §1.7, paper δ_h).
