@@ -493,6 +493,11 @@ impl Mission {
         (self.last_run.as_ref(), self.perceptions)
     }
 
+    /// The mission's settings.
+    pub fn config(&self) -> &MissionConfig {
+        &self.cfg
+    }
+
     /// The plan the mission follows (Algorithm 1's goal, the contact points, Algorithm 2's spline).
     pub fn plan(&self) -> Option<&Plan> {
         self.plan.as_ref()

@@ -514,8 +514,9 @@ impl SimLoop {
         self.mission_perceptions = n;
         let Some(run) = run else { return };
         self.mission_scene_revision = self.mission_scene_revision.wrapping_add(1);
-        let cfg = crate::affordance::pipeline::PipelineConfig::default();
-        let scene = super::scene::scene_for(run, m.plan(), &cfg, self.mission_scene_revision, m.now_s(), 0.0);
+        // The mission's own pipeline settings: the goal sphere's height and the spline's samples
+        // follow a `--config` as the plan does.
+        let scene = super::scene::scene_for(run, m.plan(), &m.config().pipeline, self.mission_scene_revision, m.now_s(), 0.0);
         let labels = super::scene::labels_of(run);
         let points: Vec<[f32; 3]> = run.perception.cloud.points.iter().map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect();
         let origin = m.robot().truth().p_base_w.map(|v| v as f32);
