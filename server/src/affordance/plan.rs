@@ -38,10 +38,10 @@ pub struct ContactConfig {
     /// base 0.27 m up usually is) keeps its x, y while its z is capped, which puts WP1 inside a rock
     /// whose face bulges out below that point. Measured on 100 `felis experiment trials`
     /// (`[pipeline.affordance.contact] within_cap_height = true` in `--config`, nineteenth session,
-    /// shipped files, before the push height moved to the command frame): at T = 4 s WP1 0.076 → 0.067 m, but touches 81 → 78 and efficiency 0.600 →
-    /// 0.477; at T = 1.5 s WP1 0.077 → 0.068 m, touches 95 → 91. The foot still meets the rock low:
-    /// traces show it sliding on the ground toward the point and rising only 0.3–0.5 s after the
-    /// command does, so it is off.
+    /// shipped files, before the push height moved to the command frame): at T = 4 s WP1 0.076 →
+    /// 0.067 m, but touches 81 → 78 and efficiency 0.600 → 0.477; at T = 1.5 s WP1 0.077 → 0.068 m,
+    /// touches 95 → 91. The foot still meets the rock low: traces show it sliding on the ground
+    /// toward the point and rising only 0.3–0.5 s after the command does, so it is off.
     pub within_cap_height: bool,
 }
 
