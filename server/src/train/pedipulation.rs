@@ -206,7 +206,8 @@ pub struct PedipulationConfig {
     #[serde(default)]
     pub reward_params: PedipulationRewardParams,
     /// Algorithm-2 constants (home, offset, T, δ_h); without a `[spline]` table the executor's
-    /// (T = 4 s, not the missions' 1.5 s).
+    /// (T = 4 s, not the missions' 1.5 s). A `[spline]` table that leaves out `duration_s` gets the
+    /// missions' default, so the configs in `assets/` all name it.
     #[serde(default = "PushSplineConfig::executor")]
     pub spline: PushSplineConfig,
     /// Domain randomisation.
@@ -1020,6 +1021,18 @@ mod tests {
         cfg.env.rock_mass_kg = [0.5, 2.0];
         cfg.env.rock_side_m = [-0.3, -0.1];
         assert_eq!(cfg.env.validate(), Ok(()), "negative ranges are fine where positions are drawn");
+    }
+
+    /// Training follows the executor's 4 s splines, not the missions' 1.5 s: the shipped config
+    /// says so, and a config without a `[spline]` table gets them too.
+    #[test]
+    fn training_splines_take_the_executors_duration() {
+        assert_eq!(config().spline.duration_s, crate::affordance::spline::EXECUTOR_DURATION_S);
+        let text = std::fs::read_to_string(crate::sim::scenario::assets_dir().join("train/pedipulation.toml")).unwrap();
+        let start = text.find("\n[spline]").unwrap();
+        let end = text[start + 1..].find("\n[").map_or(text.len(), |i| start + 1 + i);
+        let without: PedipulationConfig = toml::from_str(&format!("{}{}", &text[..start], &text[end..])).unwrap();
+        assert_eq!(without.spline, PushSplineConfig::executor());
     }
 
     #[test]
