@@ -6,7 +6,7 @@
 //! Defaults follow the robot's push executor (go2-facts.md §1.7): home (0.20, −0.30, 0.0), offset
 //! (+0.15, −0.15, 0), δ_h = 0.075 m, and the contact point clamped into x ∈ [0.20, 0.50],
 //! y ∈ [−0.30, −0.15], z ∈ [0, 0.30] before the spline is built; all but T, which is
-//! [`DEFAULT_DURATION_S`] (1.5 s) rather than the executor's [`EXECUTOR_DURATION_S`] (4 s; the
+//! [`DEFAULT_DURATION_S`] (1.0 s) rather than the executor's [`EXECUTOR_DURATION_S`] (4 s; the
 //! pedipulation training and evaluation keep that one, [`PushSplineConfig::executor`]). The knots
 //! are exact thirds as in the paper (the executor rounds them to 0.33 T and 0.66 T).
 
@@ -102,13 +102,21 @@ impl ClampedCubicSpline {
 pub const EXECUTOR_DURATION_S: f64 = 4.0;
 
 /// T of a push by default (missions, the console), s: a faster push meets a light rock hard enough
-/// for paper V's 25 N touch before it slides. Measured with the shipped files (`felis experiment
-/// spline-duration`, T = 4 / 3 / 2.5 / 2 / 1.5 s): touches 72 / 87 / 84 / 89 / 93 of 100 missions
-/// and 65 / 75 / 81 / 88 / 94 on seeds 100–199, no failure at any T, WP2 0.070 → 0.050 m, the
-/// efficiency level (0.489 → 0.567, 1.2 standard errors); heavy rocks (`--scenario heavy`, before
-/// the push height's fix in `affordance::plan`) 93 → 95 done. The peak force rises from 31.8 to
-/// 39.8 N (paper V: 33 N).
-pub const DEFAULT_DURATION_S: f64 = 1.5;
+/// for paper V's 25 N touch before it slides, a slower one lets the foot rise to the push point
+/// first. Chosen with the shipped files on `felis experiment trials` seeds 0–99, seeds 100–199 held
+/// out, together with p_ee,d's x (`affordance::base_pose`, kept at 0.35 m) and the mission's
+/// `home_ramp_s` (0.5 s), `--config` with the three keys; touches and WP1 / WP2 on seeds 0–99
+/// (100–199):
+/// - ramp 0.5 s, x 0.35 m: T = 1.0 s 96 (96), 0.019 / 0.030 m (0.019 / 0.029); T = 1.1 s 95 (95),
+///   0.018 / 0.030 m; x 0.36 m, T = 1.0 s 95 (94), WP2 0.032 m;
+/// - ramp 0.5 s, x 0.37 m, T = 1.1 s: 97 (98), 0.016 / 0.036 m; ramp 0.75 s, x 0.35 m, T = 1.1 s:
+///   96 (96), 0.015 / 0.032 m;
+/// - no ramp, x 0.35 m, T = 1.0 s: 97 (96), 0.041 / 0.027 m; T = 1.25 s, x 0.38 m: 96 (95), 0.031 /
+///   0.039 m; T = 1.5 s, x 0.38 m: 94 (90), 0.028 / 0.043 m.
+///
+/// A slower push reaches WP1 better, an object farther off WP2 worse. `felis experiment
+/// spline-duration` has the rest. The peak force at 1.0 s is ~55 N (paper V: 33 N).
+pub const DEFAULT_DURATION_S: f64 = 1.0;
 
 /// Push-trajectory settings (go2-facts.md §1.7, paper δ_h).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -46,11 +46,11 @@ pub enum ExperimentTarget {
 
 /// The spline durations T the `spline-duration` experiment compares, s: the authors' launch value
 /// (4 s, go2_rl_ws `push_duration_sec`) and faster pushes.
-const SPLINE_DURATIONS_S: [f64; 5] = [1.5, 2.0, 2.5, 3.0, 4.0];
+const SPLINE_DURATIONS_S: [f64; 7] = [1.0, 1.1, 1.25, 1.5, 2.0, 3.0, 4.0];
 
 /// The group name of a spline duration (sorts in T's order for T < 10 s).
 fn duration_group(t_s: f64) -> String {
-    format!("T{t_s:.1}s")
+    format!("T{t_s:.2}s")
 }
 
 /// Options every experiment has.
@@ -572,7 +572,7 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
         ("contact-point", "flat") => "Flat ground, the same worlds for each strategy.".to_string(),
         ("contact-point", sc) => format!("Scenario {sc}, the same worlds for each strategy."),
         ("spline-duration", sc) => format!(
-            "Scenario {sc}, the same worlds for each spline duration T (group TN.Ns; Algorithm 2's knots at 0, T/3, 2T/3, T). Not in the paper: the authors' launch pushes in 4 s (go2_rl_ws `push_duration_sec`); a shorter T meets the rock faster, which decides how many light rocks reach the 25 N touch before they slide. The missions' default is 1.5 s (`affordance::spline::DEFAULT_DURATION_S`), chosen from this experiment."
+            "Scenario {sc}, the same worlds for each spline duration T (group TN.NNs; Algorithm 2's knots at 0, T/3, 2T/3, T). Not in the paper: the authors' launch pushes in 4 s (go2_rl_ws `push_duration_sec`); a shorter T meets the rock faster, which decides how many light rocks reach the 25 N touch before they slide. The missions' default is 1.0 s (`affordance::spline::DEFAULT_DURATION_S`), chosen with the base-pose offset p_ee,d and the home ramp."
         ),
         (_, "default") => "Scenario default: slopes 4–10°, random rocks.".to_string(),
         (_, sc) => format!("Scenario {sc}."),
@@ -647,7 +647,8 @@ mod tests {
             assert!(group.iter().all(|s| s.group == duration_group(*t_s) && s.cfg.pipeline.affordance.spline.duration_s == *t_s && s.scenario == "default"));
             assert_eq!(group.iter().map(|s| s.seed).collect::<Vec<_>>(), vec![7, 8, 9], "the same worlds for every T");
         }
-        assert_eq!(duration_group(1.5), "T1.5s");
+        assert_eq!(duration_group(1.5), "T1.50s");
+        assert_eq!(duration_group(1.25), "T1.25s");
         let mut names: Vec<String> = SPLINE_DURATIONS_S.iter().map(|t| duration_group(*t)).collect();
         names.sort();
         assert_eq!(names, SPLINE_DURATIONS_S.iter().map(|t| duration_group(*t)).collect::<Vec<_>>(), "groups sort in T's order");

@@ -100,6 +100,18 @@ pub struct MissionConfig {
     /// puts it, m (horizontal): the foot follows the rock through a few centimetres of base drift,
     /// but a base that keeps turning does not drag the target after it.
     pub push_max_shift_m: f64,
+    /// Entering Pedipulate, the foot's command runs in a straight line from where the foot stands to
+    /// Algorithm 2's home over this long, s, instead of jumping there (0: jump; at most
+    /// `pedipulate_hold_s`). Not in the paper or go2_rl_ws. After a jump to home the policy swung
+    /// the leg up and dropped the trunk ~0.09 m in 0.2 s; where the slope rose across the robot the
+    /// FL calf then straightened past its −0.84 rad monitor limit (EmergencySitting). Measured with
+    /// the shipped files, T = 1.0 s, p_ee,d x 0.35 m (`--config` with this key), 0 → 0.5 s:
+    /// `felis experiment approach` 18 → 0 of 224 missions ending on that fault in Pedipulate;
+    /// `felis experiment trials` seeds 0–99 (100–199) touches 97 → 96 (96 → 96), WP1 0.041 → 0.019 m,
+    /// WP2 0.027 → 0.030 m, but the rock moved > 2 cm before the push in 19 (25) missions against
+    /// 10 (12): the foot's line toward home passes nearer the rock. 0.75 s (T = 1.1 s): WP1 0.015 m,
+    /// WP2 0.032 m.
+    pub home_ramp_s: f64,
 }
 
 /// The frame Algorithm 2's spline is held in during the push. The spline is always built in the
@@ -164,6 +176,7 @@ impl Default for MissionConfig {
             push_heading_deg: None,
             push_frame: PushFrame::World,
             push_max_shift_m: 0.10,
+            home_ramp_s: 0.5,
         }
     }
 }
@@ -208,6 +221,9 @@ impl MissionConfig {
                 return Err(format!("mission.{k} = {v} must be ≥ 0"));
             }
         }
+        if !(self.home_ramp_s.is_finite() && (0.0..=self.pedipulate_hold_s).contains(&self.home_ramp_s)) {
+            return Err(format!("mission.home_ramp_s = {} must lie in [0, pedipulate_hold_s = {}]", self.home_ramp_s, self.pedipulate_hold_s));
+        }
         if self.push_heading_deg.is_some_and(|h| !h.is_finite()) {
             return Err("mission.push_heading_deg must be finite".into());
         }
@@ -239,6 +255,9 @@ mod tests {
         let bad = dir.join("bad.toml");
         std::fs::write(&bad, "[approach]\npre_goal_m = -1.0\n").unwrap();
         assert!(MissionConfig::load(&bad).unwrap_err().contains("pre_goal_m"));
+        let ramp = dir.join("ramp.toml");
+        std::fs::write(&ramp, "home_ramp_s = 2.0\npedipulate_hold_s = 1.0\n").unwrap();
+        assert!(MissionConfig::load(&ramp).unwrap_err().contains("home_ramp_s"), "a ramp longer than the hold");
         assert!(MissionConfig::load(&dir.join("missing.toml")).is_err());
         std::fs::remove_dir_all(&dir).ok();
     }

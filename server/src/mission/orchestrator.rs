@@ -297,6 +297,8 @@ pub struct Mission {
     push_z_m: f64,
     push_point_c: Option<[f64; 3]>,
     spline: Option<PushSpline>,
+    /// The front-right foot where Pedipulate began (command frame), the start of `home_ramp_s`.
+    foot_at_entry_c: Option<[f64; 3]>,
     waypoints_c: Option<[[f64; 3]; 4]>,
     t_push_s: f64,
     /// Base position, heading and ground height under the base at the trigger (the spline's frame).
@@ -370,6 +372,7 @@ impl Mission {
             push_z_m: 0.0,
             push_point_c: None,
             spline: None,
+            foot_at_entry_c: None,
             waypoints_c: None,
             t_push_s: 0.0,
             push_anchor: None,
@@ -1025,12 +1028,16 @@ impl Mission {
                 }
                 self.vel_cmd = [0.0; 3];
                 self.correcting = false;
+                let t = self.robot.truth();
+                self.foot_at_entry_c = Some(foot_target::world_to_command(&t.p_feet_w[go2::FR_FOOT], &t.p_base_w, self.yaw(), self.ground_under_base(&t)));
                 self.foot.set(self.cfg.pipeline.affordance.spline.home, now);
                 self.request(Request::Pedipulate);
                 self.enter(Phase::Pedipulate);
             }
             Phase::Pedipulate => {
-                self.foot.set(self.cfg.pipeline.affordance.spline.home, now);
+                let home = self.cfg.pipeline.affordance.spline.home;
+                let from = self.foot_at_entry_c.unwrap_or(home);
+                self.foot.set(foot_target::ramp(&from, &home, self.in_phase_s(), self.cfg.home_ramp_s), now);
                 if r.mode != Mode::Pedipulation || self.in_phase_s() < self.cfg.pedipulate_hold_s {
                     return;
                 }

@@ -133,9 +133,27 @@ pub fn rebase_bounded(p_c: &[f64; 3], from: &CommandPose, to: &CommandPose, max_
     [p_c[0] + k * dx, p_c[1] + k * dy, p[2]]
 }
 
+/// The straight line from `from` to `to` at `t_s` of `ramp_s`: `from` at 0, `to` from `ramp_s` on
+/// (and at once when `ramp_s` ≤ 0 or `t_s` is not finite).
+pub fn ramp(from: &[f64; 3], to: &[f64; 3], t_s: f64, ramp_s: f64) -> [f64; 3] {
+    let k = if ramp_s > 0.0 && t_s.is_finite() { (t_s / ramp_s).clamp(0.0, 1.0) } else { 1.0 };
+    std::array::from_fn(|i| from[i] + k * (to[i] - from[i]))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_ramp_runs_from_start_to_end_and_stays() {
+        let (a, b) = ([0.17, -0.15, 0.04], [0.20, -0.30, 0.0]);
+        assert_eq!(ramp(&a, &b, 0.0, 0.5), a);
+        let mid = ramp(&a, &b, 0.25, 0.5);
+        assert!((mid[0] - 0.185).abs() < 1e-12 && (mid[1] + 0.225).abs() < 1e-12 && (mid[2] - 0.02).abs() < 1e-12, "{mid:?}");
+        assert_eq!(ramp(&a, &b, 0.7, 0.5), b);
+        assert_eq!(ramp(&a, &b, 0.1, 0.0), b, "no ramp");
+        assert_eq!(ramp(&a, &b, f64::NAN, 0.5), b);
+    }
 
     #[test]
     fn a_bounded_rebase_moves_the_point_at_most_the_bound() {

@@ -206,7 +206,7 @@ pub struct PedipulationConfig {
     #[serde(default)]
     pub reward_params: PedipulationRewardParams,
     /// Algorithm-2 constants (home, offset, T, δ_h); without a `[spline]` table the executor's
-    /// (T = 4 s, not the missions' 1.5 s). A `[spline]` table that leaves out `duration_s` gets the
+    /// (T = 4 s, not the missions' 1.0 s). A `[spline]` table that leaves out `duration_s` gets the
     /// missions' default, so the configs in `assets/` all name it.
     #[serde(default = "PushSplineConfig::executor")]
     pub spline: PushSplineConfig,
@@ -1023,7 +1023,7 @@ mod tests {
         assert_eq!(cfg.env.validate(), Ok(()), "negative ranges are fine where positions are drawn");
     }
 
-    /// Training follows the executor's 4 s splines, not the missions' 1.5 s: the shipped config
+    /// Training follows the executor's 4 s splines, not the missions' 1.0 s: the shipped config
     /// says so, and a config without a `[spline]` table gets them too.
     #[test]
     fn training_splines_take_the_executors_duration() {
