@@ -27,7 +27,7 @@ fn scripted() -> Policies {
 }
 
 fn quick() -> MissionConfig {
-    let mut cfg = MissionConfig { auto_confirm: true, pedipulate_hold_s: 0.3, return_hold_s: 0.3, ..MissionConfig::default() };
+    let mut cfg = MissionConfig { auto_confirm: true, pedipulate_hold_s: 0.3, home_ramp_s: 0.2, return_hold_s: 0.3, ..MissionConfig::default() };
     cfg.pipeline.affordance.spline.duration_s = 1.5;
     cfg
 }
@@ -73,6 +73,33 @@ fn a_confirmed_trial_goes_through_every_phase_and_waits_for_each_confirmation() 
     assert!(r.table.position_error_m.unwrap() < 0.05, "{:?}", r.table);
     assert!(r.table.waypoint_errors_m.is_some() && r.push_point_c.is_some());
     assert!(r.slope_deg.unwrap() < 1.5, "flat scenario perceived as {:?}°", r.slope_deg);
+}
+
+#[test]
+fn entering_pedipulate_the_foot_command_runs_from_the_stance_to_home() {
+    let s = default_scenario();
+    let cfg = quick();
+    let (home, ramp_s) = (cfg.pipeline.affordance.spline.home, cfg.home_ramp_s);
+    let mut m = mission(&s, 3, cfg, scripted(), NavigationMode::Teleport);
+    let r = m.run();
+    assert_eq!(r.failure, None, "{:?}", r.failure);
+    let held: Vec<_> = m.trace().iter().filter(|x| x.phase == Phase::Pedipulate).collect();
+    let d = |a: &[f64; 3], b: &[f64; 3]| (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt();
+    let (t0, first) = (held[0].t_s, held[0].foot_cmd_c.unwrap());
+    // The standing foot lies ~0.15 m inside home (y ≈ −0.15 against −0.30): the command starts at the foot.
+    assert!(d(&first, &home) > 0.08, "first command {first:?}, home {home:?}");
+    let foot = felis_server::policy::foot_target::COMMAND_BOX.clamp(&held[0].foot_c).0;
+    assert!(d(&first, &foot) < 0.03, "first command {first:?}, foot {foot:?}");
+    let mut last = f64::INFINITY;
+    for x in &held {
+        let gap = d(&x.foot_cmd_c.unwrap(), &home);
+        assert!(gap <= last + 1e-9, "the command moves toward home: {gap} after {last} at {}", x.t_s);
+        last = gap;
+        if x.t_s - t0 >= ramp_s + 0.011 {
+            assert!(gap < 1e-9, "home after the ramp, at {} s: {gap}", x.t_s - t0);
+        }
+    }
+    assert!(held.last().unwrap().t_s - t0 > ramp_s, "the hold outlasts the ramp");
 }
 
 #[test]

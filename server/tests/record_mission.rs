@@ -38,7 +38,7 @@ fn temp_dir(name: &str) -> PathBuf {
 }
 
 fn quick() -> MissionConfig {
-    let mut cfg = MissionConfig { auto_confirm: true, pedipulate_hold_s: 0.3, return_hold_s: 0.3, ..MissionConfig::default() };
+    let mut cfg = MissionConfig { auto_confirm: true, pedipulate_hold_s: 0.3, home_ramp_s: 0.2, return_hold_s: 0.3, ..MissionConfig::default() };
     cfg.pipeline.affordance.spline.duration_s = 1.0;
     cfg
 }

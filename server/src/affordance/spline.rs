@@ -107,14 +107,16 @@ pub const EXECUTOR_DURATION_S: f64 = 4.0;
 /// out, together with p_ee,d's x (`affordance::base_pose`, kept at 0.35 m) and the mission's
 /// `home_ramp_s` (0.5 s), `--config` with the three keys; touches and WP1 / WP2 on seeds 0–99
 /// (100–199):
-/// - ramp 0.5 s, x 0.35 m: T = 1.0 s 96 (96), 0.019 / 0.030 m (0.019 / 0.029); T = 1.1 s 95 (95),
+/// - ramp 0.5 s, x 0.35 m: T = 1.0 s 96 (96), 0.019 / 0.030 m (0.019 / 0.029); T = 1.1 s 94 (95),
 ///   0.018 / 0.030 m; x 0.36 m, T = 1.0 s 95 (94), WP2 0.032 m;
 /// - ramp 0.5 s, x 0.37 m, T = 1.1 s: 97 (98), 0.016 / 0.036 m; ramp 0.75 s, x 0.35 m, T = 1.1 s:
 ///   96 (96), 0.015 / 0.032 m;
 /// - no ramp, x 0.35 m, T = 1.0 s: 97 (96), 0.041 / 0.027 m; T = 1.25 s, x 0.38 m: 96 (95), 0.031 /
 ///   0.039 m; T = 1.5 s, x 0.38 m: 94 (90), 0.028 / 0.043 m.
 ///
-/// A slower push reaches WP1 better, an object farther off WP2 worse. `felis experiment
+/// (Rows other than x 0.35 m at 1.0 / 1.1 s were measured while the ramp's first 20 ms still
+/// commanded home; at T = 1.0 s that changed one bumped rock.) A slower push reaches WP1 better, an
+/// object farther off WP2 worse. `felis experiment
 /// spline-duration` has the rest. The peak force at 1.0 s is ~55 N (paper V: 33 N).
 pub const DEFAULT_DURATION_S: f64 = 1.0;
 

@@ -45,6 +45,10 @@ pub struct NavigationArgs {
     /// Training config whose goal ranges, episode length and frozen locomotion policy the episodes use.
     #[arg(long)]
     pub config: Option<PathBuf>,
+    /// Bound on each velocity command instead of the config's `env.action_clip` (go2_rl_ws: 1.0);
+    /// `felis mission` bounds them at `navigation_clip` (0.6).
+    #[arg(long)]
+    pub action_clip: Option<f64>,
 }
 
 /// Options of the pedipulation evaluation (every other episode with a rock).
@@ -159,7 +163,10 @@ fn navigation(args: NavigationArgs) -> Result<()> {
     let path = args.common.onnx.unwrap_or_else(|| assets_dir().join("policies/navigation.onnx"));
     let policy = OnnxPolicy::load(&path, crate::policy::observation::NAVIGATION_DIM, crate::train::navigation::ACT_DIM)?;
     let config_path = args.config.unwrap_or_else(|| assets_dir().join("train/navigation.toml"));
-    let cfg: crate::train::navigation::NavigationConfig = crate::train::config::load_toml(&config_path).map_err(anyhow::Error::msg)?;
+    let mut cfg: crate::train::navigation::NavigationConfig = crate::train::config::load_toml(&config_path).map_err(anyhow::Error::msg)?;
+    if let Some(clip) = args.action_clip {
+        cfg.env.action_clip = clip;
+    }
     cfg.validate().map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
     let report = crate::eval::navigation::evaluate(&policy, &std::sync::Arc::new(cfg), args.common.episodes, args.common.seed)?;
     if args.common.json {
@@ -179,4 +186,18 @@ fn navigation(args: NavigationArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_navigation_command_bound_that_is_not_positive_is_refused_before_any_episode() {
+        let args = |clip| NavigationArgs { common: Common { episodes: 1, seed: 0, onnx: None, json: true }, config: None, action_clip: Some(clip) };
+        for clip in [0.0, -0.6, f64::NAN] {
+            let e = navigation(args(clip)).unwrap_err().to_string();
+            assert!(e.contains("action_clip"), "{clip}: {e}");
+        }
+    }
 }

@@ -106,9 +106,9 @@ pub struct MissionConfig {
     /// the leg up and dropped the trunk ~0.09 m in 0.2 s; where the slope rose across the robot the
     /// FL calf then straightened past its −0.84 rad monitor limit (EmergencySitting). Measured with
     /// the shipped files, T = 1.0 s, p_ee,d x 0.35 m (`--config` with this key), 0 → 0.5 s:
-    /// `felis experiment approach` 18 → 0 of 224 missions ending on that fault in Pedipulate;
+    /// `felis experiment approach` 26 → 0 of 224 missions ending on that fault in Pedipulate;
     /// `felis experiment trials` seeds 0–99 (100–199) touches 97 → 96 (96 → 96), WP1 0.041 → 0.019 m,
-    /// WP2 0.027 → 0.030 m, but the rock moved > 2 cm before the push in 19 (25) missions against
+    /// WP2 0.027 → 0.030 m, but the rock moved > 2 cm before the push in 18 (25) missions against
     /// 10 (12): the foot's line toward home passes nearer the rock. 0.75 s (T = 1.1 s): WP1 0.015 m,
     /// WP2 0.032 m.
     pub home_ramp_s: f64,

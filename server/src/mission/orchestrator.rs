@@ -1029,8 +1029,10 @@ impl Mission {
                 self.vel_cmd = [0.0; 3];
                 self.correcting = false;
                 let t = self.robot.truth();
-                self.foot_at_entry_c = Some(foot_target::world_to_command(&t.p_feet_w[go2::FR_FOOT], &t.p_base_w, self.yaw(), self.ground_under_base(&t)));
-                self.foot.set(self.cfg.pipeline.affordance.spline.home, now);
+                let foot_c = foot_target::world_to_command(&t.p_feet_w[go2::FR_FOOT], &t.p_base_w, self.yaw(), self.ground_under_base(&t));
+                self.foot_at_entry_c = Some(foot_c);
+                let home = self.cfg.pipeline.affordance.spline.home;
+                self.foot.set(foot_target::ramp(&foot_c, &home, 0.0, self.cfg.home_ramp_s), now);
                 self.request(Request::Pedipulate);
                 self.enter(Phase::Pedipulate);
             }
