@@ -307,7 +307,7 @@ mod tests {
         assert!(close(s.duration_s(), 4.0));
         assert_eq!(PushSplineConfig { duration_s: 4.0, ..PushSplineConfig::default() }, PushSplineConfig::executor());
         let fast = PushSpline::from_config(&p_push, &PushSplineConfig::default()).unwrap();
-        assert!(close(fast.duration_s(), 1.5));
-        assert!((0..=8).all(|k| (fast.at(1.5 * k as f64 / 8.0) - s.at(4.0 * k as f64 / 8.0)).norm() < 1e-12));
+        assert!(close(fast.duration_s(), 1.0) && close(DEFAULT_DURATION_S, 1.0));
+        assert!((0..=8).all(|k| (fast.at(1.0 * k as f64 / 8.0) - s.at(4.0 * k as f64 / 8.0)).norm() < 1e-12), "the same path, faster");
     }
 }
