@@ -586,6 +586,11 @@ impl Mission {
         self.robot.world().base_rotation().euler_angles().2
     }
 
+    /// The front-right foot in the command frame of the base pose now.
+    fn fr_foot_c(&self, t: &Truth) -> [f64; 3] {
+        foot_target::world_to_command(&t.p_feet_w[go2::FR_FOOT], &t.p_base_w, self.yaw(), self.ground_under_base(t))
+    }
+
     fn ground_under_base(&self, t: &Truth) -> f64 {
         self.robot.world().spec.ground_height(t.p_base_w[0], t.p_base_w[1])
     }
@@ -814,8 +819,7 @@ impl Mission {
     fn record(&mut self) {
         let t = self.robot.truth();
         let yaw = self.yaw();
-        let ground = self.ground_under_base(&t);
-        let foot_c = foot_target::world_to_command(&t.p_feet_w[go2::FR_FOOT], &t.p_base_w, yaw, ground);
+        let foot_c = self.fr_foot_c(&t);
         let foot_cmd_c = matches!(self.phase, Phase::Pedipulate | Phase::Push | Phase::ReturnHome).then(|| self.foot.command(self.now_s()).0);
         self.trace.push(TraceSample {
             t_s: self.now_s(),
@@ -1028,8 +1032,7 @@ impl Mission {
                 }
                 self.vel_cmd = [0.0; 3];
                 self.correcting = false;
-                let t = self.robot.truth();
-                let foot_c = foot_target::world_to_command(&t.p_feet_w[go2::FR_FOOT], &t.p_base_w, self.yaw(), self.ground_under_base(&t));
+                let foot_c = self.fr_foot_c(&self.robot.truth());
                 self.foot_at_entry_c = Some(foot_c);
                 let home = self.cfg.pipeline.affordance.spline.home;
                 self.foot.set(foot_target::ramp(&foot_c, &home, 0.0, self.cfg.home_ramp_s), now);
