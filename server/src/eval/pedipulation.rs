@@ -5,6 +5,16 @@
 //! the push point is the rock's surface facing the foot once the base has settled on three legs (the
 //! contact point as the mission takes it), so the push meets the rock.
 //!
+//! Every command is one the foot can reach from where the trunk has settled on three legs: home,
+//! the static target and a free push point are raised onto the terrain under them where they lie
+//! lower (z = 0 is the terrain under the base, and the foot's centre rides a sphere's radius above
+//! the terrain under the foot, higher than that on half the slope's directions), and a free push
+//! point (no rock) is drawn from the command box until it and its offset point lie in the leg's
+//! reach ([`free_push`]). Until the twenty-first session free push points came from the paper's box
+//! and home stayed at z = 0; the floors below showed no policy could meet the waypoint goal then
+//! (WP2 0.042 / 0.055 m, the 10° home waypoints 0.040 m). The rock episodes' push point is the
+//! rock's, and its offset point may lie out of reach: those floors stay in the figures.
+//!
 //! Figures: `foot_error_m` is the mean foot–command distance, sampled through the spline and from
 //! 0.5 s into each static hold (the foot needs that long to cross to a new target);
 //! `waypoint_errors_m` is, for WP0..WP3 (the clamped waypoints the policy is commanded), the
@@ -24,7 +34,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::affordance::spline::PushSpline;
+use crate::affordance::spline::{PushSpline, PushSplineConfig};
 use crate::go2;
 use crate::go2::reach::FrontRightReach;
 use crate::policy::foot_target::{self, COMMAND_BOX, PAPER_BOX};
@@ -59,6 +69,10 @@ pub const SETTLE_S: f64 = 0.5;
 pub const ROCK_PLACEMENT_ERROR_M: f64 = 0.05;
 /// Grid points per joint of the reachable set (60³ foot positions, ~1 cm apart).
 pub const REACH_GRID_STEPS: usize = 60;
+/// Draws of a free push point before the last one is taken as it is.
+pub const PUSH_DRAWS: usize = 100;
+/// A command counts as reachable when its floor is at most this, m.
+pub const REACHABLE_M: f64 = 0.005;
 /// Push-point height range, m (below the spline's δ_h cap).
 pub const PUSH_Z_M: [f64; 2] = [0.02, 0.075];
 
@@ -69,6 +83,13 @@ pub struct TerrainEval {
     pub foot_error_m: f64,
     /// Minimum foot distance to WP0..WP3 during the spline, mean over episodes, m.
     pub waypoint_errors_m: [f64; 4],
+    /// The same over the episodes without a rock, m.
+    pub waypoint_errors_free_m: [f64; 4],
+    /// The same over the episodes with a rock, m.
+    pub waypoint_errors_rock_m: [f64; 4],
+    /// Of the rock episodes, the share in which each waypoint lay inside the rock's outline when the
+    /// foot came closest to it (the rock stood where the foot was sent).
+    pub waypoints_in_rock_rate: [f64; 4],
     /// The least `foot_error_m` any policy could have had with the trunk where it was: each
     /// command's distance to the front-right foot's reachable set (`go2::reach`), same samples, m.
     pub reach_floor_m: f64,
@@ -163,6 +184,10 @@ struct EpisodeResult {
     /// The trunk, a hip or a thigh touched the rock at some step.
     body_on_rock: bool,
     rock: Option<(f64, f64)>,
+    /// The episode had a rock.
+    with_rock: bool,
+    /// Whether each waypoint lay inside the rock's outline at the foot's closest approach to it.
+    wp_in_rock: [bool; 4],
     /// Base position (world xy) at the spline's start, and the largest distance from it since.
     spline_start_xy_w: Option<[f64; 2]>,
     drift_max: f64,
@@ -188,6 +213,44 @@ fn ended(task: &PedipulationTask, terminated: bool, r: &mut EpisodeResult) -> bo
 
 fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt()
+}
+
+/// `p_c` raised, where it lies lower, to the lowest the foot's centre can be over the terrain under
+/// it (the sphere's radius above it along the terrain's normal), in the command frame of now.
+fn onto_terrain(task: &PedipulationTask, p_c: &[f64; 3]) -> [f64; 3] {
+    let world = task.world();
+    let t = world.truth();
+    let yaw = world.base_rotation().euler_angles().2;
+    let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
+    let p_w = foot_target::command_to_world(p_c, &t.p_base_w, yaw, ground);
+    let lowest_c = world.spec.ground_height(p_w[0], p_w[1]) - ground + go2::reach::FOOT_RADIUS_M / world.spec.slope_rad.cos();
+    [p_c[0], p_c[1], p_c[2].max(lowest_c)]
+}
+
+/// A push point with no rock: `first` when it and its offset point (clamped, as commanded) lie in
+/// the leg's reach from where the trunk is now (floors ≤ [`REACHABLE_M`]), else the best of up to
+/// [`PUSH_DRAWS`] draws from the command box, raised onto the terrain. The paper's box alone will not
+/// do: its x ≥ 0.35 m puts the offset point 0.15 m further out, beyond the reach of a calf held
+/// within its −0.84 rad monitor limit.
+fn free_push(task: &PedipulationTask, reach: &FrontRightReach, s: &PushSplineConfig, first: [f64; 3], rng: &mut ChaCha8Rng) -> [f64; 3] {
+    let floor = |p: &[f64; 3]| {
+        let offset = COMMAND_BOX.clamp(&std::array::from_fn(|i| p[i] + s.offset[i])).0;
+        reach_floor(reach, task, p).max(reach_floor(reach, task, &offset))
+    };
+    let mut best = (floor(&first), first);
+    for _ in 0..PUSH_DRAWS {
+        if best.0 <= REACHABLE_M {
+            break;
+        }
+        let mut p = COMMAND_BOX.sample(rng);
+        p[2] = rng.random_range(PUSH_Z_M[0]..PUSH_Z_M[1]);
+        let p = onto_terrain(task, &p);
+        let f = floor(&p);
+        if f < best.0 {
+            best = (f, p);
+        }
+    }
+    best.1
 }
 
 /// The least foot error at command `p_c` with the trunk where it is now ([`FrontRightReach::floor_w`]).
@@ -267,7 +330,7 @@ fn episode(
     }
     let mut obs = vec![0.0f32; task.obs_dim()];
     let mut terms = vec![0.0f32; task.term_names().len()];
-    let mut r = EpisodeResult { trace: Vec::new(), err_sum: 0.0, floor_sum: 0.0, samples: 0, wp_min: [f64::INFINITY; 4], wp_floor_min: [f64::INFINITY; 4], fell: false, limit: false, body_on_rock: false, rock: None, spline_start_xy_w: None, drift_max: 0.0, spline_start_yaw: None, yaw_change_max: 0.0, foot_z_max: f64::NEG_INFINITY, cmd_z_max: f64::NEG_INFINITY };
+    let mut r = EpisodeResult { trace: Vec::new(), err_sum: 0.0, floor_sum: 0.0, samples: 0, wp_min: [f64::INFINITY; 4], wp_floor_min: [f64::INFINITY; 4], fell: false, limit: false, body_on_rock: false, rock: None, with_rock, wp_in_rock: [false; 4], spline_start_xy_w: None, drift_max: 0.0, spline_start_yaw: None, yaw_change_max: 0.0, foot_z_max: f64::NEG_INFINITY, cmd_z_max: f64::NEG_INFINITY };
     // The start hold: the base settles on three legs (it moves while it does).
     for _ in 0..(START_HOLD_S / go2::POLICY_DT).round() as usize {
         task.observe(&mut obs);
@@ -280,19 +343,26 @@ fn episode(
             r.trace.push(trace_row(&task, slope_deg, index, with_rock, "start"));
         }
     }
+    // Every command is one the foot can reach from where the trunk has settled: home, the static
+    // target and a free push point are raised onto the terrain under them, and a free push point
+    // is drawn again while it or its offset point lies out of the leg's reach.
+    let home = onto_terrain(&task, &s.home);
+    let static_target = onto_terrain(&task, &static_target);
     if with_rock {
         // The contact point as the mission takes it: the rock's surface toward the foot, now.
         if let Some(p) = task.rock_surface_toward_foot(push[2]) {
             push = p;
         }
+    } else {
+        push = free_push(&task, reach, s, onto_terrain(&task, &push), &mut rng);
     }
-    let spline = PushSpline::new(&Vector3::from(s.home), &Vector3::from(push), &Vector3::from(s.offset), s.duration_s, s.z_cap_m)?;
+    let spline = PushSpline::new(&Vector3::from(home), &Vector3::from(push), &Vector3::from(s.offset), s.duration_s, s.z_cap_m)?;
     // In the spline's command frame at its start; each sample takes them into the frame of now, as
     // the command (held in the world when the config says so).
     let waypoints_start: [[f64; 3]; 4] = spline.waypoints().map(|w| w.into());
     task.set_schedule(vec![
         Segment::Spline(spline),
-        Segment::Hold { target: s.home, duration_s: RETURN_HOLD_S },
+        Segment::Hold { target: home, duration_s: RETURN_HOLD_S },
         Segment::Hold { target: static_target, duration_s: STATIC_HOLD_S },
     ]);
     let steps = ((s.duration_s + RETURN_HOLD_S + STATIC_HOLD_S) / go2::POLICY_DT).round() as usize;
@@ -311,7 +381,7 @@ fn episode(
         if trace {
             let name = match task.segment() {
                 Some(Segment::Spline(_)) => "spline",
-                Some(Segment::Hold { target, .. }) if *target == s.home => "home",
+                Some(Segment::Hold { target, .. }) if *target == home => "home",
                 _ => "static",
             };
             r.trace.push(trace_row(&task, slope_deg, index, with_rock, name));
@@ -331,10 +401,14 @@ fn episode(
                 let p_foot_w = truth.p_feet_w[go2::FR_FOOT];
                 r.foot_z_max = r.foot_z_max.max(p_foot_w[2] - task.world().spec.ground_height(p_foot_w[0], p_foot_w[1]));
                 r.cmd_z_max = r.cmd_z_max.max(task.target_c[2]);
-                for ((m, f), w) in r.wp_min.iter_mut().zip(r.wp_floor_min.iter_mut()).zip(&waypoints_start) {
+                for (k, w) in waypoints_start.iter().enumerate() {
                     let w = COMMAND_BOX.clamp(&task.spline_point_now(w)).0;
-                    *m = m.min(dist(&foot, &w));
-                    *f = f.min(reach_floor(reach, &task, &w));
+                    let d = dist(&foot, &w);
+                    if d < r.wp_min[k] {
+                        r.wp_min[k] = d;
+                        r.wp_in_rock[k] = task.rock_covers_xy(&w);
+                    }
+                    r.wp_floor_min[k] = r.wp_floor_min[k].min(reach_floor(reach, &task, &w));
                 }
                 r.err_sum += dist(&foot, &task.target_c);
                 r.floor_sum += reach_floor(reach, &task, &task.target_c);
@@ -360,9 +434,17 @@ fn summarise(results: &[EpisodeResult]) -> TerrainEval {
     let n_reached = reached.len().max(1) as f64;
     let rocks: Vec<(f64, f64)> = results.iter().filter_map(|r| r.rock).collect();
     let n_rocks = rocks.len().max(1) as f64;
+    let wp_mean = |rock: Option<bool>| -> [f64; 4] {
+        let of: Vec<&&EpisodeResult> = reached.iter().filter(|r| rock.is_none_or(|w| r.with_rock == w)).collect();
+        std::array::from_fn(|k| of.iter().map(|r| r.wp_min[k]).sum::<f64>() / of.len().max(1) as f64)
+    };
+    let rock_reached: Vec<&&EpisodeResult> = reached.iter().filter(|r| r.with_rock).collect();
     TerrainEval {
         foot_error_m: results.iter().map(|r| r.err_sum).sum::<f64>() / samples as f64,
-        waypoint_errors_m: std::array::from_fn(|k| reached.iter().map(|r| r.wp_min[k]).sum::<f64>() / n_reached),
+        waypoint_errors_m: wp_mean(None),
+        waypoint_errors_free_m: wp_mean(Some(false)),
+        waypoint_errors_rock_m: wp_mean(Some(true)),
+        waypoints_in_rock_rate: std::array::from_fn(|k| rock_reached.iter().filter(|r| r.wp_in_rock[k]).count() as f64 / rock_reached.len().max(1) as f64),
         reach_floor_m: results.iter().map(|r| r.floor_sum).sum::<f64>() / samples as f64,
         waypoint_floors_m: std::array::from_fn(|k| reached.iter().map(|r| r.wp_floor_min[k]).sum::<f64>() / n_reached),
         fall_rate: results.iter().filter(|r| r.fell).count() as f64 / results.len().max(1) as f64,
@@ -425,6 +507,8 @@ mod tests {
             limit: false,
             body_on_rock: false,
             rock,
+            with_rock: rock.is_some(),
+            wp_in_rock: [false; 4],
             spline_start_xy_w: Some([0.0, 0.0]),
             drift_max: 0.1,
             spline_start_yaw: Some(0.0),
@@ -432,6 +516,51 @@ mod tests {
             foot_z_max: foot_z,
             cmd_z_max: 0.075,
         }
+    }
+
+    fn standing_task(slope_deg: f64, slope_dir_rad: f64) -> PedipulationTask {
+        let cfg: Arc<PedipulationConfig> = Arc::new(crate::train::config::load_toml(&crate::sim::scenario::assets_dir().join("train/pedipulation.toml")).unwrap());
+        let mut task = PedipulationTask::new(cfg, slope_deg.to_radians(), slope_dir_rad, None).unwrap();
+        task.randomize = false;
+        task.noiseless = true;
+        task.reset(&mut ChaCha8Rng::seed_from_u64(1));
+        task
+    }
+
+    #[test]
+    fn a_command_below_the_terrain_is_raised_onto_it() {
+        let flat = standing_task(0.0, 0.0);
+        let home = onto_terrain(&flat, &[0.20, -0.30, 0.0]);
+        assert!((home[2] - 0.022).abs() < 1e-9 && home[..2] == [0.20, -0.30], "the sphere's radius above flat ground: {home:?}");
+        assert_eq!(onto_terrain(&flat, &[0.4, -0.2, 0.15]), [0.4, -0.2, 0.15], "a command above the terrain is kept");
+        // 10° rising along the heading: 0.20 tan 10° = 0.03527 m higher 0.20 m ahead, and the
+        // radius along the normal is 0.022 / cos 10° = 0.02234 m of height.
+        let uphill = standing_task(10.0, flat.world().base_rotation().euler_angles().2);
+        let home = onto_terrain(&uphill, &[0.20, -0.30, 0.0]);
+        assert!((home[2] - (0.03527 + 0.02234)).abs() < 1e-4, "{home:?}");
+    }
+
+    #[test]
+    fn a_free_push_and_its_offset_point_lie_in_reach() {
+        let task = standing_task(0.0, 0.0);
+        let reach = FrontRightReach::monitor_limits(40);
+        let s = PushSplineConfig::default();
+        // Out at the paper box's far edge the offset point (0.70 → 0.55, −0.35 → −0.30) is beyond reach.
+        let far = [0.55, -0.20, 0.05];
+        let offset = |p: &[f64; 3]| COMMAND_BOX.clamp(&std::array::from_fn(|i| p[i] + s.offset[i])).0;
+        assert!(reach_floor(&reach, &task, &offset(&far)) > 0.03, "no test: the far offset point is in reach");
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        // The trunk here stands on four legs as reset (the evaluation's has settled on three, and
+        // leans toward the free foot), so its reachable set is smaller: within 1 cm.
+        for _ in 0..5 {
+            let push = free_push(&task, &reach, &s, far, &mut rng);
+            let floors = (reach_floor(&reach, &task, &push), reach_floor(&reach, &task, &offset(&push)));
+            assert!(floors.0.max(floors.1) <= 0.01, "{push:?}: floors {floors:?}");
+            assert!(!COMMAND_BOX.clamp(&push).1, "{push:?} leaves the command box");
+        }
+        // A push in reach is kept as it is.
+        let near = [0.20, -0.10, 0.06];
+        assert_eq!(free_push(&task, &reach, &s, near, &mut rng), near);
     }
 
     #[test]
@@ -444,10 +573,14 @@ mod tests {
         fell.fell = true;
         let mut bumped = result(0.04, 0.02, Some((30.0, 0.02)), 0.022);
         bumped.body_on_rock = true;
+        bumped.wp_in_rock[2] = true;
         let s = summarise(&[bumped, result(0.08, 0.04, None, 0.062), fell]);
         assert!((s.body_rock_rate - 1.0 / 3.0).abs() < 1e-12, "a bump is counted apart: {}", s.body_rock_rate);
         assert!((s.foot_error_m - 0.06).abs() < 1e-12, "{}", s.foot_error_m);
         assert!((s.waypoint_errors_m[2] - 0.03).abs() < 1e-12);
+        // Split by the rock: 0.04 without, 0.02 with; WP2 stood in the rock in the one rock episode.
+        assert_eq!((s.waypoint_errors_free_m[2], s.waypoint_errors_rock_m[2]), (0.04, 0.02));
+        assert_eq!(s.waypoints_in_rock_rate, [0.0, 0.0, 1.0, 0.0]);
         // The floors take the same samples and episodes (half the errors here, by construction).
         assert!((s.reach_floor_m - 0.03).abs() < 1e-12 && (s.waypoint_floors_m[2] - 0.015).abs() < 1e-12, "{s:?}");
         assert!((s.fall_rate - 1.0 / 3.0).abs() < 1e-12);

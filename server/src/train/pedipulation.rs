@@ -464,6 +464,25 @@ impl PedipulationTask {
     /// The rock's surface point in the horizontal direction from its centre toward `toward_c`
     /// (command frame xy), at height `z`, clamped into the executor's push ranges.
     fn rock_surface_toward(&self, toward_c: [f64; 2], z: f64) -> Option<[f64; 3]> {
+        let p = self.rock_support_toward(toward_c, z)?;
+        Some(crate::affordance::spline::clamp_push_point(&Vector3::from(p), &self.cfg.spline).into())
+    }
+
+    /// Whether `p_c` (command frame) lies horizontally inside the rock's outline: nearer its centre
+    /// than the hull's support point in that direction. False without a rock.
+    pub fn rock_covers_xy(&self, p_c: &[f64; 3]) -> bool {
+        let Some(support) = self.rock_support_toward([p_c[0], p_c[1]], p_c[2]) else { return false };
+        let Some(p_rock_w) = self.body.world.truth().p_rock_w else { return false };
+        let t = self.body.world.truth();
+        let ground = self.body.world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
+        let c = foot_target::world_to_command(&p_rock_w, &t.p_base_w, self.yaw(), ground);
+        let d = (p_c[0] - c[0]).hypot(p_c[1] - c[1]);
+        d < 1e-9 || d < (support[0] - c[0]).hypot(support[1] - c[1])
+    }
+
+    /// The rock hull's support point in the horizontal direction from its centre toward `toward_c`
+    /// (command frame xy), at height `z`, unclamped.
+    fn rock_support_toward(&self, toward_c: [f64; 2], z: f64) -> Option<[f64; 3]> {
         let world = &self.body.world;
         let t = world.truth();
         let (p_rock_w, q_rock_w) = (t.p_rock_w?, t.q_rock_w?);
@@ -479,8 +498,7 @@ impl PedipulationTask {
         let u_w = Vector3::new(cy * u_c[0] - sy * u_c[1], sy * u_c[0] + cy * u_c[1], 0.0);
         let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q_rock_w[0], q_rock_w[1], q_rock_w[2], q_rock_w[3]));
         let reach = rock.vertices.iter().map(|v| (q * Vector3::from(*v)).dot(&u_w)).fold(f64::MIN, f64::max);
-        let p = Vector3::new(c[0] + reach * u_c[0], c[1] + reach * u_c[1], z);
-        Some(crate::affordance::spline::clamp_push_point(&p, &self.cfg.spline).into())
+        Some([c[0] + reach * u_c[0], c[1] + reach * u_c[1], z])
     }
 
     fn random_segment(&self, rng: &mut ChaCha8Rng) -> Segment {
@@ -1248,9 +1266,15 @@ mod tests {
         let (d_cb, d_b0) = (((b[0] - c[0]).powi(2) + (b[1] - c[1]).powi(2)).sqrt(), b[0].hypot(b[1]));
         assert!(d_cb > 0.02 && d_cb <= radius + 1e-6 && d_b0 < c[0].hypot(c[1]), "{b:?}, centre {c:?}");
         assert!(b[1] > p[1], "closest-to-base {b:?} lies left of the foot's point {p:?}");
+        // The outline: the centre and a point just short of the surface point are inside, one just
+        // beyond it and the foot are not.
+        let along = |f: f64| [c[0] + f * (p[0] - c[0]), c[1] + f * (p[1] - c[1]), 0.05];
+        assert!(task.rock_covers_xy(&along(0.0)) && task.rock_covers_xy(&along(0.95)), "{p:?}, centre {c:?}");
+        assert!(!task.rock_covers_xy(&along(1.05)) && !task.rock_covers_xy(&foot), "{p:?}, centre {c:?}");
         // No rock, no point.
         let mut bare = PedipulationTask::new(cfg, 0.0, 0.0, None).unwrap();
         bare.reset(&mut rng);
         assert!(bare.rock_surface_toward_foot(0.05).is_none());
+        assert!(!bare.rock_covers_xy(&[0.5, -0.2, 0.05]));
     }
 }
