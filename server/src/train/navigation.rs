@@ -16,6 +16,10 @@
 //!   0.2, the paper's form matches) penalises |ψ_g| under that name. Kept apart so either reading
 //!   can be trained.
 //! * `is_terminated`: 1 on the step that ends in a fall (Isaac Lab's termination penalty).
+//! * `command_speed_excess_l2` = (max(0, ‖(v_x, v_y)‖ − v_soft))², the commanded planar speed beyond
+//!   `speed_soft_mps`. Not in the paper: the locomotion policy beneath falls on an 8° slope under
+//!   commands near the ±1 m/s bound (14 % of the evaluation's slope episodes at ±1.0, none at ±0.6),
+//!   so the navigation policy is taught to stay below it itself.
 //!
 //! # The frozen locomotion policy
 //! Loaded once per run (`[locomotion] onnx`, the paper's 49-D layout) and shared by every env
@@ -119,11 +123,13 @@ pub struct NavigationRewardParams {
     pub sigma1_m: f64,
     /// σ₂ (fine), m.
     pub sigma2_m: f64,
+    /// Commanded planar speed above which `command_speed_excess_l2` pays, m/s.
+    pub speed_soft_mps: f64,
 }
 
 impl Default for NavigationRewardParams {
     fn default() -> Self {
-        Self { sigma1_m: 2.0, sigma2_m: 0.2 }
+        Self { sigma1_m: 2.0, sigma2_m: 0.2, speed_soft_mps: 0.6 }
     }
 }
 
@@ -202,15 +208,23 @@ impl NavigationConfig {
         if !(p.sigma1_m > 0.0 && p.sigma2_m > 0.0) {
             return bad("reward_params.sigma1_m and sigma2_m must be positive");
         }
+        if !(p.speed_soft_mps.is_finite() && p.speed_soft_mps >= 0.0) {
+            return bad("reward_params.speed_soft_mps must be finite and not negative");
+        }
         self.rewards.resolve(&TERMS).map_err(NavigationError::Config)?;
         Ok(())
     }
 }
 
 /// The reward terms in log order: R^n's two (`position_tracking_tanh` = the bracket of R_t^n,
-/// `yaw_command_l1` = |ω^z_g|), then `heading_command_error_abs` and `is_terminated` (see the module
-/// comment; weight 0 gives the paper's R^n).
-pub const TERMS: [&str; 4] = ["position_tracking_tanh", "yaw_command_l1", "heading_command_error_abs", "is_terminated"];
+/// `yaw_command_l1` = |ω^z_g|), then `heading_command_error_abs`, `is_terminated` and
+/// `command_speed_excess_l2` (see the module comment; weight 0 gives the paper's R^n).
+pub const TERMS: [&str; 5] = ["position_tracking_tanh", "yaw_command_l1", "heading_command_error_abs", "is_terminated", "command_speed_excess_l2"];
+
+/// (max(0, ‖(v_x, v_y)‖ − `soft_mps`))²: the commanded planar speed beyond `soft_mps`, (m/s)².
+pub fn command_speed_excess_l2(cmd: &[f64; 3], soft_mps: f64) -> f64 {
+    (cmd[0].hypot(cmd[1]) - soft_mps).max(0.0).powi(2)
+}
 
 /// |ψ_g|: the heading part of the pose command, rad (Isaac Lab `heading_command_error_abs`). Kept
 /// here, next to the only task that uses it.
@@ -440,6 +454,7 @@ impl Task for NavigationTask {
             rewards::yaw_command_l1(&self.cmd),
             heading_command_error_abs(&pose),
             rewards::is_terminated(terminated),
+            command_speed_excess_l2(&self.cmd, p.speed_soft_mps),
         ];
         // Isaac Lab's scaling, by the navigation step (not the 50 Hz policy dt of `legged::weigh`).
         let mut reward = 0.0;
@@ -495,6 +510,14 @@ mod tests {
         assert!(w[1] < 0.0, "the yaw command is a penalty");
         assert_eq!((cfg.reward_params.sigma1_m, cfg.reward_params.sigma2_m), (2.0, 0.2));
         assert_eq!(cfg.env.goal_x_m, [-3.0, 3.0]);
+    }
+
+    #[test]
+    fn the_speed_excess_pays_only_above_the_soft_speed() {
+        // (0.6, 0.8) m/s is 1.0 m/s: 0.4 over 0.6, squared 0.16; 0.3 m/s and any yaw rate pay nothing.
+        assert!((command_speed_excess_l2(&[0.6, 0.8, 1.0], 0.6) - 0.16).abs() < 1e-12);
+        assert_eq!(command_speed_excess_l2(&[0.3, 0.0, 1.0], 0.6), 0.0);
+        assert_eq!(command_speed_excess_l2(&[0.0, -0.6, 0.0], 0.6), 0.0);
     }
 
     #[test]
