@@ -5,12 +5,13 @@
 //! the push point is the rock's surface facing the foot once the base has settled on three legs (the
 //! contact point as the mission takes it), so the push meets the rock.
 //!
-//! Every command is one the foot can reach from where the trunk has settled on three legs: home,
+//! The commands are ones the foot can reach from where the trunk has settled on three legs: home,
 //! the static target and a free push point are raised onto the terrain under them where they lie
 //! lower (z = 0 is the terrain under the base, and the foot's centre rides a sphere's radius above
 //! the terrain under the foot, higher than that on half the slope's directions), and a free push
 //! point (no rock) is drawn from the command box until it and its offset point lie in the leg's
-//! reach ([`free_push`]). Until the twenty-first session free push points came from the paper's box
+//! reach ([`free_push`]). The static target is still drawn from the paper's box, unchecked; its
+//! floor counts whatever part of it lies out of reach. Until the twenty-first session free push points came from the paper's box
 //! and home stayed at z = 0; the floors below showed no policy could meet the waypoint goal then
 //! (WP2 0.042 / 0.055 m, the 10° home waypoints 0.040 m). The rock episodes' push point is the
 //! rock's, and its offset point may lie out of reach: those floors stay in the figures.
@@ -69,7 +70,7 @@ pub const SETTLE_S: f64 = 0.5;
 pub const ROCK_PLACEMENT_ERROR_M: f64 = 0.05;
 /// Grid points per joint of the reachable set (60³ foot positions, ~1 cm apart).
 pub const REACH_GRID_STEPS: usize = 60;
-/// Draws of a free push point before the last one is taken as it is.
+/// Draws of a free push point before the best of them is taken, in reach or not.
 pub const PUSH_DRAWS: usize = 100;
 /// A command counts as reachable when its floor is at most this, m.
 pub const REACHABLE_M: f64 = 0.005;
@@ -343,9 +344,8 @@ fn episode(
             r.trace.push(trace_row(&task, slope_deg, index, with_rock, "start"));
         }
     }
-    // Every command is one the foot can reach from where the trunk has settled: home, the static
-    // target and a free push point are raised onto the terrain under them, and a free push point
-    // is drawn again while it or its offset point lies out of the leg's reach.
+    // Home, the static target and a free push point are raised onto the terrain under them, and a
+    // free push point is drawn again while it or its offset point lies out of the leg's reach.
     let home = onto_terrain(&task, &s.home);
     let static_target = onto_terrain(&task, &static_target);
     if with_rock {
