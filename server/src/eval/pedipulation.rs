@@ -35,13 +35,13 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::affordance::spline::{PushSpline, PushSplineConfig};
+use crate::affordance::spline::PushSpline;
 use crate::go2;
 use crate::go2::reach::FrontRightReach;
 use crate::policy::foot_target::{self, COMMAND_BOX, PAPER_BOX};
 use crate::policy::onnx::OnnxPolicy;
 use crate::train::env::Task;
-use crate::train::pedipulation::{PedipulationConfig, PedipulationTask, Segment};
+use crate::train::pedipulation::{PedipulationConfig, PedipulationTask, Segment, PUSH_DRAWS};
 
 /// What can stop an evaluation.
 #[derive(Debug, thiserror::Error)]
@@ -68,12 +68,6 @@ pub const SETTLE_S: f64 = 0.5;
 /// Rock placement error around Algorithm 1's p_ee,d, each planar axis, m (the navigation
 /// policy's flat-ground position error is about 0.05 m).
 pub const ROCK_PLACEMENT_ERROR_M: f64 = 0.05;
-/// Grid points per joint of the reachable set (60³ foot positions, ~1 cm apart).
-pub const REACH_GRID_STEPS: usize = 60;
-/// Draws of a free push point before the best of them is taken, in reach or not.
-pub const PUSH_DRAWS: usize = 100;
-/// A command counts as reachable when its floor is at most this, m.
-pub const REACHABLE_M: f64 = 0.005;
 /// Push-point height range, m (below the spline's δ_h cap).
 pub const PUSH_Z_M: [f64; 2] = [0.02, 0.075];
 
@@ -216,52 +210,17 @@ fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt()
 }
 
-/// `p_c` raised, where it lies lower, to the lowest the foot's centre can be over the terrain under
-/// it (the sphere's radius above it along the terrain's normal), in the command frame of now.
-fn onto_terrain(task: &PedipulationTask, p_c: &[f64; 3]) -> [f64; 3] {
-    let world = task.world();
-    let t = world.truth();
-    let yaw = world.base_rotation().euler_angles().2;
-    let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
-    let p_w = foot_target::command_to_world(p_c, &t.p_base_w, yaw, ground);
-    let lowest_c = world.spec.ground_height(p_w[0], p_w[1]) - ground + go2::reach::FOOT_RADIUS_M / world.spec.slope_rad.cos();
-    [p_c[0], p_c[1], p_c[2].max(lowest_c)]
-}
-
-/// A push point with no rock: `first` when it and its offset point (clamped, as commanded) lie in
-/// the leg's reach from where the trunk is now (floors ≤ [`REACHABLE_M`]), else the best of up to
-/// [`PUSH_DRAWS`] draws from the command box, raised onto the terrain. The paper's box alone will not
-/// do: its x ≥ 0.35 m puts the offset point 0.15 m further out, beyond the reach of a calf held
-/// within its −0.84 rad monitor limit.
-fn free_push(task: &PedipulationTask, reach: &FrontRightReach, s: &PushSplineConfig, first: [f64; 3], rng: &mut ChaCha8Rng) -> [f64; 3] {
-    let floor = |p: &[f64; 3]| {
-        let offset = COMMAND_BOX.clamp(&std::array::from_fn(|i| p[i] + s.offset[i])).0;
-        reach_floor(reach, task, p).max(reach_floor(reach, task, &offset))
-    };
-    let mut best = (floor(&first), first);
-    for _ in 0..PUSH_DRAWS {
-        if best.0 <= REACHABLE_M {
-            break;
-        }
+/// A free push point for the episode: `first` raised onto the terrain when its spline stays in
+/// reach, else the best of up to [`PUSH_DRAWS`] draws from the command box, raised onto the terrain
+/// ([`PedipulationTask::push_in_reach`]). The paper's box alone will not do: its x ≥ 0.35 m puts
+/// the offset point 0.15 m further out, beyond the reach of a calf held within its −0.84 rad
+/// monitor limit.
+fn free_push(task: &PedipulationTask, reach: &FrontRightReach, first: [f64; 3], rng: &mut ChaCha8Rng) -> [f64; 3] {
+    task.push_in_reach(reach, task.onto_terrain(&first), PUSH_DRAWS, rng, |rng| {
         let mut p = COMMAND_BOX.sample(rng);
         p[2] = rng.random_range(PUSH_Z_M[0]..PUSH_Z_M[1]);
-        let p = onto_terrain(task, &p);
-        let f = floor(&p);
-        if f < best.0 {
-            best = (f, p);
-        }
-    }
-    best.1
-}
-
-/// The least foot error at command `p_c` with the trunk where it is now ([`FrontRightReach::floor_w`]).
-fn reach_floor(reach: &FrontRightReach, task: &PedipulationTask, p_c: &[f64; 3]) -> f64 {
-    let world = task.world();
-    let t = world.truth();
-    let r_wb = world.base_rotation();
-    let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
-    let p_w = foot_target::command_to_world(p_c, &t.p_base_w, r_wb.euler_angles().2, ground);
-    reach.floor_w(&p_w, &t.p_base_w, &r_wb, world.spec.ground_height(p_w[0], p_w[1]), world.spec.slope_rad)
+        task.onto_terrain(&p)
+    })
 }
 
 fn trace_row(task: &PedipulationTask, slope_deg: f64, episode: usize, with_rock: bool, segment: &'static str) -> TraceRow {
@@ -346,15 +305,15 @@ fn episode(
     }
     // Home, the static target and a free push point are raised onto the terrain under them, and a
     // free push point is drawn again while it or its offset point lies out of the leg's reach.
-    let home = onto_terrain(&task, &s.home);
-    let static_target = onto_terrain(&task, &static_target);
+    let home = task.onto_terrain(&s.home);
+    let static_target = task.onto_terrain(&static_target);
     if with_rock {
         // The contact point as the mission takes it: the rock's surface toward the foot, now.
         if let Some(p) = task.rock_surface_toward_foot(push[2]) {
             push = p;
         }
     } else {
-        push = free_push(&task, reach, s, onto_terrain(&task, &push), &mut rng);
+        push = free_push(&task, reach, push, &mut rng);
     }
     let spline = PushSpline::new(&Vector3::from(home), &Vector3::from(push), &Vector3::from(s.offset), s.duration_s, s.z_cap_m)?;
     // In the spline's command frame at its start; each sample takes them into the frame of now, as
@@ -408,15 +367,15 @@ fn episode(
                         r.wp_min[k] = d;
                         r.wp_in_rock[k] = task.rock_covers_xy(&w);
                     }
-                    r.wp_floor_min[k] = r.wp_floor_min[k].min(reach_floor(reach, &task, &w));
+                    r.wp_floor_min[k] = r.wp_floor_min[k].min(task.reach_floor(reach, &w));
                 }
                 r.err_sum += dist(&foot, &task.target_c);
-                r.floor_sum += reach_floor(reach, &task, &task.target_c);
+                r.floor_sum += task.reach_floor(reach, &task.target_c);
                 r.samples += 1;
             }
             Some(Segment::Hold { .. }) if task.segment_time() >= SETTLE_S => {
                 r.err_sum += dist(&foot, &task.target_c);
-                r.floor_sum += reach_floor(reach, &task, &task.target_c);
+                r.floor_sum += task.reach_floor(reach, &task.target_c);
                 r.samples += 1;
             }
             _ => {}
@@ -482,9 +441,9 @@ pub fn evaluate_traced(
     seed: u64,
     trace: bool,
 ) -> Result<(PedipulationEval, Vec<TraceRow>), EvalError> {
-    let reach = FrontRightReach::monitor_limits(REACH_GRID_STEPS);
-    let flat = terrain(policy, &reach, cfg, 0.0, episodes, seed, trace)?;
-    let slope = terrain(policy, &reach, cfg, 10.0, episodes, seed + 1, trace)?;
+    let reach = FrontRightReach::shared();
+    let flat = terrain(policy, reach, cfg, 0.0, episodes, seed, trace)?;
+    let slope = terrain(policy, reach, cfg, 10.0, episodes, seed + 1, trace)?;
     let mut all: Vec<EpisodeResult> = flat.into_iter().chain(slope).collect();
     let rows = all.iter_mut().flat_map(|r| std::mem::take(&mut r.trace)).collect();
     let (f, s) = all.split_at(episodes);
@@ -530,13 +489,13 @@ mod tests {
     #[test]
     fn a_command_below_the_terrain_is_raised_onto_it() {
         let flat = standing_task(0.0, 0.0);
-        let home = onto_terrain(&flat, &[0.20, -0.30, 0.0]);
+        let home = flat.onto_terrain(&[0.20, -0.30, 0.0]);
         assert!((home[2] - 0.022).abs() < 1e-9 && home[..2] == [0.20, -0.30], "the sphere's radius above flat ground: {home:?}");
-        assert_eq!(onto_terrain(&flat, &[0.4, -0.2, 0.15]), [0.4, -0.2, 0.15], "a command above the terrain is kept");
+        assert_eq!(flat.onto_terrain(&[0.4, -0.2, 0.15]), [0.4, -0.2, 0.15], "a command above the terrain is kept");
         // 10° rising along the heading: 0.20 tan 10° = 0.03527 m higher 0.20 m ahead, and the
         // radius along the normal is 0.022 / cos 10° = 0.02234 m of height.
         let uphill = standing_task(10.0, flat.world().base_rotation().euler_angles().2);
-        let home = onto_terrain(&uphill, &[0.20, -0.30, 0.0]);
+        let home = uphill.onto_terrain(&[0.20, -0.30, 0.0]);
         assert!((home[2] - (0.03527 + 0.02234)).abs() < 1e-4, "{home:?}");
     }
 
@@ -544,23 +503,23 @@ mod tests {
     fn a_free_push_and_its_offset_point_lie_in_reach() {
         let task = standing_task(0.0, 0.0);
         let reach = FrontRightReach::monitor_limits(40);
-        let s = PushSplineConfig::default();
+        let s = crate::affordance::spline::PushSplineConfig::default();
         // Out at the paper box's far edge the offset point (0.70 → 0.55, −0.35 → −0.30) is beyond reach.
         let far = [0.55, -0.20, 0.05];
         let offset = |p: &[f64; 3]| COMMAND_BOX.clamp(&std::array::from_fn(|i| p[i] + s.offset[i])).0;
-        assert!(reach_floor(&reach, &task, &offset(&far)) > 0.03, "no test: the far offset point is in reach");
+        assert!(task.reach_floor(&reach, &offset(&far)) > 0.03, "no test: the far offset point is in reach");
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         // The trunk here stands on four legs as reset (the evaluation's has settled on three, and
         // leans toward the free foot), so its reachable set is smaller: within 1 cm.
         for _ in 0..5 {
-            let push = free_push(&task, &reach, &s, far, &mut rng);
-            let floors = (reach_floor(&reach, &task, &push), reach_floor(&reach, &task, &offset(&push)));
+            let push = free_push(&task, &reach, far, &mut rng);
+            let floors = (task.reach_floor(&reach, &push), task.reach_floor(&reach, &offset(&push)));
             assert!(floors.0.max(floors.1) <= 0.01, "{push:?}: floors {floors:?}");
             assert!(!COMMAND_BOX.clamp(&push).1, "{push:?} leaves the command box");
         }
         // A push in reach is kept as it is.
         let near = [0.20, -0.10, 0.06];
-        assert_eq!(free_push(&task, &reach, &s, near, &mut rng), near);
+        assert_eq!(free_push(&task, &reach, near, &mut rng), near);
     }
 
     #[test]

@@ -55,7 +55,17 @@ const REFINE_FROM: usize = 4;
 /// Damped Gauss–Newton steps per refinement.
 const REFINE_STEPS: usize = 12;
 
+/// Grid points per joint of [`FrontRightReach::shared`] (60³ foot positions, ~1 cm apart).
+pub const SHARED_GRID_STEPS: usize = 60;
+
 impl FrontRightReach {
+    /// The monitor-limit set at [`SHARED_GRID_STEPS`], built once per process and shared (by the
+    /// evaluation and by every training env that asks for it).
+    pub fn shared() -> &'static Self {
+        static SET: std::sync::OnceLock<FrontRightReach> = std::sync::OnceLock::new();
+        SET.get_or_init(|| Self::monitor_limits(SHARED_GRID_STEPS))
+    }
+
     /// The set inside go2_rl_ws' monitor hard limits (hip ±1.047, thigh [−0.35, 2.0], calf [−2.90,
     /// −0.84] rad), `steps` grid points per joint.
     pub fn monitor_limits(steps: usize) -> Self {

@@ -21,6 +21,7 @@ use super::legged;
 use super::ppo::PpoConfig;
 use super::rewards;
 use crate::affordance::spline::{PushSpline, PushSplineConfig};
+use crate::go2::reach::FrontRightReach;
 use crate::go2::{self, NUM_JOINTS};
 use crate::policy::foot_target::{self, COMMAND_BOX, IDENTITY_QUAT, PAPER_BOX};
 use crate::policy::observation;
@@ -75,6 +76,11 @@ pub struct PedipulationEnvConfig {
     /// (the missions' default closest-to-base contact point, farther left than the one facing the
     /// foot, so the foot sweeps across toward the body as it does in a mission).
     pub rock_push_toward_base_fraction: f64,
+    /// Draw a free push point (not on the rock) again, up to [`PUSH_DRAWS`] times from the command
+    /// box and raised onto the terrain, until its spline's push and offset points lie in the leg's
+    /// reach ([`PedipulationTask::push_in_reach`]; the evaluation's rule). Off: the paper's box, whose
+    /// offset points lie mostly out of reach.
+    pub free_push_in_reach: bool,
     /// Start from the pedipulation default pose (else the walking stand, as after locomotion).
     pub start_from_default_fraction: f64,
     /// Share of episodes that start instead with the front-right foot lifted ([`LIFTED_START_POS`])
@@ -126,6 +132,7 @@ impl Default for PedipulationEnvConfig {
             rock_foot_clearance_m: None,
             rock_push_fraction: 0.0,
             rock_push_toward_base_fraction: 0.0,
+            free_push_in_reach: false,
             start_from_default_fraction: 0.5,
             start_lifted_fraction: 0.0,
             walking_stand_pos: None,
@@ -248,6 +255,11 @@ pub const TERMS: [&str; 17] = [
     "base_turn_l2",
     "rock_touch",
 ];
+
+/// Draws of a free push point before the best of them is taken, in reach or not.
+pub const PUSH_DRAWS: usize = 100;
+/// A command counts as reachable when its floor ([`PedipulationTask::reach_floor`]) is at most this, m.
+pub const REACHABLE_M: f64 = 0.005;
 
 /// A start pose with the front-right foot lifted, SDK order, rad: the pedipulation default with the
 /// FR thigh at 0.3 and calf at −1.6 rad, which puts that foot about 0.15 m ahead of and 0.05 m
@@ -455,6 +467,51 @@ impl PedipulationTask {
         self.rock_surface_toward([foot_c[0], foot_c[1]], z)
     }
 
+    /// The least foot error at command `p_c` (command frame) with the trunk where it is now
+    /// ([`FrontRightReach::floor_w`]).
+    pub fn reach_floor(&self, reach: &FrontRightReach, p_c: &[f64; 3]) -> f64 {
+        let world = &self.body.world;
+        let t = world.truth();
+        let r_wb = world.base_rotation();
+        let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
+        let p_w = foot_target::command_to_world(p_c, &t.p_base_w, r_wb.euler_angles().2, ground);
+        reach.floor_w(&p_w, &t.p_base_w, &r_wb, world.spec.ground_height(p_w[0], p_w[1]), world.spec.slope_rad)
+    }
+
+    /// `p_c` raised, where it lies lower, to the lowest the foot's centre can be over the terrain
+    /// under it (the sphere's radius above it along the terrain's normal), in the command frame of now.
+    pub fn onto_terrain(&self, p_c: &[f64; 3]) -> [f64; 3] {
+        let world = &self.body.world;
+        let t = world.truth();
+        let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
+        let p_w = foot_target::command_to_world(p_c, &t.p_base_w, self.yaw(), ground);
+        let lowest_c = world.spec.ground_height(p_w[0], p_w[1]) - ground + go2::reach::FOOT_RADIUS_M / world.spec.slope_rad.cos();
+        [p_c[0], p_c[1], p_c[2].max(lowest_c)]
+    }
+
+    /// A push point whose spline stays in reach: `first` when it and its offset point (clamped, as
+    /// commanded) lie in the leg's reach from where the trunk is now (floors ≤ [`REACHABLE_M`]), else
+    /// the best of `first` and up to `draws` points from `draw`.
+    pub fn push_in_reach(&self, reach: &FrontRightReach, first: [f64; 3], draws: usize, rng: &mut ChaCha8Rng, mut draw: impl FnMut(&mut ChaCha8Rng) -> [f64; 3]) -> [f64; 3] {
+        let offset = self.cfg.spline.offset;
+        let floor = |p: &[f64; 3]| {
+            let p_offset = COMMAND_BOX.clamp(&std::array::from_fn(|i| p[i] + offset[i])).0;
+            self.reach_floor(reach, p).max(self.reach_floor(reach, &p_offset))
+        };
+        let mut best = (floor(&first), first);
+        for _ in 0..draws {
+            if best.0 <= REACHABLE_M {
+                break;
+            }
+            let p = draw(rng);
+            let f = floor(&p);
+            if f < best.0 {
+                best = (f, p);
+            }
+        }
+        best.1
+    }
+
     /// The same toward the base's centre (the command frame's origin): the missions' default
     /// closest-to-base contact point.
     pub fn rock_surface_toward_base(&self, z: f64) -> Option<[f64; 3]> {
@@ -506,12 +563,22 @@ impl PedipulationTask {
         if rng.random_bool(e.spline_fraction.clamp(0.0, 1.0)) {
             let mut push = PAPER_BOX.sample(rng);
             push[2] = rng.random_range(e.push_point_z_m[0]..=e.push_point_z_m[1]);
+            let mut on_rock = false;
             if self.rock_in_front && rng.random_bool(e.rock_push_fraction.clamp(0.0, 1.0)) {
                 let toward_base = e.rock_push_toward_base_fraction > 0.0 && rng.random_bool(e.rock_push_toward_base_fraction.clamp(0.0, 1.0));
                 let surface = if toward_base { self.rock_surface_toward_base(push[2]) } else { self.rock_surface_toward_foot(push[2]) };
                 if let Some(p) = surface {
                     push = p;
+                    on_rock = true;
                 }
+            }
+            if e.free_push_in_reach && !on_rock {
+                let z = e.push_point_z_m;
+                push = self.push_in_reach(FrontRightReach::shared(), self.onto_terrain(&push), PUSH_DRAWS, rng, |rng| {
+                    let mut p = COMMAND_BOX.sample(rng);
+                    p[2] = rng.random_range(z[0]..=z[1]);
+                    self.onto_terrain(&p)
+                });
             }
             let s = &self.cfg.spline;
             let duration_s = e.spline_duration_s.map_or(s.duration_s, |[lo, hi]| rng.random_range(lo..=hi));
@@ -1230,6 +1297,38 @@ mod tests {
         let wp0_w = foot_target::command_to_world(&task.spline_point_now(&s.home), &t.p_base_w, task.yaw(), 0.0);
         let home_w = foot_target::command_to_world(&s.home, &pose_set.0, pose_set.1, pose_set.2);
         assert!((0..3).all(|i| (wp0_w[i] - home_w[i]).abs() < 1e-9), "{wp0_w:?} against {home_w:?}");
+    }
+
+    #[test]
+    fn free_splines_stay_in_reach_when_asked() {
+        // Free splines only (no rock), from the reset stance on flat ground: with the option, every
+        // push point and its offset point lie in reach, within 2.5 cm (this trunk stands on four legs
+        // as reset, and reaches less far than one settled on three; the best of the draws is taken);
+        // without it, most offset points lie more than 3 cm out of reach.
+        let reach = FrontRightReach::shared();
+        let floors_of = |in_reach: bool| {
+            let mut cfg = (*config()).clone();
+            cfg.env.spline_fraction = 1.0;
+            cfg.env.free_push_in_reach = in_reach;
+            let mut task = PedipulationTask::new(Arc::new(cfg), 0.0, 0.0, None).unwrap();
+            task.randomize = false;
+            let mut rng = ChaCha8Rng::seed_from_u64(8);
+            task.reset(&mut rng);
+            let floors: Vec<(f64, f64)> = (0..8)
+                .map(|_| match task.random_segment(&mut rng) {
+                    Segment::Spline(spline) => {
+                        let [_, push, offset, _] = spline.waypoints().map(|w| COMMAND_BOX.clamp(&w.into()).0);
+                        (task.reach_floor(reach, &push), task.reach_floor(reach, &offset))
+                    }
+                    Segment::Hold { .. } => panic!("spline_fraction 1 gave a hold"),
+                })
+                .collect();
+            floors
+        };
+        let on = floors_of(true);
+        assert!(on.iter().all(|&(p, o)| p.max(o) <= 0.025), "{on:?}");
+        let off = floors_of(false);
+        assert!(off.iter().filter(|&&(_, o)| o > 0.03).count() >= 4, "the paper's box kept its offsets in reach: {off:?}");
     }
 
     #[test]
