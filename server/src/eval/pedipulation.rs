@@ -10,7 +10,7 @@
 //! lower (z = 0 is the terrain under the base, and the foot's centre rides a sphere's radius above
 //! the terrain under the foot, higher than that on half the slope's directions), and a free push
 //! point (no rock) is drawn from the command box until it and its offset point lie in the leg's
-//! reach ([`free_push`]). The static target is still drawn from the paper's box, unchecked; its
+//! reach ([`PedipulationTask::free_push_in_reach`]). The static target is still drawn from the paper's box, unchecked; its
 //! floor counts whatever part of it lies out of reach. Until the twenty-first session free push points came from the paper's box
 //! and home stayed at z = 0; the floors below showed no policy could meet the waypoint goal then
 //! (WP2 0.042 / 0.055 m, the 10° home waypoints 0.040 m). The rock episodes' push point is the
@@ -41,7 +41,7 @@ use crate::go2::reach::FrontRightReach;
 use crate::policy::foot_target::{self, COMMAND_BOX, PAPER_BOX};
 use crate::policy::onnx::OnnxPolicy;
 use crate::train::env::Task;
-use crate::train::pedipulation::{PedipulationConfig, PedipulationTask, Segment, PUSH_DRAWS};
+use crate::train::pedipulation::{PedipulationConfig, PedipulationTask, Segment};
 
 /// What can stop an evaluation.
 #[derive(Debug, thiserror::Error)]
@@ -210,19 +210,6 @@ fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt()
 }
 
-/// A free push point for the episode: `first` raised onto the terrain when its spline stays in
-/// reach, else the best of up to [`PUSH_DRAWS`] draws from the command box, raised onto the terrain
-/// ([`PedipulationTask::push_in_reach`]). The paper's box alone will not do: its x ≥ 0.35 m puts
-/// the offset point 0.15 m further out, beyond the reach of a calf held within its −0.84 rad
-/// monitor limit.
-fn free_push(task: &PedipulationTask, reach: &FrontRightReach, first: [f64; 3], rng: &mut ChaCha8Rng) -> [f64; 3] {
-    task.push_in_reach(reach, task.onto_terrain(&first), PUSH_DRAWS, rng, |rng| {
-        let mut p = COMMAND_BOX.sample(rng);
-        p[2] = rng.random_range(PUSH_Z_M[0]..PUSH_Z_M[1]);
-        task.onto_terrain(&p)
-    })
-}
-
 fn trace_row(task: &PedipulationTask, slope_deg: f64, episode: usize, with_rock: bool, segment: &'static str) -> TraceRow {
     let world = task.world();
     let t = world.truth();
@@ -313,7 +300,7 @@ fn episode(
             push = p;
         }
     } else {
-        push = free_push(&task, reach, push, &mut rng);
+        push = task.free_push_in_reach(reach, push, PUSH_Z_M[0]..PUSH_Z_M[1], &mut rng);
     }
     let spline = PushSpline::new(&Vector3::from(home), &Vector3::from(push), &Vector3::from(s.offset), s.duration_s, s.z_cap_m)?;
     // In the spline's command frame at its start; each sample takes them into the frame of now, as
@@ -512,14 +499,14 @@ mod tests {
         // The trunk here stands on four legs as reset (the evaluation's has settled on three, and
         // leans toward the free foot), so its reachable set is smaller: within 1 cm.
         for _ in 0..5 {
-            let push = free_push(&task, &reach, far, &mut rng);
+            let push = task.free_push_in_reach(&reach, far, PUSH_Z_M[0]..PUSH_Z_M[1], &mut rng);
             let floors = (task.reach_floor(&reach, &push), task.reach_floor(&reach, &offset(&push)));
             assert!(floors.0.max(floors.1) <= 0.01, "{push:?}: floors {floors:?}");
             assert!(!COMMAND_BOX.clamp(&push).1, "{push:?} leaves the command box");
         }
         // A push in reach is kept as it is.
         let near = [0.20, -0.10, 0.06];
-        assert_eq!(free_push(&task, &reach, near, &mut rng), near);
+        assert_eq!(task.free_push_in_reach(&reach, near, PUSH_Z_M[0]..PUSH_Z_M[1], &mut rng), near);
     }
 
     #[test]

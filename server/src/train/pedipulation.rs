@@ -256,6 +256,18 @@ pub const TERMS: [&str; 17] = [
     "rock_touch",
 ];
 
+/// The rock's horizontal extent in one direction (`PedipulationTask::rock_extent_toward`).
+struct RockExtent {
+    /// Rock centre, command frame, m.
+    centre_c: [f64; 3],
+    /// Unit direction from the centre (command frame xy).
+    u_c: [f64; 2],
+    /// Horizontal distance from the centre to the point asked about, m.
+    distance_m: f64,
+    /// The hull's support distance along `u_c`, m.
+    support_m: f64,
+}
+
 /// Draws of a free push point before the best of them is taken, in reach or not.
 pub const PUSH_DRAWS: usize = 100;
 /// A command counts as reachable when its floor ([`PedipulationTask::reach_floor`]) is at most this, m.
@@ -521,25 +533,20 @@ impl PedipulationTask {
     /// The rock's surface point in the horizontal direction from its centre toward `toward_c`
     /// (command frame xy), at height `z`, clamped into the executor's push ranges.
     fn rock_surface_toward(&self, toward_c: [f64; 2], z: f64) -> Option<[f64; 3]> {
-        let p = self.rock_support_toward(toward_c, z)?;
-        Some(crate::affordance::spline::clamp_push_point(&Vector3::from(p), &self.cfg.spline).into())
+        let e = self.rock_extent_toward(toward_c)?;
+        let p = Vector3::new(e.centre_c[0] + e.support_m * e.u_c[0], e.centre_c[1] + e.support_m * e.u_c[1], z);
+        Some(crate::affordance::spline::clamp_push_point(&p, &self.cfg.spline).into())
     }
 
     /// Whether `p_c` (command frame) lies horizontally inside the rock's outline: nearer its centre
     /// than the hull's support point in that direction. False without a rock.
     pub fn rock_covers_xy(&self, p_c: &[f64; 3]) -> bool {
-        let Some(support) = self.rock_support_toward([p_c[0], p_c[1]], p_c[2]) else { return false };
-        let Some(p_rock_w) = self.body.world.truth().p_rock_w else { return false };
-        let t = self.body.world.truth();
-        let ground = self.body.world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
-        let c = foot_target::world_to_command(&p_rock_w, &t.p_base_w, self.yaw(), ground);
-        let d = (p_c[0] - c[0]).hypot(p_c[1] - c[1]);
-        d < 1e-9 || d < (support[0] - c[0]).hypot(support[1] - c[1])
+        self.rock_extent_toward([p_c[0], p_c[1]]).is_some_and(|e| e.distance_m < 1e-9 || e.distance_m < e.support_m)
     }
 
-    /// The rock hull's support point in the horizontal direction from its centre toward `toward_c`
-    /// (command frame xy), at height `z`, unclamped.
-    fn rock_support_toward(&self, toward_c: [f64; 2], z: f64) -> Option<[f64; 3]> {
+    /// The rock's horizontal extent in the direction from its centre toward `toward_c` (command
+    /// frame xy); `None` without a rock.
+    fn rock_extent_toward(&self, toward_c: [f64; 2]) -> Option<RockExtent> {
         let world = &self.body.world;
         let t = world.truth();
         let (p_rock_w, q_rock_w) = (t.p_rock_w?, t.q_rock_w?);
@@ -548,14 +555,27 @@ impl PedipulationTask {
         let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
         let c = foot_target::world_to_command(&p_rock_w, &t.p_base_w, yaw, ground);
         let (dx, dy) = (toward_c[0] - c[0], toward_c[1] - c[1]);
-        let n = (dx * dx + dy * dy).sqrt().max(1e-9);
+        let distance_m = (dx * dx + dy * dy).sqrt();
+        let n = distance_m.max(1e-9);
         let u_c = [dx / n, dy / n];
         // The same direction in the world frame, and the hull's support distance along it.
         let (sy, cy) = yaw.sin_cos();
         let u_w = Vector3::new(cy * u_c[0] - sy * u_c[1], sy * u_c[0] + cy * u_c[1], 0.0);
         let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q_rock_w[0], q_rock_w[1], q_rock_w[2], q_rock_w[3]));
-        let reach = rock.vertices.iter().map(|v| (q * Vector3::from(*v)).dot(&u_w)).fold(f64::MIN, f64::max);
-        Some([c[0] + reach * u_c[0], c[1] + reach * u_c[1], z])
+        let support_m = rock.vertices.iter().map(|v| (q * Vector3::from(*v)).dot(&u_w)).fold(f64::MIN, f64::max);
+        Some(RockExtent { centre_c: c, u_c, distance_m, support_m })
+    }
+
+    /// A free push point whose spline stays in reach: `first` raised onto the terrain, else the best
+    /// of up to [`PUSH_DRAWS`] draws from the command box at heights `z_m`, each raised onto the
+    /// terrain ([`Self::push_in_reach`]); the evaluation's rule, and training's with
+    /// `free_push_in_reach`.
+    pub fn free_push_in_reach<R: rand::distr::uniform::SampleRange<f64> + Clone>(&self, reach: &FrontRightReach, first: [f64; 3], z_m: R, rng: &mut ChaCha8Rng) -> [f64; 3] {
+        self.push_in_reach(reach, self.onto_terrain(&first), PUSH_DRAWS, rng, |rng| {
+            let mut p = COMMAND_BOX.sample(rng);
+            p[2] = rng.random_range(z_m.clone());
+            self.onto_terrain(&p)
+        })
     }
 
     fn random_segment(&self, rng: &mut ChaCha8Rng) -> Segment {
@@ -573,12 +593,7 @@ impl PedipulationTask {
                 }
             }
             if e.free_push_in_reach && !on_rock {
-                let z = e.push_point_z_m;
-                push = self.push_in_reach(FrontRightReach::shared(), self.onto_terrain(&push), PUSH_DRAWS, rng, |rng| {
-                    let mut p = COMMAND_BOX.sample(rng);
-                    p[2] = rng.random_range(z[0]..=z[1]);
-                    self.onto_terrain(&p)
-                });
+                push = self.free_push_in_reach(FrontRightReach::shared(), push, e.push_point_z_m[0]..=e.push_point_z_m[1], rng);
             }
             let s = &self.cfg.spline;
             let duration_s = e.spline_duration_s.map_or(s.duration_s, |[lo, hi]| rng.random_range(lo..=hi));
