@@ -41,7 +41,7 @@ use crate::go2::reach::FrontRightReach;
 use crate::policy::foot_target::{self, COMMAND_BOX, PAPER_BOX};
 use crate::policy::onnx::OnnxPolicy;
 use crate::train::env::Task;
-use crate::train::pedipulation::{PedipulationConfig, PedipulationTask, Segment};
+use crate::train::pedipulation::{ContactHeight, PedipulationConfig, PedipulationTask, Segment};
 
 /// What can stop an evaluation.
 #[derive(Debug, thiserror::Error)]
@@ -295,8 +295,10 @@ fn episode(
     let home = task.onto_terrain(&s.home);
     let static_target = task.onto_terrain(&static_target);
     if with_rock {
-        // The contact point as the mission takes it: the rock's surface toward the foot, now.
-        if let Some(p) = task.rock_surface_toward_foot(push[2]) {
+        // The contact point as the mission takes it: the rock's surface toward the foot, now, the
+        // drawn height up from the rock's ground (the mission's points are LiDAR returns off the
+        // rock; above the terrain under the base, a rock uphill would be pushed under its ground).
+        if let Some(p) = task.rock_surface_toward_foot(ContactHeight::OnRock(push[2])) {
             push = p;
         }
     } else {

@@ -44,7 +44,9 @@ pub struct PedipulationEnvConfig {
     pub static_hold_s: [f64; 2],
     /// Share of segments that follow an Algorithm-2 spline instead of a static target.
     pub spline_fraction: f64,
-    /// Height range of the spline's push point above the terrain, m (the executor caps z at δ_h).
+    /// Height range of the spline's push point, command frame z (above the terrain under the base;
+    /// a rock's with `rock_push_on_surface`, above the terrain under the point), m (the executor caps
+    /// z at δ_h).
     pub push_point_z_m: [f64; 2],
     /// Home hold after a spline, s (uniform).
     pub home_hold_s: [f64; 2],
@@ -81,6 +83,11 @@ pub struct PedipulationEnvConfig {
     /// reach ([`PedipulationTask::push_in_reach`]; the evaluation's rule). Off: the paper's box, whose
     /// offset points lie mostly out of reach.
     pub free_push_in_reach: bool,
+    /// Take a rock push point's drawn height (`push_point_z_m`) above the terrain under the point,
+    /// below the rock's top ([`ContactHeight::OnRock`]: a point of the rock's surface, as the
+    /// missions' perceived contact points are). Off: above the terrain under the base, which on a
+    /// slope rising toward the rock puts the point under the rock's ground.
+    pub rock_push_on_surface: bool,
     /// Start from the pedipulation default pose (else the walking stand, as after locomotion).
     pub start_from_default_fraction: f64,
     /// Share of episodes that start instead with the front-right foot lifted ([`LIFTED_START_POS`])
@@ -133,6 +140,7 @@ impl Default for PedipulationEnvConfig {
             rock_push_fraction: 0.0,
             rock_push_toward_base_fraction: 0.0,
             free_push_in_reach: false,
+            rock_push_on_surface: false,
             start_from_default_fraction: 0.5,
             start_lifted_fraction: 0.0,
             walking_stand_pos: None,
@@ -260,6 +268,8 @@ pub const TERMS: [&str; 17] = [
 struct RockExtent {
     /// Rock centre, command frame, m.
     centre_c: [f64; 3],
+    /// The rock's highest point, command frame z, m.
+    top_c: f64,
     /// Unit direction from the centre (command frame xy).
     u_c: [f64; 2],
     /// Horizontal distance from the centre to the point asked about, m.
@@ -267,6 +277,19 @@ struct RockExtent {
     /// The hull's support distance along `u_c`, m.
     support_m: f64,
 }
+
+/// How high a contact point on the rock lies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ContactHeight {
+    /// z in the command frame: above the terrain under the base, m.
+    Command(f64),
+    /// Above the terrain under the point, and at least [`ROCK_TOP_MARGIN_M`] below the rock's top:
+    /// a point of the rock's surface, m.
+    OnRock(f64),
+}
+
+/// How far below the rock's top a contact point on its surface stays, m.
+pub const ROCK_TOP_MARGIN_M: f64 = 0.01;
 
 /// Draws of a free push point before the best of them is taken, in reach or not.
 pub const PUSH_DRAWS: usize = 100;
@@ -471,12 +494,12 @@ impl PedipulationTask {
     }
 
     /// The point of the rock's surface that faces the foot (the support point of its hull in the
-    /// horizontal direction from the rock's centre to the foot), in the command frame, at height `z`
-    /// above the terrain, clamped into the executor's push ranges: the contact point as the mission
-    /// takes it. `None` without a rock.
-    pub fn rock_surface_toward_foot(&self, z: f64) -> Option<[f64; 3]> {
+    /// horizontal direction from the rock's centre to the foot), in the command frame, at `height`,
+    /// clamped into the executor's push ranges: the contact point as the mission takes it. `None`
+    /// without a rock.
+    pub fn rock_surface_toward_foot(&self, height: ContactHeight) -> Option<[f64; 3]> {
         let foot_c = self.foot_c(&self.body.world.truth());
-        self.rock_surface_toward([foot_c[0], foot_c[1]], z)
+        self.rock_surface_toward([foot_c[0], foot_c[1]], height)
     }
 
     /// The least foot error at command `p_c` (command frame) with the trunk where it is now
@@ -526,15 +549,23 @@ impl PedipulationTask {
 
     /// The same toward the base's centre (the command frame's origin): the missions' default
     /// closest-to-base contact point.
-    pub fn rock_surface_toward_base(&self, z: f64) -> Option<[f64; 3]> {
-        self.rock_surface_toward([0.0, 0.0], z)
+    pub fn rock_surface_toward_base(&self, height: ContactHeight) -> Option<[f64; 3]> {
+        self.rock_surface_toward([0.0, 0.0], height)
     }
 
     /// The rock's surface point in the horizontal direction from its centre toward `toward_c`
-    /// (command frame xy), at height `z`, clamped into the executor's push ranges.
-    fn rock_surface_toward(&self, toward_c: [f64; 2], z: f64) -> Option<[f64; 3]> {
+    /// (command frame xy), at `height`, clamped into the executor's push ranges.
+    fn rock_surface_toward(&self, toward_c: [f64; 2], height: ContactHeight) -> Option<[f64; 3]> {
         let e = self.rock_extent_toward(toward_c)?;
-        let p = Vector3::new(e.centre_c[0] + e.support_m * e.u_c[0], e.centre_c[1] + e.support_m * e.u_c[1], z);
+        let (x, y) = (e.centre_c[0] + e.support_m * e.u_c[0], e.centre_c[1] + e.support_m * e.u_c[1]);
+        let z = match height {
+            ContactHeight::Command(z) => z,
+            ContactHeight::OnRock(h) => {
+                let ground_c = self.terrain_c([x, y]);
+                (ground_c + h).min(e.top_c - ROCK_TOP_MARGIN_M).max(ground_c)
+            }
+        };
+        let p = Vector3::new(x, y, z);
         Some(crate::affordance::spline::clamp_push_point(&p, &self.cfg.spline).into())
     }
 
@@ -563,7 +594,18 @@ impl PedipulationTask {
         let u_w = Vector3::new(cy * u_c[0] - sy * u_c[1], sy * u_c[0] + cy * u_c[1], 0.0);
         let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q_rock_w[0], q_rock_w[1], q_rock_w[2], q_rock_w[3]));
         let support_m = rock.vertices.iter().map(|v| (q * Vector3::from(*v)).dot(&u_w)).fold(f64::MIN, f64::max);
-        Some(RockExtent { centre_c: c, u_c, distance_m, support_m })
+        let top_c = c[2] + rock.vertices.iter().map(|v| (q * Vector3::from(*v)).z).fold(f64::MIN, f64::max);
+        Some(RockExtent { centre_c: c, top_c, u_c, distance_m, support_m })
+    }
+
+    /// The terrain's height under `p_c` (command frame xy) in the command frame of now: its
+    /// height above the terrain under the base, m.
+    pub fn terrain_c(&self, p_c: [f64; 2]) -> f64 {
+        let world = &self.body.world;
+        let t = world.truth();
+        let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
+        let p_w = foot_target::command_to_world(&[p_c[0], p_c[1], 0.0], &t.p_base_w, self.yaw(), ground);
+        world.spec.ground_height(p_w[0], p_w[1]) - ground
     }
 
     /// A free push point whose spline stays in reach: `first` raised onto the terrain, else the best
@@ -586,7 +628,8 @@ impl PedipulationTask {
             let mut on_rock = false;
             if self.rock_in_front && rng.random_bool(e.rock_push_fraction.clamp(0.0, 1.0)) {
                 let toward_base = e.rock_push_toward_base_fraction > 0.0 && rng.random_bool(e.rock_push_toward_base_fraction.clamp(0.0, 1.0));
-                let surface = if toward_base { self.rock_surface_toward_base(push[2]) } else { self.rock_surface_toward_foot(push[2]) };
+                let height = if e.rock_push_on_surface { ContactHeight::OnRock(push[2]) } else { ContactHeight::Command(push[2]) };
+                let surface = if toward_base { self.rock_surface_toward_base(height) } else { self.rock_surface_toward_foot(height) };
                 if let Some(p) = surface {
                     push = p;
                     on_rock = true;
@@ -1346,6 +1389,48 @@ mod tests {
         assert!(off.iter().filter(|&&(_, o)| o > 0.03).count() >= 4, "the paper's box kept its offsets in reach: {off:?}");
     }
 
+    /// On a 10° slope rising along the base's heading, a point (x, y) of the command frame lies
+    /// x · tan 10° above the terrain under the base: 0.45 m ahead, 0.0793 m. A contact point 0.03 m
+    /// up the rock lies that much above its own ground (the command frame's z counts from the
+    /// base's); one asked higher than the rock stops 0.01 m under its top.
+    #[test]
+    fn a_contact_point_on_the_rock_counts_its_height_from_the_rocks_ground() {
+        let cfg = config();
+        // The reset's heading, then the same reset on a slope that rises along it.
+        let task_on = |slope_dir: f64| {
+            let mut rng = ChaCha8Rng::seed_from_u64(4);
+            let rock = PedipulationTask::draw_rock(&cfg.env, &mut rng);
+            let mut task = PedipulationTask::new(cfg.clone(), 10f64.to_radians(), slope_dir, Some(rock)).unwrap();
+            task.randomize = false;
+            task.reset(&mut rng);
+            task
+        };
+        let heading = task_on(0.0).world().base_rotation().euler_angles().2;
+        let mut task = task_on(heading);
+        let t = task.world().truth();
+        let yaw = task.world().base_rotation().euler_angles().2;
+        assert!((yaw - heading).abs() < 1e-6, "{yaw} vs {heading}");
+        assert!((task.terrain_c([0.45, 0.0]) - 0.0793).abs() < 1e-4, "{}", task.terrain_c([0.45, 0.0]));
+        assert!(task.terrain_c([0.0, 0.0]).abs() < 1e-12 && task.terrain_c([0.0, -0.3]).abs() < 1e-9);
+        let ground = task.world().spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
+        let c_w = foot_target::command_to_world(&[0.45, -0.20, 0.0], &t.p_base_w, yaw, ground);
+        assert!(task.put_rock([c_w[0], c_w[1]], 0.3));
+        let on = task.rock_surface_toward_foot(ContactHeight::OnRock(0.03)).unwrap();
+        let cmd = task.rock_surface_toward_foot(ContactHeight::Command(0.03)).unwrap();
+        assert_eq!([on[0], on[1]], [cmd[0], cmd[1]], "the height moves the point up, not across");
+        assert!((on[2] - (task.terrain_c([on[0], on[1]]) + 0.03)).abs() < 1e-9, "{on:?}");
+        assert_eq!(cmd[2], 0.03);
+        assert!(on[2] > 0.07, "uphill, the rock's ground lies higher than the base's: {on:?}");
+        // Higher than the rock: its top, less the margin.
+        let t = task.world().truth();
+        let c = foot_target::world_to_command(&t.p_rock_w.unwrap(), &t.p_base_w, yaw, ground);
+        let q = t.q_rock_w.unwrap();
+        let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[0], q[1], q[2], q[3]));
+        let top = c[2] + task.world().spec.rock.as_ref().unwrap().vertices.iter().map(|v| (q * Vector3::from(*v)).z).fold(f64::MIN, f64::max);
+        let high = task.rock_surface_toward_foot(ContactHeight::OnRock(1.0)).unwrap();
+        assert!((high[2] - (top - ROCK_TOP_MARGIN_M)).abs() < 1e-9, "{high:?}, top {top}");
+    }
+
     #[test]
     fn the_rock_surface_point_lies_between_the_rocks_centre_and_the_foot() {
         let cfg = config();
@@ -1364,7 +1449,7 @@ mod tests {
         let ground = task.world().spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
         let c = foot_target::world_to_command(&t.p_rock_w.unwrap(), &t.p_base_w, yaw, ground);
         let foot = task.foot_c(&t);
-        let p = task.rock_surface_toward_foot(0.05).unwrap();
+        let p = task.rock_surface_toward_foot(ContactHeight::Command(0.05)).unwrap();
         assert_eq!(p[2], 0.05);
         // Within the hull's horizontal radius of the centre, on the foot's side of it.
         let (d_cp, d_cf, d_pf) = (
@@ -1376,7 +1461,7 @@ mod tests {
         assert!(d_pf < d_cf, "the point faces the foot: {p:?}, centre {c:?}, foot {foot:?}");
         // Toward the base: on the base's side of the centre, and left of the foot's point (the base
         // lies left of the line from the rock to the foot).
-        let b = task.rock_surface_toward_base(0.05).unwrap();
+        let b = task.rock_surface_toward_base(ContactHeight::Command(0.05)).unwrap();
         let (d_cb, d_b0) = (((b[0] - c[0]).powi(2) + (b[1] - c[1]).powi(2)).sqrt(), b[0].hypot(b[1]));
         assert!(d_cb > 0.02 && d_cb <= radius + 1e-6 && d_b0 < c[0].hypot(c[1]), "{b:?}, centre {c:?}");
         assert!(b[1] > p[1], "closest-to-base {b:?} lies left of the foot's point {p:?}");
@@ -1388,7 +1473,7 @@ mod tests {
         // No rock, no point.
         let mut bare = PedipulationTask::new(cfg, 0.0, 0.0, None).unwrap();
         bare.reset(&mut rng);
-        assert!(bare.rock_surface_toward_foot(0.05).is_none());
+        assert!(bare.rock_surface_toward_foot(ContactHeight::Command(0.05)).is_none());
         assert!(!bare.rock_covers_xy(&[0.5, -0.2, 0.05]));
     }
 }
