@@ -137,8 +137,9 @@ fn pedipulation(args: PedipulationArgs) -> Result<()> {
             let four = |w: [f64; 4], scale: f64, digits: usize| w.map(|v| format!("{:.digits$}", scale * v)).join("/");
             let (wp, wp_floor) = (four(t.waypoint_errors_m, 1.0, 3), four(t.waypoint_floors_m, 1.0, 3));
             let (wp_free, wp_rock, in_rock) = (four(t.waypoint_errors_free_m, 1.0, 3), four(t.waypoint_errors_rock_m, 1.0, 3), four(t.waypoints_in_rock_rate, 100.0, 0));
+            let wp_rock_floor = four(t.waypoint_floors_rock_m, 1.0, 3);
             println!(
-                "{name:>9}: foot error {:.3} m (reach floor {:.3} m), waypoints {wp} m (floors {wp_floor} m; free air {wp_free}, with the rock {wp_rock}, the rock on the waypoint {in_rock} %), falls {:.1} %, joint-limit stops {:.1} % of {}, trunk or thigh on the rock {:.1} %, rock: peak force {:.1} N, displacement {:.3} m, touched {:.0} % of {}, base drift in the push {:.3} m and {:.1}°, foot up to {:.3} m (command {:.3} m)",
+                "{name:>9}: foot error {:.3} m (reach floor {:.3} m), waypoints {wp} m (floors {wp_floor} m; free air {wp_free}, with the rock {wp_rock} (floors {wp_rock_floor}), the rock on the waypoint {in_rock} %), falls {:.1} %, joint-limit stops {:.1} % of {}, trunk or thigh on the rock {:.1} %, rock: peak force {:.1} N, displacement {:.3} m, touched {:.0} % of {}, base drift in the push {:.3} m and {:.1}°, foot up to {:.3} m (command {:.3} m)",
                 t.foot_error_m,
                 t.reach_floor_m,
                 100.0 * t.fall_rate,

@@ -91,6 +91,9 @@ pub struct TerrainEval {
     /// The same for `waypoint_errors_m`: per episode the least, over the spline, of each waypoint's
     /// distance to the reachable set, mean over episodes, m.
     pub waypoint_floors_m: [f64; 4],
+    /// The same over the episodes with a rock (the rock is not in the reachable set: it counts the
+    /// leg and the terrain only), m.
+    pub waypoint_floors_rock_m: [f64; 4],
     /// Fraction of episodes that fell.
     pub fall_rate: f64,
     /// Fraction of episodes in which the trunk, a hip or a thigh touched the rock (training ends an
@@ -382,10 +385,11 @@ fn summarise(results: &[EpisodeResult]) -> TerrainEval {
     let n_reached = reached.len().max(1) as f64;
     let rocks: Vec<(f64, f64)> = results.iter().filter_map(|r| r.rock).collect();
     let n_rocks = rocks.len().max(1) as f64;
-    let wp_mean = |rock: Option<bool>| -> [f64; 4] {
+    let mean_of = |rock: Option<bool>, per_wp: fn(&EpisodeResult) -> [f64; 4]| -> [f64; 4] {
         let of: Vec<&&EpisodeResult> = reached.iter().filter(|r| rock.is_none_or(|w| r.with_rock == w)).collect();
-        std::array::from_fn(|k| of.iter().map(|r| r.wp_min[k]).sum::<f64>() / of.len().max(1) as f64)
+        std::array::from_fn(|k| of.iter().map(|r| per_wp(r)[k]).sum::<f64>() / of.len().max(1) as f64)
     };
+    let wp_mean = |rock: Option<bool>| mean_of(rock, |r| r.wp_min);
     let rock_reached: Vec<&&EpisodeResult> = reached.iter().filter(|r| r.with_rock).collect();
     TerrainEval {
         foot_error_m: results.iter().map(|r| r.err_sum).sum::<f64>() / samples as f64,
@@ -394,7 +398,8 @@ fn summarise(results: &[EpisodeResult]) -> TerrainEval {
         waypoint_errors_rock_m: wp_mean(Some(true)),
         waypoints_in_rock_rate: std::array::from_fn(|k| rock_reached.iter().filter(|r| r.wp_in_rock[k]).count() as f64 / rock_reached.len().max(1) as f64),
         reach_floor_m: results.iter().map(|r| r.floor_sum).sum::<f64>() / samples as f64,
-        waypoint_floors_m: std::array::from_fn(|k| reached.iter().map(|r| r.wp_floor_min[k]).sum::<f64>() / n_reached),
+        waypoint_floors_m: mean_of(None, |r| r.wp_floor_min),
+        waypoint_floors_rock_m: mean_of(Some(true), |r| r.wp_floor_min),
         fall_rate: results.iter().filter(|r| r.fell).count() as f64 / results.len().max(1) as f64,
         body_rock_rate: results.iter().filter(|r| r.body_on_rock).count() as f64 / results.len().max(1) as f64,
         joint_limit_rate: results.iter().filter(|r| r.limit).count() as f64 / results.len().max(1) as f64,
@@ -531,6 +536,7 @@ mod tests {
         assert_eq!(s.waypoints_in_rock_rate, [0.0, 0.0, 1.0, 0.0]);
         // The floors take the same samples and episodes (half the errors here, by construction).
         assert!((s.reach_floor_m - 0.03).abs() < 1e-12 && (s.waypoint_floors_m[2] - 0.015).abs() < 1e-12, "{s:?}");
+        assert_eq!(s.waypoint_floors_rock_m[2], 0.01, "the rock episode's alone");
         assert!((s.fall_rate - 1.0 / 3.0).abs() < 1e-12);
         assert_eq!((s.rock_episodes, s.touch_rate, s.max_force_n, s.displacement_m), (1, 1.0, 30.0, 0.02));
         assert!((s.foot_height_m - 0.042).abs() < 1e-12 && (s.command_height_m - 0.075).abs() < 1e-12, "{s:?}");
