@@ -14,7 +14,8 @@
 //! floor counts whatever part of it lies out of reach. Until the twenty-first session free push points came from the paper's box
 //! and home stayed at z = 0; the floors below showed no policy could meet the waypoint goal then
 //! (WP2 0.042 / 0.055 m, the 10° home waypoints 0.040 m). The rock episodes' push point is the
-//! rock's, and its offset point may lie out of reach: those floors stay in the figures.
+//! rock's (its height counted from the rock's ground, [`ContactHeight::OnRock`]), and its offset
+//! point may lie out of reach: those floors stay in the figures.
 //!
 //! Figures: `foot_error_m` is the mean foot–command distance, sampled through the spline and from
 //! 0.5 s into each static hold (the foot needs that long to cross to a new target);

@@ -516,11 +516,7 @@ impl PedipulationTask {
     /// `p_c` raised, where it lies lower, to the lowest the foot's centre can be over the terrain
     /// under it (the sphere's radius above it along the terrain's normal), in the command frame of now.
     pub fn onto_terrain(&self, p_c: &[f64; 3]) -> [f64; 3] {
-        let world = &self.body.world;
-        let t = world.truth();
-        let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
-        let p_w = foot_target::command_to_world(p_c, &t.p_base_w, self.yaw(), ground);
-        let lowest_c = world.spec.ground_height(p_w[0], p_w[1]) - ground + go2::reach::FOOT_RADIUS_M / world.spec.slope_rad.cos();
+        let lowest_c = self.terrain_c([p_c[0], p_c[1]]) + go2::reach::FOOT_RADIUS_M / self.body.world.spec.slope_rad.cos();
         [p_c[0], p_c[1], p_c[2].max(lowest_c)]
     }
 
