@@ -84,7 +84,7 @@ fn shipped_navigation_policy_reaches_flat_goals_over_the_shipped_locomotion_poli
     let cfg = std::sync::Arc::new(cfg);
     // Three goals drawn from the training ranges (±3 m, any heading), flat ground, 10 s each.
     for seed in [11u64, 12, 13] {
-        let out = episode(&nav, &loco, &cfg, 0.0, seed).unwrap();
+        let out = episode(&nav, &loco, &cfg, 0.0, 0, seed).unwrap();
         assert!(out.success(), "seed {seed}: {out:?} (start {:.2} m away)", out.start_distance_m);
     }
 }

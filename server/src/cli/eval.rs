@@ -87,9 +87,9 @@ pub fn run(target: EvalTarget) -> Result<()> {
             if args.common.json {
                 println!("{}", serde_json::to_string_pretty(&report)?);
             } else {
-                for (name, t) in [("flat", &report.flat), ("slope 8°", &report.slope8)] {
+                for (name, t) in [("flat", &report.flat), ("slope 8°", &report.slope8), ("8°, ±1 commands", &report.slope8_saturated)] {
                     println!(
-                        "{name:>9}: tracking error {:.3} m/s (mean command {:.2} m/s), yaw-rate error {:.3} rad/s, falls {:.1} %, beyond joint-monitor limits {:.1} % of {}",
+                        "{name:>15}: tracking error {:.3} m/s (mean command {:.2} m/s), yaw-rate error {:.3} rad/s, falls {:.1} %, beyond joint-monitor limits {:.1} % of {}",
                         t.tracking_error_mps,
                         t.mean_command_speed_mps,
                         t.yaw_rate_error_radps,

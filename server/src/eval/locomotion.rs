@@ -1,6 +1,9 @@
 //! Locomotion evaluation (issue "Policies I"): episodes of 20 s with random commands from the paper's
 //! ranges (v_x, v_y ∈ [−1, 1] m/s, ω_z ∈ [−1, 1] rad/s) resampled every 5 s, on flat ground and on an
 //! 8° slope; tracking error = mean ‖v_xy − v*_xy‖ after 1 s of settling on each command.
+//! A third set, `slope8_saturated`, runs the same 8° episodes with every command at the corners of
+//! those ranges (each of v_x, v_y, ω_z at ±1), the first from a standstill: what the navigation
+//! policy, clipped at go2_rl_ws' ±1, sends when a goal is far (issue 8).
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -54,6 +57,17 @@ pub struct LocomotionEval {
     pub flat: TerrainEval,
     /// 8° slope, random direction per episode.
     pub slope8: TerrainEval,
+    /// The 8° slope under saturated commands only (every component at ±1).
+    pub slope8_saturated: TerrainEval,
+}
+
+/// How an episode draws its commands.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CommandDraw {
+    /// Each component uniform in [−1, 1].
+    Uniform,
+    /// Each component at −1 or +1 (signs at random).
+    Saturated,
 }
 
 /// Episode length, s.
@@ -78,7 +92,7 @@ pub fn has_fallen(world: &World) -> bool {
     crate::train::legged::fallen(world, &world.truth())
 }
 
-fn episode(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, seed: u64, index: usize) -> Result<EpisodeResult, SimError> {
+fn episode(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, draw: CommandDraw, seed: u64, index: usize) -> Result<EpisodeResult, SimError> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut spec = WorldSpec::flat();
     spec.slope_rad = slope_deg.to_radians();
@@ -94,7 +108,10 @@ fn episode(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, seed: 
     for k in 0..steps {
         if k % per_cmd == 0 {
             previous = cmd;
-            cmd = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
+            cmd = match draw {
+                CommandDraw::Uniform => [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)],
+                CommandDraw::Saturated => crate::train::locomotion::saturated_command([[-1.0, 1.0]; 3], rng.random()),
+            };
         }
         match driver.act(&world, &cmd) {
             Ok(low) => world.set_command(&low)?,
@@ -125,10 +142,10 @@ fn episode(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, seed: 
     Ok(r)
 }
 
-fn terrain(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, episodes: usize, seed: u64) -> Result<TerrainEval, SimError> {
+fn terrain(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, draw: CommandDraw, episodes: usize, seed: u64) -> Result<TerrainEval, SimError> {
     let results: Vec<EpisodeResult> = (0..episodes)
         .into_par_iter()
-        .map(|i| episode(policy, layout, slope_deg, seed.wrapping_mul(1000).wrapping_add(i as u64), i))
+        .map(|i| episode(policy, layout, slope_deg, draw, seed.wrapping_mul(1000).wrapping_add(i as u64), i))
         .collect::<Result<_, _>>()?;
     let samples: usize = results.iter().map(|r| r.samples).sum::<usize>().max(1);
     Ok(TerrainEval {
@@ -144,5 +161,9 @@ fn terrain(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, episod
 
 /// Runs `episodes` episodes on each terrain.
 pub fn evaluate(policy: &OnnxPolicy, layout: LocomotionLayout, episodes: usize, seed: u64) -> Result<LocomotionEval, SimError> {
-    Ok(LocomotionEval { flat: terrain(policy, layout, 0.0, episodes, seed)?, slope8: terrain(policy, layout, 8.0, episodes, seed + 1)? })
+    Ok(LocomotionEval {
+        flat: terrain(policy, layout, 0.0, CommandDraw::Uniform, episodes, seed)?,
+        slope8: terrain(policy, layout, 8.0, CommandDraw::Uniform, episodes, seed + 1)?,
+        slope8_saturated: terrain(policy, layout, 8.0, CommandDraw::Saturated, episodes, seed + 1)?,
+    })
 }

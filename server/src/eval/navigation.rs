@@ -8,7 +8,9 @@
 //! the episode; `success_rate`: the share of episodes that end within [`SUCCESS_POSITION_M`] and
 //! [`SUCCESS_YAW_DEG`] of the goal and stopped (planar speed under [`STOPPED_SPEED_MPS`], yaw rate
 //! under [`STOPPED_YAW_RATE_RADPS`]); `time_to_goal_s`: over the successful episodes, the first time
-//! the base was within both thresholds; `fall_rate`.
+//! the base was within both thresholds; `fall_rate`; `falls`: each fall with its time, the velocity
+//! commands before it and the slope's direction seen from the base (to tell which commands topple the
+//! locomotion policy beneath).
 
 use std::sync::Arc;
 
@@ -58,6 +60,27 @@ pub struct TerrainEval {
     pub start_distance_m: f64,
     /// Episodes run.
     pub episodes: usize,
+    /// Each fall (none in the all-terrain figures, which would repeat them).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub falls: Vec<NavigationFall>,
+}
+
+/// One fall of an evaluation episode.
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct NavigationFall {
+    /// Episode index within its terrain.
+    pub episode: usize,
+    /// Time since the episode start, s.
+    pub t_s: f64,
+    /// The velocity command in force (v_x, v_y m/s, ω_z rad/s, base frame) and the one a navigation
+    /// step before it.
+    pub command: [f64; 3],
+    pub previous_command: [f64; 3],
+    /// The largest commanded planar speed of the episode up to the fall, m/s.
+    pub max_command_speed_mps: f64,
+    /// The uphill direction in the base's heading frame at the fall, degrees (0: facing uphill, 90:
+    /// uphill on the left).
+    pub uphill_b_deg: f64,
 }
 
 /// The whole evaluation.
@@ -87,6 +110,8 @@ pub struct EpisodeOutcome {
     pub fell: bool,
     /// Start distance, m.
     pub start_distance_m: f64,
+    /// The fall, if any.
+    pub fall: Option<NavigationFall>,
 }
 
 impl EpisodeOutcome {
@@ -113,11 +138,12 @@ pub fn summarise(results: &[EpisodeOutcome]) -> TerrainEval {
         fall_rate: results.iter().filter(|r| r.fell).count() as f64 / n,
         start_distance_m: results.iter().map(|r| r.start_distance_m).sum::<f64>() / n,
         episodes: results.len(),
+        falls: results.iter().filter_map(|r| r.fall).collect(),
     }
 }
 
-/// One episode on `slope_deg` terrain with the goal drawn from the config's ranges by `seed`.
-pub fn episode(nav: &OnnxPolicy, loco: &Arc<OnnxPolicy>, cfg: &Arc<NavigationConfig>, slope_deg: f64, seed: u64) -> Result<EpisodeOutcome, EvalError> {
+/// Episode `index` on `slope_deg` terrain with the goal drawn from the config's ranges by `seed`.
+pub fn episode(nav: &OnnxPolicy, loco: &Arc<OnnxPolicy>, cfg: &Arc<NavigationConfig>, slope_deg: f64, index: usize, seed: u64) -> Result<EpisodeOutcome, EvalError> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let slope_dir = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
     let mut task = NavigationTask::new(cfg.clone(), loco.clone(), slope_deg.to_radians(), slope_dir)?;
@@ -135,13 +161,19 @@ pub fn episode(nav: &OnnxPolicy, loco: &Arc<OnnxPolicy>, cfg: &Arc<NavigationCon
         reached_s: None,
         fell: false,
         start_distance_m: pc0[0].hypot(pc0[1]),
+        fall: None,
     };
+    let mut max_speed: f64 = 0.0;
     for _ in 0..steps {
         task.observe(&mut obs);
         let action = nav.run(&obs)?;
+        let previous_command = task.cmd;
         let r = task.step(&action, &mut rng, &mut terms);
+        max_speed = max_speed.max(task.cmd[0].hypot(task.cmd[1]));
         if r.terminated {
             out.fell = true;
+            let uphill_b_deg = crate::sim::scenario::wrap_angle(slope_dir - task.yaw()).to_degrees();
+            out.fall = Some(NavigationFall { episode: index, t_s: task.time_s(), command: task.cmd, previous_command, max_command_speed_mps: max_speed, uphill_b_deg });
             break;
         }
         let pc = task.pose_command();
@@ -158,7 +190,7 @@ pub fn episode(nav: &OnnxPolicy, loco: &Arc<OnnxPolicy>, cfg: &Arc<NavigationCon
 }
 
 fn terrain(nav: &OnnxPolicy, loco: &Arc<OnnxPolicy>, cfg: &Arc<NavigationConfig>, slope_deg: f64, episodes: usize, seed: u64) -> Result<Vec<EpisodeOutcome>, EvalError> {
-    (0..episodes).into_par_iter().map(|i| episode(nav, loco, cfg, slope_deg, seed.wrapping_mul(1000).wrapping_add(i as u64))).collect()
+    (0..episodes).into_par_iter().map(|i| episode(nav, loco, cfg, slope_deg, i, seed.wrapping_mul(1000).wrapping_add(i as u64))).collect()
 }
 
 /// Runs `episodes` episodes on each terrain.
@@ -167,7 +199,9 @@ pub fn evaluate(nav: &OnnxPolicy, cfg: &Arc<NavigationConfig>, episodes: usize, 
     let flat = terrain(nav, &loco, cfg, 0.0, episodes, seed)?;
     let slope = terrain(nav, &loco, cfg, 8.0, episodes, seed + 1)?;
     let all: Vec<EpisodeOutcome> = flat.iter().chain(&slope).copied().collect();
-    Ok(NavigationEval { all: summarise(&all), flat: summarise(&flat), slope8: summarise(&slope) })
+    let mut all = summarise(&all);
+    all.falls.clear();
+    Ok(NavigationEval { all, flat: summarise(&flat), slope8: summarise(&slope) })
 }
 
 #[cfg(test)]
@@ -175,7 +209,8 @@ mod tests {
     use super::*;
 
     fn outcome(d: f64, yaw_deg: f64, stopped: bool, reached: Option<f64>, fell: bool) -> EpisodeOutcome {
-        EpisodeOutcome { position_error_m: d, yaw_error_rad: yaw_deg.to_radians(), stopped, reached_s: reached, fell, start_distance_m: 2.0 }
+        let fall = fell.then_some(NavigationFall { episode: 3, t_s: 1.0, command: [1.0, 1.0, 0.0], previous_command: [1.0, 0.9, 0.0], max_command_speed_mps: 1.41, uphill_b_deg: 90.0 });
+        EpisodeOutcome { position_error_m: d, yaw_error_rad: yaw_deg.to_radians(), stopped, reached_s: reached, fell, start_distance_m: 2.0, fall }
     }
 
     #[test]
@@ -201,6 +236,8 @@ mod tests {
         assert!((s.yaw_error_deg - 46.0 / 4.0).abs() < 1e-9);
         assert_eq!(s.time_to_goal_s, Some(5.0));
         assert_eq!(s.fall_rate, 0.25);
+        assert_eq!(s.falls.len(), 1);
+        assert_eq!(s.falls[0].episode, 3);
         assert_eq!(summarise(&r[2..]).time_to_goal_s, None);
     }
 }

@@ -41,6 +41,10 @@ pub struct LocomotionEnvConfig {
     pub heading_command: bool,
     /// Fraction of zero commands.
     pub standing_fraction: f64,
+    /// Fraction of commands with every component at a bound of its range, signs at random: what a
+    /// navigation policy clipped at its bound commands most, from a standstill at the start of its
+    /// goal (the falls of `felis eval navigation` at ±1.0). 0 draws nothing extra.
+    pub saturated_fraction: f64,
     /// Terrain slopes, degrees; env i gets `slopes_deg[i % len]` toward a random direction.
     pub slopes_deg: Vec<f64>,
     /// Add Isaac Lab's uniform observation noise.
@@ -65,6 +69,7 @@ impl Default for LocomotionEnvConfig {
             ang_vel_z: [-1.0, 1.0],
             heading_command: true,
             standing_fraction: 0.02,
+            saturated_fraction: 0.0,
             slopes_deg: vec![0.0, 0.0, 4.0, 8.0, 12.0, 15.0],
             obs_noise: true,
             only_positive_rewards: true,
@@ -128,6 +133,12 @@ pub const TERMS: [&str; 11] = [
     "is_terminated",
     "joint_pos_limits",
 ];
+
+/// A command with each component at one end of its range: component i takes `ranges[i][1]` when bit
+/// i of `signs` is set, else `ranges[i][0]`.
+pub fn saturated_command(ranges: [[f64; 2]; 3], signs: u8) -> [f64; 3] {
+    std::array::from_fn(|i| ranges[i][usize::from(signs >> i & 1 == 1)])
+}
 
 /// Foot force above which a foot counts as in contact, N.
 pub const CONTACT_FORCE_N: f64 = 1.0;
@@ -199,6 +210,9 @@ impl LocomotionTask {
         let u = |rng: &mut ChaCha8Rng, r: [f64; 2]| if r[1] > r[0] { rng.random_range(r[0]..r[1]) } else { r[0] };
         if rng.random_bool(e.standing_fraction.clamp(0.0, 1.0)) {
             self.cmd = [0.0; 3];
+            self.heading = None;
+        } else if e.saturated_fraction > 0.0 && rng.random_bool(e.saturated_fraction.clamp(0.0, 1.0)) {
+            self.cmd = saturated_command([e.lin_vel_x, e.lin_vel_y, e.ang_vel_z], rng.random());
             self.heading = None;
         } else {
             self.cmd = [u(rng, e.lin_vel_x), u(rng, e.lin_vel_y), u(rng, e.ang_vel_z)];
@@ -309,6 +323,27 @@ mod tests {
     fn config() -> Arc<LocomotionConfig> {
         let path = crate::sim::scenario::assets_dir().join("train/locomotion.toml");
         Arc::new(crate::train::config::load_toml(&path).unwrap())
+    }
+
+    #[test]
+    fn saturated_commands_sit_on_the_range_bounds() {
+        let r = [[-1.0, 1.0], [-0.5, 0.8], [-1.0, 2.0]];
+        assert_eq!(saturated_command(r, 0b000), [-1.0, -0.5, -1.0]);
+        assert_eq!(saturated_command(r, 0b011), [1.0, 0.8, -1.0]);
+        assert_eq!(saturated_command(r, 0b1111_0100), [-1.0, -0.5, 2.0]);
+        // Drawn by an env: every component at a bound, and none when the fraction is 0 (the draws
+        // of the shipped config are unchanged).
+        let mut cfg = (*config()).clone();
+        cfg.env.saturated_fraction = 1.0;
+        let mut task = LocomotionTask::new(Arc::new(cfg), 0.0, 0.0).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        for _ in 0..8 {
+            task.sample_command(&mut rng);
+            assert!(task.cmd.iter().all(|c| c.abs() == 1.0), "{:?}", task.cmd);
+        }
+        let mut task = LocomotionTask::new(config(), 0.0, 0.0).unwrap();
+        task.sample_command(&mut rng);
+        assert!(task.cmd.iter().any(|c| c.abs() < 1.0), "{:?}", task.cmd);
     }
 
     #[test]

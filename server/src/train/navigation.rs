@@ -91,8 +91,12 @@ pub struct NavigationEnvConfig {
     pub nominal_height_m: f64,
     /// Navigation output scale (go2_rl_ws `nav_output_scale`).
     pub action_scale: f64,
-    /// Velocity command clip, per component.
+    /// Velocity command clip, per component: the bound of every env unless `action_clips` is set, and
+    /// the bound the evaluation runs under.
     pub action_clip: f64,
+    /// Bounds to train under, crossed with the terrains: env i gets `action_clips[(i / slopes) % len]`, so
+    /// every terrain sees every bound (e.g. `[0.6, 1.0]`: the missions' and go2_rl_ws'). Empty: `action_clip`.
+    pub action_clips: Vec<f64>,
     /// Add Isaac Lab's uniform noise to the navigation observation (lin vel ±0.1, gravity ±0.05).
     pub obs_noise: bool,
 }
@@ -110,6 +114,7 @@ impl Default for NavigationEnvConfig {
             nominal_height_m: 0.30,
             action_scale: 0.25,
             action_clip: 1.0,
+            action_clips: Vec::new(),
             obs_noise: true,
         }
     }
@@ -201,8 +206,9 @@ impl NavigationConfig {
                 return Err(NavigationError::Config(format!("{k} must be [min, max] with min ≤ max")));
             }
         }
-        if !(e.action_scale.is_finite() && e.action_scale > 0.0 && e.action_clip.is_finite() && e.action_clip > 0.0) {
-            return bad("env.action_scale and env.action_clip must be positive");
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        if !(positive(e.action_scale) && positive(e.action_clip) && e.action_clips.iter().all(|&c| positive(c))) {
+            return bad("env.action_scale, env.action_clip and each of env.action_clips must be positive");
         }
         let p = &self.reward_params;
         if !(p.sigma1_m > 0.0 && p.sigma2_m > 0.0) {
@@ -239,6 +245,16 @@ pub fn velocity_command(raw: &[f32], scale: f64, clip: f64) -> [f64; 3] {
         let a = raw.get(i).copied().unwrap_or(0.0) as f64;
         if a.is_finite() { (scale * a).clamp(-clip, clip) } else { 0.0 }
     })
+}
+
+/// The command bound of training env `i`: `action_clips` crossed with `slopes_deg` (each run of
+/// `slopes_deg.len()` envs shares one bound, so every terrain trains under every bound), or
+/// `action_clip` when `action_clips` is empty.
+pub fn env_action_clip(env: &NavigationEnvConfig, i: usize) -> f64 {
+    match env.action_clips.len() {
+        0 => env.action_clip,
+        n => env.action_clips[(i / env.slopes_deg.len().max(1)) % n],
+    }
 }
 
 /// The 4-D pose command: the goal in the base's heading frame (x forward, y left, z up; roll and
@@ -313,6 +329,9 @@ pub struct NavigationTask {
     pub heading_goal_w: f64,
     /// The velocity command in force, base frame.
     pub cmd: [f64; 3],
+    /// This env's bound on each velocity command component (`env.action_clip`, or its share of
+    /// `env.action_clips` in training).
+    pub action_clip: f64,
     t: f64,
     obs: Vec<f32>,
     /// Observations are noise-free (evaluation).
@@ -329,6 +348,7 @@ impl NavigationTask {
         spec.slope_rad = slope_rad;
         spec.slope_dir_rad = slope_dir_rad;
         let world = World::new(spec)?;
+        let action_clip = cfg.env.action_clip;
         Ok(Self {
             cfg,
             weights,
@@ -338,6 +358,7 @@ impl NavigationTask {
             p_goal_w: [0.0; 3],
             heading_goal_w: 0.0,
             cmd: [0.0; 3],
+            action_clip,
             t: 0.0,
             obs: vec![0.0; observation::NAVIGATION_DIM],
             noiseless: false,
@@ -354,7 +375,9 @@ impl NavigationTask {
             .map(|i| {
                 let slopes = &cfg.env.slopes_deg;
                 let slope = if slopes.is_empty() { 0.0 } else { slopes[i % slopes.len()] };
-                Self::new(cfg.clone(), policy.clone(), slope.to_radians(), rng.random_range(-std::f64::consts::PI..std::f64::consts::PI))
+                let mut task = Self::new(cfg.clone(), policy.clone(), slope.to_radians(), rng.random_range(-std::f64::consts::PI..std::f64::consts::PI))?;
+                task.action_clip = env_action_clip(&cfg.env, i);
+                Ok(task)
             })
             .collect()
     }
@@ -434,7 +457,7 @@ impl Task for NavigationTask {
 
     fn step(&mut self, raw: &[f32], rng: &mut ChaCha8Rng, terms: &mut [f32]) -> StepResult {
         let e = &self.cfg.env;
-        self.cmd = velocity_command(raw, e.action_scale, e.action_clip);
+        self.cmd = velocity_command(raw, e.action_scale, self.action_clip);
         let dr = self.randomize.then_some(&self.cfg.randomization);
         let mut ok = true;
         let mut terminated = false;
@@ -524,6 +547,22 @@ mod tests {
     fn velocity_command_scales_clips_and_zeroes_nan() {
         assert_eq!(velocity_command(&[2.0, -8.0, f32::NAN], 0.25, 1.0), [0.5, -1.0, 0.0]);
         assert_eq!(velocity_command(&[1.0], 0.25, 1.0), [0.25, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn action_clips_cross_the_terrains() {
+        let mut env = NavigationEnvConfig::default();
+        assert_eq!(env.slopes_deg.len(), 4);
+        assert_eq!((0..8).map(|i| env_action_clip(&env, i)).collect::<Vec<_>>(), vec![1.0; 8]);
+        env.action_clips = vec![0.6, 1.0];
+        // Envs 0–3 (0°, 0°, 4°, 8°) under 0.6, envs 4–7 (the same terrains) under 1.0, then again.
+        let clips: Vec<f64> = (0..10).map(|i| env_action_clip(&env, i)).collect();
+        assert_eq!(clips, vec![0.6, 0.6, 0.6, 0.6, 1.0, 1.0, 1.0, 1.0, 0.6, 0.6]);
+        env.slopes_deg.clear();
+        assert_eq!(env_action_clip(&env, 3), 1.0);
+        let mut cfg = (*config()).clone();
+        cfg.env.action_clips = vec![0.6, 0.0];
+        assert!(cfg.validate().unwrap_err().to_string().contains("action_clips"));
     }
 
     #[test]
