@@ -34,7 +34,7 @@ pub struct Args {
     /// Navigation policy file (default assets/policies/navigation.onnx).
     #[arg(long)]
     pub navigation_onnx: Option<PathBuf>,
-    /// Locomotion policy file (default assets/policies/locomotion-1275.onnx, the navigation policy's partner).
+    /// Locomotion policy file (default assets/policies/locomotion.onnx, the navigation policy's partner).
     #[arg(long)]
     pub locomotion_onnx: Option<PathBuf>,
     /// Pedipulation policy file (default assets/policies/pedipulation.onnx).

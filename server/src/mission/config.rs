@@ -8,12 +8,11 @@ use serde::{Deserialize, Serialize};
 use crate::affordance::{ContactStrategy, PipelineConfig};
 use crate::sim::scenario::assets_dir;
 
-/// The locomotion policy the shipped navigation policy was trained over (iteration 1,275), in
-/// `assets/policies/`: a navigation policy drives the locomotion policy frozen inside its training
-/// env, so the mission keeps that pair. The newer `locomotion.onnx` (iteration 1,525: fewer falls)
-/// made whole missions worse under this navigation policy (100 trials: 20 touches against 34;
-/// `assets/policies/locomotion.md`).
-pub const NAVIGATION_LOCOMOTION_ONNX: &str = "locomotion-1275.onnx";
+/// The locomotion policy the shipped navigation policy was trained over, in `assets/policies/`: a
+/// navigation policy drives the locomotion policy frozen inside its training env, so the mission keeps
+/// that pair. Since the twenty-third session it is the shipped locomotion file itself (iteration 1,800),
+/// which `felis serve` walks with too; before, missions kept iteration 1,275 (`locomotion.md`).
+pub const NAVIGATION_LOCOMOTION_ONNX: &str = "locomotion.onnx";
 
 /// Every setting of a mission.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -24,7 +23,7 @@ pub struct MissionConfig {
     /// Navigation policy (10 → 3).
     pub navigation_onnx: PathBuf,
     /// Locomotion policy (49 → 12, paper layout). Default: [`NAVIGATION_LOCOMOTION_ONNX`], the one
-    /// the navigation policy was trained over, not the newer `locomotion.onnx`.
+    /// the navigation policy was trained over.
     pub locomotion_onnx: PathBuf,
     /// Pedipulation policy (53 → 12).
     pub pedipulation_onnx: PathBuf,
