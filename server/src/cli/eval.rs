@@ -98,14 +98,13 @@ pub fn run(target: EvalTarget) -> Result<()> {
                         t.episodes
                     );
                     for f in &t.falls {
-                        let c = |v: [f64; 3]| format!("({:+.2}, {:+.2}, {:+.2})", v[0], v[1], v[2]);
                         println!(
                             "           fall: episode {} at {:.2} s, {:.2} s into command {} (before it {})",
                             f.episode,
                             f.t_s,
                             f.since_command_s,
-                            c(f.command),
-                            c(f.previous_command)
+                            command_text(f.command),
+                            command_text(f.previous_command)
                         );
                     }
                 }
@@ -185,9 +184,25 @@ fn navigation(args: NavigationArgs) -> Result<()> {
                 t.episodes,
                 t.start_distance_m
             );
+            for f in &t.falls {
+                println!(
+                    "           fall: episode {} at {:.2} s under command {} (a step before {}), fastest commanded {:.2} m/s{}",
+                    f.episode,
+                    f.t_s,
+                    command_text(f.command),
+                    command_text(f.previous_command),
+                    f.max_command_speed_mps,
+                    f.uphill_b_deg.map_or(String::new(), |a| format!(", uphill at {a:+.0}° from the heading"))
+                );
+            }
         }
     }
     Ok(())
+}
+
+/// A velocity command (v_x, v_y m/s, ω_z rad/s) for the text reports.
+fn command_text(v: [f64; 3]) -> String {
+    format!("({:+.2}, {:+.2}, {:+.2})", v[0], v[1], v[2])
 }
 
 #[cfg(test)]

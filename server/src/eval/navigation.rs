@@ -79,8 +79,8 @@ pub struct NavigationFall {
     /// The largest commanded planar speed of the episode up to the fall, m/s.
     pub max_command_speed_mps: f64,
     /// The uphill direction in the base's heading frame at the fall, degrees (0: facing uphill, 90:
-    /// uphill on the left).
-    pub uphill_b_deg: f64,
+    /// uphill on the left); null on flat ground.
+    pub uphill_b_deg: Option<f64>,
 }
 
 /// The whole evaluation.
@@ -172,7 +172,7 @@ pub fn episode(nav: &OnnxPolicy, loco: &Arc<OnnxPolicy>, cfg: &Arc<NavigationCon
         max_speed = max_speed.max(task.cmd[0].hypot(task.cmd[1]));
         if r.terminated {
             out.fell = true;
-            let uphill_b_deg = crate::sim::scenario::wrap_angle(slope_dir - task.yaw()).to_degrees();
+            let uphill_b_deg = (slope_deg != 0.0).then(|| crate::sim::scenario::wrap_angle(slope_dir - task.yaw()).to_degrees());
             out.fall = Some(NavigationFall { episode: index, t_s: task.time_s(), command: task.cmd, previous_command, max_command_speed_mps: max_speed, uphill_b_deg });
             break;
         }
@@ -209,7 +209,7 @@ mod tests {
     use super::*;
 
     fn outcome(d: f64, yaw_deg: f64, stopped: bool, reached: Option<f64>, fell: bool) -> EpisodeOutcome {
-        let fall = fell.then_some(NavigationFall { episode: 3, t_s: 1.0, command: [1.0, 1.0, 0.0], previous_command: [1.0, 0.9, 0.0], max_command_speed_mps: 1.41, uphill_b_deg: 90.0 });
+        let fall = fell.then_some(NavigationFall { episode: 3, t_s: 1.0, command: [1.0, 1.0, 0.0], previous_command: [1.0, 0.9, 0.0], max_command_speed_mps: 1.41, uphill_b_deg: Some(90.0) });
         EpisodeOutcome { position_error_m: d, yaw_error_rad: yaw_deg.to_radians(), stopped, reached_s: reached, fell, start_distance_m: 2.0, fall }
     }
 

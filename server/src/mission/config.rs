@@ -65,7 +65,9 @@ pub struct MissionConfig {
     /// its ×0.25 output scale. go2_rl_ws clips at ±1.0; measured in `felis experiment trials` (100
     /// missions, `--config` with this key): at 1.0 82 done, 9 joint-limit faults and 1 fall while
     /// walking; 0.8: 87, 4 faults; 0.6: 90, none (1 navigation timeout); 0.5: 92, none; touches 34,
-    /// 33, 34, 29. The locomotion policy crosses the calf limit at speed on slopes.
+    /// 33, 34, 29. The locomotion policy crosses the calf limit at speed on slopes. Over the locomotion
+    /// policy of iteration 1,800 (trained on saturated commands), 1.0 gives 100 done, no fault, 96
+    /// touches, base 0.050 m; 0.6, the default kept, 100 done, 98 touches, 0.049 m.
     pub navigation_clip: f64,
     /// Re-perceive this often while approaching, s.
     pub reperceive_every_s: f64,
