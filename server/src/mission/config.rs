@@ -67,7 +67,7 @@ pub struct MissionConfig {
     /// walking; 0.8: 87, 4 faults; 0.6: 90, none (1 navigation timeout); 0.5: 92, none; touches 34,
     /// 33, 34, 29. The locomotion policy crosses the calf limit at speed on slopes. Over the locomotion
     /// policy of iteration 1,800 (trained on saturated commands), 1.0 gives 100 done, no fault, 96
-    /// touches, base 0.050 m; 0.6, the default kept, 100 done, 98 touches, 0.049 m.
+    /// touches, base 0.050 m; 0.6, the default kept, 100 done, 98 touches, 0.049 m (docking gain 2.5).
     pub navigation_clip: f64,
     /// Re-perceive this often while approaching, s.
     pub reperceive_every_s: f64,

@@ -14,8 +14,12 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DockConfig {
-    /// Velocity per metre of position error, 1/s (2.5: 0.06 m/s at the 2.5 cm fine threshold,
-    /// about the locomotion policy's tracking error, so smaller gains stall short of it).
+    /// Velocity per metre of position error, 1/s (4.0: 0.10 m/s at the 2.5 cm fine threshold). The
+    /// locomotion policy under-tracks slow commands (iteration 1,800 walks 0.03 m/s under 0.1 m/s), so
+    /// smaller gains stall short of the goal and leave the base drifting off it while it settles:
+    /// `felis experiment trials`, seeds 0–99, base error at the switch 0.049 / 0.045 / 0.039 / 0.035 /
+    /// 0.033 m at gains 2.5 / 3 / 4 / 5 / 6, touches 98 / 95 / 98 / 96 / 95; seeds 100–199 at 4: 98
+    /// touches, 0.037 m (2.5: 98, 0.047 m).
     pub k_position: f64,
     /// Yaw rate per radian of heading error, 1/s.
     pub k_yaw: f64,
@@ -27,7 +31,7 @@ pub struct DockConfig {
 
 impl Default for DockConfig {
     fn default() -> Self {
-        Self { k_position: 2.5, k_yaw: 1.5, max_speed_mps: 0.3, max_yaw_rate_radps: 0.5 }
+        Self { k_position: 4.0, k_yaw: 1.5, max_speed_mps: 0.3, max_yaw_rate_radps: 0.5 }
     }
 }
 
@@ -49,11 +53,11 @@ mod tests {
     #[test]
     fn proportional_inside_the_limits_and_clamped_outside() {
         let cfg = DockConfig::default();
-        // 4 cm ahead, 2 cm left, 5° to turn left: 2.5 × the position, 1.5 × the heading.
+        // 4 cm ahead, 2 cm left, 5° to turn left: 4 × the position, 1.5 × the heading.
         let c = command([0.04, 0.02], 5f64.to_radians(), &cfg);
-        assert!((c[0] - 0.10).abs() < 1e-12 && (c[1] - 0.05).abs() < 1e-12, "{c:?}");
+        assert!((c[0] - 0.16).abs() < 1e-12 && (c[1] - 0.08).abs() < 1e-12, "{c:?}");
         assert!((c[2] - 1.5 * 5f64.to_radians()).abs() < 1e-12);
-        // 0.3 m behind and 0.4 m right: 1.25 m/s wanted, 0.3 m/s given along the same direction.
+        // 0.3 m behind and 0.4 m right: 2 m/s wanted, 0.3 m/s given along the same direction.
         let c = command([-0.3, -0.4], -1.0, &cfg);
         assert!((c[0] - -0.18).abs() < 1e-12 && (c[1] - -0.24).abs() < 1e-12, "{c:?}");
         assert_eq!(c[2], -0.5);
