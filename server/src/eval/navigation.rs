@@ -106,18 +106,21 @@ pub struct EpisodeOutcome {
     pub stopped: bool,
     /// First time within both thresholds, s.
     pub reached_s: Option<f64>,
-    /// Fell.
-    pub fell: bool,
     /// Start distance, m.
     pub start_distance_m: f64,
-    /// The fall, if any.
+    /// The fall, if the episode fell.
     pub fall: Option<NavigationFall>,
 }
 
 impl EpisodeOutcome {
+    /// Fell.
+    pub fn fell(&self) -> bool {
+        self.fall.is_some()
+    }
+
     /// Within 0.10 m and 10° at the end, stopped, not fallen.
     pub fn success(&self) -> bool {
-        !self.fell && self.stopped && within(self.position_error_m, self.yaw_error_rad)
+        !self.fell() && self.stopped && within(self.position_error_m, self.yaw_error_rad)
     }
 }
 
@@ -135,7 +138,7 @@ pub fn summarise(results: &[EpisodeOutcome]) -> TerrainEval {
         position_error_m: results.iter().map(|r| r.position_error_m).sum::<f64>() / n,
         yaw_error_deg: results.iter().map(|r| r.yaw_error_rad.abs().to_degrees()).sum::<f64>() / n,
         time_to_goal_s: (!times.is_empty()).then(|| times.iter().sum::<f64>() / times.len() as f64),
-        fall_rate: results.iter().filter(|r| r.fell).count() as f64 / n,
+        fall_rate: results.iter().filter(|r| r.fell()).count() as f64 / n,
         start_distance_m: results.iter().map(|r| r.start_distance_m).sum::<f64>() / n,
         episodes: results.len(),
         falls: results.iter().filter_map(|r| r.fall).collect(),
@@ -159,7 +162,6 @@ pub fn episode(nav: &OnnxPolicy, loco: &Arc<OnnxPolicy>, cfg: &Arc<NavigationCon
         yaw_error_rad: pc0[3],
         stopped: false,
         reached_s: None,
-        fell: false,
         start_distance_m: pc0[0].hypot(pc0[1]),
         fall: None,
     };
@@ -171,7 +173,6 @@ pub fn episode(nav: &OnnxPolicy, loco: &Arc<OnnxPolicy>, cfg: &Arc<NavigationCon
         let r = task.step(&action, &mut rng, &mut terms);
         max_speed = max_speed.max(task.cmd[0].hypot(task.cmd[1]));
         if r.terminated {
-            out.fell = true;
             let uphill_b_deg = (slope_deg != 0.0).then(|| crate::sim::scenario::wrap_angle(slope_dir - task.yaw()).to_degrees());
             out.fall = Some(NavigationFall { episode: index, t_s: task.time_s(), command: task.cmd, previous_command, max_command_speed_mps: max_speed, uphill_b_deg });
             break;
@@ -210,7 +211,7 @@ mod tests {
 
     fn outcome(d: f64, yaw_deg: f64, stopped: bool, reached: Option<f64>, fell: bool) -> EpisodeOutcome {
         let fall = fell.then_some(NavigationFall { episode: 3, t_s: 1.0, command: [1.0, 1.0, 0.0], previous_command: [1.0, 0.9, 0.0], max_command_speed_mps: 1.41, uphill_b_deg: Some(90.0) });
-        EpisodeOutcome { position_error_m: d, yaw_error_rad: yaw_deg.to_radians(), stopped, reached_s: reached, fell, start_distance_m: 2.0, fall }
+        EpisodeOutcome { position_error_m: d, yaw_error_rad: yaw_deg.to_radians(), stopped, reached_s: reached, start_distance_m: 2.0, fall }
     }
 
     #[test]
