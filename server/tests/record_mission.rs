@@ -295,6 +295,7 @@ fn felis_mission_record_without_a_navigation_policy_records_what_happened() {
         navigation_onnx: Some("/no/such/navigation.onnx".into()),
         locomotion_onnx: None,
         pedipulation_onnx: None,
+        preset: None,
         json: false,
         timing: false,
         record: Some(dir.clone()),

@@ -26,7 +26,7 @@ use rayon::prelude::*;
 
 use crate::affordance::ContactStrategy;
 use super::record::MissionRecordTo;
-use crate::mission::{Mission, MissionConfig, MissionReport, NavigationMode, Phase, Policies};
+use crate::mission::{metrics, Mission, MissionConfig, MissionReport, NavigationMode, Phase, Policies, Preset};
 use crate::sim::scenario::assets_dir;
 use crate::sim::Scenario;
 
@@ -42,6 +42,14 @@ pub enum ExperimentTarget {
     /// Not in the paper: touches and efficiency against Algorithm 2's duration T, the same worlds
     /// for each T (default 100 per T; `--config` sets the rest of the mission).
     SplineDuration(Common),
+    /// One table of the paper's figures beside `--preset paper`'s and `--preset felis`'s, for
+    /// Table III, Table I and Figure 5, from the summaries the three experiments wrote under DIR
+    /// (DIR/NAME and DIR/NAME-paper); written to DIR/presets.md.
+    Presets {
+        /// The experiments' folder.
+        #[arg(long, default_value = "experiments")]
+        dir: PathBuf,
+    },
 }
 
 /// The spline durations T the `spline-duration` experiment compares, s: the authors' launch value
@@ -85,9 +93,13 @@ pub struct Common {
     /// approach: closest-to-base as Table I; contact-point runs all three and refuses it).
     #[arg(long, value_enum)]
     pub strategy: Option<super::mission::StrategyArg>,
-    /// Mission settings as TOML (`mission::MissionConfig`); keys left out keep their defaults.
+    /// Mission settings as TOML (`mission::MissionConfig`); keys left out keep the preset's values.
     #[arg(long, value_name = "FILE.toml")]
     pub config: Option<PathBuf>,
+    /// The mission defaults: `felis` (ours) or `paper` (`mission::preset`); default `felis`, or the
+    /// `preset` the config file names.
+    #[arg(long, value_enum)]
+    pub preset: Option<crate::mission::Preset>,
     /// World scenario, a name in assets/scenarios or a .toml path (default: trials `default`,
     /// contact-point `flat`; approach builds its own from `default` and refuses it).
     #[arg(long)]
@@ -117,7 +129,7 @@ struct Row {
 }
 
 fn base_config(c: &Common) -> Result<MissionConfig> {
-    let mut cfg = super::mission::base_config(c.config.as_deref(), c.navigation_onnx.as_ref(), c.locomotion_onnx.as_ref(), c.pedipulation_onnx.as_ref())?;
+    let mut cfg = super::mission::base_config(c.config.as_deref(), c.preset, c.navigation_onnx.as_ref(), c.locomotion_onnx.as_ref(), c.pedipulation_onnx.as_ref())?;
     cfg.auto_confirm = true;
     Ok(cfg)
 }
@@ -246,15 +258,32 @@ fn fmt(v: Option<f64>, d: usize) -> String {
 }
 
 /// Means of one group.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 struct Summary {
     group: String,
     n: usize,
     done: usize,
+    /// Trials that reached the push (a foot-sensor peak was read).
+    pushed: usize,
     touch: usize,
+    /// Trials that got to the switch to pedipulation (their pose error is `pos`, `yaw`).
+    arrived: usize,
     pos: Option<f64>,
     yaw: Option<f64>,
+    /// Trials for which navigation reported arrival (their pose error then is `pos_nav`, `yaw_nav`).
+    arrived_nav: usize,
+    pos_nav: Option<f64>,
+    yaw_nav: Option<f64>,
+    /// Mean foot-sensor peak over the pushed trials, N.
     force: Option<f64>,
+    /// Mean displacement over the pushed trials, a trial without a touch counting 0 (the paper's), m.
     disp: Option<f64>,
+    /// Mean leg/rock peak (foot or calf) over the pushed trials, N.
+    leg_force: Option<f64>,
+    /// The paper's efficiency: 100 · `disp` / `force` (`metrics::efficiency_paper`), and its se.
+    eff_paper: Option<f64>,
+    eff_paper_se: Option<f64>,
+    /// The mean of the touches' per-trial efficiencies (`metrics::efficiency_per_trial_mean`).
     eff: Option<f64>,
     eff_std: Option<f64>,
     /// Standard error of `eff`.
@@ -270,28 +299,49 @@ struct Summary {
     failures: BTreeMap<String, usize>,
 }
 
+/// Which efficiency an ordering ranks by.
+#[derive(Clone, Copy)]
+enum Efficiency {
+    /// `metrics::efficiency_paper`, with its delta-method se.
+    Paper,
+    /// The per-trial mean over the touches, with the se of that mean.
+    PerTrialMean,
+}
+
+impl Efficiency {
+    fn of(self, m: &Summary) -> (Option<f64>, Option<f64>) {
+        match self {
+            Efficiency::Paper => (m.eff_paper, m.eff_paper_se),
+            Efficiency::PerTrialMean => (m.eff, m.eff_se),
+        }
+    }
+}
+
 /// The groups by mean efficiency, best first, each gap to the next with the standard error of the
 /// difference: a gap under two of them is written as "≈", not as an ordering (Table I and Figure 5
 /// are orderings of means).
-fn efficiency_ordering(sums: &[Summary]) -> String {
-    let mut ranked: Vec<&Summary> = sums.iter().filter(|m| m.eff.is_some()).collect();
-    ranked.sort_by(|a, b| b.eff.partial_cmp(&a.eff).unwrap_or(std::cmp::Ordering::Equal));
+fn efficiency_ordering(sums: &[Summary], by: Efficiency) -> String {
+    let mut ranked: Vec<(&Summary, f64, Option<f64>)> = sums.iter().filter_map(|m| match by.of(m) {
+        (Some(e), se) => Some((m, e, se)),
+        _ => None,
+    }).collect();
+    ranked.sort_by(|a, b| b.1.partial_cmp(&a.1).unwrap_or(std::cmp::Ordering::Equal));
     // The gap between two groups, whether it decides their order, and how many standard errors it is.
-    let compare = |a: &Summary, b: &Summary| {
-        let gap = a.eff.unwrap_or(0.0) - b.eff.unwrap_or(0.0);
-        let se = a.eff_se.zip(b.eff_se).map(|(x, y)| (x * x + y * y).sqrt());
+    let compare = |a: &(&Summary, f64, Option<f64>), b: &(&Summary, f64, Option<f64>)| {
+        let gap = a.1 - b.1;
+        let se = a.2.zip(b.2).map(|(x, y)| (x * x + y * y).sqrt());
         let decided = se.is_some_and(|se| gap > 2.0 * se);
         let sigmas = se.filter(|se| *se > 0.0).map_or("-".into(), |se| format!("{:.1}", gap / se));
         (if decided { ">" } else { "≈" }, format!("gap {gap:.3}, {sigmas} se"))
     };
-    let mut s = ranked.first().map_or(String::new(), |m| m.group.clone());
+    let mut s = ranked.first().map_or(String::new(), |m| m.0.group.clone());
     for w in ranked.windows(2) {
-        let (sign, gap) = compare(w[0], w[1]);
-        s.push_str(&format!(" {sign} {} ({gap})", w[1].group));
+        let (sign, gap) = compare(&w[0], &w[1]);
+        s.push_str(&format!(" {sign} {} ({gap})", w[1].0.group));
     }
     if let [first, _, .., last] = ranked.as_slice() {
         let (sign, gap) = compare(first, last);
-        s.push_str(&format!("; first against last: {} {sign} {} ({gap})", first.group, last.group));
+        s.push_str(&format!("; first against last: {} {sign} {} ({gap})", first.0.group, last.0.group));
     }
     s
 }
@@ -303,12 +353,14 @@ const MOVED_M: f64 = 0.02;
 
 fn summarise(group: &str, rows: &[&Row]) -> Summary {
     let col = |f: &dyn Fn(&MissionReport) -> Option<f64>| rows.iter().filter_map(|r| f(&r.report)).collect::<Vec<f64>>();
-    let effs = col(&|r| r.table.efficiency);
+    let pushes: Vec<metrics::PushOutcome> = rows.iter().filter_map(|r| metrics::PushOutcome::of(&r.report.table)).collect();
+    let effs = metrics::efficiencies_per_trial(&pushes);
     // The arrival errors of the trials that arrived (a fall on the way is counted as a failure,
-    // not averaged in as a pose error).
-    let arrived = |f: &dyn Fn(&MissionReport) -> Option<f64>| {
-        rows.iter().filter(|r| r.report.failure.as_ref().is_none_or(|f| !matches!(f.phase, Phase::Perceive | Phase::PlanBase | Phase::Navigate))).filter_map(|r| f(&r.report)).collect::<Vec<f64>>()
-    };
+    // not averaged in as a pose error; `arrived` says how many there are).
+    let arrived: Vec<&&Row> = rows.iter().filter(|r| r.report.failure.as_ref().is_none_or(|f| !matches!(f.phase, Phase::Perceive | Phase::PlanBase | Phase::Navigate))).collect();
+    let at_switch = |f: &dyn Fn(&MissionReport) -> Option<f64>| arrived.iter().filter_map(|r| f(&r.report)).collect::<Vec<f64>>();
+    let pos = at_switch(&|r| r.table.position_error_m);
+    let pos_nav = col(&|r| r.table.position_error_nav_m);
     let mut failures = BTreeMap::new();
     for r in rows {
         if let Some(f) = &r.report.failure {
@@ -320,11 +372,19 @@ fn summarise(group: &str, rows: &[&Row]) -> Summary {
         group: group.to_string(),
         n: rows.len(),
         done: rows.iter().filter(|r| r.report.failure.is_none()).count(),
+        pushed: pushes.len(),
         touch: rows.iter().filter(|r| r.report.table.touch).count(),
-        pos: mean(&arrived(&|r| r.table.position_error_m)),
-        yaw: mean(&arrived(&|r| r.table.yaw_error_deg)),
-        force: mean(&col(&|r| r.table.max_force_n)),
-        disp: mean(&col(&|r| r.table.displacement_m)),
+        arrived: pos.len(),
+        pos: mean(&pos),
+        yaw: mean(&at_switch(&|r| r.table.yaw_error_deg)),
+        arrived_nav: pos_nav.len(),
+        pos_nav: mean(&pos_nav),
+        yaw_nav: mean(&col(&|r| r.table.yaw_error_nav_deg)),
+        force: mean(&pushes.iter().map(|p| p.max_force_n).collect::<Vec<_>>()),
+        disp: mean(&pushes.iter().map(metrics::PushOutcome::displacement_paper_m).collect::<Vec<_>>()),
+        leg_force: mean(&col(&|r| r.table.leg_rock_force_max_n)),
+        eff_paper: metrics::efficiency_paper(&pushes),
+        eff_paper_se: metrics::efficiency_paper_se(&pushes),
         eff: mean(&effs),
         eff_std: std(&effs),
         eff_se: std_err(&effs),
@@ -376,7 +436,7 @@ fn by_slide_force(rows: &[&Row]) -> Vec<SlideBucket> {
 
 fn write_csv(path: &Path, rows: &[Row]) -> Result<()> {
     let mut f = std::io::BufWriter::new(std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?);
-    writeln!(f, "group,scenario,seed,strategy,navigation,slope_deg,slope_true_deg,position_error_m,yaw_error_deg,touch,wp0_m,wp1_m,wp2_m,wp3_m,wp0_xy_m,wp1_xy_m,wp2_xy_m,wp3_xy_m,max_force_n,displacement_m,efficiency,rock_moved_before_push_m,body_on_rock_in,rock_mass_kg,rock_size_m,rock_height_m,rock_friction,slide_force_n,sim_s,failure_phase,failure")?;
+    writeln!(f, "group,scenario,seed,strategy,preset,navigation,slope_deg,slope_true_deg,position_error_m,yaw_error_deg,position_error_nav_m,yaw_error_nav_deg,touch,wp0_m,wp1_m,wp2_m,wp3_m,wp0_xy_m,wp1_xy_m,wp2_xy_m,wp3_xy_m,max_force_n,foot_idle_n,leg_rock_force_max_n,foot_rock_force_max_n,displacement_m,efficiency,rock_moved_before_push_m,body_on_rock_in,rock_mass_kg,rock_size_m,rock_height_m,rock_friction,slide_force_n,sim_s,failure_phase,failure")?;
     for r in rows {
         let m = &r.report;
         let t = &m.table;
@@ -384,44 +444,56 @@ fn write_csv(path: &Path, rows: &[Row]) -> Result<()> {
         let o = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.4}"));
         let rock = m.rock.map_or(vec![String::new(); 5], |k| [k.mass_kg, k.size_m, k.height_m, k.friction, k.slide_force_n].iter().map(|v| format!("{v:.3}")).collect());
         let (fp, fr) = m.failure.as_ref().map_or((String::new(), String::new()), |f| (format!("{:?}", f.phase), format!("\"{}\"", f.reason.replace('"', "'"))));
+        let forces = [t.max_force_n, t.foot_idle_n, t.leg_rock_force_max_n, t.foot_rock_force_max_n].map(o).join(",");
         writeln!(
             f,
-            "{},{},{},{},{:?},{},{:.3},{},{},{},{},{},{},{},{},{},{},{},{:.2},{},{}",
-            r.group, m.scenario, m.seed, m.strategy, m.navigation, o(m.slope_deg), m.slope_true_deg, o(t.position_error_m), o(t.yaw_error_deg), t.touch, four(t.waypoint_errors_m), four(t.waypoint_errors_xy_m), o(t.max_force_n), o(t.displacement_m), o(t.efficiency), o(t.rock_moved_before_push_m),
+            "{},{},{},{},{},{:?},{},{:.3},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.2},{},{}",
+            r.group, m.scenario, m.seed, m.strategy, m.preset.name(), m.navigation, o(m.slope_deg), m.slope_true_deg, o(t.position_error_m), o(t.yaw_error_deg), o(t.position_error_nav_m), o(t.yaw_error_nav_deg), t.touch, four(t.waypoint_errors_m), four(t.waypoint_errors_xy_m), forces, o(t.displacement_m), o(t.efficiency), o(t.rock_moved_before_push_m),
             m.body_on_rock_in.map_or(String::new(), |p| format!("{p:?}")), rock.join(","), m.sim_s, fp, fr
         )?;
     }
     Ok(())
 }
 
-fn write_markdown(path: &Path, name: &str, sums: &[Summary], slide: &[SlideBucket], navigation: NavigationMode, note: &str) -> Result<()> {
-    let mut s = format!("# felis experiment {name}\n\nNavigation: {navigation:?}. {note}\n\n");
-    s.push_str("| group | trials | done | touch | moved | bumped | pos err (m) | yaw err (°) | WP0–3 (m) | max force (N) | disp (m) | efficiency (±sd) | paper force / disp / eff |\n");
-    s.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+/// What a preset's figures rest on, for the Markdown beside the paper's numbers.
+fn preset_note(preset: Preset) -> &'static str {
+    match preset {
+        Preset::Felis => "Preset `felis` (our settings, not the paper's): Algorithm 2's T = 1.0 s (the pedipulation policy trained on 1.5–4 s), a route in from behind the goal with docking to 2.5 cm / 2°, the goal re-planned when the object seems to move, the slope from a plane fit, the spline held in the world at the trigger, a 0.5 s home ramp, navigation clipped at ±0.6. The shipped pedipulation policy was trained with a `rock_touch` reward term that pays for the 25 N touch this table counts (`assets/policies/pedipulation.md`). `--preset paper` gives the paper's settings (`mission::preset`).",
+        Preset::Paper => "Preset `paper` (`mission::preset`): T = 4 s, the base-pose goal sent directly and computed once, navigation ending at the reach thresholds (0.10 m, 10°) under go2_rl_ws' ±1.0 bound, the slope as the mean of the footprint's ground normals, the contact point closest to the base, the spline body-fixed, the foot's command jumping to home. Ours still: p_ee,d x 0.35 m, the simulated world and the policies trained here; the shipped pedipulation policy was trained with a `rock_touch` reward term that pays for the 25 N touch this table counts (`assets/policies/pedipulation.md`).",
+    }
+}
+
+/// Metric definitions printed under every experiment's table.
+const DEFINITIONS: &str = "\n*touch*: the FR foot's force sensor (the normal contact force on the foot geom, ground or rock, as the Go2's `foot_force` reads it) rose at least 25 N above its idle reading (its mean over the last 0.25 s of Pedipulate, the foot at home) between the push trigger and the end of the spline (paper V; Table III counts 25 N as a touch). *max force*: that rise's peak over every 5 ms tick, the mean over the trials that pushed. *disp*: the rock's planar travel from the push's start to the trial's end, the mean over the trials that pushed, a trial without a touch counting 0 (as the paper's 0.17 m does). *eff (paper)*: 100 · mean disp / mean max force over the trials that pushed (`metrics::efficiency_paper`: Table III's 0.51, Table I's rows), ± its delta-method standard error. *eff (per-trial mean)*: the mean of 100 · disp / max force over the touches alone, ± its standard deviation (`metrics::efficiency_per_trial_mean`: Table III's rows give 0.57 so). *leg/rock*: the rock's peak force on the FR foot or calf over Push and ReturnHome (sim truth, CSV `leg_rock_force_max_n`; `foot_rock_force_max_n` is the foot's share).\n";
+
+fn write_markdown(path: &Path, name: &str, sums: &[Summary], slide: &[SlideBucket], navigation: NavigationMode, preset: Preset, note: &str) -> Result<()> {
+    let mut s = format!("# felis experiment {name}\n\nNavigation: {navigation:?}. {note}\n\n{}\n\n", preset_note(preset));
+    s.push_str("| group | trials | done | pushed | touch | moved | bumped | pos / yaw at arrival (m, °; n) | pos / yaw at switch (m, °; n) | WP0–3 (m) | max force (N) | disp (m) | eff (paper) ± se | eff (per-trial mean) ± sd | leg/rock (N) | paper force / disp / eff |\n");
+    s.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for m in sums {
         let wp = m.wp.iter().map(|v| fmt(*v, 3)).collect::<Vec<_>>().join(" / ");
         let p = paper(name, &m.group).map_or("-".to_string(), |(f, d, e)| format!("{f:.2} / {d:.4} / {e:.4}"));
         s.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} ± {} | {} |\n",
-            m.group, m.n, m.done, m.touch, m.moved, m.bumped, fmt(m.pos, 3), fmt(m.yaw, 2), wp, fmt(m.force, 1), fmt(m.disp, 3), fmt(m.eff, 3), fmt(m.eff_std, 3), p
+            "| {} | {} | {} | {} | {} | {} | {} | {} / {} ({}) | {} / {} ({}) | {} | {} | {} | {} ± {} | {} ± {} | {} | {} |\n",
+            m.group, m.n, m.done, m.pushed, m.touch, m.moved, m.bumped, fmt(m.pos_nav, 3), fmt(m.yaw_nav, 2), m.arrived_nav, fmt(m.pos, 3), fmt(m.yaw, 2), m.arrived, wp, fmt(m.force, 1), fmt(m.disp, 3),
+            fmt(m.eff_paper, 3), fmt(m.eff_paper_se, 3), fmt(m.eff, 3), fmt(m.eff_std, 3), fmt(m.leg_force, 1), p
         ));
     }
-    if sums.iter().filter(|m| m.eff.is_some()).count() >= 2 {
+    if sums.iter().filter(|m| m.eff_paper.is_some()).count() >= 2 {
         s.push_str(&format!(
-            "\nEfficiency ordering (means over the touches; \">\" where the gap exceeds two standard errors of the difference, else \"≈\"): {}.\n",
-            efficiency_ordering(sums)
+            "\nEfficiency ordering, the paper's efficiency (\">\" where the gap exceeds two standard errors of the difference, else \"≈\"): {}.\n",
+            efficiency_ordering(sums, Efficiency::Paper)
         ));
+        s.push_str(&format!("\nThe same by the per-trial mean over the touches: {}.\n", efficiency_ordering(sums, Efficiency::PerTrialMean)));
     }
-    s.push_str("\nPosition and yaw errors: at the switch to pedipulation, over the trials that got there.\n");
+    s.push_str("\nPosition and yaw errors: *at arrival* when navigation first reported the goal reached (inside 0.10 m and 10°, the route behind it), before any docking; *at switch* at the switch to pedipulation. Each over the trials that got there (n); the others failed on the way and are counted under Failures, never averaged in.\n");
+    s.push_str(DEFINITIONS);
     let wp_xy: Vec<String> = sums.iter().map(|m| format!("{} {}", m.group, m.wp_xy.iter().map(|v| fmt(*v, 3)).collect::<Vec<_>>().join(" / "))).collect();
     s.push_str(&format!(
         "\nWP0–3 horizontally (the foot's x, y against the waypoint's; CSV columns `wp*_xy_m`), m: {}. Where a waypoint's error above is much larger than this, the foot came under (or over) the point but not to its height.\n",
         wp_xy.join("; ")
     ));
-    s.push_str(&format!(
-        "\n*touch*: peak FR-leg/rock force above 25 N (paper V). *moved*: trials whose push moved the rock at least {:.0} cm, touch or not (a light rock slides before the force reaches 25 N).\n",
-        100.0 * MOVED_M
-    ));
+    s.push_str(&format!("\n*moved*: trials whose push moved the rock at least {:.0} cm, touch or not (a light rock slides before the force reaches 25 N).\n", 100.0 * MOVED_M));
     s.push_str(&format!("\n*bumped*: trials whose rock moved more than {:.0} cm before the push began: the approach, or the foot on its way to the home waypoint, hit it.\n", 100.0 * BUMPED_M));
     let leaned: Vec<String> = sums.iter().filter(|m| m.body_on_rock > 0).map(|m| format!("{} {} of {}", m.group, m.body_on_rock, m.n)).collect();
     s.push_str(&format!(
@@ -444,10 +516,10 @@ fn write_markdown(path: &Path, name: &str, sums: &[Summary], slide: &[SlideBucke
         s.push_str("- none\n");
     }
     if name == "trials" {
-        s.push_str("\nPaper (Table III, 14 real trials): pos err 0.12 m, yaw err 16.37°, touch 12/14 (86 %), WP 0.04 / 0.10 / 0.06 / 0.04 m, max force 33 N, displacement 0.17 m, efficiency 0.51.\n");
+        s.push_str("\nPaper (Table III, 14 real trials): pos err 0.12 m, yaw err 16.37°, touch 12/14 (86 %), WP 0.04 / 0.10 / 0.06 / 0.04 m, max force 33 N, displacement 0.17 m, efficiency 0.51 (ratio of the means; the mean of its twelve per-trial ratios is 0.57).\n");
     }
     if name == "contact-point" {
-        s.push_str("\nPaper (Figure 5, 50 trials each): efficiency ordering closest-to-foot > closest-to-base > centre (numbers only in the figure).\n");
+        s.push_str("\nPaper (Figure 5, 50 trials each): efficiency ordering closest-to-foot > closest-to-base > centre (numbers only in the figure; its error bars are one standard deviation, so per-trial efficiencies).\n");
     }
     std::fs::write(path, s).with_context(|| format!("writing {}", path.display()))
 }
@@ -458,13 +530,13 @@ fn write_png(path: &Path, name: &str, sums: &[Summary]) -> Result<()> {
     plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).map_err(|_| anyhow::anyhow!("font"))?;
     let root = BitMapBackend::new(path, (900, 500)).into_drawing_area();
     root.fill(&WHITE)?;
-    let ours: Vec<f64> = sums.iter().map(|m| m.eff.unwrap_or(0.0)).collect();
+    let ours: Vec<f64> = sums.iter().map(|m| m.eff_paper.unwrap_or(0.0)).collect();
     let theirs: Vec<Option<f64>> = sums.iter().map(|m| paper(name, &m.group).map(|p| p.2)).collect();
     let top = ours.iter().chain(theirs.iter().flatten()).copied().fold(0.1f64, f64::max) * 1.25;
     let n = sums.len();
     let mut chart = ChartBuilder::on(&root)
         .margin(15)
-        .caption(format!("felis experiment {name}: efficiency (100 · displacement / max force), blue ours, grey paper"), ("sans-serif", 18))
+        .caption(format!("felis experiment {name}: efficiency (100 · mean disp / mean max force) ± se, blue ours, grey paper"), ("sans-serif", 18))
         .x_label_area_size(40)
         .y_label_area_size(60)
         .build_cartesian_2d(0f64..n as f64, 0f64..top)?;
@@ -481,7 +553,7 @@ fn write_png(path: &Path, name: &str, sums: &[Summary]) -> Result<()> {
     for (i, m) in sums.iter().enumerate() {
         let x = i as f64;
         chart.draw_series(std::iter::once(Rectangle::new([(x + 0.15, 0.0), (x + 0.5, ours[i])], BLUE.filled())))?;
-        if let (Some(e), Some(sd)) = (m.eff, m.eff_std) {
+        if let (Some(e), Some(sd)) = (m.eff_paper, m.eff_paper_se) {
             chart.draw_series(std::iter::once(PathElement::new(vec![(x + 0.325, (e - sd).max(0.0)), (x + 0.325, e + sd)], BLACK)))?;
         }
         if let Some(p) = theirs[i] {
@@ -492,6 +564,90 @@ fn write_png(path: &Path, name: &str, sums: &[Summary]) -> Result<()> {
     Ok(())
 }
 
+/// An experiment's summary as JSON (`NAME-summary.json` beside the CSV): what `felis experiment
+/// presets` reads.
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
+struct RunSummary {
+    experiment: String,
+    preset: Preset,
+    scenario: String,
+    seed: u64,
+    navigation: NavigationMode,
+    trials: usize,
+    groups: Vec<Summary>,
+}
+
+/// The default output folder: `experiments/NAME`, `experiments/NAME-paper` under `--preset paper`.
+fn default_out(name: &str, preset: Preset) -> String {
+    match preset {
+        Preset::Felis => format!("experiments/{name}"),
+        Preset::Paper => format!("experiments/{name}-paper"),
+    }
+}
+
+fn read_summary(dir: &Path, name: &str, preset: Preset) -> Result<RunSummary> {
+    let folder = match preset {
+        Preset::Felis => dir.join(name),
+        Preset::Paper => dir.join(format!("{name}-paper")),
+    };
+    let path = folder.join(format!("{name}-summary.json"));
+    let text = std::fs::read_to_string(&path).with_context(|| format!("reading {} (run `felis experiment {name}{}` first)", path.display(), if preset == Preset::Paper { " --preset paper" } else { "" }))?;
+    let s: RunSummary = serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
+    anyhow::ensure!(s.preset == preset && s.experiment == name, "{} holds experiment {} under preset {}", path.display(), s.experiment, s.preset.name());
+    Ok(s)
+}
+
+/// "0.123 ± 0.045" or "-".
+fn pm(v: Option<f64>, e: Option<f64>) -> String {
+    match v {
+        Some(v) => format!("{v:.3} ± {}", fmt(e, 3)),
+        None => "-".into(),
+    }
+}
+
+/// The comparison of `felis experiment presets` as Markdown.
+fn presets_markdown(trials: [&RunSummary; 2], approach: [&RunSummary; 2], contact: [&RunSummary; 2]) -> String {
+    let mut s = String::from("# The paper, `--preset paper` and `--preset felis` side by side\n\nWritten by `felis experiment presets` from the experiments' summaries (`NAME-summary.json`); every figure of ours is computed the paper's way (`mission::metrics`: the foot sensor's rise over idle for touch and max force, efficiency as 100 · mean displacement / mean max force over the trials that pushed, a trial without a touch counting 0), ± its standard error. *per-trial mean* is ours: the mean of the touches' own ratios. `--preset paper`'s settings and what stays ours: `mission::preset`.\n\n");
+    let seeds = |r: &RunSummary| format!("{} trials, scenario {}, seeds {}–{}, navigation {:?}", r.trials, r.scenario, r.seed, r.seed + (r.trials / r.groups.len().max(1)) as u64 - 1, r.navigation);
+    s.push_str(&format!("## Table III (`felis experiment trials`)\n\n`--preset paper`: {}. `--preset felis`: {}.\n\n", seeds(trials[0]), seeds(trials[1])));
+    s.push_str("| | paper (14 real trials) | `--preset paper` | `--preset felis` |\n|---|---|---|---|\n");
+    let (p, f) = (&trials[0].groups[0], &trials[1].groups[0]);
+    let row = |label: &str, paper: &str, get: &dyn Fn(&Summary) -> String| format!("| {label} | {paper} | {} | {} |\n", get(p), get(f));
+    s.push_str(&row("trials / done / pushed", "14 / 14 / 14", &|m| format!("{} / {} / {}", m.n, m.done, m.pushed)));
+    s.push_str(&row("touch", "12 (86 %)", &|m| format!("{} ({:.0} % of pushed)", m.touch, 100.0 * m.touch as f64 / m.pushed.max(1) as f64)));
+    s.push_str(&row("pos / yaw error at arrival (m, °; n)", "0.12 / 16.37", &|m| format!("{} / {} ({})", fmt(m.pos_nav, 3), fmt(m.yaw_nav, 2), m.arrived_nav)));
+    s.push_str(&row("pos / yaw error at the switch (m, °; n)", "-", &|m| format!("{} / {} ({})", fmt(m.pos, 3), fmt(m.yaw, 2), m.arrived)));
+    s.push_str(&row("WP0–3 (m)", "0.04 / 0.10 / 0.06 / 0.04", &|m| m.wp.iter().map(|v| fmt(*v, 3)).collect::<Vec<_>>().join(" / ")));
+    s.push_str(&row("max force (N)", "33", &|m| fmt(m.force, 1)));
+    s.push_str(&row("displacement (m)", "0.17", &|m| fmt(m.disp, 3)));
+    s.push_str(&row("**efficiency (paper's way)**", "**0.51**", &|m| format!("**{}**", pm(m.eff_paper, m.eff_paper_se))));
+    s.push_str(&row("efficiency, per-trial mean (ours)", "0.57", &|m| pm(m.eff, m.eff_se)));
+    s.push_str(&format!("\n## Table I (`felis experiment approach`)\n\n`--preset paper`: {}. `--preset felis`: {}. Efficiency the paper's way ± se per 45° bucket of pushing heading; Algorithm 1's heading is 225°.\n\n", seeds(approach[0]), seeds(approach[1])));
+    s.push_str("| heading (°) | paper | `--preset paper` (touch / pushed) | `--preset felis` (touch / pushed) |\n|---|---|---|---|\n");
+    for (k, g) in approach[0].groups.iter().enumerate() {
+        let other = approach[1].groups.iter().find(|m| m.group == g.group);
+        let cell = |m: Option<&Summary>| m.map_or("-".into(), |m| format!("{} ({} / {})", pm(m.eff_paper, m.eff_paper_se), m.touch, m.pushed));
+        let _ = k;
+        s.push_str(&format!("| {} | {} | {} | {} |\n", g.group, paper("approach", &g.group).map_or("-".into(), |p| format!("{:.4}", p.2)), cell(Some(g)), cell(other)));
+    }
+    s.push_str(&format!("\nOrderings (\">\" beyond two standard errors of the gap, else \"≈\"):\n\n- paper: 225-270 > 180-225 > 135-180 > 270-315 > 315-360 > 090-135 > 045-090 > 000-045 (no errors given)\n- `--preset paper`: {}\n- `--preset felis`: {}\n", efficiency_ordering(&approach[0].groups, Efficiency::Paper), efficiency_ordering(&approach[1].groups, Efficiency::Paper)));
+    s.push_str(&format!("\n## Figure 5 (`felis experiment contact-point`, flat ground)\n\n`--preset paper`: {}. `--preset felis`: {}. The paper gives no numbers, only the ordering closest-to-foot > closest-to-base > centre; its error bars are one standard deviation, so its bars are likely per-trial means.\n\n", seeds(contact[0]), seeds(contact[1])));
+    s.push_str("| strategy | `--preset paper`: paper's way ± se | per-trial mean ± sd | touch / pushed | `--preset felis`: paper's way ± se | per-trial mean ± sd | touch / pushed |\n|---|---|---|---|---|---|---|\n");
+    for g in &contact[0].groups {
+        let f = contact[1].groups.iter().find(|m| m.group == g.group);
+        let cells = |m: Option<&Summary>| m.map_or("- | - | -".into(), |m| format!("{} | {} | {} / {}", pm(m.eff_paper, m.eff_paper_se), pm(m.eff, m.eff_std), m.touch, m.pushed));
+        s.push_str(&format!("| {} | {} | {} |\n", g.group, cells(Some(g)), cells(f)));
+    }
+    s.push_str(&format!(
+        "\nOrderings:\n\n- paper: closest-to-foot > closest-to-base > centre\n- `--preset paper`, the paper's way: {}; per-trial mean: {}\n- `--preset felis`, the paper's way: {}; per-trial mean: {}\n",
+        efficiency_ordering(&contact[0].groups, Efficiency::Paper),
+        efficiency_ordering(&contact[0].groups, Efficiency::PerTrialMean),
+        efficiency_ordering(&contact[1].groups, Efficiency::Paper),
+        efficiency_ordering(&contact[1].groups, Efficiency::PerTrialMean)
+    ));
+    s
+}
+
 /// Runs `felis experiment ...`.
 pub fn run(target: ExperimentTarget) -> Result<()> {
     let (name, c) = match target {
@@ -499,6 +655,15 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
         ExperimentTarget::Approach(c) => ("approach", c),
         ExperimentTarget::ContactPoint(c) => ("contact-point", c),
         ExperimentTarget::SplineDuration(c) => ("spline-duration", c),
+        ExperimentTarget::Presets { dir } => {
+            let read = |name: &str| -> Result<[RunSummary; 2]> { Ok([read_summary(&dir, name, Preset::Paper)?, read_summary(&dir, name, Preset::Felis)?]) };
+            let (t, a, k) = (read("trials")?, read("approach")?, read("contact-point")?);
+            let md = presets_markdown([&t[0], &t[1]], [&a[0], &a[1]], [&k[0], &k[1]]);
+            let path = dir.join("presets.md");
+            std::fs::write(&path, &md).with_context(|| format!("writing {}", path.display()))?;
+            println!("{md}\nwrote {}", path.display());
+            return Ok(());
+        }
     };
     anyhow::ensure!(c.trials != Some(0), "--trials must be at least 1");
     let (specs, custom) = specs(name, &c)?;
@@ -516,7 +681,8 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
         }
         m
     };
-    let out = c.out.clone().unwrap_or_else(|| PathBuf::from(format!("experiments/{name}")));
+    let preset = specs[0].cfg.preset;
+    let out = c.out.clone().unwrap_or_else(|| PathBuf::from(default_out(name, preset)));
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(c.jobs.unwrap_or(0)).build()?;
     let bar = (!c.quiet).then(|| {
@@ -578,10 +744,16 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
         (_, sc) => format!("Scenario {sc}."),
     };
     let slide = by_slide_force(&rows.iter().collect::<Vec<_>>());
-    write_markdown(&out.join(format!("{name}.md")), name, &sums, &slide, c.navigation, &note)?;
+    write_markdown(&out.join(format!("{name}.md")), name, &sums, &slide, c.navigation, preset, &note)?;
+    let summary = RunSummary { experiment: name.to_string(), preset, scenario: specs[0].scenario.clone(), seed: c.seed, navigation: c.navigation, trials: rows.len(), groups: sums.clone() };
+    let json = out.join(format!("{name}-summary.json"));
+    std::fs::write(&json, serde_json::to_string_pretty(&summary)? + "\n").with_context(|| format!("writing {}", json.display()))?;
     write_png(&out.join(format!("{name}.png")), name, &sums)?;
     for m in &sums {
-        println!("{:>16}: {}/{} done, {} touches, efficiency {} (paper {})", m.group, m.done, m.n, m.touch, fmt(m.eff, 3), paper(name, &m.group).map_or("-".into(), |p| format!("{:.4}", p.2)));
+        println!(
+            "{:>16}: {}/{} done, {} touches, efficiency (paper's way) {} ± {}, per-trial mean {} (paper {})",
+            m.group, m.done, m.n, m.touch, fmt(m.eff_paper, 3), fmt(m.eff_paper_se, 3), fmt(m.eff, 3), paper(name, &m.group).map_or("-".into(), |p| format!("{:.4}", p.2))
+        );
     }
     println!("{} trials, {sim:.0} sim s in {wall:.1} wall s ({:.1}× real time); wrote {}", rows.len(), sim / wall.max(1e-9), out.display());
     if let Some(dir) = &c.record {
@@ -605,7 +777,7 @@ mod tests {
 
     #[test]
     fn approach_specs_force_each_bucket_and_the_scenario_slope_direction() {
-        let c = Common { trials: Some(16), seed: 3, jobs: None, out: None, navigation: NavigationMode::Teleport, navigation_onnx: None, locomotion_onnx: None, pedipulation_onnx: None, strategy: None, config: None, scenario: None, quiet: true, record: None };
+        let c = Common { trials: Some(16), seed: 3, jobs: None, out: None, navigation: NavigationMode::Teleport, navigation_onnx: None, locomotion_onnx: None, pedipulation_onnx: None, strategy: None, config: None, preset: None, scenario: None, quiet: true, record: None };
         let (v, scenario) = specs("approach", &c).unwrap();
         assert_eq!(v.len(), 16);
         for (i, s) in v.iter().enumerate() {
@@ -638,7 +810,7 @@ mod tests {
 
     #[test]
     fn spline_duration_specs_run_the_same_worlds_at_each_duration() {
-        let c = Common { trials: Some(3), seed: 7, jobs: None, out: None, navigation: NavigationMode::Policy, navigation_onnx: None, locomotion_onnx: None, pedipulation_onnx: None, strategy: None, config: None, scenario: None, quiet: true, record: None };
+        let c = Common { trials: Some(3), seed: 7, jobs: None, out: None, navigation: NavigationMode::Policy, navigation_onnx: None, locomotion_onnx: None, pedipulation_onnx: None, strategy: None, config: None, preset: None, scenario: None, quiet: true, record: None };
         let (v, custom) = specs("spline-duration", &c).unwrap();
         assert!(custom.is_none());
         assert_eq!(v.len(), 3 * SPLINE_DURATIONS_S.len());
@@ -670,11 +842,23 @@ mod tests {
         stuck.body_on_rock_in = None;
         stuck.table.displacement_m = Some(0.01);
         stuck.table.rock_moved_before_push_m = Some(0.03);
-        let rows: Vec<Row> = [touch, slid, stuck].into_iter().map(|report| Row { group: "all".into(), report }).collect();
+        let mut never = report(None);
+        never.table = crate::mission::metrics::table_row(&[], &Default::default());
+        never.table.position_error_m = Some(0.5);
+        let f = crate::mission::Failure::TimeLimit(90.0);
+        never.failure = Some(crate::mission::orchestrator::FailureReport { phase: Phase::Navigate, reason: f.to_string(), detail: f });
+        let rows: Vec<Row> = [touch, slid, stuck, never].into_iter().map(|report| Row { group: "all".into(), report }).collect();
         let s = summarise("all", &rows.iter().collect::<Vec<_>>());
-        assert_eq!((s.n, s.done, s.touch, s.moved, s.bumped, s.body_on_rock), (3, 3, 1, 2, 1, 1));
-        // Efficiency is the touches' only (the paper prints "-" for the others).
+        assert_eq!((s.n, s.done, s.pushed, s.touch, s.moved, s.bumped, s.body_on_rock), (4, 3, 3, 1, 2, 1, 1));
+        // The per-trial mean is the touches' only (the paper prints "-" for the others); the paper's
+        // efficiency counts the two pushes without a touch with displacement 0 and their 18 N:
+        // 100 · (0.2 / 3) / ((40 + 18 + 18) / 3) = 0.263.
         assert_eq!(s.eff, Some(0.5));
+        assert!((s.eff_paper.unwrap() - 100.0 * 0.2 / 76.0).abs() < 1e-12, "{:?}", s.eff_paper);
+        assert!((s.disp.unwrap() - 0.2 / 3.0).abs() < 1e-12 && (s.force.unwrap() - 76.0 / 3.0).abs() < 1e-12);
+        // The trial that failed on the way has no pose error at the switch: 3 arrived, not 4.
+        assert_eq!((s.arrived, s.pos), (3, Some(0.02)));
+        assert_eq!((s.arrived_nav, s.pos_nav), (3, Some(0.06)));
     }
 
     #[test]
@@ -708,8 +892,9 @@ mod tests {
             let rows: Vec<Row> = effs
                 .iter()
                 .map(|e| {
+                    // 40 N, the displacement that gives efficiency e.
                     let mut r = report(None);
-                    r.table.efficiency = Some(*e);
+                    r.table.displacement_m = Some(e * 40.0 / 100.0);
                     Row { group: name.into(), report: r }
                 })
                 .collect();
@@ -720,12 +905,47 @@ mod tests {
         let b = group("b", &[0.19, 0.21]);
         let c = group("c", &[0.18, 0.20]);
         assert_eq!(
-            efficiency_ordering(&[c, a, b]),
+            efficiency_ordering(&[c, a, b], Efficiency::PerTrialMean),
             "a > b (gap 0.100, 7.1 se) ≈ c (gap 0.010, 0.7 se); first against last: a > c (gap 0.110, 7.8 se)"
         );
         let (a, b) = (group("a", &[0.29, 0.31]), group("b", &[0.19, 0.21]));
-        assert_eq!(efficiency_ordering(&[b, a]), "a > b (gap 0.100, 7.1 se)", "two groups: no first-against-last");
-        assert_eq!(efficiency_ordering(&[]), "");
+        assert_eq!(efficiency_ordering(&[b, a], Efficiency::PerTrialMean), "a > b (gap 0.100, 7.1 se)", "two groups: no first-against-last");
+        assert_eq!(efficiency_ordering(&[], Efficiency::Paper), "");
+    }
+
+    #[test]
+    fn the_presets_table_sets_the_papers_figures_beside_both_presets() {
+        use crate::mission::orchestrator::test_support::report;
+        let run = |name: &str, preset: Preset, groups: &[&str], disp: f64| {
+            let rows: Vec<Row> = groups.iter().map(|g| {
+                let mut r = report(None);
+                r.table.displacement_m = Some(disp);
+                Row { group: g.to_string(), report: r }
+            }).collect();
+            let sums = groups.iter().map(|g| summarise(g, &rows.iter().filter(|r| &r.group == g).collect::<Vec<_>>())).collect();
+            RunSummary { experiment: name.into(), preset, scenario: "flat".into(), seed: 0, navigation: NavigationMode::Policy, trials: rows.len(), groups: sums }
+        };
+        let buckets: Vec<String> = (0..BUCKETS).map(bucket_name).collect();
+        let buckets: Vec<&str> = buckets.iter().map(String::as_str).collect();
+        let strategies = ["centre", "closest-to-base", "closest-to-foot"];
+        let t = [run("trials", Preset::Paper, &["all"], 0.1), run("trials", Preset::Felis, &["all"], 0.2)];
+        let a = [run("approach", Preset::Paper, &buckets, 0.1), run("approach", Preset::Felis, &buckets, 0.2)];
+        let k = [run("contact-point", Preset::Paper, &strategies, 0.1), run("contact-point", Preset::Felis, &strategies, 0.2)];
+        let md = presets_markdown([&t[0], &t[1]], [&a[0], &a[1]], [&k[0], &k[1]]);
+        // 100 · 0.1 / 40 = 0.25 under the paper preset, 0.5 under ours, beside the paper's 0.51.
+        assert!(md.contains("| **efficiency (paper's way)** | **0.51** | **0.250 ± -** | **0.500 ± -** |"), "{md}");
+        assert!(md.contains("| 225-270 | 0.4894 | 0.250 ± - (1 / 1) | 0.500 ± - (1 / 1) |"), "{md}");
+        assert!(md.contains("| closest-to-foot | 0.250 ± - | 0.250 ± 0.000 | 1 / 1 | 0.500 ± - | 0.500 ± 0.000 | 1 / 1 |"), "{md}");
+        // A summary round-trips through its JSON, and a folder holding the other preset is refused.
+        let dir = std::env::temp_dir().join(format!("felis-presets-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("trials-paper")).unwrap();
+        std::fs::write(dir.join("trials-paper/trials-summary.json"), serde_json::to_string(&t[1]).unwrap()).unwrap();
+        assert!(read_summary(&dir, "trials", Preset::Paper).unwrap_err().to_string().contains("under preset felis"));
+        std::fs::write(dir.join("trials-paper/trials-summary.json"), serde_json::to_string(&t[0]).unwrap()).unwrap();
+        assert_eq!(read_summary(&dir, "trials", Preset::Paper).unwrap().groups[0].eff_paper, t[0].groups[0].eff_paper);
+        assert!(read_summary(&dir, "approach", Preset::Felis).is_err());
+        std::fs::remove_dir_all(&dir).ok();
+        assert_eq!(default_out("trials", Preset::Paper), "experiments/trials-paper");
     }
 
     #[test]

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 
 use crate::affordance::ContactStrategy;
-use crate::mission::{Mission, MissionConfig, MissionReport, NavigationMode, Policies};
+use crate::mission::{Mission, MissionConfig, MissionReport, NavigationMode, Policies, Preset};
 use crate::sim::Scenario;
 
 /// Arguments of `felis mission`.
@@ -55,9 +55,13 @@ pub struct Args {
     #[arg(long, value_name = "FILE.csv")]
     pub trace: Option<PathBuf>,
     /// Mission settings as TOML (`mission::MissionConfig`: thresholds, timings, the route, the
-    /// pipeline); keys left out keep their defaults, the options above and below override it.
+    /// pipeline); keys left out keep the preset's values, the options above and below override it.
     #[arg(long, value_name = "FILE.toml")]
     pub config: Option<PathBuf>,
+    /// The mission defaults: `felis` (ours) or `paper` (the paper's and go2_rl_ws' settings:
+    /// `mission::preset`); default `felis`, or the `preset` the config file names.
+    #[arg(long, value_enum)]
+    pub preset: Option<Preset>,
     /// Algorithm 1's desired foot position p_ee,d in the base frame, "x,y,z" m (default
     /// 0.35,-0.20,0.15; the paper's mean of the command box is 0.45,-0.20,0.15).
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_xyz)]
@@ -90,6 +94,13 @@ struct TraceRow {
     /// Rock centre relative to the base in the heading frame (x ahead, y left), m.
     rock_x: Option<f64>,
     rock_y: Option<f64>,
+    /// The FR foot's force sensor (normal force on the foot geom, ground or rock), N.
+    fr_foot_sensor_n: f64,
+    /// Its largest over the 5 ms ticks since the previous row, N.
+    fr_foot_sensor_peak_n: f64,
+    /// The rock's force on the FR foot geom, largest since the previous row, N.
+    fr_foot_rock_peak_n: f64,
+    /// The rock's force on the FR lower leg (foot or calf), N.
     fr_rock_force_n: f64,
     /// The largest over the 5 ms ticks since the previous row, N.
     fr_rock_peak_n: f64,
@@ -118,6 +129,9 @@ fn write_trace(path: &std::path::Path, trace: &[crate::mission::metrics::TraceSa
             cmd_z: s.foot_cmd_c.map(|c| c[2]),
             rock_x: rock.map(|r| r.0),
             rock_y: rock.map(|r| r.1),
+            fr_foot_sensor_n: s.fr_foot_sensor_n,
+            fr_foot_sensor_peak_n: s.fr_foot_sensor_peak_n,
+            fr_foot_rock_peak_n: s.fr_foot_rock_peak_n,
             fr_rock_force_n: s.fr_rock_force_n,
             fr_rock_peak_n: s.fr_rock_peak_n,
         })?;
@@ -156,13 +170,10 @@ impl From<StrategyArg> for ContactStrategy {
     }
 }
 
-/// The mission config of a `--config` file (or the defaults) with the policy files the command
-/// line names.
-pub fn base_config(file: Option<&std::path::Path>, navigation: Option<&PathBuf>, locomotion: Option<&PathBuf>, pedipulation: Option<&PathBuf>) -> Result<MissionConfig> {
-    let mut cfg = match file {
-        Some(p) => MissionConfig::load(p).map_err(anyhow::Error::msg)?,
-        None => MissionConfig::default(),
-    };
+/// The mission config of a `--config` file over the preset (or the preset alone) with the policy
+/// files the command line names.
+pub fn base_config(file: Option<&std::path::Path>, preset: Option<Preset>, navigation: Option<&PathBuf>, locomotion: Option<&PathBuf>, pedipulation: Option<&PathBuf>) -> Result<MissionConfig> {
+    let mut cfg = MissionConfig::resolve(file, preset).map_err(anyhow::Error::msg)?;
     for (slot, arg) in [(&mut cfg.navigation_onnx, navigation), (&mut cfg.locomotion_onnx, locomotion), (&mut cfg.pedipulation_onnx, pedipulation)] {
         if let Some(p) = arg {
             *slot = p.clone();
@@ -173,7 +184,7 @@ pub fn base_config(file: Option<&std::path::Path>, navigation: Option<&PathBuf>,
 
 /// The mission config of the command line's options.
 pub fn config(args: &Args) -> Result<MissionConfig> {
-    let mut cfg = base_config(args.config.as_deref(), args.navigation_onnx.as_ref(), args.locomotion_onnx.as_ref(), args.pedipulation_onnx.as_ref())?;
+    let mut cfg = base_config(args.config.as_deref(), args.preset, args.navigation_onnx.as_ref(), args.locomotion_onnx.as_ref(), args.pedipulation_onnx.as_ref())?;
     cfg.auto_confirm |= args.auto;
     if let Some(s) = args.strategy {
         cfg.pipeline.affordance.contact.strategy = s.into();

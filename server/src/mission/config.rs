@@ -18,6 +18,9 @@ pub const NAVIGATION_LOCOMOTION_ONNX: &str = "locomotion.onnx";
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MissionConfig {
+    /// The preset whose values stand where the file names none (`mission::preset`): `preset =
+    /// "paper"` at the top of a mission TOML, or `--preset paper`.
+    pub preset: super::preset::Preset,
     /// Perception and pose affordance (contact strategy included).
     pub pipeline: PipelineConfig,
     /// Navigation policy (10 → 3).
@@ -115,6 +118,18 @@ pub struct MissionConfig {
     pub home_ramp_s: f64,
 }
 
+/// Writes `over`'s keys into `base`, tables key by key, every other value replaced.
+fn merge(base: &mut toml::Table, over: toml::Table) {
+    for (k, v) in over {
+        match (base.get_mut(&k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
+            (_, v) => {
+                base.insert(k, v);
+            }
+        }
+    }
+}
+
 /// The frame Algorithm 2's spline is held in during the push. The spline is always built in the
 /// command frame of the base pose at the trigger; `Base` sends its samples as they are (the robot
 /// executor's way: they move with the base), `World` fixes them in the world at that pose and
@@ -143,6 +158,7 @@ impl Default for MissionConfig {
     fn default() -> Self {
         let policies = assets_dir().join("policies");
         Self {
+            preset: super::preset::Preset::Felis,
             pipeline: PipelineConfig::default(),
             navigation_onnx: policies.join("navigation.onnx"),
             // The navigation policy's partner: it was trained with this file frozen inside its env.
@@ -183,13 +199,38 @@ impl Default for MissionConfig {
 }
 
 impl MissionConfig {
-    /// A mission config from a TOML file: every key optional (the defaults fill the rest), unknown
-    /// keys refused; the values checked.
-    pub fn load(path: &std::path::Path) -> Result<Self, String> {
+    /// A mission config from a TOML file: every key optional (the preset the file or `preset`
+    /// names fills the rest), unknown keys refused; the values checked. A file naming another
+    /// preset than `preset` is refused.
+    pub fn load(path: &std::path::Path, preset: Option<super::preset::Preset>) -> Result<Self, String> {
         let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let cfg: Self = toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e.message()))?;
-        cfg.validate().map_err(|e| format!("{}: {e}", path.display()))?;
+        Self::from_toml_str(&text, preset).map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    /// As [`Self::load`], from the file's text.
+    pub fn from_toml_str(text: &str, preset: Option<super::preset::Preset>) -> Result<Self, String> {
+        let file: toml::Table = toml::from_str(text).map_err(|e| e.message().to_string())?;
+        let named = match file.get("preset") {
+            Some(v) => Some(v.clone().try_into::<super::preset::Preset>().map_err(|e| format!("preset: {}", e.message()))?),
+            None => None,
+        };
+        let preset = match (named, preset) {
+            (Some(a), Some(b)) if a != b => return Err(format!("the file names preset \"{}\", the command line \"{}\"", a.name(), b.name())),
+            (a, b) => a.or(b).unwrap_or_default(),
+        };
+        let mut merged = toml::Table::try_from(preset.config()).map_err(|e| e.to_string())?;
+        merge(&mut merged, file);
+        let cfg: Self = toml::Value::Table(merged).try_into().map_err(|e: toml::de::Error| e.message().to_string())?;
+        cfg.validate()?;
         Ok(cfg)
+    }
+
+    /// The config of `preset`, or of the file when there is one (`Self::load`).
+    pub fn resolve(file: Option<&std::path::Path>, preset: Option<super::preset::Preset>) -> Result<Self, String> {
+        match file {
+            Some(p) => Self::load(p, preset),
+            None => Ok(preset.unwrap_or_default().config()),
+        }
     }
 
     /// The contact strategy whose point feeds the spline.
@@ -246,20 +287,43 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let ok = dir.join("ok.toml");
         std::fs::write(&ok, "reach_position_m = 0.05\n[approach]\nenabled = false\n").unwrap();
-        let cfg = MissionConfig::load(&ok).unwrap();
+        let cfg = MissionConfig::load(&ok, None).unwrap();
         assert_eq!(cfg.reach_position_m, 0.05);
         assert!(!cfg.approach.enabled);
         assert_eq!(cfg.reach_yaw_deg, MissionConfig::default().reach_yaw_deg, "the rest are the defaults");
         let unknown = dir.join("unknown.toml");
         std::fs::write(&unknown, "reach_position = 0.05\n").unwrap();
-        assert!(MissionConfig::load(&unknown).unwrap_err().contains("reach_position"));
+        assert!(MissionConfig::load(&unknown, None).unwrap_err().contains("reach_position"));
         let bad = dir.join("bad.toml");
         std::fs::write(&bad, "[approach]\npre_goal_m = -1.0\n").unwrap();
-        assert!(MissionConfig::load(&bad).unwrap_err().contains("pre_goal_m"));
+        assert!(MissionConfig::load(&bad, None).unwrap_err().contains("pre_goal_m"));
         let ramp = dir.join("ramp.toml");
         std::fs::write(&ramp, "home_ramp_s = 2.0\npedipulate_hold_s = 1.0\n").unwrap();
-        assert!(MissionConfig::load(&ramp).unwrap_err().contains("home_ramp_s"), "a ramp longer than the hold");
-        assert!(MissionConfig::load(&dir.join("missing.toml")).is_err());
+        assert!(MissionConfig::load(&ramp, None).unwrap_err().contains("home_ramp_s"), "a ramp longer than the hold");
+        assert!(MissionConfig::load(&dir.join("missing.toml"), None).is_err());
         std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn a_preset_fills_the_keys_a_file_leaves_out() {
+        use super::super::preset::Preset;
+        // The file's preset, one key of its own over it.
+        let cfg = MissionConfig::from_toml_str("preset = \"paper\"\nnavigation_clip = 0.8\n[pipeline.affordance.spline]\nz_cap_m = 0.1\n", None).unwrap();
+        let paper = Preset::Paper.config();
+        assert_eq!(cfg.preset, Preset::Paper);
+        assert_eq!(cfg.navigation_clip, 0.8);
+        assert_eq!(cfg.pipeline.affordance.spline.z_cap_m, 0.1);
+        assert_eq!(cfg.pipeline.affordance.spline.duration_s, paper.pipeline.affordance.spline.duration_s, "the table's other keys stay the preset's");
+        assert_eq!((cfg.push_frame, cfg.approach.enabled, cfg.replan_shift_m), (paper.push_frame, false, f64::INFINITY));
+        // The command line's preset under a file without one; the same one twice is fine, two differ: refused.
+        let cli = MissionConfig::from_toml_str("reach_position_m = 0.05\n", Some(Preset::Paper)).unwrap();
+        assert_eq!(MissionConfig { reach_position_m: paper.reach_position_m, ..cli }, paper);
+        assert!(MissionConfig::from_toml_str("preset = \"paper\"\n", Some(Preset::Paper)).is_ok());
+        let clash = MissionConfig::from_toml_str("preset = \"paper\"\n", Some(Preset::Felis)).unwrap_err();
+        assert!(clash.contains("paper") && clash.contains("felis"), "{clash}");
+        assert!(MissionConfig::from_toml_str("preset = \"papr\"\n", None).unwrap_err().contains("preset"));
+        // No file: the preset itself; an empty file: the defaults.
+        assert_eq!(MissionConfig::resolve(None, Some(Preset::Paper)).unwrap(), paper);
+        assert_eq!(MissionConfig::from_toml_str("", None).unwrap(), MissionConfig::default());
     }
 }

@@ -14,6 +14,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DockConfig {
+    /// Docking runs (false: navigation ends at the reach thresholds and nothing holds the goal
+    /// while Pedipulate is awaited, as in the paper).
+    pub enabled: bool,
     /// Velocity per metre of position error, 1/s (4.0: 0.10 m/s at the 2.5 cm fine threshold). The
     /// locomotion policy under-tracks slow commands (iteration 1,800 walks 0.03 m/s under 0.1 m/s), so
     /// smaller gains stall short of the goal and leave the base drifting off it while it settles:
@@ -31,7 +34,7 @@ pub struct DockConfig {
 
 impl Default for DockConfig {
     fn default() -> Self {
-        Self { k_position: 4.0, k_yaw: 1.5, max_speed_mps: 0.3, max_yaw_rate_radps: 0.5 }
+        Self { enabled: true, k_position: 4.0, k_yaw: 1.5, max_speed_mps: 0.3, max_yaw_rate_radps: 0.5 }
     }
 }
 

@@ -6,7 +6,8 @@
 //! `approach` (intermediate goals behind the goal and around the object), `dock` (the proportional
 //! last centimetres of the approach),
 //! `orchestrator` (the trial on the simulator through the Robot / ControlLoop / FSM stack),
-//! `metrics` (Table III's columns as pure functions of the trace), `record` (the trial as a
+//! `metrics` (Table III's columns as pure functions of the trace, and the paper's aggregates),
+//! `preset` (the `felis` defaults and the paper-faithful `paper` settings), `record` (the trial as a
 //! recording and its index row, issue 9).
 
 pub mod approach;
@@ -15,8 +16,10 @@ pub mod dock;
 pub mod metrics;
 pub mod orchestrator;
 pub mod phase;
+pub mod preset;
 pub mod record;
 
 pub use config::{MissionConfig, PushFrame};
 pub use orchestrator::{Actor, InjectedFault, Mission, MissionError, MissionReport, NavigationMode, Policies};
 pub use phase::{Confirmation, Failure, Phase};
+pub use preset::Preset;

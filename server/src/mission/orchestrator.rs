@@ -100,7 +100,7 @@ impl Policies {
 }
 
 /// How the base gets to the goal.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, serde::Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum NavigationMode {
     /// The navigation policy over the locomotion policy (the paper's pipeline).
@@ -151,6 +151,8 @@ pub struct MissionReport {
     pub seed: u64,
     /// Contact strategy.
     pub strategy: String,
+    /// The mission preset the settings started from (`mission::preset`).
+    pub preset: super::preset::Preset,
     /// Confirmations automatic.
     pub auto: bool,
     /// How the base reached the goal.
@@ -288,6 +290,12 @@ pub struct Mission {
     /// sample, N.
     fr_rock_n: f64,
     fr_rock_peak_n: f64,
+    /// The largest FR foot-sensor reading and FR-foot/rock force since the last trace sample, N.
+    fr_foot_sensor_peak_n: f64,
+    fr_foot_rock_peak_n: f64,
+    /// When navigation first reported the goal reached (inside the reach thresholds, the route
+    /// behind it), sim s.
+    nav_arrival_s: Option<f64>,
     plan: Option<Plan>,
     p_goal_w: Option<[f64; 3]>,
     goal_yaw_w: f64,
@@ -363,6 +371,9 @@ impl Mission {
             body_on_rock_in: None,
             fr_rock_n: 0.0,
             fr_rock_peak_n: 0.0,
+            fr_foot_sensor_peak_n: 0.0,
+            fr_foot_rock_peak_n: 0.0,
+            nav_arrival_s: None,
             plan: None,
             p_goal_w: None,
             goal_yaw_w: 0.0,
@@ -633,8 +644,11 @@ impl Mission {
             }
         };
         self.tick += 1;
-        self.fr_rock_n = self.robot.world().contact_forces().fr_rock_n();
+        let contacts = self.robot.world().contact_forces();
+        self.fr_rock_n = contacts.fr_rock_n();
         self.fr_rock_peak_n = self.fr_rock_peak_n.max(self.fr_rock_n);
+        self.fr_foot_sensor_peak_n = self.fr_foot_sensor_peak_n.max(contacts.fr_foot_sensor_n());
+        self.fr_foot_rock_peak_n = self.fr_foot_rock_peak_n.max(contacts.fr_foot_rock_n());
         if let Some(rec) = &mut self.rec {
             rec.tick(&self.robot.truth(), &report, self.ctl.controller.last_fault());
         }
@@ -714,7 +728,7 @@ impl Mission {
         let walking_needed = self.nav_mode == NavigationMode::Policy
             && matches!(self.phase, Phase::Perceive | Phase::PlanBase | Phase::Navigate | Phase::Settle)
             && matches!(self.mode(), Mode::Standing | Mode::Walking);
-        let docking = (self.phase == Phase::Navigate && self.reached_since_s.is_some()) || self.correcting;
+        let docking = self.cfg.dock.enabled && ((self.phase == Phase::Navigate && self.reached_since_s.is_some()) || self.correcting);
         if docking && self.mode() == Mode::Walking {
             self.vel_cmd = self.dock_command();
         } else if self.phase == Phase::Navigate && self.mode() == Mode::Walking {
@@ -763,6 +777,7 @@ impl Mission {
     /// `felis serve` the base had drifted 0.5 m from the goal during a 23 s wait).
     fn holding_goal(&self) -> bool {
         self.phase == Phase::Settle
+            && self.cfg.dock.enabled
             && self.nav_mode == NavigationMode::Policy
             && matches!(self.awaiting, Some((Confirmation::EnterPedipulation, _)))
     }
@@ -828,11 +843,16 @@ impl Mission {
             yaw,
             foot_c,
             foot_cmd_c,
+            fr_foot_sensor_n: t.foot_force[go2::FR_FOOT],
+            fr_foot_sensor_peak_n: self.fr_foot_sensor_peak_n.max(t.foot_force[go2::FR_FOOT]),
+            fr_foot_rock_peak_n: self.fr_foot_rock_peak_n,
             fr_rock_force_n: t.fr_rock_force_n,
             fr_rock_peak_n: self.fr_rock_peak_n.max(t.fr_rock_force_n),
             p_rock_w: t.p_rock_w,
         });
         self.fr_rock_peak_n = 0.0;
+        self.fr_foot_sensor_peak_n = 0.0;
+        self.fr_foot_rock_peak_n = 0.0;
     }
 
     /// Runs the pipeline on the latest cloud from the current base pose.
@@ -976,6 +996,9 @@ impl Mission {
                 let within = |d_max: f64, yaw_max_deg: f64| d <= d_max && yaw.abs() <= yaw_max_deg.to_radians();
                 // The goal counts once the route's intermediate goals are behind.
                 let reached = self.route.is_empty() && within(self.cfg.reach_position_m, self.cfg.reach_yaw_deg);
+                if reached && self.nav_arrival_s.is_none() {
+                    self.nav_arrival_s = Some(now);
+                }
                 let since = if reached { *self.reached_since_s.get_or_insert(now) } else { now };
                 if !reached {
                     self.reached_since_s = None;
@@ -1167,11 +1190,12 @@ impl Mission {
 
     /// The report so far (final once finished).
     pub fn report(&self) -> MissionReport {
-        let targets = Targets { goal_w: self.p_goal_w.map(|g| ([g[0], g[1]], self.goal_yaw_w)), waypoints_c: self.waypoints_c };
+        let targets = Targets { goal_w: self.p_goal_w.map(|g| ([g[0], g[1]], self.goal_yaw_w)), waypoints_c: self.waypoints_c, nav_arrival_t_s: self.nav_arrival_s };
         MissionReport {
             scenario: self.scenario_name.clone(),
             seed: self.seed,
             strategy: self.cfg.strategy().name().to_string(),
+            preset: self.cfg.preset,
             auto: self.cfg.auto_confirm,
             navigation: self.nav_mode,
             slope_deg: self.slope_rad.map(f64::to_degrees),
@@ -1205,6 +1229,7 @@ pub(crate) mod test_support {
             scenario: "flat".into(),
             seed: 7,
             strategy: "closest-to-foot".into(),
+            preset: crate::mission::Preset::Felis,
             auto: true,
             navigation: NavigationMode::Teleport,
             slope_deg: Some(0.4),
@@ -1212,10 +1237,15 @@ pub(crate) mod test_support {
             table: TableRow {
                 position_error_m: Some(0.02),
                 yaw_error_deg: Some(1.0),
+                position_error_nav_m: Some(0.06),
+                yaw_error_nav_deg: Some(4.0),
                 touch: true,
                 waypoint_errors_m: Some([0.01, 0.02, 0.03, 0.04]),
                 waypoint_errors_xy_m: Some([0.01, 0.01, 0.02, 0.04]),
                 max_force_n: Some(40.0),
+                foot_idle_n: Some(2.0),
+                leg_rock_force_max_n: Some(45.0),
+                foot_rock_force_max_n: Some(41.0),
                 displacement_m: Some(0.2),
                 efficiency: Some(0.5),
                 rock_moved_before_push_m: Some(0.0),

@@ -20,10 +20,11 @@ pub const LIVE_CONFIRM_TIMEOUT_S: f64 = 120.0;
 /// A live mission's overall limit, s (it includes the operator's waits).
 pub const LIVE_MAX_MISSION_S: f64 = 300.0;
 
-/// The mission config of a live server: the mission's shipped policies (or `locomotion` when the
-/// operator gave the server one), confirmations from the console, longer waits for a person.
-pub fn live_config(locomotion: Option<&std::path::Path>) -> MissionConfig {
-    let mut cfg = MissionConfig { auto_confirm: false, confirm_timeout_s: LIVE_CONFIRM_TIMEOUT_S, max_mission_s: LIVE_MAX_MISSION_S, ..MissionConfig::default() };
+/// The mission config of a live server: `base` (the preset's, or a config file's) with the
+/// mission's shipped policies (or `locomotion` when the operator gave the server one),
+/// confirmations from the console, longer waits for a person.
+pub fn live_config(base: &MissionConfig, locomotion: Option<&std::path::Path>) -> MissionConfig {
+    let mut cfg = MissionConfig { auto_confirm: false, confirm_timeout_s: LIVE_CONFIRM_TIMEOUT_S, max_mission_s: LIVE_MAX_MISSION_S, ..base.clone() };
     if let Some(p) = locomotion {
         cfg.locomotion_onnx = p.to_path_buf();
     }
@@ -149,10 +150,14 @@ mod tests {
 
     #[test]
     fn live_config_waits_for_a_person_and_is_valid() {
-        let cfg = live_config(Some(std::path::Path::new("/tmp/loco.onnx")));
+        let cfg = live_config(&MissionConfig::default(), Some(std::path::Path::new("/tmp/loco.onnx")));
         assert!(!cfg.auto_confirm);
         assert_eq!(cfg.confirm_timeout_s, LIVE_CONFIRM_TIMEOUT_S);
         assert_eq!(cfg.locomotion_onnx, std::path::PathBuf::from("/tmp/loco.onnx"));
         cfg.validate().unwrap();
+        // The server's preset carries into its live missions.
+        let paper = live_config(&crate::mission::Preset::Paper.config(), None);
+        assert_eq!((paper.preset, paper.push_frame, paper.auto_confirm), (crate::mission::Preset::Paper, crate::mission::PushFrame::Base, false));
+        assert_eq!(paper.locomotion_onnx, crate::mission::Preset::Paper.config().locomotion_onnx);
     }
 }

@@ -57,6 +57,12 @@ pub struct Args {
     /// Record the session as MCAP into this folder (one file per world, rows in DIR/trials.csv).
     #[arg(long)]
     pub record: Option<PathBuf>,
+    /// Live missions' defaults: `felis` (ours) or `paper` (`mission::preset`).
+    #[arg(long, value_enum, default_value = "felis")]
+    pub preset: crate::mission::Preset,
+    /// Live missions' settings as TOML over the preset (`mission::MissionConfig`).
+    #[arg(long, value_name = "FILE.toml")]
+    pub config: Option<PathBuf>,
 }
 
 /// Everything a server needs, resolved.
@@ -80,6 +86,9 @@ pub struct ServeConfig {
     pub client_queue: usize,
     /// Record the session into this folder (`--record`).
     pub record: Option<PathBuf>,
+    /// Live missions' settings before the server's own (confirmations from the console, longer
+    /// waits): the preset's, or a `--config` file's over it.
+    pub mission: crate::mission::MissionConfig,
 }
 
 impl ServeConfig {
@@ -95,6 +104,7 @@ impl ServeConfig {
             web_dir: default_web_dir(),
             client_queue: 16,
             record: None,
+            mission: crate::mission::MissionConfig::default(),
         }
     }
 }
@@ -197,8 +207,9 @@ pub fn run(args: Args) -> Result<()> {
         cfg.web_dir = dir;
     }
     cfg.record = args.record;
+    cfg.mission = crate::mission::MissionConfig::resolve(args.config.as_deref(), Some(args.preset)).map_err(anyhow::Error::msg)?;
     let server = Server::start(cfg)?;
-    let banner = format!("scenario {}, seed {}", args.scenario, args.seed);
+    let banner = format!("scenario {}, seed {}, {} mission preset", args.scenario, args.seed, args.preset.name());
     serve_until_ctrl_c(server, args.bind, &banner)
 }
 

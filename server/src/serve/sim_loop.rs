@@ -270,7 +270,7 @@ impl SimLoop {
                         Self::reply(&reply, id, Outcome::Refused("a mission is already running (Abort mission first)".into()));
                         continue;
                     }
-                    let cfg = live_mission::live_config(self.hub.cfg.mission_locomotion.as_deref());
+                    let cfg = live_mission::live_config(&self.hub.cfg.mission, self.hub.cfg.mission_locomotion.as_deref());
                     match Pending::spawn(self.scenario.clone(), self.hub.cfg.scenario.clone(), self.seed, cfg) {
                         // Answered once the mission is built (see `adopt_mission`).
                         Ok(p) => self.pending = Some((p, id, reply)),

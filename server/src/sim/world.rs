@@ -282,6 +282,8 @@ pub struct ContactForces {
     pub feet_normal: [f64; NUM_FEET],
     /// Force the rock exerts on the front-right lower leg (foot or calf), world frame, N.
     pub fr_rock_w: [f64; 3],
+    /// Force the rock exerts on the front-right foot geom alone, world frame, N (part of `fr_rock_w`).
+    pub fr_foot_rock_w: [f64; 3],
     /// A robot geom other than a lower leg touches the rock (the trunk or a thigh bumping it: no
     /// fall by itself).
     pub body_on_rock: bool,
@@ -303,6 +305,17 @@ impl ContactForces {
     /// Size of the rock's force on the front-right lower leg, N.
     pub fn fr_rock_n(&self) -> f64 {
         norm3(&self.fr_rock_w)
+    }
+
+    /// Size of the rock's force on the front-right foot geom alone, N.
+    pub fn fr_foot_rock_n(&self) -> f64 {
+        norm3(&self.fr_foot_rock_w)
+    }
+
+    /// What the front-right foot's force sensor reads, N: the normal contact force on the foot
+    /// geom, whatever it touches (ground or rock), as the Go2's `foot_force[FR]` does.
+    pub fn fr_foot_sensor_n(&self) -> f64 {
+        self.feet_normal[go2::FR_FOOT]
     }
 }
 
@@ -531,8 +544,12 @@ impl World {
                 let robot = if g1 == rg { g2 } else { g1 };
                 if geom_body[robot] == fr_calf_body {
                     let v = on(robot);
+                    let on_foot = robot == self.ids.foot_geoms[go2::FR_FOOT];
                     for k in 0..3 {
                         out.fr_rock_w[k] += v[k];
+                        if on_foot {
+                            out.fr_foot_rock_w[k] += v[k];
+                        }
                     }
                 }
             }
