@@ -42,6 +42,10 @@ pub enum ExperimentTarget {
     /// Not in the paper: touches and efficiency against Algorithm 2's duration T, the same worlds
     /// for each T (default 100 per T; `--config` sets the rest of the mission).
     SplineDuration(Common),
+    /// Not in the paper: `felis experiment trials` under `--preset paper` with one of `--preset
+    /// felis`'s settings swapped in at a time, and under each preset whole, on the same worlds
+    /// (default 100 per group): what each of our settings changes.
+    PresetAblation(Common),
     /// One table of the paper's figures beside `--preset paper`'s and `--preset felis`'s, for
     /// Table III, Table I and Figure 5, from the summaries the three experiments wrote under DIR
     /// (DIR/NAME and DIR/NAME-paper); written to DIR/presets.md.
@@ -176,7 +180,45 @@ fn paper(name: &str, group: &str) -> Option<(f64, f64, f64)> {
     }
 }
 
+/// The groups of `preset-ablation`: a name and how a `paper` config takes that one setting from
+/// `felis`'s.
+type Swap = fn(&mut MissionConfig, &MissionConfig);
+const ABLATION: [(&str, Swap); 9] = [
+    ("0-paper", |_, _| {}),
+    ("1-T1.0s", |p, f| p.pipeline.affordance.spline.duration_s = f.pipeline.affordance.spline.duration_s),
+    ("2-route+docking", |p, f| {
+        p.approach = f.approach;
+        p.dock = f.dock;
+        p.converge_s = f.converge_s;
+    }),
+    ("3-replan", |p, f| p.replan_shift_m = f.replan_shift_m),
+    ("4-plane-fit", |p, f| p.pipeline.perception.slope.method = f.pipeline.perception.slope.method),
+    ("5-world-frame", |p, f| p.push_frame = f.push_frame),
+    ("6-home-ramp", |p, f| p.home_ramp_s = f.home_ramp_s),
+    ("7-clip0.6", |p, f| p.navigation_clip = f.navigation_clip),
+    ("8-felis", |p, f| *p = f.clone()),
+];
+
 fn specs(name: &str, c: &Common) -> Result<(Vec<Spec>, Option<Scenario>)> {
+    if name == "preset-ablation" {
+        anyhow::ensure!(c.preset.is_none() && c.config.is_none(), "experiment preset-ablation runs both presets itself; --preset and --config are for the others");
+        let paper = base_config(&Common { preset: Some(Preset::Paper), ..c.clone() })?;
+        let felis = base_config(&Common { preset: Some(Preset::Felis), ..c.clone() })?;
+        let strategy = c.strategy.map(ContactStrategy::from);
+        let n = c.trials.unwrap_or(100);
+        let mut v = Vec::new();
+        for (group, swap) in ABLATION {
+            let mut cfg = paper.clone();
+            swap(&mut cfg, &felis);
+            if let Some(s) = strategy {
+                cfg.pipeline.affordance.contact.strategy = s;
+            }
+            for i in 0..n {
+                v.push(Spec { group: group.into(), scenario: c.scenario.clone().unwrap_or_else(|| "default".into()), seed: c.seed + i as u64, cfg: cfg.clone() });
+            }
+        }
+        return Ok((v, None));
+    }
     let mut base = base_config(c)?;
     let strategy = c.strategy.map(ContactStrategy::from);
     anyhow::ensure!(
@@ -266,6 +308,11 @@ struct Summary {
     /// Trials that reached the push (a foot-sensor peak was read).
     pushed: usize,
     touch: usize,
+    /// Pushed trials whose FR foot met the rock with at least 25 N (sim truth, `foot_rock_force_max_n`).
+    foot_rock_touch: usize,
+    /// Touches whose foot/rock peak stayed under 25 N: the sensor's rise came from the ground (the
+    /// foot stamping on its way), which the paper's sensor-based touch cannot tell apart.
+    touch_off_rock: usize,
     /// Trials that got to the switch to pedipulation (their pose error is `pos`, `yaw`).
     arrived: usize,
     pos: Option<f64>,
@@ -281,12 +328,17 @@ struct Summary {
     /// Mean leg/rock peak (foot or calf) over the pushed trials, N.
     leg_force: Option<f64>,
     /// The paper's efficiency: 100 · `disp` / `force` (`metrics::efficiency_paper`), and its se.
+    #[serde(rename = "efficiency_paper")]
     eff_paper: Option<f64>,
+    #[serde(rename = "efficiency_paper_se")]
     eff_paper_se: Option<f64>,
     /// The mean of the touches' per-trial efficiencies (`metrics::efficiency_per_trial_mean`).
+    #[serde(rename = "efficiency_per_trial_mean")]
     eff: Option<f64>,
+    #[serde(rename = "efficiency_per_trial_sd")]
     eff_std: Option<f64>,
     /// Standard error of `eff`.
+    #[serde(rename = "efficiency_per_trial_se")]
     eff_se: Option<f64>,
     wp: [Option<f64>; 4],
     /// The same, horizontal distance only.
@@ -374,6 +426,8 @@ fn summarise(group: &str, rows: &[&Row]) -> Summary {
         done: rows.iter().filter(|r| r.report.failure.is_none()).count(),
         pushed: pushes.len(),
         touch: rows.iter().filter(|r| r.report.table.touch).count(),
+        foot_rock_touch: rows.iter().filter(|r| r.report.table.foot_rock_force_max_n.is_some_and(|f| f >= metrics::TOUCH_FORCE_N)).count(),
+        touch_off_rock: rows.iter().filter(|r| r.report.table.touch && r.report.table.foot_rock_force_max_n.is_none_or(|f| f < metrics::TOUCH_FORCE_N)).count(),
         arrived: pos.len(),
         pos: mean(&pos),
         yaw: mean(&at_switch(&|r| r.table.yaw_error_deg)),
@@ -464,18 +518,21 @@ fn preset_note(preset: Preset) -> &'static str {
 }
 
 /// Metric definitions printed under every experiment's table.
-const DEFINITIONS: &str = "\n*touch*: the FR foot's force sensor (the normal contact force on the foot geom, ground or rock, as the Go2's `foot_force` reads it) rose at least 25 N above its idle reading (its mean over the last 0.25 s of Pedipulate, the foot at home) between the push trigger and the end of the spline (paper V; Table III counts 25 N as a touch). *max force*: that rise's peak over every 5 ms tick, the mean over the trials that pushed. *disp*: the rock's planar travel from the push's start to the trial's end, the mean over the trials that pushed, a trial without a touch counting 0 (as the paper's 0.17 m does). *eff (paper)*: 100 · mean disp / mean max force over the trials that pushed (`metrics::efficiency_paper`: Table III's 0.51, Table I's rows), ± its delta-method standard error. *eff (per-trial mean)*: the mean of 100 · disp / max force over the touches alone, ± its standard deviation (`metrics::efficiency_per_trial_mean`: Table III's rows give 0.57 so). *leg/rock*: the rock's peak force on the FR foot or calf over Push and ReturnHome (sim truth, CSV `leg_rock_force_max_n`; `foot_rock_force_max_n` is the foot's share).\n";
+const DEFINITIONS: &str = "\n*touch*: the FR foot's force sensor (the normal contact force on the foot geom, ground or rock, as the Go2's `foot_force` reads it) rose at least 25 N above its idle reading (its mean over the last 0.25 s of Pedipulate, the foot at home) between the push trigger and the end of the spline (paper V; Table III counts 25 N as a touch). *max force*: that rise's peak over every 5 ms tick, the mean over the trials that pushed. *disp*: the rock's planar travel from the push's start to the trial's end, the mean over the trials that pushed, a trial without a touch counting 0 (as the paper's 0.17 m does). *eff (paper)*: 100 · mean disp / mean max force over the trials that pushed (`metrics::efficiency_paper`: Table III's 0.51, Table I's rows), ± its delta-method standard error. *eff (per-trial mean)*: the mean of 100 · disp / max force over the touches alone, ± its standard deviation (`metrics::efficiency_per_trial_mean`: Table III's rows give 0.57 so). *leg/rock*: the rock's peak force on the FR foot or calf over Push and ReturnHome (sim truth, CSV `leg_rock_force_max_n`; `foot_rock_force_max_n` is the foot's share). *(off rock)*: touches whose foot/rock peak stayed under 25 N, so the sensor's rise came from the foot meeting the ground. *foot/rock ≥ 25 N*: pushed trials whose foot met the rock with 25 N or more (sim truth; a touch the sensor misses when the foot, loaded at idle, lifts off the ground before it meets the rock).\n";
 
-fn write_markdown(path: &Path, name: &str, sums: &[Summary], slide: &[SlideBucket], navigation: NavigationMode, preset: Preset, note: &str) -> Result<()> {
-    let mut s = format!("# felis experiment {name}\n\nNavigation: {navigation:?}. {note}\n\n{}\n\n", preset_note(preset));
-    s.push_str("| group | trials | done | pushed | touch | moved | bumped | pos / yaw at arrival (m, °; n) | pos / yaw at switch (m, °; n) | WP0–3 (m) | max force (N) | disp (m) | eff (paper) ± se | eff (per-trial mean) ± sd | leg/rock (N) | paper force / disp / eff |\n");
-    s.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+fn write_markdown(path: &Path, name: &str, sums: &[Summary], slide: &[SlideBucket], navigation: NavigationMode, preset: Option<Preset>, note: &str, command: &str) -> Result<()> {
+    let mut s = format!("# felis experiment {name}\n\n`{command}`\n\nNavigation: {navigation:?}. {note}\n\n");
+    if let Some(p) = preset {
+        s.push_str(&format!("{}\n\n", preset_note(p)));
+    }
+    s.push_str("| group | trials | done | pushed | touch (off rock) | foot/rock ≥ 25 N | moved | bumped | pos / yaw at arrival (m, °; n) | pos / yaw at switch (m, °; n) | WP0–3 (m) | max force (N) | disp (m) | eff (paper) ± se | eff (per-trial mean) ± sd | leg/rock (N) | paper force / disp / eff |\n");
+    s.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for m in sums {
         let wp = m.wp.iter().map(|v| fmt(*v, 3)).collect::<Vec<_>>().join(" / ");
         let p = paper(name, &m.group).map_or("-".to_string(), |(f, d, e)| format!("{f:.2} / {d:.4} / {e:.4}"));
         s.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} / {} ({}) | {} / {} ({}) | {} | {} | {} | {} ± {} | {} ± {} | {} | {} |\n",
-            m.group, m.n, m.done, m.pushed, m.touch, m.moved, m.bumped, fmt(m.pos_nav, 3), fmt(m.yaw_nav, 2), m.arrived_nav, fmt(m.pos, 3), fmt(m.yaw, 2), m.arrived, wp, fmt(m.force, 1), fmt(m.disp, 3),
+            "| {} | {} | {} | {} | {} ({}) | {} | {} | {} | {} / {} ({}) | {} / {} ({}) | {} | {} | {} | {} ± {} | {} ± {} | {} | {} |\n",
+            m.group, m.n, m.done, m.pushed, m.touch, m.touch_off_rock, m.foot_rock_touch, m.moved, m.bumped, fmt(m.pos_nav, 3), fmt(m.yaw_nav, 2), m.arrived_nav, fmt(m.pos, 3), fmt(m.yaw, 2), m.arrived, wp, fmt(m.force, 1), fmt(m.disp, 3),
             fmt(m.eff_paper, 3), fmt(m.eff_paper_se, 3), fmt(m.eff, 3), fmt(m.eff_std, 3), fmt(m.leg_force, 1), p
         ));
     }
@@ -572,23 +629,56 @@ struct RunSummary {
     preset: Preset,
     scenario: String,
     seed: u64,
+    /// The last world seed (trial i of a group runs world `seed + i`, or of the whole run for approach).
+    last_seed: u64,
+    /// The command that reran it.
+    command: String,
     navigation: NavigationMode,
     trials: usize,
     groups: Vec<Summary>,
 }
 
+/// The command that reruns an experiment (its options that change the trials).
+fn command_line(name: &str, c: &Common, trials: usize) -> String {
+    let mut s = format!("felis experiment {name} --seed {}", c.seed);
+    if let Some(n) = c.trials {
+        s.push_str(&format!(" --trials {n}"));
+    } else {
+        s.push_str(&format!(" ({trials} trials)"));
+    }
+    let flags: [(&str, Option<String>); 7] = [
+        ("--preset", c.preset.map(|p| p.name().to_string())),
+        ("--scenario", c.scenario.clone()),
+        ("--strategy", c.strategy.map(|s| crate::affordance::ContactStrategy::from(s).name().to_string())),
+        ("--config", c.config.as_ref().map(|p| p.display().to_string())),
+        ("--navigation-onnx", c.navigation_onnx.as_ref().map(|p| p.display().to_string())),
+        ("--locomotion-onnx", c.locomotion_onnx.as_ref().map(|p| p.display().to_string())),
+        ("--pedipulation-onnx", c.pedipulation_onnx.as_ref().map(|p| p.display().to_string())),
+    ];
+    for (k, v) in flags {
+        if let Some(v) = v {
+            s.push_str(&format!(" {k} {v}"));
+        }
+    }
+    if c.navigation == NavigationMode::Teleport {
+        s.push_str(" --navigation teleport");
+    }
+    s
+}
+
 /// The default output folder: `experiments/NAME`, `experiments/NAME-paper` under `--preset paper`.
 fn default_out(name: &str, preset: Preset) -> String {
     match preset {
-        Preset::Felis => format!("experiments/{name}"),
-        Preset::Paper => format!("experiments/{name}-paper"),
+        Preset::Paper if name != "preset-ablation" => format!("experiments/{name}-paper"),
+        _ => format!("experiments/{name}"),
     }
 }
 
-fn read_summary(dir: &Path, name: &str, preset: Preset) -> Result<RunSummary> {
+/// The summary of experiment `name` under `preset` in DIR/NAME[-paper][SUFFIX].
+fn read_summary(dir: &Path, name: &str, preset: Preset, suffix: &str) -> Result<RunSummary> {
     let folder = match preset {
-        Preset::Felis => dir.join(name),
-        Preset::Paper => dir.join(format!("{name}-paper")),
+        Preset::Felis => dir.join(format!("{name}{suffix}")),
+        Preset::Paper => dir.join(format!("{name}-paper{suffix}")),
     };
     let path = folder.join(format!("{name}-summary.json"));
     let text = std::fs::read_to_string(&path).with_context(|| format!("reading {} (run `felis experiment {name}{}` first)", path.display(), if preset == Preset::Paper { " --preset paper" } else { "" }))?;
@@ -605,16 +695,58 @@ fn pm(v: Option<f64>, e: Option<f64>) -> String {
     }
 }
 
-/// The comparison of `felis experiment presets` as Markdown.
-fn presets_markdown(trials: [&RunSummary; 2], approach: [&RunSummary; 2], contact: [&RunSummary; 2]) -> String {
+/// "N trials, scenario S, seeds A–B: `command`".
+fn provenance(r: &RunSummary) -> String {
+    format!("{} trials, scenario {}, world seeds {}–{} (`{}`)", r.trials, r.scenario, r.seed, r.last_seed, r.command)
+}
+
+/// Table I's section of `presets_markdown` for one pair of runs (paper preset, felis preset).
+fn approach_section(title: &str, runs: [&RunSummary; 2]) -> String {
+    let mut s = format!("\n## {title}\n\n`--preset paper`: {}. `--preset felis`: {}. Efficiency the paper's way ± se per 45° bucket of pushing heading; Algorithm 1's heading is 225°.\n\n", provenance(runs[0]), provenance(runs[1]));
+    s.push_str("| heading (°) | paper | `--preset paper` (touch / pushed) | `--preset felis` (touch / pushed) |\n|---|---|---|---|\n");
+    let cell = |m: Option<&Summary>| m.map_or("-".into(), |m| format!("{} ({} / {})", pm(m.eff_paper, m.eff_paper_se), m.touch, m.pushed));
+    for g in &runs[0].groups {
+        let other = runs[1].groups.iter().find(|m| m.group == g.group);
+        s.push_str(&format!("| {} | {} | {} | {} |\n", g.group, paper("approach", &g.group).map_or("-".into(), |p| format!("{:.4}", p.2)), cell(Some(g)), cell(other)));
+    }
+    s.push_str(&format!(
+        "\nOrderings (\">\" beyond two standard errors of the gap, else \"≈\"):\n\n- paper: 225-270 > 180-225 > 135-180 > 270-315 > 315-360 > 090-135 > 045-090 > 000-045 (no errors given)\n- `--preset paper`: {}\n- `--preset felis`: {}\n",
+        efficiency_ordering(&runs[0].groups, Efficiency::Paper),
+        efficiency_ordering(&runs[1].groups, Efficiency::Paper)
+    ));
+    s
+}
+
+/// Figure 5's section of `presets_markdown` for one pair of runs (paper preset, felis preset).
+fn contact_section(title: &str, runs: [&RunSummary; 2]) -> String {
+    let mut s = format!("\n## {title}\n\n`--preset paper`: {}. `--preset felis`: {}. The paper gives no numbers, only the ordering closest-to-foot > closest-to-base > centre; its error bars are one standard deviation, so its bars are likely per-trial means.\n\n", provenance(runs[0]), provenance(runs[1]));
+    s.push_str("| strategy | `--preset paper`: paper's way ± se | per-trial mean ± sd | touch / pushed | `--preset felis`: paper's way ± se | per-trial mean ± sd | touch / pushed |\n|---|---|---|---|---|---|---|\n");
+    let cells = |m: Option<&Summary>| m.map_or("- | - | -".into(), |m| format!("{} | {} | {} / {}", pm(m.eff_paper, m.eff_paper_se), pm(m.eff, m.eff_std), m.touch, m.pushed));
+    for g in &runs[0].groups {
+        let f = runs[1].groups.iter().find(|m| m.group == g.group);
+        s.push_str(&format!("| {} | {} | {} |\n", g.group, cells(Some(g)), cells(f)));
+    }
+    s.push_str(&format!(
+        "\nOrderings:\n\n- paper: closest-to-foot > closest-to-base > centre\n- `--preset paper`, the paper's way: {}; per-trial mean: {}\n- `--preset felis`, the paper's way: {}; per-trial mean: {}\n",
+        efficiency_ordering(&runs[0].groups, Efficiency::Paper),
+        efficiency_ordering(&runs[0].groups, Efficiency::PerTrialMean),
+        efficiency_ordering(&runs[1].groups, Efficiency::Paper),
+        efficiency_ordering(&runs[1].groups, Efficiency::PerTrialMean)
+    ));
+    s
+}
+
+/// The comparison of `felis experiment presets` as Markdown: Table III, Table I and Figure 5, and
+/// the same on more worlds where those runs are given.
+fn presets_markdown(trials: [&RunSummary; 2], approach: [&RunSummary; 2], contact: [&RunSummary; 2], more: &[(&str, [&RunSummary; 2])]) -> String {
     let mut s = String::from("# The paper, `--preset paper` and `--preset felis` side by side\n\nWritten by `felis experiment presets` from the experiments' summaries (`NAME-summary.json`); every figure of ours is computed the paper's way (`mission::metrics`: the foot sensor's rise over idle for touch and max force, efficiency as 100 · mean displacement / mean max force over the trials that pushed, a trial without a touch counting 0), ± its standard error. *per-trial mean* is ours: the mean of the touches' own ratios. `--preset paper`'s settings and what stays ours: `mission::preset`.\n\n");
-    let seeds = |r: &RunSummary| format!("{} trials, scenario {}, seeds {}–{}, navigation {:?}", r.trials, r.scenario, r.seed, r.seed + (r.trials / r.groups.len().max(1)) as u64 - 1, r.navigation);
-    s.push_str(&format!("## Table III (`felis experiment trials`)\n\n`--preset paper`: {}. `--preset felis`: {}.\n\n", seeds(trials[0]), seeds(trials[1])));
+    s.push_str(&format!("## Table III (`felis experiment trials`)\n\n`--preset paper`: {}. `--preset felis`: {}.\n\n", provenance(trials[0]), provenance(trials[1])));
     s.push_str("| | paper (14 real trials) | `--preset paper` | `--preset felis` |\n|---|---|---|---|\n");
     let (p, f) = (&trials[0].groups[0], &trials[1].groups[0]);
     let row = |label: &str, paper: &str, get: &dyn Fn(&Summary) -> String| format!("| {label} | {paper} | {} | {} |\n", get(p), get(f));
     s.push_str(&row("trials / done / pushed", "14 / 14 / 14", &|m| format!("{} / {} / {}", m.n, m.done, m.pushed)));
     s.push_str(&row("touch", "12 (86 %)", &|m| format!("{} ({:.0} % of pushed)", m.touch, 100.0 * m.touch as f64 / m.pushed.max(1) as f64)));
+    s.push_str(&row("touches off the rock (ground) / foot met the rock with ≥ 25 N (sim truth, ours)", "-", &|m| format!("{} / {}", m.touch_off_rock, m.foot_rock_touch)));
     s.push_str(&row("pos / yaw error at arrival (m, °; n)", "0.12 / 16.37", &|m| format!("{} / {} ({})", fmt(m.pos_nav, 3), fmt(m.yaw_nav, 2), m.arrived_nav)));
     s.push_str(&row("pos / yaw error at the switch (m, °; n)", "-", &|m| format!("{} / {} ({})", fmt(m.pos, 3), fmt(m.yaw, 2), m.arrived)));
     s.push_str(&row("WP0–3 (m)", "0.04 / 0.10 / 0.06 / 0.04", &|m| m.wp.iter().map(|v| fmt(*v, 3)).collect::<Vec<_>>().join(" / ")));
@@ -622,29 +754,11 @@ fn presets_markdown(trials: [&RunSummary; 2], approach: [&RunSummary; 2], contac
     s.push_str(&row("displacement (m)", "0.17", &|m| fmt(m.disp, 3)));
     s.push_str(&row("**efficiency (paper's way)**", "**0.51**", &|m| format!("**{}**", pm(m.eff_paper, m.eff_paper_se))));
     s.push_str(&row("efficiency, per-trial mean (ours)", "0.57", &|m| pm(m.eff, m.eff_se)));
-    s.push_str(&format!("\n## Table I (`felis experiment approach`)\n\n`--preset paper`: {}. `--preset felis`: {}. Efficiency the paper's way ± se per 45° bucket of pushing heading; Algorithm 1's heading is 225°.\n\n", seeds(approach[0]), seeds(approach[1])));
-    s.push_str("| heading (°) | paper | `--preset paper` (touch / pushed) | `--preset felis` (touch / pushed) |\n|---|---|---|---|\n");
-    for (k, g) in approach[0].groups.iter().enumerate() {
-        let other = approach[1].groups.iter().find(|m| m.group == g.group);
-        let cell = |m: Option<&Summary>| m.map_or("-".into(), |m| format!("{} ({} / {})", pm(m.eff_paper, m.eff_paper_se), m.touch, m.pushed));
-        let _ = k;
-        s.push_str(&format!("| {} | {} | {} | {} |\n", g.group, paper("approach", &g.group).map_or("-".into(), |p| format!("{:.4}", p.2)), cell(Some(g)), cell(other)));
+    s.push_str(&approach_section("Table I (`felis experiment approach`)", approach));
+    s.push_str(&contact_section("Figure 5 (`felis experiment contact-point`, flat ground)", contact));
+    for (title, runs) in more {
+        s.push_str(&if runs[0].experiment == "approach" { approach_section(title, *runs) } else { contact_section(title, *runs) });
     }
-    s.push_str(&format!("\nOrderings (\">\" beyond two standard errors of the gap, else \"≈\"):\n\n- paper: 225-270 > 180-225 > 135-180 > 270-315 > 315-360 > 090-135 > 045-090 > 000-045 (no errors given)\n- `--preset paper`: {}\n- `--preset felis`: {}\n", efficiency_ordering(&approach[0].groups, Efficiency::Paper), efficiency_ordering(&approach[1].groups, Efficiency::Paper)));
-    s.push_str(&format!("\n## Figure 5 (`felis experiment contact-point`, flat ground)\n\n`--preset paper`: {}. `--preset felis`: {}. The paper gives no numbers, only the ordering closest-to-foot > closest-to-base > centre; its error bars are one standard deviation, so its bars are likely per-trial means.\n\n", seeds(contact[0]), seeds(contact[1])));
-    s.push_str("| strategy | `--preset paper`: paper's way ± se | per-trial mean ± sd | touch / pushed | `--preset felis`: paper's way ± se | per-trial mean ± sd | touch / pushed |\n|---|---|---|---|---|---|---|\n");
-    for g in &contact[0].groups {
-        let f = contact[1].groups.iter().find(|m| m.group == g.group);
-        let cells = |m: Option<&Summary>| m.map_or("- | - | -".into(), |m| format!("{} | {} | {} / {}", pm(m.eff_paper, m.eff_paper_se), pm(m.eff, m.eff_std), m.touch, m.pushed));
-        s.push_str(&format!("| {} | {} | {} |\n", g.group, cells(Some(g)), cells(f)));
-    }
-    s.push_str(&format!(
-        "\nOrderings:\n\n- paper: closest-to-foot > closest-to-base > centre\n- `--preset paper`, the paper's way: {}; per-trial mean: {}\n- `--preset felis`, the paper's way: {}; per-trial mean: {}\n",
-        efficiency_ordering(&contact[0].groups, Efficiency::Paper),
-        efficiency_ordering(&contact[0].groups, Efficiency::PerTrialMean),
-        efficiency_ordering(&contact[1].groups, Efficiency::Paper),
-        efficiency_ordering(&contact[1].groups, Efficiency::PerTrialMean)
-    ));
     s
 }
 
@@ -655,10 +769,21 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
         ExperimentTarget::Approach(c) => ("approach", c),
         ExperimentTarget::ContactPoint(c) => ("contact-point", c),
         ExperimentTarget::SplineDuration(c) => ("spline-duration", c),
+        ExperimentTarget::PresetAblation(c) => ("preset-ablation", c),
         ExperimentTarget::Presets { dir } => {
-            let read = |name: &str| -> Result<[RunSummary; 2]> { Ok([read_summary(&dir, name, Preset::Paper)?, read_summary(&dir, name, Preset::Felis)?]) };
-            let (t, a, k) = (read("trials")?, read("approach")?, read("contact-point")?);
-            let md = presets_markdown([&t[0], &t[1]], [&a[0], &a[1]], [&k[0], &k[1]]);
+            let read = |name: &str, suffix: &str| -> Result<[RunSummary; 2]> { Ok([read_summary(&dir, name, Preset::Paper, suffix)?, read_summary(&dir, name, Preset::Felis, suffix)?]) };
+            let (t, a, k) = (read("trials", "")?, read("approach", "")?, read("contact-point", "")?);
+            // The same experiments on more worlds, where both presets' runs are there.
+            let a2 = read("approach", "-seed1000").ok();
+            let k2 = read("contact-point", "-seed1000").ok();
+            let mut more = Vec::new();
+            if let Some(r) = &a2 {
+                more.push(("Table I on more worlds", [&r[0], &r[1]]));
+            }
+            if let Some(r) = &k2 {
+                more.push(("Figure 5 on more worlds (flat ground)", [&r[0], &r[1]]));
+            }
+            let md = presets_markdown([&t[0], &t[1]], [&a[0], &a[1]], [&k[0], &k[1]], &more);
             let path = dir.join("presets.md");
             std::fs::write(&path, &md).with_context(|| format!("writing {}", path.display()))?;
             println!("{md}\nwrote {}", path.display());
@@ -736,6 +861,7 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
     let note = match (name, specs[0].scenario.as_str()) {
         ("approach", _) => "Slope vector (the ground normal's horizontal part, downhill) at 225°: the plane rises toward 45°. Pushing heading forced into each 45° bucket (world frame), closest-to-base contact. Algorithm 1's heading, the downhill push, is 225°: the border of buckets 180-225 and 225-270.".to_string(),
         ("contact-point", "flat") => "Flat ground, the same worlds for each strategy.".to_string(),
+        ("preset-ablation", sc) => format!("Scenario {sc}, the same worlds for each group. Group 0 is `--preset paper`, 8 is `--preset felis`; groups 1–7 are `--preset paper` with one of `felis`'s settings swapped in (`cli::experiment::ABLATION`): T = 1.0 s; the approach route with docking; re-planning; the plane-fit slope; the world-frame spline; the 0.5 s home ramp; the ±0.6 navigation clip. Not in the paper."),
         ("contact-point", sc) => format!("Scenario {sc}, the same worlds for each strategy."),
         ("spline-duration", sc) => format!(
             "Scenario {sc}, the same worlds for each spline duration T (group TN.NNs; Algorithm 2's knots at 0, T/3, 2T/3, T). Not in the paper: the authors' launch pushes in 4 s (go2_rl_ws `push_duration_sec`); a shorter T meets the rock faster, which decides how many light rocks reach the 25 N touch before they slide. The missions' default is 1.0 s (`affordance::spline::DEFAULT_DURATION_S`), chosen with the base-pose offset p_ee,d and the home ramp."
@@ -744,8 +870,10 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
         (_, sc) => format!("Scenario {sc}."),
     };
     let slide = by_slide_force(&rows.iter().collect::<Vec<_>>());
-    write_markdown(&out.join(format!("{name}.md")), name, &sums, &slide, c.navigation, preset, &note)?;
-    let summary = RunSummary { experiment: name.to_string(), preset, scenario: specs[0].scenario.clone(), seed: c.seed, navigation: c.navigation, trials: rows.len(), groups: sums.clone() };
+    let note_preset = (name != "preset-ablation").then_some(preset);
+    write_markdown(&out.join(format!("{name}.md")), name, &sums, &slide, c.navigation, note_preset, &note, &command_line(name, &c, rows.len()))?;
+    let last_seed = specs.iter().map(|s| s.seed).max().unwrap_or(c.seed);
+    let summary = RunSummary { experiment: name.to_string(), preset, scenario: specs[0].scenario.clone(), seed: c.seed, last_seed, command: command_line(name, &c, rows.len()), navigation: c.navigation, trials: rows.len(), groups: sums.clone() };
     let json = out.join(format!("{name}-summary.json"));
     std::fs::write(&json, serde_json::to_string_pretty(&summary)? + "\n").with_context(|| format!("writing {}", json.display()))?;
     write_png(&out.join(format!("{name}.png")), name, &sums)?;
@@ -859,6 +987,14 @@ mod tests {
         // The trial that failed on the way has no pose error at the switch: 3 arrived, not 4.
         assert_eq!((s.arrived, s.pos), (3, Some(0.02)));
         assert_eq!((s.arrived_nav, s.pos_nav), (3, Some(0.06)));
+        // The three pushes met the rock with 41 N each (sim truth); the touch among them is on the rock.
+        assert_eq!((s.foot_rock_touch, s.touch_off_rock), (3, 0));
+        // A touch whose foot met the rock with 10 N only: the sensor's rise came from the ground.
+        let mut stamp = report(None);
+        stamp.table.foot_rock_force_max_n = Some(10.0);
+        let rows = [Row { group: "all".into(), report: stamp }];
+        let s = summarise("all", &rows.iter().collect::<Vec<_>>());
+        assert_eq!((s.touch, s.foot_rock_touch, s.touch_off_rock), (1, 0, 1));
     }
 
     #[test]
@@ -923,7 +1059,7 @@ mod tests {
                 Row { group: g.to_string(), report: r }
             }).collect();
             let sums = groups.iter().map(|g| summarise(g, &rows.iter().filter(|r| &r.group == g).collect::<Vec<_>>())).collect();
-            RunSummary { experiment: name.into(), preset, scenario: "flat".into(), seed: 0, navigation: NavigationMode::Policy, trials: rows.len(), groups: sums }
+            RunSummary { experiment: name.into(), preset, scenario: "flat".into(), seed: 0, last_seed: 0, command: String::new(), navigation: NavigationMode::Policy, trials: rows.len(), groups: sums }
         };
         let buckets: Vec<String> = (0..BUCKETS).map(bucket_name).collect();
         let buckets: Vec<&str> = buckets.iter().map(String::as_str).collect();
@@ -931,21 +1067,46 @@ mod tests {
         let t = [run("trials", Preset::Paper, &["all"], 0.1), run("trials", Preset::Felis, &["all"], 0.2)];
         let a = [run("approach", Preset::Paper, &buckets, 0.1), run("approach", Preset::Felis, &buckets, 0.2)];
         let k = [run("contact-point", Preset::Paper, &strategies, 0.1), run("contact-point", Preset::Felis, &strategies, 0.2)];
-        let md = presets_markdown([&t[0], &t[1]], [&a[0], &a[1]], [&k[0], &k[1]]);
+        let md = presets_markdown([&t[0], &t[1]], [&a[0], &a[1]], [&k[0], &k[1]], &[("Figure 5 on more worlds", [&k[0], &k[1]])]);
         // 100 · 0.1 / 40 = 0.25 under the paper preset, 0.5 under ours, beside the paper's 0.51.
         assert!(md.contains("| **efficiency (paper's way)** | **0.51** | **0.250 ± -** | **0.500 ± -** |"), "{md}");
         assert!(md.contains("| 225-270 | 0.4894 | 0.250 ± - (1 / 1) | 0.500 ± - (1 / 1) |"), "{md}");
         assert!(md.contains("| closest-to-foot | 0.250 ± - | 0.250 ± 0.000 | 1 / 1 | 0.500 ± - | 0.500 ± 0.000 | 1 / 1 |"), "{md}");
+        assert_eq!(md.matches("| closest-to-foot |").count(), 2, "Figure 5 and its runs on more worlds");
         // A summary round-trips through its JSON, and a folder holding the other preset is refused.
         let dir = std::env::temp_dir().join(format!("felis-presets-{}", std::process::id()));
         std::fs::create_dir_all(dir.join("trials-paper")).unwrap();
         std::fs::write(dir.join("trials-paper/trials-summary.json"), serde_json::to_string(&t[1]).unwrap()).unwrap();
-        assert!(read_summary(&dir, "trials", Preset::Paper).unwrap_err().to_string().contains("under preset felis"));
+        assert!(read_summary(&dir, "trials", Preset::Paper, "").unwrap_err().to_string().contains("under preset felis"));
         std::fs::write(dir.join("trials-paper/trials-summary.json"), serde_json::to_string(&t[0]).unwrap()).unwrap();
-        assert_eq!(read_summary(&dir, "trials", Preset::Paper).unwrap().groups[0].eff_paper, t[0].groups[0].eff_paper);
-        assert!(read_summary(&dir, "approach", Preset::Felis).is_err());
+        assert_eq!(read_summary(&dir, "trials", Preset::Paper, "").unwrap().groups[0].eff_paper, t[0].groups[0].eff_paper);
+        assert!(read_summary(&dir, "approach", Preset::Felis, "").is_err());
+        assert!(read_summary(&dir, "trials", Preset::Paper, "-seed1000").is_err());
         std::fs::remove_dir_all(&dir).ok();
         assert_eq!(default_out("trials", Preset::Paper), "experiments/trials-paper");
+        assert_eq!(default_out("preset-ablation", Preset::Paper), "experiments/preset-ablation");
+    }
+
+    #[test]
+    fn the_preset_ablation_swaps_one_setting_at_a_time_on_the_same_worlds() {
+        let c = Common { trials: Some(2), seed: 5, jobs: None, out: None, navigation: NavigationMode::Policy, navigation_onnx: None, locomotion_onnx: None, pedipulation_onnx: None, strategy: None, config: None, preset: None, scenario: None, quiet: true, record: None };
+        let (v, _) = specs("preset-ablation", &c).unwrap();
+        assert_eq!(v.len(), 2 * ABLATION.len());
+        let cfg = |g: &str| v.iter().find(|s| s.group == g).unwrap().cfg.clone();
+        // Experiments confirm every step themselves.
+        let (paper, felis) = (MissionConfig { auto_confirm: true, ..Preset::Paper.config() }, MissionConfig { auto_confirm: true, ..Preset::Felis.config() });
+        assert_eq!(cfg("0-paper"), paper);
+        assert_eq!(cfg("8-felis"), felis);
+        let t1 = cfg("1-T1.0s");
+        assert_eq!(t1.pipeline.affordance.spline.duration_s, felis.pipeline.affordance.spline.duration_s);
+        let mut back = t1.clone();
+        back.pipeline.affordance.spline.duration_s = paper.pipeline.affordance.spline.duration_s;
+        assert_eq!(back, paper, "one setting swapped, nothing else");
+        let route = cfg("2-route+docking");
+        assert!(route.approach.enabled && route.dock.enabled && route.converge_s == felis.converge_s && route.push_frame == paper.push_frame);
+        assert!(v.iter().filter(|s| s.group == "5-world-frame").map(|s| s.seed).eq([5, 6]), "the same worlds in every group");
+        assert!(specs("preset-ablation", &Common { preset: Some(Preset::Paper), ..c.clone() }).is_err());
+        assert_eq!(command_line("trials", &Common { preset: Some(Preset::Paper), ..c.clone() }, 2), "felis experiment trials --seed 5 --trials 2 --preset paper");
     }
 
     #[test]

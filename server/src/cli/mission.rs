@@ -230,18 +230,23 @@ pub fn run(args: Args) -> Result<()> {
     } else {
         let t = &report.table;
         println!(
-            "scenario {} seed {} ({}, {:?} navigation): slope {}° (true {:.2}°)\n  pos error {} m, yaw error {}°, touch {}, waypoints {} m, max force {} N, displacement {} m, efficiency {}",
+            "scenario {} seed {} ({}, preset {}, {:?} navigation): slope {}° (true {:.2}°)\n  pos error {} m, yaw error {}° (at navigation's arrival {} m, {}°), touch {}, waypoints {} m, max force {} N over idle {} N (leg/rock {} N), displacement {} m, efficiency {}",
             report.scenario,
             report.seed,
             report.strategy,
+            report.preset.name(),
             report.navigation,
             opt(report.slope_deg, 2),
             report.slope_true_deg,
             opt(t.position_error_m, 3),
             opt(t.yaw_error_deg, 2),
+            opt(t.position_error_nav_m, 3),
+            opt(t.yaw_error_nav_deg, 2),
             if t.touch { "YES" } else { "NO" },
             t.waypoint_errors_m.map_or("-".to_string(), |w| w.map(|v| format!("{v:.3}")).join("/")),
             opt(t.max_force_n, 1),
+            opt(t.foot_idle_n, 1),
+            opt(t.leg_rock_force_max_n, 1),
             opt(t.displacement_m, 3),
             opt(t.efficiency, 3),
         );
