@@ -520,9 +520,24 @@ fn preset_note(preset: Preset) -> &'static str {
 /// Metric definitions printed under every experiment's table.
 const DEFINITIONS: &str = "\n*touch*: the FR foot's force sensor (the normal contact force on the foot geom, ground or rock, as the Go2's `foot_force` reads it) rose at least 25 N above its idle reading (its mean over the last 0.25 s of Pedipulate, the foot at home) between the push trigger and the end of the spline (paper V; Table III counts 25 N as a touch). *max force*: that rise's peak over every 5 ms tick, the mean over the trials that pushed. *disp*: the rock's planar travel from the push's start to the trial's end, the mean over the trials that pushed, a trial without a touch counting 0 (as the paper's 0.17 m does). *eff (paper)*: 100 · mean disp / mean max force over the trials that pushed (`metrics::efficiency_paper`: Table III's 0.51, Table I's rows), ± its delta-method standard error. *eff (per-trial mean)*: the mean of 100 · disp / max force over the touches alone, ± its standard deviation (`metrics::efficiency_per_trial_mean`: Table III's rows give 0.57 so). *leg/rock*: the rock's peak force on the FR foot or calf over Push and ReturnHome (sim truth, CSV `leg_rock_force_max_n`; `foot_rock_force_max_n` is the foot's share). *(off rock)*: touches whose foot/rock peak stayed under 25 N, so the sensor's rise came from the foot meeting the ground. *foot/rock ≥ 25 N*: pushed trials whose foot met the rock with 25 N or more (sim truth; a touch the sensor misses when the foot, loaded at idle, lifts off the ground before it meets the rock).\n";
 
-fn write_markdown(path: &Path, name: &str, sums: &[Summary], slide: &[SlideBucket], navigation: NavigationMode, preset: Option<Preset>, note: &str, command: &str) -> Result<()> {
+/// What an experiment's Markdown opens with.
+struct Header<'a> {
+    /// The experiment.
+    name: &'a str,
+    /// The command that reruns it.
+    command: String,
+    navigation: NavigationMode,
+    /// The preset whose settings the table rests on (`None`: the groups mix them).
+    preset: Option<Preset>,
+    /// The worlds and the groups, in a sentence or two.
+    note: String,
+}
+
+fn write_markdown(path: &Path, header: &Header, sums: &[Summary], slide: &[SlideBucket]) -> Result<()> {
+    let Header { name, command, navigation, preset, note } = header;
+    let name = *name;
     let mut s = format!("# felis experiment {name}\n\n`{command}`\n\nNavigation: {navigation:?}. {note}\n\n");
-    if let Some(p) = preset {
+    if let Some(p) = *preset {
         s.push_str(&format!("{}\n\n", preset_note(p)));
     }
     s.push_str("| group | trials | done | pushed | touch (off rock) | foot/rock ≥ 25 N | moved | bumped | pos / yaw at arrival (m, °; n) | pos / yaw at switch (m, °; n) | WP0–3 (m) | max force (N) | disp (m) | eff (paper) ± se | eff (per-trial mean) ± sd | leg/rock (N) | paper force / disp / eff |\n");
@@ -870,8 +885,8 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
         (_, sc) => format!("Scenario {sc}."),
     };
     let slide = by_slide_force(&rows.iter().collect::<Vec<_>>());
-    let note_preset = (name != "preset-ablation").then_some(preset);
-    write_markdown(&out.join(format!("{name}.md")), name, &sums, &slide, c.navigation, note_preset, &note, &command_line(name, &c, rows.len()))?;
+    let header = Header { name, command: command_line(name, &c, rows.len()), navigation: c.navigation, preset: (name != "preset-ablation").then_some(preset), note };
+    write_markdown(&out.join(format!("{name}.md")), &header, &sums, &slide)?;
     let last_seed = specs.iter().map(|s| s.seed).max().unwrap_or(c.seed);
     let summary = RunSummary { experiment: name.to_string(), preset, scenario: specs[0].scenario.clone(), seed: c.seed, last_seed, command: command_line(name, &c, rows.len()), navigation: c.navigation, trials: rows.len(), groups: sums.clone() };
     let json = out.join(format!("{name}-summary.json"));
