@@ -150,14 +150,14 @@ fn a_scenario_world_starts_with_its_rock_at_rest() {
 
 #[test]
 fn the_trunk_against_the_rock_is_a_bump_and_the_trunk_on_the_ground_a_fall() {
-    // Training ends an episode on either (`legged::fallen`); missions and evaluations count only
-    // the second as a fall (`legged::fell`), since a robot leaning on a rock still stands.
-    use felis_server::train::legged;
+    // Training ends an episode on either (`fall::fallen`); missions and evaluations count only
+    // the second as a fall (`fall::fell`), since a robot leaning on a rock still stands.
+    use felis_server::sim::fall;
     let scenario = Scenario::load("flat").unwrap();
     let mut robot = SimRobot::from_scenario(&scenario, 1).unwrap();
     stand_for(&mut robot, 1.0);
     let t = robot.truth();
-    assert!(!t.fallen_contact() && !legged::fallen(robot.world(), &t), "standing: no contact");
+    assert!(!t.fallen_contact() && !fall::fallen(robot.world(), &t), "standing: no contact");
     // The rock's centroid 0.25 m ahead of the trunk's centre at its height: it overlaps the head.
     let p = t.p_base_w;
     let yaw = robot.world().base_rotation().euler_angles().2;
@@ -168,14 +168,14 @@ fn the_trunk_against_the_rock_is_a_bump_and_the_trunk_on_the_ground_a_fall() {
     let contacts = robot.world().fall_contacts();
     assert!(t.body_on_rock && !t.body_on_terrain, "{contacts:?}");
     assert!(contacts.iter().any(|(_, what)| *what == "rock"), "{contacts:?}");
-    assert!(legged::fallen(robot.world(), &t), "training ends the episode");
-    assert!(!legged::fell(robot.world(), &t) && legged::fall_reason(robot.world(), &t).is_none(), "no fall");
+    assert!(fall::fallen(robot.world(), &t), "training ends the episode");
+    assert!(!fall::fell(robot.world(), &t) && fall::fall_reason(robot.world(), &t).is_none(), "no fall");
     // The trunk lying on the ground, legs folded: a fall, named.
     let ground = robot.world().spec.ground_height(p[0], p[1]);
     robot.world_mut().reset_to(&[p[0] - 1.0, p[1], ground + 0.06], yaw, &go2::SIT_POS);
     robot.world_mut().step();
     let t = robot.truth();
-    assert!(legged::fell(robot.world(), &t));
-    let why = legged::fall_reason(robot.world(), &t).unwrap();
+    assert!(fall::fell(robot.world(), &t));
+    let why = fall::fall_reason(robot.world(), &t).unwrap();
     assert!(why.contains("over the terrain"), "{why}");
 }

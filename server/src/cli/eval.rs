@@ -162,7 +162,7 @@ fn pedipulation(args: PedipulationArgs) -> Result<()> {
 fn navigation(args: NavigationArgs) -> Result<()> {
     anyhow::ensure!(args.common.episodes > 0, "--episodes must be at least 1");
     let path = args.common.onnx.unwrap_or_else(|| assets_dir().join("policies/navigation.onnx"));
-    let policy = OnnxPolicy::load(&path, crate::policy::observation::NAVIGATION_DIM, crate::train::navigation::ACT_DIM)?;
+    let policy = OnnxPolicy::load(&path, crate::policy::observation::NAVIGATION_DIM, crate::policy::navigation::ACT_DIM)?;
     let config_path = args.config.unwrap_or_else(|| assets_dir().join("train/navigation.toml"));
     let mut cfg: crate::train::navigation::NavigationConfig = crate::train::config::load_toml(&config_path).map_err(anyhow::Error::msg)?;
     if let Some(clip) = args.action_clip {

@@ -89,7 +89,7 @@ struct EpisodeResult {
 
 /// A fall: a trunk/hip/thigh contact, the trunk below 12 cm or tilted past ~72°.
 pub fn has_fallen(world: &World) -> bool {
-    crate::train::legged::fallen(world, &world.truth())
+    crate::sim::fall::fallen(world, &world.truth())
 }
 
 fn episode(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, draw: CommandDraw, seed: u64, index: usize) -> Result<EpisodeResult, SimError> {

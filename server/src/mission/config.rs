@@ -8,11 +8,6 @@ use serde::{Deserialize, Serialize};
 use crate::affordance::{ContactStrategy, PipelineConfig};
 use crate::sim::scenario::assets_dir;
 
-/// The locomotion policy the shipped navigation policy was trained over, in `assets/policies/`: a
-/// navigation policy drives the locomotion policy frozen inside its training env, so the mission keeps
-/// that pair. Since the twenty-third session it is the shipped locomotion file itself (iteration 1,800),
-/// which `felis serve` walks with too; before, missions kept iteration 1,275 (`locomotion.md`).
-pub const NAVIGATION_LOCOMOTION_ONNX: &str = "locomotion.onnx";
 
 /// Every setting of a mission.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -25,8 +20,8 @@ pub struct MissionConfig {
     pub pipeline: PipelineConfig,
     /// Navigation policy (10 → 3).
     pub navigation_onnx: PathBuf,
-    /// Locomotion policy (49 → 12, paper layout). Default: [`NAVIGATION_LOCOMOTION_ONNX`], the one
-    /// the navigation policy was trained over.
+    /// Locomotion policy (49 → 12, paper layout). Default: `policy::navigation::LOCOMOTION_ONNX`,
+    /// the one the navigation policy was trained over.
     pub locomotion_onnx: PathBuf,
     /// Pedipulation policy (53 → 12).
     pub pedipulation_onnx: PathBuf,
@@ -162,7 +157,7 @@ impl Default for MissionConfig {
             pipeline: PipelineConfig::default(),
             navigation_onnx: policies.join("navigation.onnx"),
             // The navigation policy's partner: it was trained with this file frozen inside its env.
-            locomotion_onnx: policies.join(NAVIGATION_LOCOMOTION_ONNX),
+            locomotion_onnx: policies.join(crate::policy::navigation::LOCOMOTION_ONNX),
             pedipulation_onnx: policies.join("pedipulation.onnx"),
             auto_confirm: false,
             confirm_timeout_s: 30.0,
@@ -189,7 +184,7 @@ impl Default for MissionConfig {
             pedipulate_hold_s: 1.0,
             return_hold_s: 1.0,
             max_mission_s: 90.0,
-            nav_decimation: crate::train::navigation::NAV_DECIMATION,
+            nav_decimation: crate::policy::navigation::DECIMATION,
             push_heading_deg: None,
             push_frame: PushFrame::World,
             push_max_shift_m: 0.10,

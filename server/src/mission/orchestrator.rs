@@ -47,7 +47,8 @@ use crate::robot::LowState;
 use crate::sim::lidar::LidarScan;
 use crate::sim::scenario::wrap_angle;
 use crate::sim::{Scenario, SimRobot, Truth};
-use crate::train::navigation::{self, FrozenWalker};
+use crate::policy::driver::Walker;
+use crate::policy::navigation;
 use felis_shared::modes::{Mode, Request, RequestSource};
 
 /// A policy: observation in, raw action out.
@@ -261,7 +262,7 @@ pub struct Mission {
     tick: u64,
     walk_src: Prepared,
     pedi_src: Prepared,
-    walker: FrozenWalker,
+    walker: Walker,
     pedi_last: [f32; NUM_JOINTS],
     foot: FootTargetInput,
     log: PhaseLog,
@@ -350,7 +351,7 @@ impl Mission {
             tick: 0,
             walk_src: Prepared::default(),
             pedi_src: Prepared::default(),
-            walker: FrozenWalker::default(),
+            walker: Walker::default(),
             pedi_last: [0.0; NUM_JOINTS],
             foot: FootTargetInput::default(),
             log: PhaseLog::default(),
@@ -715,7 +716,7 @@ impl Mission {
                 self.body_on_rock_in = Some(self.phase);
                 tracing::info!(phase = ?self.phase, "the trunk or a thigh touched the rock");
             }
-            if let Some(why) = crate::train::legged::fall_reason(self.robot.world(), &t) {
+            if let Some(why) = crate::sim::fall::fall_reason(self.robot.world(), &t) {
                 let phase = self.phase;
                 self.fail_stop(Failure::Fell { phase, why });
             }
@@ -813,17 +814,17 @@ impl Mission {
         let (Some(p_goal_w), Ok(nav)) = (self.p_goal_w, &self.policies.navigation) else { return };
         // The next intermediate goal of the route, else the base-pose goal.
         let (goal, yaw_goal_w) = match self.route.first() {
-            Some(w) => ([w.p_w[0], w.p_w[1], self.robot.world().spec.ground_height(w.p_w[0], w.p_w[1]) + 0.30], w.yaw_w),
+            Some(w) => ([w.p_w[0], w.p_w[1], self.robot.world().spec.ground_height(w.p_w[0], w.p_w[1]) + navigation::NOMINAL_HEIGHT_M], w.yaw_w),
             None => (p_goal_w, self.goal_yaw_w),
         };
-        let obs = navigation::observe(truth, self.yaw(), &goal, yaw_goal_w);
+        let obs = navigation::observe(&truth.v_base_b, &truth.g_proj_b, &truth.p_base_w, self.yaw(), &goal, yaw_goal_w);
         let raw = nav.act(&obs);
         let now = self.now_s();
         if let Some(rec) = &mut self.rec {
             rec.policy(now, "navigation", &obs, raw.as_deref().ok());
         }
         match raw {
-            Ok(raw) => self.vel_cmd = navigation::velocity_command(&raw, 0.25, self.cfg.navigation_clip),
+            Ok(raw) => self.vel_cmd = navigation::velocity_command(&raw, navigation::OUTPUT_SCALE, self.cfg.navigation_clip),
             Err(e) => {
                 self.vel_cmd = [0.0; 3];
                 self.fail_stop(Failure::PolicyUnavailable { policy: "navigation".into(), reason: e });
@@ -897,7 +898,7 @@ impl Mission {
         };
         let g = plan.goal;
         let t = self.robot.truth();
-        let z = self.robot.world().spec.ground_height(g.p_goal_w.x, g.p_goal_w.y) + 0.30;
+        let z = self.robot.world().spec.ground_height(g.p_goal_w.x, g.p_goal_w.y) + navigation::NOMINAL_HEIGHT_M;
         self.p_goal_w = Some([g.p_goal_w.x, g.p_goal_w.y, z]);
         self.goal_yaw_w = g.yaw_goal_w;
         let distance_m = (g.p_goal_w.x - t.p_base_w[0]).hypot(g.p_goal_w.y - t.p_base_w[1]);

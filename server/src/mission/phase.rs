@@ -131,7 +131,7 @@ pub enum Failure {
     Fell {
         /// Phase it fell in.
         phase: Phase,
-        /// What made it a fall (`train::legged::fall_reason`).
+        /// What made it a fall (`sim::fall::fall_reason`).
         why: String,
     },
     /// The controller's supervisor forced a safe mode.

@@ -66,6 +66,40 @@ pub fn proprio_from_truth(world: &World, truth: &Truth, last_action: [f32; NUM_J
     }
 }
 
+/// A paper-layout (49-D) locomotion policy's memory between its steps, the last action: the
+/// observation for a velocity command in, joint targets out. The policy itself runs outside it (the
+/// mission's `Actor`, training's frozen ONNX file), so training and the missions drive it alike.
+#[derive(Debug, Clone)]
+pub struct Walker {
+    last_action: [f32; NUM_JOINTS],
+}
+
+impl Default for Walker {
+    fn default() -> Self {
+        Self { last_action: [0.0; NUM_JOINTS] }
+    }
+}
+
+impl Walker {
+    /// Forgets the last action (new episode).
+    pub fn reset(&mut self) {
+        self.last_action = [0.0; NUM_JOINTS];
+    }
+
+    /// The 49-D observation for velocity command `cmd` (noise-free).
+    pub fn observation(&self, world: &World, truth: &Truth, cmd: &[f64; 3]) -> Vec<f32> {
+        observation::locomotion(&proprio_from_truth(world, truth, self.last_action), cmd)
+    }
+
+    /// Joint targets (SDK order) for a raw locomotion action, remembering it; `None` for an action
+    /// the checks refuse (non-finite, wrong length, absurd).
+    pub fn targets(&mut self, raw: &[f32]) -> Option<[f64; NUM_JOINTS]> {
+        let targets = action::joint_targets(raw, &go2::LOCOMOTION_DEFAULT_POS).ok()?;
+        self.last_action = std::array::from_fn(|i| raw[i]);
+        Some(targets)
+    }
+}
+
 /// A locomotion policy and its memory (the last action).
 pub struct LocomotionDriver<'p> {
     policy: &'p OnnxPolicy,

@@ -1,7 +1,8 @@
 //! Simulated Go2 world (MuJoCo 3.17 via mujoco-rs 7.0; paper IV): the robot on a tilted plane beside a
 //! random rock, its sensors as the real robot has them (IMU, encoders, foot forces, the L1 LiDAR), ground
-//! truth kept apart, domain-randomisation hooks, and vectorised worlds for training.
+//! truth kept apart, the fall rules (`fall`), domain-randomisation hooks, and vectorised worlds for training.
 
+pub mod fall;
 pub mod lidar;
 pub mod mjcf;
 pub mod motor;

@@ -41,19 +41,14 @@ use super::legged;
 use super::ppo::PpoConfig;
 use super::rewards;
 use crate::go2::{self, NUM_JOINTS};
-use crate::policy::action;
+use crate::policy::driver::Walker;
 use crate::policy::observation;
 use crate::policy::onnx::{OnnxPolicy, PolicyError};
 use crate::sim::randomization::DomainRandomization;
 use crate::sim::scenario::{assets_dir, wrap_angle, WorldSpec};
 use crate::sim::{SimError, Truth, World};
 
-/// Locomotion steps per navigation step (50 Hz / 4 = 12.5 Hz).
-pub const NAV_DECIMATION: usize = 4;
-/// Navigation step, s.
-pub const NAV_DT: f64 = go2::POLICY_DT * NAV_DECIMATION as f64;
-/// Width of the navigation action.
-pub const ACT_DIM: usize = 3;
+pub use crate::policy::navigation::{pose_command_b, velocity_command, ACT_DIM, DECIMATION as NAV_DECIMATION, DT as NAV_DT};
 
 /// Errors of building a navigation env.
 #[derive(Debug, thiserror::Error)]
@@ -111,8 +106,8 @@ impl Default for NavigationEnvConfig {
             goal_y_m: [-3.0, 3.0],
             goal_heading_deg: [-180.0, 180.0],
             slopes_deg: vec![0.0, 0.0, 4.0, 8.0],
-            nominal_height_m: 0.30,
-            action_scale: 0.25,
+            nominal_height_m: crate::policy::navigation::NOMINAL_HEIGHT_M,
+            action_scale: crate::policy::navigation::OUTPUT_SCALE,
             action_clip: 1.0,
             action_clips: Vec::new(),
             obs_noise: true,
@@ -148,7 +143,7 @@ pub struct FrozenLocomotion {
 
 impl Default for FrozenLocomotion {
     fn default() -> Self {
-        Self { onnx: PathBuf::from("assets/policies").join(crate::mission::config::NAVIGATION_LOCOMOTION_ONNX) }
+        Self { onnx: PathBuf::from("assets/policies").join(crate::policy::navigation::LOCOMOTION_ONNX) }
     }
 }
 
@@ -210,6 +205,13 @@ impl NavigationConfig {
         if !(positive(e.action_scale) && positive(e.action_clip) && e.action_clips.iter().all(|&c| positive(c))) {
             return bad("env.action_scale, env.action_clip and each of env.action_clips must be positive");
         }
+        // The missions drive the trained policy by the deployed contract (`policy::navigation`).
+        let deployed = [("env.action_scale", e.action_scale, crate::policy::navigation::OUTPUT_SCALE), ("env.nominal_height_m", e.nominal_height_m, crate::policy::navigation::NOMINAL_HEIGHT_M)];
+        for (k, v, d) in deployed {
+            if v != d {
+                return Err(NavigationError::Config(format!("{k} = {v}: the deployed navigation policy is driven with {d} (policy::navigation); a policy trained otherwise would be driven wrongly")));
+            }
+        }
         let p = &self.reward_params;
         if !(p.sigma1_m > 0.0 && p.sigma2_m > 0.0) {
             return bad("reward_params.sigma1_m and sigma2_m must be positive");
@@ -238,15 +240,6 @@ pub fn heading_command_error_abs(pose_command_b: &[f64; 4]) -> f64 {
     pose_command_b[3].abs()
 }
 
-/// The velocity command from a raw navigation action: `clip(scale · a, ±clip)` per component
-/// (go2_rl_ws `rl_nav_commands.py`). A non-finite component becomes 0 (stand still).
-pub fn velocity_command(raw: &[f32], scale: f64, clip: f64) -> [f64; 3] {
-    std::array::from_fn(|i| {
-        let a = raw.get(i).copied().unwrap_or(0.0) as f64;
-        if a.is_finite() { (scale * a).clamp(-clip, clip) } else { 0.0 }
-    })
-}
-
 /// The command bound of training env `i`: `action_clips` crossed with `slopes_deg` (each run of
 /// `slopes_deg.len()` envs shares one bound, so every terrain trains under every bound), or
 /// `action_clip` when `action_clips` is empty.
@@ -257,63 +250,20 @@ pub fn env_action_clip(env: &NavigationEnvConfig, i: usize) -> f64 {
     }
 }
 
-/// The 4-D pose command: the goal in the base's heading frame (x forward, y left, z up; roll and
-/// pitch removed, as Isaac Lab's `UniformPose2dCommand` does) and the heading error ψ_g in
-/// [−π, π). `p_goal_w` is the goal's world position with z at the nominal base height above the
-/// terrain there.
-pub fn pose_command_b(p_base_w: &[f64; 3], yaw: f64, p_goal_w: &[f64; 3], heading_goal_w: f64) -> [f64; 4] {
-    let (s, c) = yaw.sin_cos();
-    let (dx, dy, dz) = (p_goal_w[0] - p_base_w[0], p_goal_w[1] - p_base_w[1], p_goal_w[2] - p_base_w[2]);
-    [c * dx + s * dy, -s * dx + c * dy, dz, wrap_angle(heading_goal_w - yaw)]
-}
-
 /// The 10-D navigation observation from ground truth.
 pub fn observe(truth: &Truth, yaw: f64, p_goal_w: &[f64; 3], heading_goal_w: f64) -> Vec<f32> {
-    observation::navigation(&truth.v_base_b, &truth.g_proj_b, &pose_command_b(&truth.p_base_w, yaw, p_goal_w, heading_goal_w))
+    crate::policy::navigation::observe(&truth.v_base_b, &truth.g_proj_b, &truth.p_base_w, yaw, p_goal_w, heading_goal_w)
 }
 
-/// A frozen locomotion policy stepping one world: keeps its last action.
-#[derive(Debug, Clone)]
-pub struct FrozenWalker {
-    last_action: [f32; NUM_JOINTS],
-}
-
-impl Default for FrozenWalker {
-    fn default() -> Self {
-        Self { last_action: [0.0; NUM_JOINTS] }
-    }
-}
-
-impl FrozenWalker {
-    /// Forgets the last action (new episode).
-    pub fn reset(&mut self) {
-        self.last_action = [0.0; NUM_JOINTS];
-    }
-
-    /// The 49-D observation for velocity command `cmd` (noise-free).
-    pub fn observation(&self, world: &World, truth: &Truth, cmd: &[f64; 3]) -> Vec<f32> {
-        let p = crate::policy::driver::proprio_from_truth(world, truth, self.last_action);
-        observation::locomotion(&p, cmd)
-    }
-
-    /// Joint targets (SDK order) for a raw locomotion action, remembering it; `None` for an action
-    /// the checks refuse (non-finite, wrong length, absurd).
-    pub fn targets(&mut self, raw: &[f32]) -> Option<[f64; NUM_JOINTS]> {
-        let targets = action::joint_targets(raw, &go2::LOCOMOTION_DEFAULT_POS).ok()?;
-        self.last_action = std::array::from_fn(|i| raw[i]);
-        Some(targets)
-    }
-
-    /// One 50 Hz locomotion step under `cmd`: observation, inference, PD at the physics rate.
-    /// Returns false when the policy failed or gave an unusable action.
-    pub fn step(&mut self, policy: &OnnxPolicy, world: &mut World, cmd: &[f64; 3], dr: Option<&DomainRandomization>, rng: &mut ChaCha8Rng) -> bool {
-        let truth = world.truth();
-        let obs = self.observation(world, &truth, cmd);
-        let Ok(raw) = policy.run(&obs) else { return false };
-        let Some(targets) = self.targets(&raw) else { return false };
-        legged::step_pd(world, targets, go2::GAINS_LOCO, dr, rng);
-        true
-    }
+/// One 50 Hz step of the frozen locomotion policy under `cmd`: observation, inference, PD at the
+/// physics rate. Returns false when the policy failed or gave an unusable action.
+fn walk(walker: &mut Walker, policy: &OnnxPolicy, world: &mut World, cmd: &[f64; 3], dr: Option<&DomainRandomization>, rng: &mut ChaCha8Rng) -> bool {
+    let truth = world.truth();
+    let obs = walker.observation(world, &truth, cmd);
+    let Ok(raw) = policy.run(&obs) else { return false };
+    let Some(targets) = walker.targets(&raw) else { return false };
+    legged::step_pd(world, targets, go2::GAINS_LOCO, dr, rng);
+    true
 }
 
 /// One navigation env.
@@ -322,7 +272,7 @@ pub struct NavigationTask {
     weights: [f64; TERMS.len()],
     policy: Arc<OnnxPolicy>,
     world: World,
-    walker: FrozenWalker,
+    walker: Walker,
     /// Goal, world frame (z at the nominal height above the terrain there), m.
     pub p_goal_w: [f64; 3],
     /// Goal heading, world frame, rad.
@@ -354,7 +304,7 @@ impl NavigationTask {
             weights,
             policy,
             world,
-            walker: FrozenWalker::default(),
+            walker: Walker::default(),
             p_goal_w: [0.0; 3],
             heading_goal_w: 0.0,
             cmd: [0.0; 3],
@@ -463,9 +413,9 @@ impl Task for NavigationTask {
         let mut terminated = false;
         let mut truth = self.world.truth();
         for _ in 0..NAV_DECIMATION {
-            ok &= self.walker.step(&self.policy, &mut self.world, &self.cmd, dr, rng);
+            ok &= walk(&mut self.walker, &self.policy, &mut self.world, &self.cmd, dr, rng);
             truth = self.world.truth();
-            if !ok || legged::fallen(&self.world, &truth) {
+            if !ok || crate::sim::fall::fallen(&self.world, &truth) {
                 terminated = true;
                 break;
             }
@@ -544,12 +494,6 @@ mod tests {
     }
 
     #[test]
-    fn velocity_command_scales_clips_and_zeroes_nan() {
-        assert_eq!(velocity_command(&[2.0, -8.0, f32::NAN], 0.25, 1.0), [0.5, -1.0, 0.0]);
-        assert_eq!(velocity_command(&[1.0], 0.25, 1.0), [0.25, 0.0, 0.0]);
-    }
-
-    #[test]
     fn action_clips_cross_the_terrains() {
         let mut env = NavigationEnvConfig::default();
         assert_eq!(env.slopes_deg.len(), 4);
@@ -563,17 +507,19 @@ mod tests {
         let mut cfg = (*config()).clone();
         cfg.env.action_clips = vec![0.6, 0.0];
         assert!(cfg.validate().unwrap_err().to_string().contains("action_clips"));
+        // The deployed contract's scale and goal height are not training's to change.
+        let mut cfg = (*config()).clone();
+        cfg.env.action_scale = 0.5;
+        assert!(cfg.validate().unwrap_err().to_string().contains("env.action_scale"));
+        let mut cfg = (*config()).clone();
+        cfg.env.nominal_height_m = 0.35;
+        assert!(cfg.validate().unwrap_err().to_string().contains("nominal_height_m"));
     }
 
     #[test]
-    fn pose_command_by_hand() {
-        // Base at (1, 1, 0.3) facing +y; goal at (1, 3, 0.3) facing −x: 2 m straight ahead, turn left 90°.
-        let c = pose_command_b(&[1.0, 1.0, 0.3], std::f64::consts::FRAC_PI_2, &[1.0, 3.0, 0.3], std::f64::consts::PI);
-        assert!((c[0] - 2.0).abs() < 1e-12 && c[1].abs() < 1e-12 && c[2].abs() < 1e-12, "{c:?}");
-        assert!((c[3] - std::f64::consts::FRAC_PI_2).abs() < 1e-12, "{c:?}");
-        // A goal to the right of a base facing +x.
+    fn the_heading_term_is_the_pose_commands_heading_error() {
+        // A goal to the right of a base facing +x, heading −3 rad.
         let c = pose_command_b(&[0.0; 3], 0.0, &[0.0, -1.0, 0.1], -3.0);
-        assert!((c[1] + 1.0).abs() < 1e-12 && (c[2] - 0.1).abs() < 1e-12 && (c[3] + 3.0).abs() < 1e-12);
         assert_eq!(heading_command_error_abs(&c), 3.0);
     }
 
