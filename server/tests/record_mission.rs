@@ -287,20 +287,18 @@ fn a_mission_file_cut_at_random_bytes_opens_up_to_the_cut() {
 fn felis_mission_record_without_a_navigation_policy_records_what_happened() {
     let dir = temp_dir("cli");
     let args = felis_server::cli::mission::Args {
-        scenario: "flat".into(),
-        seed: 2,
+        world: felis_server::cli::WorldArgs { scenario: "flat".into(), seed: 2 },
         strategy: None,
         auto: true,
-        navigation: NavigationMode::Policy,
-        navigation_onnx: Some("/no/such/navigation.onnx".into()),
-        locomotion_onnx: None,
-        pedipulation_onnx: None,
-        preset: None,
+        settings: felis_server::cli::mission::Settings {
+            navigation: NavigationMode::Policy,
+            navigation_onnx: Some("/no/such/navigation.onnx".into()),
+            ..Default::default()
+        },
         json: false,
         timing: false,
         record: Some(dir.clone()),
         trace: None,
-        config: None,
         p_ee_d: None,
     };
     let err = felis_server::cli::mission::run(args).unwrap_err().to_string();

@@ -81,29 +81,14 @@ pub struct Common {
     /// Output folder for the CSV, Markdown and PNG (default experiments/NAME).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// How the base reaches the goal (teleport: push experiments without navigation).
-    #[arg(long, value_enum, default_value = "policy")]
-    pub navigation: NavigationMode,
-    /// Navigation policy file.
-    #[arg(long)]
-    pub navigation_onnx: Option<PathBuf>,
-    /// Locomotion policy file.
-    #[arg(long)]
-    pub locomotion_onnx: Option<PathBuf>,
-    /// Pedipulation policy file.
-    #[arg(long)]
-    pub pedipulation_onnx: Option<PathBuf>,
+    /// The missions' settings: preset, config file, policy files, navigation mode (teleport: push
+    /// experiments without navigation).
+    #[command(flatten)]
+    pub settings: super::mission::Settings,
     /// Contact-point strategy (trials: default closest-to-base, the paper's real-robot choice;
     /// approach: closest-to-base as Table I; contact-point runs all three and refuses it).
     #[arg(long, value_enum)]
     pub strategy: Option<super::mission::StrategyArg>,
-    /// Mission settings as TOML (`mission::MissionConfig`); keys left out keep the preset's values.
-    #[arg(long, value_name = "FILE.toml")]
-    pub config: Option<PathBuf>,
-    /// The mission defaults: `felis` (ours) or `paper` (`mission::preset`); default `felis`, or the
-    /// `preset` the config file names.
-    #[arg(long, value_enum)]
-    pub preset: Option<crate::mission::Preset>,
     /// World scenario, a name in assets/scenarios or a .toml path (default: trials `default`,
     /// contact-point `flat`; approach builds its own from `default` and refuses it).
     #[arg(long)]
@@ -133,7 +118,7 @@ struct Row {
 }
 
 fn base_config(c: &Common) -> Result<MissionConfig> {
-    let mut cfg = super::mission::base_config(c.config.as_deref(), c.preset, c.navigation_onnx.as_ref(), c.locomotion_onnx.as_ref(), c.pedipulation_onnx.as_ref())?;
+    let mut cfg = c.settings.mission_config()?;
     cfg.auto_confirm = true;
     Ok(cfg)
 }
@@ -201,9 +186,10 @@ const ABLATION: [(&str, Swap); 9] = [
 
 fn specs(name: &str, c: &Common) -> Result<(Vec<Spec>, Option<Scenario>)> {
     if name == "preset-ablation" {
-        anyhow::ensure!(c.preset.is_none() && c.config.is_none(), "experiment preset-ablation runs both presets itself; --preset and --config are for the others");
-        let paper = base_config(&Common { preset: Some(Preset::Paper), ..c.clone() })?;
-        let felis = base_config(&Common { preset: Some(Preset::Felis), ..c.clone() })?;
+        anyhow::ensure!(c.settings.preset.is_none() && c.settings.config.is_none(), "experiment preset-ablation runs both presets itself; --preset and --config are for the others");
+        let with = |preset| Common { settings: super::mission::Settings { preset: Some(preset), ..c.settings.clone() }, ..c.clone() };
+        let paper = base_config(&with(Preset::Paper))?;
+        let felis = base_config(&with(Preset::Felis))?;
         let strategy = c.strategy.map(ContactStrategy::from);
         let n = c.trials.unwrap_or(100);
         let mut v = Vec::new();
@@ -662,20 +648,20 @@ fn command_line(name: &str, c: &Common, trials: usize) -> String {
         s.push_str(&format!(" ({trials} trials)"));
     }
     let flags: [(&str, Option<String>); 7] = [
-        ("--preset", c.preset.map(|p| p.name().to_string())),
+        ("--preset", c.settings.preset.map(|p| p.name().to_string())),
         ("--scenario", c.scenario.clone()),
         ("--strategy", c.strategy.map(|s| crate::affordance::ContactStrategy::from(s).name().to_string())),
-        ("--config", c.config.as_ref().map(|p| p.display().to_string())),
-        ("--navigation-onnx", c.navigation_onnx.as_ref().map(|p| p.display().to_string())),
-        ("--locomotion-onnx", c.locomotion_onnx.as_ref().map(|p| p.display().to_string())),
-        ("--pedipulation-onnx", c.pedipulation_onnx.as_ref().map(|p| p.display().to_string())),
+        ("--config", c.settings.config.as_ref().map(|p| p.display().to_string())),
+        ("--navigation-onnx", c.settings.navigation_onnx.as_ref().map(|p| p.display().to_string())),
+        ("--locomotion-onnx", c.settings.locomotion_onnx.as_ref().map(|p| p.display().to_string())),
+        ("--pedipulation-onnx", c.settings.pedipulation_onnx.as_ref().map(|p| p.display().to_string())),
     ];
     for (k, v) in flags {
         if let Some(v) = v {
             s.push_str(&format!(" {k} {v}"));
         }
     }
-    if c.navigation == NavigationMode::Teleport {
+    if c.settings.navigation == NavigationMode::Teleport {
         s.push_str(" --navigation teleport");
     }
     s
@@ -835,7 +821,7 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
         specs
             .par_iter()
             .map(|s| -> Result<Row> {
-                let mut m = Mission::new(&scenarios[&s.scenario], &s.scenario, s.seed, s.cfg.clone(), policies.clone(), c.navigation)?;
+                let mut m = Mission::new(&scenarios[&s.scenario], &s.scenario, s.seed, s.cfg.clone(), policies.clone(), c.settings.navigation)?;
                 let report = match &c.record {
                     None => m.run(),
                     Some(dir) => {
@@ -885,10 +871,10 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
         (_, sc) => format!("Scenario {sc}."),
     };
     let slide = by_slide_force(&rows.iter().collect::<Vec<_>>());
-    let header = Header { name, command: command_line(name, &c, rows.len()), navigation: c.navigation, preset: (name != "preset-ablation").then_some(preset), note };
+    let header = Header { name, command: command_line(name, &c, rows.len()), navigation: c.settings.navigation, preset: (name != "preset-ablation").then_some(preset), note };
     write_markdown(&out.join(format!("{name}.md")), &header, &sums, &slide)?;
     let last_seed = specs.iter().map(|s| s.seed).max().unwrap_or(c.seed);
-    let summary = RunSummary { experiment: name.to_string(), preset, scenario: specs[0].scenario.clone(), seed: c.seed, last_seed, command: command_line(name, &c, rows.len()), navigation: c.navigation, trials: rows.len(), groups: sums.clone() };
+    let summary = RunSummary { experiment: name.to_string(), preset, scenario: specs[0].scenario.clone(), seed: c.seed, last_seed, command: command_line(name, &c, rows.len()), navigation: c.settings.navigation, trials: rows.len(), groups: sums.clone() };
     let json = out.join(format!("{name}-summary.json"));
     std::fs::write(&json, serde_json::to_string_pretty(&summary)? + "\n").with_context(|| format!("writing {}", json.display()))?;
     write_png(&out.join(format!("{name}.png")), name, &sums)?;
@@ -907,7 +893,13 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::mission::Settings;
     use super::*;
+
+    /// The options of a command line that names none.
+    fn common() -> Common {
+        Common { trials: None, seed: 0, jobs: None, out: None, settings: Settings::default(), strategy: None, scenario: None, quiet: true, record: None }
+    }
 
     #[test]
     fn buckets_and_the_papers_table_line_up() {
@@ -920,7 +912,7 @@ mod tests {
 
     #[test]
     fn approach_specs_force_each_bucket_and_the_scenario_slope_direction() {
-        let c = Common { trials: Some(16), seed: 3, jobs: None, out: None, navigation: NavigationMode::Teleport, navigation_onnx: None, locomotion_onnx: None, pedipulation_onnx: None, strategy: None, config: None, preset: None, scenario: None, quiet: true, record: None };
+        let c = Common { trials: Some(16), seed: 3, settings: Settings { navigation: NavigationMode::Teleport, ..Settings::default() }, ..common() };
         let (v, scenario) = specs("approach", &c).unwrap();
         assert_eq!(v.len(), 16);
         for (i, s) in v.iter().enumerate() {
@@ -953,7 +945,7 @@ mod tests {
 
     #[test]
     fn spline_duration_specs_run_the_same_worlds_at_each_duration() {
-        let c = Common { trials: Some(3), seed: 7, jobs: None, out: None, navigation: NavigationMode::Policy, navigation_onnx: None, locomotion_onnx: None, pedipulation_onnx: None, strategy: None, config: None, preset: None, scenario: None, quiet: true, record: None };
+        let c = Common { trials: Some(3), seed: 7, ..common() };
         let (v, custom) = specs("spline-duration", &c).unwrap();
         assert!(custom.is_none());
         assert_eq!(v.len(), 3 * SPLINE_DURATIONS_S.len());
@@ -1104,7 +1096,7 @@ mod tests {
 
     #[test]
     fn the_preset_ablation_swaps_one_setting_at_a_time_on_the_same_worlds() {
-        let c = Common { trials: Some(2), seed: 5, jobs: None, out: None, navigation: NavigationMode::Policy, navigation_onnx: None, locomotion_onnx: None, pedipulation_onnx: None, strategy: None, config: None, preset: None, scenario: None, quiet: true, record: None };
+        let c = Common { trials: Some(2), seed: 5, ..common() };
         let (v, _) = specs("preset-ablation", &c).unwrap();
         assert_eq!(v.len(), 2 * ABLATION.len());
         let cfg = |g: &str| v.iter().find(|s| s.group == g).unwrap().cfg.clone();
@@ -1120,8 +1112,9 @@ mod tests {
         let route = cfg("2-route+docking");
         assert!(route.approach.enabled && route.dock.enabled && route.converge_s == felis.converge_s && route.push_frame == paper.push_frame);
         assert!(v.iter().filter(|s| s.group == "5-world-frame").map(|s| s.seed).eq([5, 6]), "the same worlds in every group");
-        assert!(specs("preset-ablation", &Common { preset: Some(Preset::Paper), ..c.clone() }).is_err());
-        assert_eq!(command_line("trials", &Common { preset: Some(Preset::Paper), ..c.clone() }, 2), "felis experiment trials --seed 5 --trials 2 --preset paper");
+        let paper = Common { settings: Settings { preset: Some(Preset::Paper), ..Settings::default() }, ..c.clone() };
+        assert!(specs("preset-ablation", &paper).is_err());
+        assert_eq!(command_line("trials", &paper, 2), "felis experiment trials --seed 5 --trials 2 --preset paper");
     }
 
     #[test]

@@ -15,12 +15,9 @@ use crate::sim::Scenario;
 /// Arguments of `felis mission`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// Scenario name (assets/scenarios/NAME.toml) or path to a .toml file.
-    #[arg(long, default_value = "default")]
-    pub scenario: String,
-    /// Seed of every random draw of the world.
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
+    /// The scenario and its seed.
+    #[command(flatten)]
+    pub world: super::WorldArgs,
     /// Contact-point strategy for the push (paper IV, Figure 5).
     #[arg(long, value_enum)]
     pub strategy: Option<StrategyArg>,
@@ -28,18 +25,9 @@ pub struct Args {
     /// without it the mission waits for them and fails after the confirmation timeout.
     #[arg(long)]
     pub auto: bool,
-    /// How the base reaches the goal: the navigation policy, or placed there (push experiments only).
-    #[arg(long, value_enum, default_value = "policy")]
-    pub navigation: NavigationMode,
-    /// Navigation policy file (default assets/policies/navigation.onnx).
-    #[arg(long)]
-    pub navigation_onnx: Option<PathBuf>,
-    /// Locomotion policy file (default assets/policies/locomotion.onnx, the navigation policy's partner).
-    #[arg(long)]
-    pub locomotion_onnx: Option<PathBuf>,
-    /// Pedipulation policy file (default assets/policies/pedipulation.onnx).
-    #[arg(long)]
-    pub pedipulation_onnx: Option<PathBuf>,
+    /// The mission's settings: preset, config file, policy files, navigation mode.
+    #[command(flatten)]
+    pub settings: Settings,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -54,18 +42,49 @@ pub struct Args {
     /// command frame, the rock in the base's heading frame, the FR-foot/rock force) to this CSV file.
     #[arg(long, value_name = "FILE.csv")]
     pub trace: Option<PathBuf>,
-    /// Mission settings as TOML (`mission::MissionConfig`: thresholds, timings, the route, the
-    /// pipeline); keys left out keep the preset's values, the options above and below override it.
-    #[arg(long, value_name = "FILE.toml")]
-    pub config: Option<PathBuf>,
-    /// The mission defaults: `felis` (ours) or `paper` (the paper's and go2_rl_ws' settings:
-    /// `mission::preset`); default `felis`, or the `preset` the config file names.
-    #[arg(long, value_enum)]
-    pub preset: Option<Preset>,
     /// Algorithm 1's desired foot position p_ee,d in the base frame, "x,y,z" m (default
     /// 0.35,-0.20,0.15; the paper's mean of the command box is 0.45,-0.20,0.15).
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_xyz)]
     pub p_ee_d: Option<[f64; 3]>,
+}
+
+/// The mission settings `felis mission` and `felis experiment` share.
+#[derive(clap::Args, Clone, Debug, Default)]
+pub struct Settings {
+    /// The mission defaults: `felis` (ours) or `paper` (the paper's and go2_rl_ws' settings:
+    /// `mission::preset`); default `felis`, or the `preset` the config file names.
+    #[arg(long, value_enum)]
+    pub preset: Option<Preset>,
+    /// Mission settings as TOML (`mission::MissionConfig`: thresholds, timings, the route, the
+    /// pipeline); keys left out keep the preset's values, the other options override it.
+    #[arg(long, value_name = "FILE.toml")]
+    pub config: Option<PathBuf>,
+    /// How the base reaches the goal: the navigation policy, or placed there (push experiments only).
+    #[arg(long, value_enum, default_value = "policy")]
+    pub navigation: NavigationMode,
+    /// Navigation policy file (default assets/policies/navigation.onnx).
+    #[arg(long)]
+    pub navigation_onnx: Option<PathBuf>,
+    /// Locomotion policy file (default assets/policies/locomotion.onnx, the navigation policy's partner).
+    #[arg(long)]
+    pub locomotion_onnx: Option<PathBuf>,
+    /// Pedipulation policy file (default assets/policies/pedipulation.onnx).
+    #[arg(long)]
+    pub pedipulation_onnx: Option<PathBuf>,
+}
+
+impl Settings {
+    /// The mission config: the config file over the preset (or the preset alone), with the policy
+    /// files these options name.
+    pub fn mission_config(&self) -> Result<MissionConfig> {
+        let mut cfg = MissionConfig::resolve(self.config.as_deref(), self.preset).map_err(anyhow::Error::msg)?;
+        for (slot, arg) in [(&mut cfg.navigation_onnx, &self.navigation_onnx), (&mut cfg.locomotion_onnx, &self.locomotion_onnx), (&mut cfg.pedipulation_onnx, &self.pedipulation_onnx)] {
+            if let Some(p) = arg {
+                slot.clone_from(p);
+            }
+        }
+        Ok(cfg)
+    }
 }
 
 fn parse_xyz(s: &str) -> Result<[f64; 3], String> {
@@ -170,21 +189,9 @@ impl From<StrategyArg> for ContactStrategy {
     }
 }
 
-/// The mission config of a `--config` file over the preset (or the preset alone) with the policy
-/// files the command line names.
-pub fn base_config(file: Option<&std::path::Path>, preset: Option<Preset>, navigation: Option<&PathBuf>, locomotion: Option<&PathBuf>, pedipulation: Option<&PathBuf>) -> Result<MissionConfig> {
-    let mut cfg = MissionConfig::resolve(file, preset).map_err(anyhow::Error::msg)?;
-    for (slot, arg) in [(&mut cfg.navigation_onnx, navigation), (&mut cfg.locomotion_onnx, locomotion), (&mut cfg.pedipulation_onnx, pedipulation)] {
-        if let Some(p) = arg {
-            *slot = p.clone();
-        }
-    }
-    Ok(cfg)
-}
-
 /// The mission config of the command line's options.
 pub fn config(args: &Args) -> Result<MissionConfig> {
-    let mut cfg = base_config(args.config.as_deref(), args.preset, args.navigation_onnx.as_ref(), args.locomotion_onnx.as_ref(), args.pedipulation_onnx.as_ref())?;
+    let mut cfg = args.settings.mission_config()?;
     cfg.auto_confirm |= args.auto;
     if let Some(s) = args.strategy {
         cfg.pipeline.affordance.contact.strategy = s.into();
@@ -211,13 +218,13 @@ pub fn run(args: Args) -> Result<()> {
     let cfg = config(&args)?;
     let policies = Policies::load(&cfg);
     let started = std::time::Instant::now();
-    let scenario = Scenario::load(&args.scenario)?;
-    let mut m = Mission::new(&scenario, &args.scenario, args.seed, cfg, policies, args.navigation)?;
+    let scenario = Scenario::load(&args.world.scenario)?;
+    let mut m = Mission::new(&scenario, &args.world.scenario, args.world.seed, cfg, policies, args.settings.navigation)?;
     let (report, recording) = match &args.record {
         None => (m.run(), None),
         Some(dir) => {
             let to = super::record::MissionRecordTo { dir: dir.clone(), stem: None, command: "felis mission".into(), extra: Default::default() };
-            let (report, summary) = super::record::record_mission(&mut m, &args.scenario, args.seed, &to);
+            let (report, summary) = super::record::record_mission(&mut m, &args.world.scenario, args.world.seed, &to);
             (report, Some(summary))
         }
     };

@@ -19,3 +19,14 @@ pub mod replay;
 pub mod plot;
 pub mod sim;
 pub mod train;
+
+/// The world a single run stands in (`felis sim`, `felis mission`).
+#[derive(clap::Args, Clone, Debug)]
+pub struct WorldArgs {
+    /// Scenario name (assets/scenarios/NAME.toml) or path to a .toml file.
+    #[arg(long, default_value = "default")]
+    pub scenario: String,
+    /// Seed of every random draw of the world.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+}

@@ -14,12 +14,9 @@ use crate::sim::{Scenario, SimRobot, Truth};
 /// Arguments of `felis sim`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// Scenario name (assets/scenarios/NAME.toml) or path to a .toml file.
-    #[arg(long, default_value = "default")]
-    pub scenario: String,
-    /// Seed of every random draw of the world.
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
+    /// The scenario and its seed.
+    #[command(flatten)]
+    pub world: super::WorldArgs,
     /// Simulated seconds.
     #[arg(long, default_value_t = 10.0)]
     pub seconds: f64,
@@ -156,12 +153,12 @@ pub fn stand_observed(scenario_name: &str, seed: u64, seconds: f64, mut observer
 /// Runs `felis sim`.
 pub fn run(args: Args) -> Result<()> {
     let report = match &args.record {
-        None => stand(&args.scenario, args.seed, args.seconds)?,
+        None => stand(&args.world.scenario, args.world.seed, args.seconds)?,
         Some(dir) => {
             // A simulated clock outruns the disk: wait for room rather than drop (deterministic files).
             let opts = crate::record::RecorderOptions::blocking();
-            let mut rec = super::record::SimRecording::start(dir, &args.scenario, args.seed, opts);
-            let mut report = stand_observed(&args.scenario, args.seed, args.seconds, Some(&mut rec))?;
+            let mut rec = super::record::SimRecording::start(dir, &args.world.scenario, args.world.seed, opts);
+            let mut report = stand_observed(&args.world.scenario, args.world.seed, args.seconds, Some(&mut rec))?;
             report.recording = Some(rec.finish());
             report
         }
