@@ -64,25 +64,16 @@ pub struct BasePoseConfig {
     /// Below this slope the heading falls back to the robot→object bearing, rad.
     pub min_slope_rad: f64,
     /// p_ee,d given directly, base frame, m; `None`: the paper's mean of the command box,
-    /// (0.45, −0.20, 0.15). The default (0.35, −0.20, 0.15) brings the object 10 cm nearer: under
-    /// the robot's joint-limit monitor the foot reaches ~0.46–0.48 m ahead at most
-    /// (`scripts/reach-analysis.py`) and the base backs off ~0.1 m while it reaches, so from the
-    /// box mean the foot touched the rock in 15 of 60 teleported missions, from here in 39
-    /// (`felis mission --navigation teleport --p-ee-d X,Y,Z`, seeds 11–40 of `default` and
-    /// `slope8`; 0.30 gave 34, 0.40 gave 27). The paper's real-robot section describes the same
-    /// thing as "a robot morphology-dependent translational offset ... keeping the object in
-    /// robot's reach". Rerun with the policies shipped since the eleventh session (100 `felis
-    /// experiment trials`, seeds 0–99, `--config` with this key): x = 0.25 / 0.30 / 0.35 / 0.38 /
-    /// 0.42 / 0.45 m gave 75 / 81 / 78 / 66 / 38 / 27 touches, y = −0.15 / −0.25 m (x 0.35) 73 / 74:
-    /// the default stays.
+    /// (0.45, −0.20, 0.15). The default (0.35, −0.20, 0.15) brings the object 10 cm nearer: under the
+    /// robot's joint-limit monitor the foot reaches ~0.46–0.48 m ahead at most and the base backs off
+    /// ~0.1 m while it reaches. The paper's real-robot section describes the same thing as "a robot
+    /// morphology-dependent translational offset ... keeping the object in robot's reach". How it
+    /// was chosen: `docs/tuning.md`.
     pub p_ee_d_b: Option<[f64; 3]>,
     /// Not in the paper (off: `None`): p_ee,d's x grows with the object, by how far its near face
     /// (toward the base, along ψ) lies from its centre beyond this reference depth, m; so a large
-    /// object's face, not its centre, keeps its distance from the trunk (`p_ee_d_for`). Tried on
-    /// 100 `felis experiment trials` (`[pipeline.affordance.base_pose] size_aware_ref_m = R` in
-    /// `--config`): R = 0.08 / 0.10 / 0.12 / 0.14 m gave 54 / 63 / 57 / 52 touches against 61 with
-    /// the fixed offset, and on seeds 100–199 R = 0.10 gave 57 against 59; the trunk still
-    /// touched the rock in 3–6 trials. No gain, so off.
+    /// object's face, not its centre, keeps its distance from the trunk (`p_ee_d_for`). Measured and
+    /// left off: `docs/tuning.md`.
     pub size_aware_ref_m: Option<f64>,
 }
 

@@ -23,25 +23,14 @@ pub struct ContactConfig {
     /// Not in the paper (off): the surface strategies choose among the points whose x, y at the goal
     /// lie inside the executor's push box (`spline.push_min` … `push_max`), the points it can command
     /// unclamped; with none inside, among all. go2_rl_ws clamps the closest surface point into that
-    /// box, which moves it into the rock when it lies left of y = −0.15 m or nearer than x = 0.20 m
-    /// (14 of 19 pushes in 20 missions, 8 of them to the corner (0.20, −0.15)). Measured on 100 `felis
-    /// experiment trials` (`[pipeline.affordance.contact] within_push_box = true` in `--config`,
-    /// twelfth session, shipped policies): touches 77 against 77, displacement 0.071 against 0.061 m,
-    /// efficiency 0.231 against 0.194, but WP1 0.077 against 0.067 m and WP2 0.096 against 0.068 m:
-    /// the points inside the box lie higher on the rock (WP1's z is capped at 0.075 m) and the foot,
-    /// which slides on the ground, reached them horizontally (0.01–0.04 m in 10 traced missions) but
-    /// not in height. With p_ee,d y = −0.25 as well: 72 touches, WP1 0.074 m.
+    /// box, which moves it into the rock when it lies left of y = −0.15 m or nearer than x = 0.20 m.
+    /// Measured and left off: `docs/tuning.md`.
     pub within_push_box: bool,
-    /// Not in the paper: the surface strategies choose among the points no higher above the ground
-    /// than the spline's cap δ_h (`spline.z_cap_m`), the points of the surface the capped spline can
-    /// reach; with none that low, among all. Without it a point high on the rock (the closest to a
+    /// Not in the paper (off): the surface strategies choose among the points no higher above the
+    /// ground than the spline's cap δ_h (`spline.z_cap_m`), the points of the surface the capped spline
+    /// can reach; with none that low, among all. Without it a point high on the rock (the closest to a
     /// base 0.27 m up usually is) keeps its x, y while its z is capped, which puts WP1 inside a rock
-    /// whose face bulges out below that point. Measured on 100 `felis experiment trials`
-    /// (`[pipeline.affordance.contact] within_cap_height = true` in `--config`, nineteenth session,
-    /// shipped files, before the push height moved to the command frame): at T = 4 s WP1 0.076 →
-    /// 0.067 m, but touches 81 → 78 and efficiency 0.600 → 0.477; at T = 1.5 s WP1 0.077 → 0.068 m,
-    /// touches 95 → 91. The foot still meets the rock low: traces show it sliding on the ground
-    /// toward the point and rising only 0.3–0.5 s after the command does, so it is off.
+    /// whose face bulges out below that point. Measured and left off: `docs/tuning.md`.
     pub within_cap_height: bool,
 }
 

@@ -101,23 +101,10 @@ impl ClampedCubicSpline {
 /// T of the robot's push executor, s (go2_rl_ws `push_duration_sec`; go2-facts.md §1.7).
 pub const EXECUTOR_DURATION_S: f64 = 4.0;
 
-/// T of a push by default (missions, the console), s: a faster push meets a light rock hard enough
-/// for paper V's 25 N touch before it slides, a slower one lets the foot rise to the push point
-/// first. Chosen with the shipped files on `felis experiment trials` seeds 0–99, seeds 100–199 held
-/// out, together with p_ee,d's x (`affordance::base_pose`, kept at 0.35 m) and the mission's
-/// `home_ramp_s` (0.5 s), `--config` with the three keys; touches and WP1 / WP2 on seeds 0–99
-/// (100–199):
-/// - ramp 0.5 s, x 0.35 m: T = 1.0 s 96 (96), 0.019 / 0.030 m (0.019 / 0.029); T = 1.1 s 94 (95),
-///   0.018 / 0.030 m; x 0.36 m, T = 1.0 s 95 (94), WP2 0.032 m;
-/// - ramp 0.5 s, x 0.37 m, T = 1.1 s: 97 (98), 0.016 / 0.036 m; ramp 0.75 s, x 0.35 m, T = 1.1 s:
-///   96 (96), 0.015 / 0.032 m;
-/// - no ramp, x 0.35 m, T = 1.0 s: 97 (96), 0.041 / 0.027 m; T = 1.25 s, x 0.38 m: 96 (95), 0.031 /
-///   0.039 m; T = 1.5 s, x 0.38 m: 94 (90), 0.028 / 0.043 m.
-///
-/// (Rows other than x 0.35 m at 1.0 / 1.1 s were measured while the ramp's first 20 ms still
-/// commanded home; at T = 1.0 s that changed one bumped rock.) A slower push reaches WP1 better, an
-/// object farther off WP2 worse. `felis experiment
-/// spline-duration` has the rest. The peak force at 1.0 s is ~55 N (paper V: 33 N).
+/// T of a push by default (missions, the console; `--preset felis`), s: a faster push meets a light
+/// rock hard enough for paper V's 25 N touch before it slides, a slower one lets the foot rise to the
+/// push point first. How it was chosen: `docs/tuning.md`; `felis experiment spline-duration`
+/// compares T = 1.0–4 s.
 pub const DEFAULT_DURATION_S: f64 = 1.0;
 
 /// Push-trajectory settings (go2-facts.md §1.7, paper δ_h).

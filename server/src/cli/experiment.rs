@@ -1,14 +1,14 @@
-//! `felis experiment trials|approach|contact-point` (issue 8; paper IV "Testing", V Table III): many
-//! missions, deterministic per seed, in parallel (`--jobs`), written as a CSV of every trial, a
-//! Markdown table of the means with the paper's numbers beside them, and a PNG bar chart.
+//! `felis experiment trials|approach|contact-point|spline-duration|preset-ablation|presets` (paper IV
+//! "Testing", V Table III): many missions, deterministic per seed, in parallel (`--jobs`), written as
+//! a CSV of every trial, a Markdown table of the means with the paper's numbers beside them
+//! (computed the paper's way, `mission::metrics`), a JSON summary and a PNG bar chart.
 //!
 //! * `trials`: Table III in simulation — random slopes 4–10° and rocks (scenario `default`).
 //! * `approach`: Table I — "terrain slope 225°", the pushing heading forced into 45° buckets,
 //!   closest-to-base contact, efficiency per bucket. The paper's slope vector is read as the
 //!   horizontal part of the ground normal, which points downhill: the plane rises toward 45°, and
 //!   Algorithm 1's downhill push (`PushSense::Downhill`) heads 225°, where the paper's best bucket
-//!   225–270 begins and its second best 180–225 ends. Read as the ascent instead (sessions before
-//!   the ninth), the affordance heading was 45° and the paper's rows sat beside the opposite buckets.
+//!   225–270 begins and its second best 180–225 ends.
 //! * `contact-point`: Figure 5 — flat ground, each contact strategy on the same worlds.
 //!
 //! Failed trials are counted and their reasons tallied; their columns stay empty, they are never

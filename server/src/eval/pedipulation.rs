@@ -11,9 +11,7 @@
 //! the terrain under the foot, higher than that on half the slope's directions), and a free push
 //! point (no rock) is drawn from the command box until it and its offset point lie in the leg's
 //! reach ([`PedipulationTask::free_push_in_reach`]). The static target is still drawn from the paper's box, unchecked; its
-//! floor counts whatever part of it lies out of reach. Until the twenty-first session free push points came from the paper's box
-//! and home stayed at z = 0; the floors below showed no policy could meet the waypoint goal then
-//! (WP2 0.042 / 0.055 m, the 10° home waypoints 0.040 m). The rock episodes' push point is the
+//! floor counts whatever part of it lies out of reach. The rock episodes' push point is the
 //! rock's (its height counted from the rock's ground, [`ContactHeight::OnRock`]), and its offset
 //! point may lie out of reach: those floors stay in the figures.
 //!

@@ -25,9 +25,7 @@ pub struct ApproachConfig {
     pub pre_goal_m: f64,
     /// The base's centre keeps this far from the object's footprint on the way to the pre-goal, m.
     /// More than the Go2's half length (~0.3 m to the front feet) since the navigation policy does
-    /// not walk straight lines: over 100 `felis experiment trials` the rock was bumped in 16 with
-    /// 0.3, 13 with 0.4, 4 with 0.5 and 3 with 0.6 (which walked farther, into 14 joint-limit
-    /// faults against 7).
+    /// not walk straight lines (`docs/tuning.md`).
     pub clearance_m: f64,
     /// An intermediate goal counts as passed within this distance, m (no heading required).
     pub via_reach_m: f64,

@@ -45,9 +45,8 @@ pub struct MissionConfig {
     /// ... and this heading error, degrees.
     pub reach_yaw_deg: f64,
     /// Once within the reach thresholds, navigation goes on until within these finer ones (m,
-    /// degrees) or for `converge_s` at most: the navigation policy keeps closing in, and arriving at
-    /// the first tick inside 10° left the base ~9.7° off in nearly every trial (0.07 m sideways at
-    /// the rock).
+    /// degrees) or for `converge_s` at most, docking (`dock`) or, with docking off, under the
+    /// navigation policy: it stops closing the heading error some degrees short of the goal.
     pub fine_position_m: f64,
     pub fine_yaw_deg: f64,
     /// See `fine_position_m`, s (0: stop at the reach thresholds).
@@ -60,21 +59,15 @@ pub struct MissionConfig {
     /// Navigation not done after this long fails, s.
     pub navigate_timeout_s: f64,
     /// Bound on each velocity command of the navigation policy (v_x, v_y in m/s, ω_z in rad/s), after
-    /// its ×0.25 output scale. go2_rl_ws clips at ±1.0; measured in `felis experiment trials` (100
-    /// missions, `--config` with this key): at 1.0 82 done, 9 joint-limit faults and 1 fall while
-    /// walking; 0.8: 87, 4 faults; 0.6: 90, none (1 navigation timeout); 0.5: 92, none; touches 34,
-    /// 33, 34, 29. The locomotion policy crosses the calf limit at speed on slopes. Over the locomotion
-    /// policy of iteration 1,800 (trained on saturated commands), 1.0 gives 100 done, no fault, 96
-    /// touches, base 0.050 m; 0.6, the default kept, 100 done, 98 touches, 0.049 m (docking gain 2.5).
+    /// its output scale (`policy::navigation::OUTPUT_SCALE`). go2_rl_ws clips at ±1.0 (`--preset
+    /// paper`); ±0.6 kept the locomotion policy inside its joint limits on slopes (`docs/tuning.md`).
     pub navigation_clip: f64,
     /// Re-perceive this often while approaching, s.
     pub reperceive_every_s: f64,
     /// Re-plan the goal when the object's centre moved more than this since the plan, m.
     pub replan_shift_m: f64,
-    /// ... but only while the object is at least this far from the base, m. Measured in `felis
-    /// experiment trials` (30 trials, rocks that stayed put): the centre estimate is off by 0.058 m
-    /// mean / 0.18 m worst from under 0.5 m, against 0.029 / 0.058 m from 0.5–0.75 m, so near the
-    /// goal a re-plan followed noise and walked the base into the rock.
+    /// ... but only while the object is at least this far from the base, m: nearer, the centre
+    /// estimate's noise exceeds a rock's moves (`docs/tuning.md`).
     pub replan_min_range_m: f64,
     /// Zero velocity command at the goal at least this long, s.
     pub settle_s: f64,
@@ -100,16 +93,10 @@ pub struct MissionConfig {
     /// but a base that keeps turning does not drag the target after it.
     pub push_max_shift_m: f64,
     /// Entering Pedipulate, the foot's command runs in a straight line from where the foot stands to
-    /// Algorithm 2's home over this long, s, instead of jumping there (0: jump; at most
-    /// `pedipulate_hold_s`). Not in the paper or go2_rl_ws. After a jump to home the policy swung
-    /// the leg up and dropped the trunk ~0.09 m in 0.2 s; where the slope rose across the robot the
-    /// FL calf then straightened past its −0.84 rad monitor limit (EmergencySitting). Measured with
-    /// the shipped files, T = 1.0 s, p_ee,d x 0.35 m (`--config` with this key), 0 → 0.5 s:
-    /// `felis experiment approach` 26 → 0 of 224 missions ending on that fault in Pedipulate;
-    /// `felis experiment trials` seeds 0–99 (100–199) touches 97 → 96 (96 → 96), WP1 0.041 → 0.019 m,
-    /// WP2 0.027 → 0.030 m, but the rock moved > 2 cm before the push in 18 (25) missions against
-    /// 10 (12): the foot's line toward home passes nearer the rock. 0.75 s (T = 1.1 s): WP1 0.015 m,
-    /// WP2 0.032 m.
+    /// Algorithm 2's home over this long, s, instead of jumping there (0: jump, as the executor's
+    /// HOME_HOLD does; at most `pedipulate_hold_s`). Not in the paper or go2_rl_ws: after a jump the
+    /// policy swings the leg and drops the trunk, and on cross slopes the FL calf then left its
+    /// monitor limit (`docs/tuning.md`).
     pub home_ramp_s: f64,
 }
 
@@ -131,14 +118,10 @@ fn merge(base: &mut toml::Table, over: toml::Table) {
 /// re-expresses each sample in the base's command frame of the moment, so a base that drifts or
 /// yaws while the leg reaches still sends the foot through the same points of the rock.
 ///
-/// `World` is the default, a deviation from the executor: the shipped pedipulation policy lets its
-/// base drift ~0.13–0.17 m and turn while the leg reaches (`assets/policies/pedipulation.md`), which
-/// carried body-fixed targets away from the rock. Measured with that policy (`felis experiment
-/// trials`, config `push_frame = "base"` or `"world"`): teleported to the goal, 50 trials, 26 → 34
-/// touches; the whole pipeline, 100 trials, 34 → 53 touches, 90 → 93 done. Unbounded, a base that
-/// kept turning dragged the target after it until a rear hip hit its monitor limit (`felis
-/// experiment approach`: 14 of the 28 trials of bucket 270–315 stopped so); with
-/// `push_max_shift_m` 0.10 none did (64 trials) and the 100 trials gave 55 touches, 92 done.
+/// `World` is the default (`--preset felis`), a deviation from the executor: the pedipulation
+/// policy's base drifts and turns while the leg reaches, which carries body-fixed targets away from
+/// the rock; `push_max_shift_m` bounds the correction so a base that keeps turning does not drag the
+/// target after it (`docs/tuning.md`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PushFrame {

@@ -2,9 +2,9 @@
 //! robot reaches the target base position within a predefined threshold"): a proportional velocity
 //! command toward the base-pose goal, fed to the locomotion policy like the navigation policy's.
 //!
-//! Not in the paper. Measured here: on 4–10° slopes the navigation policy stops closing the heading
-//! error at 6–10° (`felis experiment trials`: 9.7° mean at arrival), and at the contact distance
-//! every degree moves the rock ~7 mm sideways in the base frame. Docking runs only once the base is
+//! Not in the paper (`--preset felis`; off under `--preset paper`): on slopes the navigation policy
+//! stops closing the heading error some degrees short, and at the contact distance every degree moves
+//! the rock ~7 mm sideways in the base frame (`docs/tuning.md`). Docking runs only once the base is
 //! inside the navigation thresholds, so the navigation policy still does the walking; written here
 //! rather than taken from a crate because it is three clamped products.
 
@@ -17,12 +17,8 @@ pub struct DockConfig {
     /// Docking runs (false: navigation ends at the reach thresholds and nothing holds the goal
     /// while Pedipulate is awaited, as in the paper).
     pub enabled: bool,
-    /// Velocity per metre of position error, 1/s (4.0: 0.10 m/s at the 2.5 cm fine threshold). The
-    /// locomotion policy under-tracks slow commands (iteration 1,800 walks 0.03 m/s under 0.1 m/s), so
-    /// smaller gains stall short of the goal and leave the base drifting off it while it settles:
-    /// `felis experiment trials`, seeds 0–99, base error at the switch 0.049 / 0.045 / 0.039 / 0.035 /
-    /// 0.033 m at gains 2.5 / 3 / 4 / 5 / 6, touches 98 / 95 / 98 / 96 / 95; seeds 100–199 at 4: 98
-    /// touches, 0.037 m (2.5: 98, 0.047 m).
+    /// Velocity per metre of position error, 1/s (4.0: 0.10 m/s at the 2.5 cm fine threshold; the
+    /// locomotion policy under-tracks slower commands, `docs/tuning.md`).
     pub k_position: f64,
     /// Yaw rate per radian of heading error, 1/s.
     pub k_yaw: f64,

@@ -88,7 +88,7 @@ pub fn base_turn_l2(yaw: f64, anchor_yaw: f64) -> f64 {
 /// `Σ_i ‖v_xy,i‖ · c_i`, m/s, with `c_i` whether foot i bears on the terrain (not in R^p). Added because
 /// the pedipulation policy slid the front-right foot forward along the ground instead of lifting it,
 /// and the friction backed the whole base away from the rock (measured: ~0.13 m within a push).
-/// Tried at −1 for iterations 1,576–1,991: the foot still slid; weight 0 in the shipped config.
+/// Weight 0 in the shipped config (the pedipulation card has the run that tried it).
 pub fn feet_slide(v_feet_xy_w: &[[f64; 2]; 4], on_ground: &[bool; 4]) -> f64 {
     v_feet_xy_w.iter().zip(on_ground).filter(|(_, c)| **c).map(|(v, _)| (v[0] * v[0] + v[1] * v[1]).sqrt()).sum()
 }
@@ -97,7 +97,8 @@ pub fn feet_slide(v_feet_xy_w: &[[f64; 2]; 4], on_ground: &[bool; 4]) -> f64 {
 /// R^p). R_ee's kernel of the 3-D distance barely rewards lifting while the horizontal error is
 /// several centimetres, and the pedipulation policy trained without this term never lifted the
 /// front-right foot at all (its centre stayed at the sphere's 0.022 m for targets up to 0.28 m).
-/// Tried at −5 for iterations 1,751–1,991: it did not lift either; weight 0 in the shipped config.
+/// Alone it did not make the foot lift; with `foot_grounded` it keeps the lifted foot at the
+/// command's height (the shipped config weighs it −5; the pedipulation card has the runs).
 pub fn foot_height_l1(foot_z_m: f64, cmd_z_m: f64) -> f64 {
     (foot_z_m - cmd_z_m).abs()
 }
@@ -118,8 +119,8 @@ pub fn foot_grounded(on_ground: bool, d_m: f64, delta_m: f64) -> f64 {
 /// leg pushes with its opposite). The policy that lifted its foot (`foot_grounded`) tracked targets in
 /// the air but pressed on the rock above 25 N (paper V's touch) in 8 % of the rock episodes against
 /// 56 % for the one that slid its foot; R^p pays for being near a target behind the rock's face, not
-/// for pressing on the face. Tried at +2 in the ninth session (pedipulation card, phases 6 and 7):
-/// a steadier push in the evaluation, fewer 25 N touches in the missions; weight 0 in the shipped config.
+/// for pressing on the face. Weight 0 in the shipped config (the pedipulation card has the runs that
+/// tried it).
 pub fn rock_push(f_rock_on_leg_w: &[f64; 3], p_foot_w: &[f64; 3], p_rock_w: &[f64; 3], cap_n: f64) -> f64 {
     let (ux, uy) = (p_rock_w[0] - p_foot_w[0], p_rock_w[1] - p_foot_w[1]);
     let n = (ux * ux + uy * uy).sqrt();
@@ -135,10 +136,8 @@ pub fn rock_push(f_rock_on_leg_w: &[f64; 3], p_foot_w: &[f64; 3], p_rock_w: &[f6
 /// (25 N), else 0 (not in R^p). In the missions most pushes that count no touch press on the rock
 /// with 1–25 N and slide it: a steady push cannot exceed the rock's slide force (μ m g, 12.9 N on
 /// average for the default rocks), only a blow can. `rock_push` paid for the steady push and the
-/// missions' touches fell; this pays for what paper V counts. Tried at +30 and +200 in the fourteenth
-/// session (pedipulation card, phases 12 and 13): at +200 the policy struck the rock in training but
-/// not in the missions (37–42 touches of 50 against 40) and fell in up to 11 of them; weight 0 in the
-/// shipped config.
+/// missions' touches fell; this pays for what paper V counts, and so targets the missions' touch
+/// metric (the shipped config weighs it 30; the pedipulation card has the runs).
 pub fn rock_touch(peak_n: f64, threshold_n: f64) -> f64 {
     f64::from(u8::from(peak_n.is_finite() && peak_n >= threshold_n))
 }
