@@ -77,7 +77,7 @@ impl Settings {
     /// The mission config: the config file over the preset (or the preset alone), with the policy
     /// files these options name.
     pub fn mission_config(&self) -> Result<MissionConfig> {
-        let mut cfg = MissionConfig::resolve(self.config.as_deref(), self.preset).map_err(anyhow::Error::msg)?;
+        let mut cfg = MissionConfig::resolve(self.config.as_deref(), self.preset)?;
         for (slot, arg) in [(&mut cfg.navigation_onnx, &self.navigation_onnx), (&mut cfg.locomotion_onnx, &self.locomotion_onnx), (&mut cfg.pedipulation_onnx, &self.pedipulation_onnx)] {
             if let Some(p) = arg {
                 slot.clone_from(p);

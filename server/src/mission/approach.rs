@@ -45,14 +45,15 @@ impl Default for ApproachConfig {
 
 impl ApproachConfig {
     /// Checks the values, naming the first bad one.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), super::MissionConfigError> {
+        let invalid = |m: String| Err(super::MissionConfigError::Invalid(m));
         for (k, v) in [("pre_goal_m", self.pre_goal_m), ("clearance_m", self.clearance_m), ("via_reach_m", self.via_reach_m), ("min_object_radius_m", self.min_object_radius_m)] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!("mission.approach.{k} = {v} must be a positive number"));
+                return invalid(format!("mission.approach.{k} = {v} must be a positive number"));
             }
         }
         if !(self.direct_cone_deg.is_finite() && (0.0..=90.0).contains(&self.direct_cone_deg)) {
-            return Err(format!("mission.approach.direct_cone_deg = {} must be within 0..=90", self.direct_cone_deg));
+            return invalid(format!("mission.approach.direct_cone_deg = {} must be within 0..=90", self.direct_cone_deg));
         }
         Ok(())
     }
@@ -196,7 +197,7 @@ mod tests {
     #[test]
     fn bad_settings_are_named() {
         assert!(CFG.validate().is_ok());
-        assert!(ApproachConfig { pre_goal_m: -1.0, ..CFG }.validate().unwrap_err().contains("pre_goal_m"));
-        assert!(ApproachConfig { direct_cone_deg: 120.0, ..CFG }.validate().unwrap_err().contains("direct_cone_deg"));
+        assert!(ApproachConfig { pre_goal_m: -1.0, ..CFG }.validate().unwrap_err().to_string().contains("pre_goal_m"));
+        assert!(ApproachConfig { direct_cone_deg: 120.0, ..CFG }.validate().unwrap_err().to_string().contains("direct_cone_deg"));
     }
 }

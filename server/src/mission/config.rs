@@ -176,35 +176,71 @@ impl Default for MissionConfig {
     }
 }
 
+/// Why a mission config is refused.
+#[derive(Debug, thiserror::Error)]
+pub enum MissionConfigError {
+    /// The file could not be read.
+    #[error("{}: {cause}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        cause: std::io::Error,
+    },
+    /// Not TOML, or a key or value the config does not have.
+    #[error("{0}")]
+    Parse(String),
+    /// The file and the command line name different presets.
+    #[error("the file names preset \"{file}\", the command line \"{cli}\"")]
+    PresetClash {
+        /// The file's.
+        file: &'static str,
+        /// The command line's.
+        cli: &'static str,
+    },
+    /// A value out of its range (the message names the key).
+    #[error("{0}")]
+    Invalid(String),
+    /// Any of these, in a file.
+    #[error("{}: {cause}", path.display())]
+    InFile {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong in it.
+        cause: Box<MissionConfigError>,
+    },
+}
+
 impl MissionConfig {
     /// A mission config from a TOML file: every key optional (the preset the file or `preset`
     /// names fills the rest), unknown keys refused; the values checked. A file naming another
     /// preset than `preset` is refused.
-    pub fn load(path: &std::path::Path, preset: Option<super::preset::Preset>) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        Self::from_toml_str(&text, preset).map_err(|e| format!("{}: {e}", path.display()))
+    pub fn load(path: &std::path::Path, preset: Option<super::preset::Preset>) -> Result<Self, MissionConfigError> {
+        let text = std::fs::read_to_string(path).map_err(|cause| MissionConfigError::Read { path: path.to_path_buf(), cause })?;
+        Self::from_toml_str(&text, preset).map_err(|e| MissionConfigError::InFile { path: path.to_path_buf(), cause: Box::new(e) })
     }
 
     /// As [`Self::load`], from the file's text.
-    pub fn from_toml_str(text: &str, preset: Option<super::preset::Preset>) -> Result<Self, String> {
-        let file: toml::Table = toml::from_str(text).map_err(|e| e.message().to_string())?;
+    pub fn from_toml_str(text: &str, preset: Option<super::preset::Preset>) -> Result<Self, MissionConfigError> {
+        let parse = |e: toml::de::Error| MissionConfigError::Parse(e.message().to_string());
+        let file: toml::Table = toml::from_str(text).map_err(parse)?;
         let named = match file.get("preset") {
-            Some(v) => Some(v.clone().try_into::<super::preset::Preset>().map_err(|e| format!("preset: {}", e.message()))?),
+            Some(v) => Some(v.clone().try_into::<super::preset::Preset>().map_err(|e| MissionConfigError::Parse(format!("preset: {}", e.message())))?),
             None => None,
         };
         let preset = match (named, preset) {
-            (Some(a), Some(b)) if a != b => return Err(format!("the file names preset \"{}\", the command line \"{}\"", a.name(), b.name())),
+            (Some(a), Some(b)) if a != b => return Err(MissionConfigError::PresetClash { file: a.name(), cli: b.name() }),
             (a, b) => a.or(b).unwrap_or_default(),
         };
-        let mut merged = toml::Table::try_from(preset.config()).map_err(|e| e.to_string())?;
+        let mut merged = toml::Table::try_from(preset.config()).map_err(|e| MissionConfigError::Parse(e.to_string()))?;
         merge(&mut merged, file);
-        let cfg: Self = toml::Value::Table(merged).try_into().map_err(|e: toml::de::Error| e.message().to_string())?;
+        let cfg: Self = toml::Value::Table(merged).try_into().map_err(parse)?;
         cfg.validate()?;
         Ok(cfg)
     }
 
     /// The config of `preset`, or of the file when there is one (`Self::load`).
-    pub fn resolve(file: Option<&std::path::Path>, preset: Option<super::preset::Preset>) -> Result<Self, String> {
+    pub fn resolve(file: Option<&std::path::Path>, preset: Option<super::preset::Preset>) -> Result<Self, MissionConfigError> {
         match file {
             Some(p) => Self::load(p, preset),
             None => Ok(preset.unwrap_or_default().config()),
@@ -217,7 +253,8 @@ impl MissionConfig {
     }
 
     /// Checks the values, naming the first bad one.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), MissionConfigError> {
+        let invalid = |m: String| Err(MissionConfigError::Invalid(m));
         let positive = [
             ("confirm_timeout_s", self.confirm_timeout_s),
             ("perceive_timeout_s", self.perceive_timeout_s),
@@ -233,25 +270,25 @@ impl MissionConfig {
         ];
         for (k, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!("mission.{k} = {v} must be a positive number"));
+                return invalid(format!("mission.{k} = {v} must be a positive number"));
             }
         }
         for (k, v) in [("fine_position_m", self.fine_position_m), ("fine_yaw_deg", self.fine_yaw_deg), ("converge_s", self.converge_s), ("perceive_after_s", self.perceive_after_s), ("replan_min_range_m", self.replan_min_range_m), ("settle_s", self.settle_s), ("pedipulate_hold_s", self.pedipulate_hold_s), ("return_hold_s", self.return_hold_s)] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("mission.{k} = {v} must be ≥ 0"));
+                return invalid(format!("mission.{k} = {v} must be ≥ 0"));
             }
         }
         if !(self.home_ramp_s.is_finite() && (0.0..=self.pedipulate_hold_s).contains(&self.home_ramp_s)) {
-            return Err(format!("mission.home_ramp_s = {} must lie in [0, pedipulate_hold_s = {}]", self.home_ramp_s, self.pedipulate_hold_s));
+            return invalid(format!("mission.home_ramp_s = {} must lie in [0, pedipulate_hold_s = {}]", self.home_ramp_s, self.pedipulate_hold_s));
         }
         if self.push_heading_deg.is_some_and(|h| !h.is_finite()) {
-            return Err("mission.push_heading_deg must be finite".into());
+            return invalid("mission.push_heading_deg must be finite".into());
         }
         self.approach.validate()?;
         if self.nav_decimation == 0 {
-            return Err("mission.nav_decimation must be at least 1".into());
+            return invalid("mission.nav_decimation must be at least 1".into());
         }
-        self.pipeline.validate().map_err(|e| e.to_string())
+        self.pipeline.validate().map_err(|e| MissionConfigError::Invalid(e.to_string()))
     }
 }
 
@@ -271,13 +308,13 @@ mod tests {
         assert_eq!(cfg.reach_yaw_deg, MissionConfig::default().reach_yaw_deg, "the rest are the defaults");
         let unknown = dir.join("unknown.toml");
         std::fs::write(&unknown, "reach_position = 0.05\n").unwrap();
-        assert!(MissionConfig::load(&unknown, None).unwrap_err().contains("reach_position"));
+        assert!(MissionConfig::load(&unknown, None).unwrap_err().to_string().contains("reach_position"));
         let bad = dir.join("bad.toml");
         std::fs::write(&bad, "[approach]\npre_goal_m = -1.0\n").unwrap();
-        assert!(MissionConfig::load(&bad, None).unwrap_err().contains("pre_goal_m"));
+        assert!(MissionConfig::load(&bad, None).unwrap_err().to_string().contains("pre_goal_m"));
         let ramp = dir.join("ramp.toml");
         std::fs::write(&ramp, "home_ramp_s = 2.0\npedipulate_hold_s = 1.0\n").unwrap();
-        assert!(MissionConfig::load(&ramp, None).unwrap_err().contains("home_ramp_s"), "a ramp longer than the hold");
+        assert!(MissionConfig::load(&ramp, None).unwrap_err().to_string().contains("home_ramp_s"), "a ramp longer than the hold");
         assert!(MissionConfig::load(&dir.join("missing.toml"), None).is_err());
         std::fs::remove_dir_all(&dir).ok();
     }
@@ -297,9 +334,9 @@ mod tests {
         let cli = MissionConfig::from_toml_str("reach_position_m = 0.05\n", Some(Preset::Paper)).unwrap();
         assert_eq!(MissionConfig { reach_position_m: paper.reach_position_m, ..cli }, paper);
         assert!(MissionConfig::from_toml_str("preset = \"paper\"\n", Some(Preset::Paper)).is_ok());
-        let clash = MissionConfig::from_toml_str("preset = \"paper\"\n", Some(Preset::Felis)).unwrap_err();
+        let clash = MissionConfig::from_toml_str("preset = \"paper\"\n", Some(Preset::Felis)).unwrap_err().to_string();
         assert!(clash.contains("paper") && clash.contains("felis"), "{clash}");
-        assert!(MissionConfig::from_toml_str("preset = \"papr\"\n", None).unwrap_err().contains("preset"));
+        assert!(MissionConfig::from_toml_str("preset = \"papr\"\n", None).unwrap_err().to_string().contains("preset"));
         // No file: the preset itself; an empty file: the defaults.
         assert_eq!(MissionConfig::resolve(None, Some(Preset::Paper)).unwrap(), paper);
         assert_eq!(MissionConfig::from_toml_str("", None).unwrap(), MissionConfig::default());

@@ -19,7 +19,7 @@ pub mod phase;
 pub mod preset;
 pub mod record;
 
-pub use config::{MissionConfig, PushFrame};
+pub use config::{MissionConfig, MissionConfigError, PushFrame};
 pub use orchestrator::{Actor, InjectedFault, Mission, MissionError, MissionReport, NavigationMode, Policies};
 pub use phase::{Confirmation, Failure, Phase};
 pub use preset::Preset;

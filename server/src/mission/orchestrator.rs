@@ -210,8 +210,8 @@ pub enum MissionError {
     #[error(transparent)]
     Sim(#[from] crate::sim::SimError),
     /// A setting is unusable.
-    #[error("{0}")]
-    Config(String),
+    #[error(transparent)]
+    Config(#[from] super::config::MissionConfigError),
 }
 
 /// Objects in view: the clusters, counting those whose centroid lies within `same_object_within_m`
@@ -335,7 +335,7 @@ fn seconds(ticks: u64) -> f64 {
 impl Mission {
     /// A mission in the world of `scenario` drawn with `seed`.
     pub fn new(scenario: &Scenario, scenario_name: &str, seed: u64, cfg: MissionConfig, policies: Policies, nav_mode: NavigationMode) -> Result<Self, MissionError> {
-        cfg.validate().map_err(MissionError::Config)?;
+        cfg.validate()?;
         let robot = SimRobot::from_scenario(scenario, seed)?;
         let mut ctl = ControlLoop::simulated(&robot);
         ctl.controller.set_autonomy_armed(true);

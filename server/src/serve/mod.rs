@@ -207,7 +207,7 @@ pub fn run(args: Args) -> Result<()> {
         cfg.web_dir = dir;
     }
     cfg.record = args.record;
-    cfg.mission = crate::mission::MissionConfig::resolve(args.config.as_deref(), Some(args.preset)).map_err(anyhow::Error::msg)?;
+    cfg.mission = crate::mission::MissionConfig::resolve(args.config.as_deref(), Some(args.preset))?;
     let server = Server::start(cfg)?;
     let banner = format!("scenario {}, seed {}, {} mission preset", args.scenario, args.seed, args.preset.name());
     serve_until_ctrl_c(server, args.bind, &banner)
