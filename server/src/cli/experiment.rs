@@ -133,7 +133,7 @@ fn approach_scenario() -> Result<Scenario> {
     let ascent_deg = (APPROACH_SLOPE_VECTOR_DEG + 180.0) % 360.0;
     let fixed = text.replace("slope_dir_deg = [0.0, 360.0]", &format!("slope_dir_deg = {ascent_deg:.1}"));
     anyhow::ensure!(fixed != text, "scenarios/default.toml no longer has slope_dir_deg = [0.0, 360.0]");
-    Scenario::parse(&fixed).map_err(anyhow::Error::msg)
+    Ok(Scenario::parse(&fixed)?)
 }
 
 const BUCKETS: usize = 8;

@@ -40,13 +40,31 @@ impl Uniform {
         }
     }
 
-    fn check(&self, key: &str, lo: f64, hi: f64) -> Result<(), String> {
+    fn check(&self, key: &'static str, lo: f64, hi: f64) -> Result<(), ScenarioError> {
         let (a, b) = self.bounds();
         if !(a.is_finite() && b.is_finite()) || a < lo || b > hi {
-            return Err(format!("{key} = {self:?} is out of range: allowed {lo}..={hi}"));
+            return Err(ScenarioError::OutOfRange { key, value: format!("{self:?}"), allowed: format!("{lo}..={hi}") });
         }
         Ok(())
     }
+}
+
+/// Why a scenario's TOML is refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ScenarioError {
+    /// Not TOML, or a key the scenario does not have.
+    #[error("malformed scenario TOML: {0}")]
+    Malformed(String),
+    /// A value out of its range.
+    #[error("{key} = {value} is out of range: allowed {allowed}")]
+    OutOfRange {
+        /// The key.
+        key: &'static str,
+        /// Its value as written.
+        value: String,
+        /// What it may be.
+        allowed: String,
+    },
 }
 
 /// Terrain: a plane tilted toward a direction.
@@ -184,12 +202,12 @@ impl Scenario {
             });
         }
         let text = std::fs::read_to_string(&path).map_err(|e| SimError::Scenario { path: path.clone(), reason: e.to_string() })?;
-        Self::parse(&text).map_err(|reason| SimError::Scenario { path, reason })
+        Self::parse(&text).map_err(|e| SimError::Scenario { path, reason: e.to_string() })
     }
 
     /// Parses and validates scenario TOML.
-    pub fn parse(text: &str) -> Result<Self, String> {
-        let s: Scenario = toml::from_str(text).map_err(|e| format!("malformed scenario TOML: {}", e.message()))?;
+    pub fn parse(text: &str) -> Result<Self, ScenarioError> {
+        let s: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Malformed(e.message().to_string()))?;
         s.validate()?;
         Ok(s)
     }
@@ -207,7 +225,7 @@ impl Scenario {
         names
     }
 
-    fn validate(&self) -> Result<(), String> {
+    fn validate(&self) -> Result<(), ScenarioError> {
         self.terrain.slope_deg.check("terrain.slope_deg", 0.0, 15.0)?;
         self.terrain.slope_dir_deg.check("terrain.slope_dir_deg", -360.0, 720.0)?;
         self.terrain.friction.check("terrain.friction", 0.05, 3.0)?;
@@ -228,11 +246,11 @@ impl Scenario {
         ];
         for (key, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!("{key} = {v} must be a positive number"));
+                return Err(ScenarioError::OutOfRange { key, value: v.to_string(), allowed: "a positive number".into() });
             }
         }
         if !(0.0..1.0).contains(&l.dropout) {
-            return Err(format!("lidar.dropout = {} must be in [0, 1)", l.dropout));
+            return Err(ScenarioError::OutOfRange { key: "lidar.dropout", value: l.dropout.to_string(), allowed: "[0, 1)".into() });
         }
         Ok(())
     }
@@ -375,12 +393,13 @@ mod tests {
         let text = std::fs::read_to_string(assets_dir().join("scenarios/default.toml")).unwrap();
         let bad = text.replace("slope_deg = [4.0, 10.0]", "slope_deg = 20.0");
         let err = Scenario::parse(&bad).unwrap_err();
-        assert!(err.contains("terrain.slope_deg"), "{err}");
+        assert!(matches!(err, ScenarioError::OutOfRange { key: "terrain.slope_deg", .. }), "{err}");
+        assert!(err.to_string().contains("terrain.slope_deg = Fixed(20.0) is out of range: allowed 0..=15"), "{err}");
     }
 
     #[test]
     fn malformed_toml_and_unknown_scenario_give_clear_errors() {
-        assert!(Scenario::parse("[terrain\nslope").unwrap_err().contains("malformed"));
+        assert!(Scenario::parse("[terrain\nslope").unwrap_err().to_string().contains("malformed"));
         let err = Scenario::load("no_such_scenario").unwrap_err().to_string();
         assert!(err.contains("no_such_scenario.toml") && err.contains("default"), "{err}");
     }
