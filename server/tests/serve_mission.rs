@@ -106,6 +106,7 @@ async fn live_mission_plans_waits_for_start_and_aborts() {
     let (status, body) = http_get(server.addr, "/api/state").await;
     assert_eq!(status, 200);
     assert!(body.contains("\"mission_phase\":\"Aborted\"") || body.contains("\"mission_phase\":\"Failed\""), "{body}");
+    assert!(body.contains("\"mission_preset\":\"felis\""), "the live missions' preset: {body}");
     ws.inner.close(None).await.ok();
     server.stop();
 

@@ -135,3 +135,17 @@ async fn clouds_and_scene_arrive() {
     assert!(!s.clusters.is_empty(), "the rock is found in the default scenario");
     server.stop();
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_live_missions_preset_is_the_servers() {
+    // `felis serve --preset paper`: live missions start from the paper's settings, and /api/state says so.
+    let mut cfg = TestServer::config(16);
+    cfg.mission = felis_server::mission::Preset::Paper.config();
+    let server = TestServer::start_with(cfg).await;
+    let mut ws = Console::connect(server.addr).await;
+    ws.telemetry().await;
+    let (status, body) = http_get(server.addr, "/api/state").await;
+    assert_eq!(status, 200);
+    assert!(body.contains("\"mission_preset\":\"paper\""), "{body}");
+    server.stop();
+}

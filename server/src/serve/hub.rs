@@ -139,6 +139,8 @@ pub struct ApiState {
     pub mission_phase: MissionPhase,
     /// The running (or last) mission's figures: goal distance, awaited button, peak force, failure.
     pub mission: MissionMetrics,
+    /// The preset live missions start from (`felis serve --preset`; none in a replay).
+    pub mission_preset: Option<crate::mission::Preset>,
     /// Robot pose.
     pub robot_pose: ApiPose,
     /// Last fault.

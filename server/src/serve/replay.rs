@@ -839,6 +839,7 @@ impl ReplayLoop {
                 .collect(),
             mission_phase: telemetry.mission_phase,
             mission: telemetry.metrics.clone(),
+            mission_preset: None,
             robot_pose: ApiPose {
                 p: telemetry.robot.base.p,
                 q_wxyz: telemetry.robot.base.q_wxyz,

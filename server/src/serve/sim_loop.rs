@@ -661,6 +661,7 @@ impl SimLoop {
                 .collect(),
             mission_phase: phase,
             mission,
+            mission_preset: Some(self.hub.cfg.mission.preset),
             robot_pose: ApiPose { p: base.p, q_wxyz: base.q_wxyz, yaw_rad: yaw as f32 },
             last_fault,
             control_loop: *lock(&self.hub.loop_stats),
