@@ -55,8 +55,8 @@ async fn a_client_that_never_reads_does_not_slow_the_loop() {
         tokio::time::sleep(Duration::from_millis(50)).await;
     }
     assert_eq!(server.server.hub.client_count(), 1, "a vanished client is still registered");
-    // The loop goes on: 150 more ticks (0.75 s of a 200 Hz loop) come, within a wait that a loaded
-    // machine's scheduler cannot miss (a 1 s window under another build on the same core fell short).
+    // The loop goes on: 150 more ticks (0.75 s of a 200 Hz loop) come, within a wait long enough
+    // that a loaded machine's scheduler (another build on the same core) cannot make it miss them.
     let (ticks1, t2) = (ticks(&server), Instant::now());
     while ticks(&server) - ticks1 <= 150 && t2.elapsed() < Duration::from_secs(10) {
         tokio::time::sleep(Duration::from_millis(50)).await;
