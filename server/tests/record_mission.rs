@@ -192,7 +192,7 @@ fn a_recorded_push_trial_has_every_channel_at_its_rate() {
     assert_eq!(v["values"].as_array().unwrap().len(), 53, "the 53-D pedipulation observation");
     // One phase message per phase, in the report's order; one perception message per run.
     let names: Vec<String> = phases(&a.messages).into_iter().map(|(p, _)| p).collect();
-    let expected: Vec<String> = r.phases.iter().map(|p| felis_server::mission::record::phase_name(p.phase)).collect();
+    let expected: Vec<String> = r.phases.iter().map(|p| p.phase.name().to_string()).collect();
     assert_eq!(names, expected);
     assert!(phases(&a.messages)[1].1.contains("goal x"), "PlanBase says where the goal is");
     for t in ["/perception/points", "/perception/scene", "/affordance/object", "/affordance/target_base_pose", "/affordance/target_foot_poses"] {
@@ -215,7 +215,7 @@ fn a_recorded_push_trial_has_every_channel_at_its_rate() {
     // The index row: the mission's columns.
     let row = &a.row;
     assert_eq!((row["recorded"].as_str(), row["scenario"].as_str(), row["seed"].as_str(), row["outcome"].as_str()), ("true", "flat", "3", "done"));
-    assert_eq!((row["strategy"].as_str(), row["failure"].as_str()), (r.strategy.as_str(), ""));
+    assert_eq!((row["strategy"].as_str(), row["failure"].as_str()), (r.strategy.name(), ""));
     for col in ["slope_deg", "object_points", "object_extent_x_m", "target_base_x_m", "achieved_base_yaw_rad", "contact_z_m", "max_force_n", "displacement_m"] {
         assert!(!row[col].is_empty(), "{col} empty in {row:?}");
     }

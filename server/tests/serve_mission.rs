@@ -12,7 +12,7 @@ mod serve_common;
 use std::time::Duration;
 
 use felis_shared::modes::{Mode, Request};
-use felis_shared::protocol::{Command, MissionPhase, Outcome, ServerMsg};
+use felis_shared::protocol::{Command, MissionStage, Outcome, Phase, ServerMsg};
 use felis_server::record::reader::Recording;
 use serve_common::{Console, TestServer, http_get};
 
@@ -25,7 +25,7 @@ async fn live_mission_plans_waits_for_start_and_aborts() {
     let server = TestServer::start_with(cfg).await;
     let mut ws = Console::connect(server.addr).await;
     let t = ws.telemetry().await;
-    assert_eq!(t.mission_phase, MissionPhase::Idle);
+    assert_eq!(t.mission_stage, MissionStage::Idle);
 
     // Start mission: accepted once built, with a new world revision.
     ws.send(&felis_shared::protocol::ClientMsg::Command { id: 1, cmd: Command::MissionStart }).await;
@@ -41,7 +41,7 @@ async fn live_mission_plans_waits_for_start_and_aborts() {
     let Outcome::Refused(why) = ws.command(2, Command::MissionStart).await else { panic!("a second mission was accepted") };
     assert!(why.contains("already running"), "{why}");
     let t = ws.telemetry().await;
-    assert!(t.mission_phase.is_running(), "{:?}", t.mission_phase);
+    assert!(t.mission_stage.is_running(), "{:?}", t.mission_stage);
     let Outcome::Refused(why) = ws.command(3, Command::Velocity { vx: 0.2, vy: 0.0, wz: 0.0 }).await else { panic!() };
     assert!(why.contains("mission"), "{why}");
 
@@ -53,13 +53,13 @@ async fn live_mission_plans_waits_for_start_and_aborts() {
             .next_where_for(Duration::from_secs(30), |m| {
                 // The tick that plans comes before the one that starts waiting for Start: a frame
                 // may show Planned without the awaited button yet.
-                matches!(m, ServerMsg::Telemetry(t) if t.mission_phase != MissionPhase::Perceiving && (t.mission_phase != MissionPhase::Planned || t.metrics.awaiting.is_some()))
+                matches!(m, ServerMsg::Telemetry(t) if t.mission_stage != MissionStage::At(Phase::Perceive) && (t.mission_stage != MissionStage::At(Phase::PlanBase) || t.metrics.awaiting.is_some()))
                     || matches!(m, ServerMsg::Scene(s) if s.goal.is_some())
             })
             .await;
         match m {
             ServerMsg::Telemetry(t) => {
-                assert_eq!(t.mission_phase, MissionPhase::Planned, "failure: {:?}", t.metrics.failure);
+                assert_eq!(t.mission_stage, MissionStage::At(Phase::PlanBase), "failure: {:?}", t.metrics.failure);
                 planned.get_or_insert(t);
             }
             ServerMsg::Scene(s) => scene = Some(s),
@@ -79,20 +79,20 @@ async fn live_mission_plans_waits_for_start_and_aborts() {
     assert!(why.contains("Start"), "{why}");
     assert!(matches!(ws.command(5, Command::Request(Request::Start)).await, Outcome::Accepted(_)));
     let t = ws
-        .next_where_for(Duration::from_secs(10), |m| matches!(m, ServerMsg::Telemetry(t) if t.mission_phase != MissionPhase::Planned))
+        .next_where_for(Duration::from_secs(10), |m| matches!(m, ServerMsg::Telemetry(t) if t.mission_stage != MissionStage::At(Phase::PlanBase)))
         .await;
     let ServerMsg::Telemetry(t) = t else { unreachable!() };
-    match t.mission_phase {
-        MissionPhase::Navigating => {
+    match t.mission_stage {
+        MissionStage::At(Phase::Navigate) => {
             // A navigation policy is installed: abort the walk from the console.
             assert!(matches!(ws.command(6, Command::MissionAbort).await, Outcome::Accepted(_)));
-            let t = ws.next_where_for(Duration::from_secs(5), |m| matches!(m, ServerMsg::Telemetry(t) if t.mission_phase == MissionPhase::Aborted)).await;
+            let t = ws.next_where_for(Duration::from_secs(5), |m| matches!(m, ServerMsg::Telemetry(t) if t.mission_stage == MissionStage::Aborted)).await;
             let ServerMsg::Telemetry(t) = t else { unreachable!() };
             assert!(t.metrics.failure.as_deref().is_some_and(|f| f.contains("console")), "{:?}", t.metrics.failure);
             let t = ws.next_where_for(Duration::from_secs(5), |m| matches!(m, ServerMsg::Telemetry(t) if t.control.mode == Mode::Damping)).await;
             assert!(matches!(t, ServerMsg::Telemetry(_)));
         }
-        MissionPhase::Failed => {
+        MissionStage::At(Phase::Failed) => {
             // No navigation policy: the loader's reason, and the robot stops safely.
             let why = t.metrics.failure.clone().unwrap_or_default();
             assert!(why.contains("navigation"), "{why}");
@@ -102,10 +102,10 @@ async fn live_mission_plans_waits_for_start_and_aborts() {
     // The mission ended; the stream goes on and the phase stays readable in /api/state.
     tokio::time::sleep(Duration::from_millis(500)).await;
     let t = ws.telemetry().await;
-    assert!(!t.mission_phase.is_running(), "{:?}", t.mission_phase);
+    assert!(!t.mission_stage.is_running(), "{:?}", t.mission_stage);
     let (status, body) = http_get(server.addr, "/api/state").await;
     assert_eq!(status, 200);
-    assert!(body.contains("\"mission_phase\":\"Aborted\"") || body.contains("\"mission_phase\":\"Failed\""), "{body}");
+    assert!(body.contains("\"mission_stage\":\"ABORTED\"") || body.contains("\"mission_stage\":\"FAILED\""), "{body}");
     assert!(body.contains("\"mission_preset\":\"felis\""), "the live missions' preset: {body}");
     ws.inner.close(None).await.ok();
     server.stop();

@@ -85,7 +85,8 @@ async fn console_session_stand_garbage_and_http() {
     assert_eq!(status, 200, "{body}");
     let v: serde_json::Value = serde_json::from_str(&body).unwrap();
     assert_eq!(v["mode"], "Standing");
-    assert_eq!(v["mission_phase"], "Idle");
+    assert_eq!(v["mission_phase"], serde_json::Value::Null);
+    assert_eq!(v["mission_stage"], "READY");
     assert_eq!(v["allowed_requests"].as_array().unwrap().len(), 8);
     assert!(v["robot_pose"]["p"].as_array().unwrap().len() == 3);
     assert!(v.get("last_fault").is_some());

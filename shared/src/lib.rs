@@ -1,3 +1,4 @@
 //! Felis shared types.
+pub mod mission;
 pub mod modes;
 pub mod protocol;

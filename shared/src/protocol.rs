@@ -14,12 +14,14 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::mission::{MissionStage, Phase, Strategy};
 use crate::modes::{Mode, Request, RequestVerdict};
 
 /// Protocol version; bump on any change to a message's shape (v2: replay control and status,
 /// truth-labelled clouds; v3: the live mission's phases, the confirmation it waits for and why it
-/// failed; v4: the client's frame acknowledgements, [`ClientMsg::Ack`]).
-pub const PROTOCOL_VERSION: u16 = 4;
+/// failed; v4: the client's frame acknowledgements, [`ClientMsg::Ack`]; v5: the mission stage as
+/// [`MissionStage`] over the one [`Phase`]).
+pub const PROTOCOL_VERSION: u16 = 5;
 /// Frames the server lets a console that acknowledges ([`ClientMsg::Ack`]) be behind before it
 /// drops stream frames (telemetry, clouds) for it: 4, about 65 ms of the stream, so the full
 /// stream flows while acknowledgements come back within that. A console that acknowledges what it
@@ -279,61 +281,6 @@ impl ControlStatus {
     }
 }
 
-/// Mission phase (issue 8's orchestrator, `server/src/mission`, run live by `felis serve`).
-/// `Unavailable` where no mission can run (a replay without mission topics).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum MissionPhase {
-    /// No mission orchestrator here.
-    Unavailable,
-    /// Ready to start (no mission running).
-    Idle,
-    /// Standing up and scanning for the object.
-    Perceiving,
-    /// Algorithm 1's base-pose goal is planned; waits for Start (arm navigation).
-    Planned,
-    /// Walking to the base-pose goal (navigation policy).
-    Navigating,
-    /// At the goal, coming to a stop; then waits for Pedipulate.
-    Settling,
-    /// In pedipulation, the foot at home; waits for Push.
-    Pedipulating,
-    /// The foot follows the Algorithm-2 spline.
-    Pushing,
-    /// The foot back home, then standing.
-    Returning,
-    /// Finished.
-    Done,
-    /// Stopped by the operator.
-    Aborted,
-    /// Failed (see [`MissionMetrics::failure`]).
-    Failed,
-}
-
-impl MissionPhase {
-    /// Upper-case label for the console.
-    pub fn label(self) -> &'static str {
-        match self {
-            Self::Unavailable => "NO MISSION",
-            Self::Idle => "READY",
-            Self::Perceiving => "PERCEIVING",
-            Self::Planned => "GOAL PLANNED",
-            Self::Navigating => "NAVIGATING",
-            Self::Settling => "SETTLING",
-            Self::Pedipulating => "PEDIPULATING",
-            Self::Pushing => "PUSHING",
-            Self::Returning => "RETURNING",
-            Self::Done => "DONE",
-            Self::Aborted => "ABORTED",
-            Self::Failed => "FAILED",
-        }
-    }
-
-    /// A mission is under way (started, not ended).
-    pub fn is_running(self) -> bool {
-        !matches!(self, Self::Unavailable | Self::Idle | Self::Done | Self::Aborted | Self::Failed)
-    }
-}
-
 /// Mission progress and measures, from what the server knows (sim truth where noted).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct MissionMetrics {
@@ -366,8 +313,8 @@ pub struct Telemetry {
     pub robot: RobotState,
     /// FSM.
     pub control: ControlStatus,
-    /// Mission phase.
-    pub mission_phase: MissionPhase,
+    /// Mission stage.
+    pub mission_stage: MissionStage,
     /// Mission measures.
     pub metrics: MissionMetrics,
 }
@@ -482,28 +429,6 @@ pub struct BaseGoal {
     pub push_heading_w: f32,
     /// Whether ψ came from the slope (true) or the bearing to the object (level ground).
     pub from_slope: bool,
-}
-
-/// Contact-point strategy (paper IV, Figure 5).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Strategy {
-    /// Surface point closest to the base at the goal pose (paper V).
-    ClosestToBase,
-    /// Surface point closest to the front-right foot at home.
-    ClosestToFoot,
-    /// The object centroid.
-    Centre,
-}
-
-impl Strategy {
-    /// The name used in configs and JSON.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::ClosestToBase => "closest-to-base",
-            Self::ClosestToFoot => "closest-to-foot",
-            Self::Centre => "centre",
-        }
-    }
 }
 
 /// One contact point.
@@ -947,7 +872,7 @@ mod tests {
                 pedipulation_ready: false,
                 autonomy_armed: false,
             },
-            mission_phase: MissionPhase::Pedipulating,
+            mission_stage: MissionStage::At(Phase::Pedipulate),
             metrics: MissionMetrics { goal_distance_m: Some(1.2), awaiting: Some(Request::Push), failure: Some("fell while pushing".into()), ..Default::default() },
         }
     }
@@ -1187,16 +1112,5 @@ mod tests {
         let t = Terrain { slope_rad: 0.1, ascent_azimuth_rad: std::f32::consts::FRAC_PI_2 };
         assert!((t.height(0.0, 1.0) - 0.1f32.tan()).abs() < 1e-6);
         assert!(t.height(1.0, 0.0).abs() < 1e-6);
-    }
-
-    #[test]
-    fn running_phases_are_the_ones_between_start_and_end() {
-        use MissionPhase::*;
-        for p in [Perceiving, Planned, Navigating, Settling, Pedipulating, Pushing, Returning] {
-            assert!(p.is_running(), "{p:?}");
-        }
-        for p in [Unavailable, Idle, Done, Aborted, Failed] {
-            assert!(!p.is_running(), "{p:?}");
-        }
     }
 }

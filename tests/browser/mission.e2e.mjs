@@ -50,14 +50,14 @@ while (Date.now() - t0 < 300000) {
     phases.push({ phase, t_s: (Date.now() - t0) / 1000 });
     console.log(`${((Date.now() - t0) / 1000).toFixed(1)} s: ${phase}${api.mission.awaiting ? ` (awaits ${api.mission.awaiting})` : ""}, mode ${api.mode}`);
   }
-  if (["Done", "Failed", "Aborted"].includes(phase)) break;
+  if (["done", "failed"].includes(phase)) break;
   const want = api.mission.awaiting;
   if (want && !clicked.has(`${want}@${phase}`)) {
     if (!(await click(want, 30000))) fail(`the mission awaits ${want} but the page never enabled it`);
     clicked.add(`${want}@${phase}`);
     console.log(`  clicked ${want}`);
   }
-  if (phase === "Pushing" && !shotPushing) {
+  if (phase === "push" && !shotPushing) {
     shotPushing = true;
     await page.screenshot({ path: `${out}/mission-pushing.png` });
   }
@@ -68,7 +68,7 @@ await page.screenshot({ path: `${out}/mission-end.png` });
 await browser.close();
 const m = api.mission;
 console.log(`mission: ${api.mission_phase} after ${((Date.now() - t0) / 1000).toFixed(0)} s; peak FR-foot force ${m.peak_fr_force_n.toFixed(1)} N, rock moved ${(m.rock_displacement_m ?? 0).toFixed(3)} m${m.failure ? `, failure: ${m.failure}` : ""}`);
-if (api.mission_phase !== "Done") fail(`the mission ended ${api.mission_phase}: ${m.failure ?? "no reason given"}`);
-if (!phases.some((p) => p.phase === "Pushing")) fail("the mission never pushed");
+if (api.mission_phase !== "done") fail(`the mission ended ${api.mission_phase}: ${m.failure ?? "no reason given"}`);
+if (!phases.some((p) => p.phase === "push")) fail("the mission never pushed");
 for (const b of ["Start", "Pedipulate", "Push"]) if (![...clicked].some((c) => c.startsWith(b + "@"))) fail(`${b} was never clicked`);
 console.log(`PASS: mission done through the console's buttons (screenshots in ${out})`);

@@ -13,7 +13,7 @@
 //! ([`velocity_refusal`]: Walking only; the server checks again).
 
 use felis_shared::modes::{Mode, Request, RequestVerdict};
-use felis_shared::protocol::{ControlStatus, MAX_VELOCITY, MissionPhase, velocity_refusal};
+use felis_shared::protocol::{ControlStatus, MAX_VELOCITY, MissionStage, velocity_refusal};
 
 /// One mode button.
 #[derive(Debug, Clone, PartialEq)]
@@ -58,12 +58,12 @@ pub fn awaiting_text(request: Request) -> String {
 }
 
 /// Why Start mission and Abort mission are disabled now (`None`: enabled).
-pub fn mission_refusals(phase: MissionPhase, connected: bool, replay: bool) -> (Option<String>, Option<String>) {
+pub fn mission_refusals(phase: MissionStage, connected: bool, replay: bool) -> (Option<String>, Option<String>) {
     let common = if replay {
         Some("replay of a recording: robot commands are disabled".to_string())
     } else if !connected {
         Some("not connected to the server".to_string())
-    } else if phase == MissionPhase::Unavailable {
+    } else if phase == MissionStage::Unavailable {
         Some("no mission orchestrator on this server".to_string())
     } else {
         None
@@ -192,6 +192,7 @@ impl Teleop {
 mod tests {
     use super::*;
     use felis_shared::modes::{Mode, Refusal};
+    use felis_shared::protocol::Phase;
 
     fn status(refuse: &[(Request, Refusal)]) -> ControlStatus {
         ControlStatus {
@@ -273,14 +274,14 @@ mod tests {
 
     #[test]
     fn mission_buttons_follow_the_phase() {
-        assert_eq!(mission_refusals(MissionPhase::Idle, true, false), (None, Some("no mission is running".to_string())));
-        let (start, abort) = mission_refusals(MissionPhase::Navigating, true, false);
+        assert_eq!(mission_refusals(MissionStage::Idle, true, false), (None, Some("no mission is running".to_string())));
+        let (start, abort) = mission_refusals(MissionStage::At(Phase::Navigate), true, false);
         assert!(start.unwrap().contains("NAVIGATING") && abort.is_none());
-        assert_eq!(mission_refusals(MissionPhase::Failed, true, false).0, None, "a new mission after a failed one");
-        let (start, abort) = mission_refusals(MissionPhase::Idle, false, false);
+        assert_eq!(mission_refusals(MissionStage::At(Phase::Failed), true, false).0, None, "a new mission after a failed one");
+        let (start, abort) = mission_refusals(MissionStage::Idle, false, false);
         assert!(start.unwrap().contains("not connected") && abort.unwrap().contains("not connected"));
-        assert!(mission_refusals(MissionPhase::Idle, true, true).0.unwrap().contains("replay"));
-        assert!(mission_refusals(MissionPhase::Unavailable, true, false).0.unwrap().contains("no mission orchestrator"));
+        assert!(mission_refusals(MissionStage::Idle, true, true).0.unwrap().contains("replay"));
+        assert!(mission_refusals(MissionStage::Unavailable, true, false).0.unwrap().contains("no mission orchestrator"));
         assert_eq!(awaiting_text(Request::Push), "press Push: run the push spline  [f]");
     }
 }

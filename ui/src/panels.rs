@@ -9,7 +9,7 @@
 use eframe::egui::{self, Color32, RichText, Ui, Vec2};
 use egui_plot::{HLine, Legend, Line, LineStyle, Plot};
 use felis_shared::modes::{Mode, Request};
-use felis_shared::protocol::{Command, MAX_VELOCITY, MissionPhase, ReplayControl};
+use felis_shared::protocol::{Command, MAX_VELOCITY, MissionStage, ReplayControl};
 
 use crate::controls::{self, Teleop, VelocityKeys};
 use crate::net::Link;
@@ -207,9 +207,9 @@ pub fn control_panel(
         Some(m) => ui.label(RichText::new(m.label()).size(44.0).strong().color(mode_color(m))),
         None => ui.label(RichText::new("—").size(44.0).color(Color32::GRAY)),
     };
-    let phase = state.mission_phase();
+    let phase = state.mission_stage();
     ui.label(RichText::new("MISSION").size(16.0).color(Color32::GRAY));
-    ui.label(RichText::new(phase.label()).size(30.0).strong().color(if phase == MissionPhase::Unavailable {
+    ui.label(RichText::new(phase.label()).size(30.0).strong().color(if phase == MissionStage::Unavailable {
         Color32::from_rgb(120, 125, 140)
     } else {
         Color32::from_rgb(230, 230, 240)

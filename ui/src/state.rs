@@ -4,7 +4,7 @@
 use std::collections::VecDeque;
 
 use felis_shared::protocol::{
-    self, Hello, MissionPhase, Outcome, PointCloud, ProtocolError, ReplayStatus, Scene, ServerMsg, Stats, Telemetry, TraceSample,
+    self, Hello, MissionStage, Outcome, PointCloud, ProtocolError, ReplayStatus, Scene, ServerMsg, Stats, Telemetry, TraceSample,
 };
 
 /// Trace samples kept for the plots (50 Hz → 30 s).
@@ -58,9 +58,9 @@ impl ConsoleState {
         self.replay.is_some()
     }
 
-    /// Mission phase (unavailable before the first telemetry).
-    pub fn mission_phase(&self) -> MissionPhase {
-        self.telemetry.as_ref().map_or(MissionPhase::Unavailable, |t| t.mission_phase)
+    /// Mission stage (unavailable before the first telemetry).
+    pub fn mission_stage(&self) -> MissionStage {
+        self.telemetry.as_ref().map_or(MissionStage::Unavailable, |t| t.mission_stage)
     }
 
     /// Adds a log line.

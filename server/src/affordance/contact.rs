@@ -7,60 +7,12 @@
 //! the executor's home position in that frame (x, y in the base frame, z above ground).
 
 use std::borrow::Cow;
-use std::fmt;
-use std::str::FromStr;
 
 use nalgebra::{Point3, Rotation2, Vector2, Vector3};
-use serde::{Deserialize, Serialize};
+pub use felis_shared::mission::{Strategy, UnknownStrategy};
 
 use super::spline::PushSplineConfig;
 use crate::perception::cluster::closest_point;
-
-/// How the contact point on the object is chosen.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ContactStrategy {
-    /// The surface point closest to the base at the goal pose (paper V, real-world runs).
-    #[default]
-    ClosestToBase,
-    /// The surface point closest to the front-right foot at its home position (paper IV: the most
-    /// efficient in Figure 5).
-    ClosestToFoot,
-    /// The object centroid, no surface point (Figure 5's "Base-No" baseline).
-    Centre,
-}
-
-impl ContactStrategy {
-    /// All strategies, in the order they are reported.
-    pub const ALL: [Self; 3] = [Self::ClosestToBase, Self::ClosestToFoot, Self::Centre];
-
-    /// The name used in configs, on the command line and in JSON.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::ClosestToBase => "closest-to-base",
-            Self::ClosestToFoot => "closest-to-foot",
-            Self::Centre => "centre",
-        }
-    }
-}
-
-impl fmt::Display for ContactStrategy {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-/// An unknown strategy name.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown contact strategy `{0}` (expected closest-to-base, closest-to-foot or centre)")]
-pub struct UnknownStrategy(pub String);
-
-impl FromStr for ContactStrategy {
-    type Err = UnknownStrategy;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Self::ALL.into_iter().find(|k| k.name() == s).ok_or_else(|| UnknownStrategy(s.to_string()))
-    }
-}
 
 /// Where the base and the foot will be at the goal pose, world frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -128,15 +80,15 @@ pub fn keep_or_all<'a>(points: Cow<'a, [Point3<f64>]>, keep: impl Fn(&Point3<f64
 /// The contact point for `strategy` on an object with surface `points` and `centroid`, world frame;
 /// `None` for an empty surface with a surface strategy.
 pub fn contact_point(
-    strategy: ContactStrategy,
+    strategy: Strategy,
     points: &[Point3<f64>],
     centroid: &Point3<f64>,
     queries: &ContactQueries,
 ) -> Option<Point3<f64>> {
     match strategy {
-        ContactStrategy::ClosestToBase => closest_point(points, &queries.p_base_w),
-        ContactStrategy::ClosestToFoot => closest_point(points, &queries.p_foot_w),
-        ContactStrategy::Centre => Some(*centroid),
+        Strategy::ClosestToBase => closest_point(points, &queries.p_base_w),
+        Strategy::ClosestToFoot => closest_point(points, &queries.p_foot_w),
+        Strategy::Centre => Some(*centroid),
     }
 }
 
@@ -147,12 +99,12 @@ mod tests {
 
     #[test]
     fn names_round_trip_everywhere() {
-        for s in ContactStrategy::ALL {
-            assert_eq!(s.name().parse::<ContactStrategy>(), Ok(s));
+        for s in Strategy::ALL {
+            assert_eq!(s.name().parse::<Strategy>(), Ok(s));
             assert_eq!(serde_json::to_string(&s).unwrap(), format!("\"{}\"", s.name()));
-            assert_eq!(serde_json::from_str::<ContactStrategy>(&format!("\"{s}\"")).unwrap(), s);
+            assert_eq!(serde_json::from_str::<Strategy>(&format!("\"{s}\"")).unwrap(), s);
         }
-        assert!("center".parse::<ContactStrategy>().unwrap_err().to_string().contains("closest-to-foot"));
+        assert!("center".parse::<Strategy>().unwrap_err().to_string().contains("closest-to-foot"));
     }
 
     /// Goal at (1, 0) facing +y on flat ground z = −0.3: base at (1, 0, −0.03), foot home
@@ -171,10 +123,10 @@ mod tests {
         let centroid = Point3::new(2.1, 0.0, 0.05);
         let q = ContactQueries { p_base_w: Point3::new(1.0, 0.02, 0.3), p_foot_w: Point3::new(1.7, -0.48, 0.0) };
         let at = |s| contact_point(s, &pts, &centroid, &q).unwrap();
-        assert!((at(ContactStrategy::ClosestToBase) - Point3::new(2.0, 0.0, 0.0)).norm() < 1e-12);
-        assert!((at(ContactStrategy::ClosestToFoot) - Point3::new(2.0, -0.5, 0.0)).norm() < 1e-12);
-        assert_eq!(at(ContactStrategy::Centre), centroid);
-        assert!(contact_point(ContactStrategy::ClosestToBase, &[], &centroid, &q).is_none());
+        assert!((at(Strategy::ClosestToBase) - Point3::new(2.0, 0.0, 0.0)).norm() < 1e-12);
+        assert!((at(Strategy::ClosestToFoot) - Point3::new(2.0, -0.5, 0.0)).norm() < 1e-12);
+        assert_eq!(at(Strategy::Centre), centroid);
+        assert!(contact_point(Strategy::ClosestToBase, &[], &centroid, &q).is_none());
     }
 
     /// A bar along y at x = 2 (points every 1/16 m, exact in binary) seen from a goal at (1.7, 0)
@@ -191,13 +143,13 @@ mod tests {
         let surface = b.surface(Cow::Borrowed(&pts));
         assert_eq!(surface.len(), 2);
         let at = |s| contact_point(s, &surface, &centroid, &q).unwrap();
-        assert_eq!(at(ContactStrategy::ClosestToBase), Point3::new(2.0, -0.1875, 0.0));
-        assert_eq!(at(ContactStrategy::ClosestToFoot), Point3::new(2.0, -0.25, 0.0));
-        assert_eq!(at(ContactStrategy::Centre), centroid, "the centre is no surface point");
+        assert_eq!(at(Strategy::ClosestToBase), Point3::new(2.0, -0.1875, 0.0));
+        assert_eq!(at(Strategy::ClosestToFoot), Point3::new(2.0, -0.25, 0.0));
+        assert_eq!(at(Strategy::Centre), centroid, "the centre is no surface point");
         // No point inside: all of them again.
         let far = PushBox::at_goal(&Vector2::new(-5.0, 0.0), 0.0, &PushSplineConfig::default()).surface(Cow::Borrowed(&pts));
         assert!(matches!(far, Cow::Borrowed(_)) && far.len() == pts.len());
-        assert_eq!(contact_point(ContactStrategy::ClosestToBase, &far, &centroid, &q), Some(Point3::new(2.0, 0.0, 0.0)));
+        assert_eq!(contact_point(Strategy::ClosestToBase, &far, &centroid, &q), Some(Point3::new(2.0, 0.0, 0.0)));
     }
 
     /// `keep_or_all` hands back the input untouched when every point passes, the passing points

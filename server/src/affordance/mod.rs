@@ -14,7 +14,7 @@ pub mod spline;
 pub mod transforms;
 
 pub use base_pose::{BasePoseGoal, PushSense, base_pose_goal};
-pub use contact::ContactStrategy;
+pub use contact::Strategy;
 pub use pipeline::{PipelineConfig, PipelineRun, Timings};
 pub use plan::{AffordanceConfig, Plan, RobotPose};
 pub use spline::PushSpline;

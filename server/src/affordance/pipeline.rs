@@ -86,7 +86,7 @@ mod tests {
         )
         .unwrap();
         assert_eq!(cfg.perception.segment.ground_cosine, 0.9);
-        assert_eq!(cfg.affordance.contact.strategy, super::super::ContactStrategy::ClosestToFoot);
+        assert_eq!(cfg.affordance.contact.strategy, super::super::Strategy::ClosestToFoot);
         assert_eq!(cfg.affordance.spline.duration_s, 5.0);
         assert_eq!(cfg.perception.dbscan, Default::default());
         assert!(PipelineConfig::from_toml_str("[perception.segment]\ncosine = 0.9\n").is_err());

@@ -8,7 +8,7 @@ use nalgebra::{Point3, Rotation2, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::base_pose::{self, BasePoseConfig, BasePoseGoal, HeadingSource};
-use super::contact::{self, ContactQueries, ContactStrategy, PushBox};
+use super::contact::{self, ContactQueries, Strategy, PushBox};
 use super::spline::{self, PushSpline, PushSplineConfig, SplineError};
 use crate::perception::{ConfigError, Perception};
 
@@ -17,7 +17,7 @@ use crate::perception::{ConfigError, Perception};
 #[serde(default, deny_unknown_fields)]
 pub struct ContactConfig {
     /// The strategy whose point feeds the spline.
-    pub strategy: ContactStrategy,
+    pub strategy: Strategy,
     /// Base height above the ground at the goal, for the closest-to-base query, m (Go2 stance).
     pub base_height_m: f64,
     /// Not in the paper (off): the surface strategies choose among the points whose x, y at the goal
@@ -36,7 +36,7 @@ pub struct ContactConfig {
 
 impl Default for ContactConfig {
     fn default() -> Self {
-        Self { strategy: ContactStrategy::ClosestToBase, base_height_m: 0.27, within_push_box: false, within_cap_height: false }
+        Self { strategy: Strategy::ClosestToBase, base_height_m: 0.27, within_push_box: false, within_cap_height: false }
     }
 }
 
@@ -116,10 +116,10 @@ pub struct Plan {
     pub push_heading_w: f64,
     pub heading_source: HeadingSource,
     pub goal: BasePoseGoal,
-    /// The contact point of every strategy, world frame, in `ContactStrategy::ALL` order.
-    pub contacts: Vec<(ContactStrategy, Point3<f64>)>,
+    /// The contact point of every strategy, world frame, in `Strategy::ALL` order.
+    pub contacts: Vec<(Strategy, Point3<f64>)>,
     /// The strategy whose point feeds the spline.
-    pub strategy: ContactStrategy,
+    pub strategy: Strategy,
     /// p_push after clamping: x, y in the goal base frame, z above the ground, m.
     pub p_push_b: Vector3<f64>,
     pub spline: PushSpline,
@@ -127,7 +127,7 @@ pub struct Plan {
 
 impl Plan {
     /// The contact point of `strategy`, world frame.
-    pub fn contact(&self, strategy: ContactStrategy) -> Option<Point3<f64>> {
+    pub fn contact(&self, strategy: Strategy) -> Option<Point3<f64>> {
         self.contacts.iter().find(|(s, _)| *s == strategy).map(|(_, p)| *p)
     }
 }
@@ -192,7 +192,7 @@ fn plan_on_points(
     if cfg.contact.within_cap_height {
         surface = contact::keep_or_all(surface, |p| height(p) <= cfg.spline.z_cap_m);
     }
-    let contacts: Vec<(ContactStrategy, Point3<f64>)> = ContactStrategy::ALL
+    let contacts: Vec<(Strategy, Point3<f64>)> = Strategy::ALL
         .into_iter()
         .filter_map(|s| contact::contact_point(s, &surface, &o_w, &queries).map(|p| (s, p)))
         .collect();
@@ -231,11 +231,11 @@ mod tests {
         // The base-frame goal equals the world goal here (robot at the origin, identity attitude).
         assert!((plan.goal.p_goal_b - plan.goal.p_goal_w.xy()).norm() < 1e-12);
         // Contact points lie on the rock; the closest-to-base one faces the goal.
-        let c_base = plan.contact(ContactStrategy::ClosestToBase).unwrap();
+        let c_base = plan.contact(Strategy::ClosestToBase).unwrap();
         assert!((c_base - o).xy().norm() < 0.3);
         let goal_xy = plan.goal.p_goal_w.xy();
         assert!((c_base.coords.xy() - goal_xy).norm() < (o.coords.xy() - goal_xy).norm());
-        assert_eq!(plan.contact(ContactStrategy::Centre), Some(o));
+        assert_eq!(plan.contact(Strategy::Centre), Some(o));
         // p_push is inside the executor box, and the spline starts and ends at home.
         let s = &AffordanceConfig::default().spline;
         assert!((0..3).all(|i| plan.p_push_b[i] >= s.push_min[i] && plan.p_push_b[i] <= s.push_max[i]));
@@ -246,13 +246,13 @@ mod tests {
 
     #[test]
     fn strategy_selects_the_spline_point() {
-        let cfg = AffordanceConfig { contact: ContactConfig { strategy: ContactStrategy::ClosestToFoot, ..ContactConfig::default() }, ..AffordanceConfig::default() };
+        let cfg = AffordanceConfig { contact: ContactConfig { strategy: Strategy::ClosestToFoot, ..ContactConfig::default() }, ..AffordanceConfig::default() };
         let (_, _, foot) = scene_plan(&cfg);
         let (_, _, base) = scene_plan(&AffordanceConfig::default());
-        assert_eq!(foot.strategy, ContactStrategy::ClosestToFoot);
+        assert_eq!(foot.strategy, Strategy::ClosestToFoot);
         assert_eq!(foot.contacts, base.contacts, "all strategies are always reported");
         let rotate = |p: Point3<f64>, g: &BasePoseGoal| Rotation2::new(-g.yaw_goal_w) * (p.coords.xy() - g.p_goal_w.xy());
-        let expect: Vector2<f64> = rotate(foot.contact(ContactStrategy::ClosestToFoot).unwrap(), &foot.goal);
+        let expect: Vector2<f64> = rotate(foot.contact(Strategy::ClosestToFoot).unwrap(), &foot.goal);
         let clamped = spline::clamp_push_point(&Vector3::new(expect.x, expect.y, 0.0), &cfg.spline);
         assert!((foot.p_push_b.xy() - clamped.xy()).norm() < 1e-12);
     }
@@ -262,7 +262,7 @@ mod tests {
     #[test]
     fn within_the_push_box_the_contact_point_needs_no_clamp() {
         let in_goal_frame = |plan: &Plan| {
-            let c = plan.contact(ContactStrategy::ClosestToBase).unwrap();
+            let c = plan.contact(Strategy::ClosestToBase).unwrap();
             Rotation2::new(-plan.goal.yaw_goal_w) * (c.coords.xy() - plan.goal.p_goal_w.xy())
         };
         let (_, _, plain) = scene_plan(&AffordanceConfig::default());
@@ -287,10 +287,10 @@ mod tests {
         let (_, p, low) = scene_plan(&cfg);
         assert!(low.p_push_b.z <= cap && low.p_push_b.z > cap - 0.03, "the highest allowed band is nearest the base: {:?}", low.p_push_b);
         assert!((low.spline.waypoints()[1] - low.p_push_b).norm() < 1e-12, "WP1 is the point itself");
-        let c = low.contact(ContactStrategy::ClosestToBase).unwrap();
+        let c = low.contact(Strategy::ClosestToBase).unwrap();
         assert!(p.target_cluster().unwrap().points(&p.cloud.points).contains(&c), "a surface point");
         assert_eq!(low.goal, plain.goal, "the base-pose goal does not depend on it");
-        assert_eq!(low.contact(ContactStrategy::Centre), plain.contact(ContactStrategy::Centre));
+        assert_eq!(low.contact(Strategy::Centre), plain.contact(Strategy::Centre));
     }
 
     /// p_push's z is the command frame's: the contact point's height above the ground under the goal
@@ -298,7 +298,7 @@ mod tests {
     #[test]
     fn the_push_height_is_above_the_ground_under_the_goal_base() {
         let (_, p, plan) = scene_plan(&AffordanceConfig::default());
-        let c = plan.contact(ContactStrategy::ClosestToBase).unwrap();
+        let c = plan.contact(Strategy::ClosestToBase).unwrap();
         let g = p.target_cluster().unwrap().ground.unwrap();
         let z = c.z - g.z_at(plan.goal.p_goal_w.x, plan.goal.p_goal_w.y);
         assert!((plan.p_push_b.z - z.clamp(0.0, 0.30)).abs() < 1e-12, "{} against {z}", plan.p_push_b.z);

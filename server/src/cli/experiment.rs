@@ -24,7 +24,7 @@ use anyhow::{Context, Result};
 use plotters::prelude::*;
 use rayon::prelude::*;
 
-use crate::affordance::ContactStrategy;
+use crate::affordance::Strategy;
 use super::record::MissionRecordTo;
 use crate::mission::{metrics, Mission, MissionConfig, MissionReport, NavigationMode, Phase, Policies, Preset};
 use crate::sim::scenario::assets_dir;
@@ -87,8 +87,8 @@ pub struct Common {
     pub settings: super::mission::Settings,
     /// Contact-point strategy (trials: default closest-to-base, the paper's real-robot choice;
     /// approach: closest-to-base as Table I; contact-point runs all three and refuses it).
-    #[arg(long, value_enum)]
-    pub strategy: Option<super::mission::StrategyArg>,
+    #[arg(long, value_parser = super::mission::strategy_parser())]
+    pub strategy: Option<Strategy>,
     /// World scenario, a name in assets/scenarios or a .toml path (default: trials `default`,
     /// contact-point `flat`; approach builds its own from `default` and refuses it).
     #[arg(long)]
@@ -190,7 +190,7 @@ fn specs(name: &str, c: &Common) -> Result<(Vec<Spec>, Option<Scenario>)> {
         let with = |preset| Common { settings: super::mission::Settings { preset: Some(preset), ..c.settings.clone() }, ..c.clone() };
         let paper = base_config(&with(Preset::Paper))?;
         let felis = base_config(&with(Preset::Felis))?;
-        let strategy = c.strategy.map(ContactStrategy::from);
+        let strategy = c.strategy;
         let n = c.trials.unwrap_or(100);
         let mut v = Vec::new();
         for (group, swap) in ABLATION {
@@ -206,7 +206,7 @@ fn specs(name: &str, c: &Common) -> Result<(Vec<Spec>, Option<Scenario>)> {
         return Ok((v, None));
     }
     let mut base = base_config(c)?;
-    let strategy = c.strategy.map(ContactStrategy::from);
+    let strategy = c.strategy;
     anyhow::ensure!(
         !(name == "contact-point" && strategy.is_some()),
         "experiment contact-point compares all three strategies on the same worlds; --strategy is for trials and approach"
@@ -227,7 +227,7 @@ fn specs(name: &str, c: &Common) -> Result<(Vec<Spec>, Option<Scenario>)> {
         "contact-point" => {
             let n = c.trials.unwrap_or(50);
             let mut v = Vec::new();
-            for s in [ContactStrategy::ClosestToFoot, ContactStrategy::ClosestToBase, ContactStrategy::Centre] {
+            for s in [Strategy::ClosestToFoot, Strategy::ClosestToBase, Strategy::Centre] {
                 for i in 0..n {
                     let mut cfg = base.clone();
                     cfg.pipeline.affordance.contact.strategy = s;
@@ -650,7 +650,7 @@ fn command_line(name: &str, c: &Common, trials: usize) -> String {
     let flags: [(&str, Option<String>); 7] = [
         ("--preset", c.settings.preset.map(|p| p.name().to_string())),
         ("--scenario", c.scenario.clone()),
-        ("--strategy", c.strategy.map(|s| crate::affordance::ContactStrategy::from(s).name().to_string())),
+        ("--strategy", c.strategy.map(|s| s.name().to_string())),
         ("--config", c.settings.config.as_ref().map(|p| p.display().to_string())),
         ("--navigation-onnx", c.settings.navigation_onnx.as_ref().map(|p| p.display().to_string())),
         ("--locomotion-onnx", c.settings.locomotion_onnx.as_ref().map(|p| p.display().to_string())),
@@ -930,11 +930,11 @@ mod tests {
         assert!((psi.to_degrees().rem_euclid(360.0) - 225.0).abs() < 1e-9, "{}", psi.to_degrees());
         assert!(specs("nonsense", &c).is_err());
         // --strategy: trials and approach take it, contact-point (all three) refuses it.
-        let foot = Common { strategy: Some(super::super::mission::StrategyArg::ClosestToFoot), ..c.clone() };
+        let foot = Common { strategy: Some(Strategy::ClosestToFoot), ..c.clone() };
         let (v, _) = specs("trials", &foot).unwrap();
-        assert!(v.iter().all(|s| s.cfg.strategy() == ContactStrategy::ClosestToFoot));
+        assert!(v.iter().all(|s| s.cfg.strategy() == Strategy::ClosestToFoot));
         let (v, _) = specs("approach", &foot).unwrap();
-        assert!(v.iter().all(|s| s.cfg.strategy() == ContactStrategy::ClosestToFoot));
+        assert!(v.iter().all(|s| s.cfg.strategy() == Strategy::ClosestToFoot));
         // --scenario: trials and contact-point take it, approach (its own world) refuses it.
         let slope8 = Common { scenario: Some("slope8".into()), strategy: None, ..c.clone() };
         assert!(specs("trials", &slope8).unwrap().0.iter().all(|s| s.scenario == "slope8"));

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 
-use crate::affordance::ContactStrategy;
+use crate::affordance::Strategy;
 use crate::mission::{Mission, MissionConfig, MissionReport, NavigationMode, Policies, Preset};
 use crate::sim::Scenario;
 
@@ -19,8 +19,8 @@ pub struct Args {
     #[command(flatten)]
     pub world: super::WorldArgs,
     /// Contact-point strategy for the push (paper IV, Figure 5).
-    #[arg(long, value_enum)]
-    pub strategy: Option<StrategyArg>,
+    #[arg(long, value_parser = strategy_parser())]
+    pub strategy: Option<Strategy>,
     /// Give every confirmation (arm navigation, enter pedipulation, trigger push) automatically;
     /// without it the mission waits for them and fails after the confirmation timeout.
     #[arg(long)]
@@ -168,25 +168,10 @@ struct Output<'a> {
     recording: Option<&'a super::record::RecordSummary>,
 }
 
-/// The strategies by their command-line names.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum StrategyArg {
-    /// The surface point closest to the front-right foot's home (paper: most efficient).
-    ClosestToFoot,
-    /// The surface point closest to the base at the goal (paper V, real robot).
-    ClosestToBase,
-    /// The object centroid, no surface point.
-    Centre,
-}
-
-impl From<StrategyArg> for ContactStrategy {
-    fn from(s: StrategyArg) -> Self {
-        match s {
-            StrategyArg::ClosestToFoot => ContactStrategy::ClosestToFoot,
-            StrategyArg::ClosestToBase => ContactStrategy::ClosestToBase,
-            StrategyArg::Centre => ContactStrategy::Centre,
-        }
-    }
+/// The `--strategy` parser: one of the strategies' names, listed in `--help`.
+pub fn strategy_parser() -> impl clap::builder::TypedValueParser<Value = Strategy> {
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(Strategy::ALL.map(Strategy::name)).try_map(|s| s.parse::<Strategy>())
 }
 
 /// The mission config of the command line's options.
@@ -194,7 +179,7 @@ pub fn config(args: &Args) -> Result<MissionConfig> {
     let mut cfg = args.settings.mission_config()?;
     cfg.auto_confirm |= args.auto;
     if let Some(s) = args.strategy {
-        cfg.pipeline.affordance.contact.strategy = s.into();
+        cfg.pipeline.affordance.contact.strategy = s;
     }
     if let Some(p) = args.p_ee_d {
         cfg.pipeline.affordance.base_pose.p_ee_d_b = Some(p);

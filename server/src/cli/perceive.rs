@@ -14,7 +14,7 @@ use serde::Serialize;
 
 use crate::affordance::base_pose::{HeadingSource, PushSense};
 use crate::affordance::pipeline::{self, PipelineConfig, PipelineRun, Timings};
-use crate::affordance::{ContactStrategy, RobotPose};
+use crate::affordance::{Strategy, RobotPose};
 use crate::perception::cloud::CropBox;
 use crate::perception::io::read_cloud;
 use crate::perception::target::TargetChoice;
@@ -34,7 +34,7 @@ pub struct Args {
     pub config: Option<PathBuf>,
     /// Contact point feeding the spline: closest-to-base, closest-to-foot or centre.
     #[arg(long)]
-    pub strategy: Option<ContactStrategy>,
+    pub strategy: Option<Strategy>,
     /// Ground when cos(normal, median normal) exceeds this (paper: 0.88).
     #[arg(long)]
     pub ground_cosine: Option<f64>,
@@ -189,7 +189,7 @@ pub struct PerceiveReport {
     /// Base-pose goal in the world of Algorithm 1 (the input frame with the robot at its origin).
     pub base_goal_world: Option<GoalReport>,
     /// The strategy whose point feeds the spline.
-    pub strategy: ContactStrategy,
+    pub strategy: Strategy,
     /// Contact point per strategy, input frame.
     pub contact_point: Option<BTreeMap<&'static str, [f64; 3]>>,
     /// p_push after clamping: x, y in the goal base frame, z above ground.

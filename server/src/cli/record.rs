@@ -184,7 +184,7 @@ pub fn mission_meta(m: &Mission, scenario: &str, seed: u64, to: &MissionRecordTo
     let r = m.report();
     let mut extra = to.extra.clone();
     extra.insert("run".into(), "mission (perceive, plan, navigate, pedipulate, push)".into());
-    extra.insert("strategy".into(), r.strategy.clone());
+    extra.insert("strategy".into(), r.strategy.name().to_string());
     extra.insert("navigation".into(), serde_json::to_value(r.navigation).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default());
     extra.insert("auto_confirm".into(), r.auto.to_string());
     for (policy, status) in &r.policies {

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
-use crate::affordance::{ContactStrategy, PipelineConfig};
+use crate::affordance::{Strategy, PipelineConfig};
 use crate::sim::scenario::assets_dir;
 
 
@@ -248,7 +248,7 @@ impl MissionConfig {
     }
 
     /// The contact strategy whose point feeds the spline.
-    pub fn strategy(&self) -> ContactStrategy {
+    pub fn strategy(&self) -> Strategy {
         self.pipeline.affordance.contact.strategy
     }
 

@@ -151,7 +151,7 @@ pub struct MissionReport {
     /// World seed.
     pub seed: u64,
     /// Contact strategy.
-    pub strategy: String,
+    pub strategy: crate::affordance::Strategy,
     /// The mission preset the settings started from (`mission::preset`).
     pub preset: super::preset::Preset,
     /// Confirmations automatic.
@@ -1151,7 +1151,7 @@ impl Mission {
     }
 
     fn plan_centre(&self, plan: &Plan) -> Option<Point3<f64>> {
-        plan.contact(crate::affordance::ContactStrategy::Centre)
+        plan.contact(crate::affordance::Strategy::Centre)
     }
 
     /// Algorithm 2 from the contact point and the base pose now (x, y in the base's heading frame,
@@ -1195,7 +1195,7 @@ impl Mission {
         MissionReport {
             scenario: self.scenario_name.clone(),
             seed: self.seed,
-            strategy: self.cfg.strategy().name().to_string(),
+            strategy: self.cfg.strategy(),
             preset: self.cfg.preset,
             auto: self.cfg.auto_confirm,
             navigation: self.nav_mode,
@@ -1229,7 +1229,7 @@ pub(crate) mod test_support {
         MissionReport {
             scenario: "flat".into(),
             seed: 7,
-            strategy: "closest-to-foot".into(),
+            strategy: crate::affordance::Strategy::ClosestToFoot,
             preset: crate::mission::Preset::Felis,
             auto: true,
             navigation: NavigationMode::Teleport,

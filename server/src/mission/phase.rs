@@ -4,41 +4,7 @@
 
 use serde::Serialize;
 
-/// Where a mission stands.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Phase {
-    /// Standing up and scanning: LiDAR cloud → target object and its local slope.
-    Perceive,
-    /// Algorithm 1: the afforded base pose; waits for the navigation to be armed.
-    PlanBase,
-    /// Navigation policy over the locomotion policy, re-perceiving on the way, until within the
-    /// reach thresholds.
-    Navigate,
-    /// Zero velocity command until the base is still; the contact point from the goal pose.
-    Settle,
-    /// The FSM in Pedipulation, the foot held at home; waits for the push trigger.
-    Pedipulate,
-    /// The foot follows the Algorithm-2 spline.
-    Push,
-    /// The foot held at home, then back to Standing.
-    ReturnHome,
-    /// The trial ran to its end.
-    Done,
-    /// The trial stopped early; see the failure.
-    Failed,
-}
-
-impl Phase {
-    /// The phases a successful mission goes through, in order.
-    pub const SEQUENCE: [Phase; 8] =
-        [Phase::Perceive, Phase::PlanBase, Phase::Navigate, Phase::Settle, Phase::Pedipulate, Phase::Push, Phase::ReturnHome, Phase::Done];
-
-    /// Done or Failed.
-    pub fn is_terminal(self) -> bool {
-        matches!(self, Phase::Done | Phase::Failed)
-    }
-}
+pub use felis_shared::mission::Phase;
 
 /// A step the real robot takes only on an operator's press (go2_rl_ws: START, SELECT, F1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]

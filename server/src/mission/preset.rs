@@ -24,7 +24,7 @@ use serde::{Deserialize, Serialize};
 
 use super::config::{MissionConfig, PushFrame};
 use crate::affordance::spline::EXECUTOR_DURATION_S;
-use crate::affordance::ContactStrategy;
+use crate::affordance::Strategy;
 use crate::perception::slope::SlopeMethod;
 
 /// A named set of mission defaults.
@@ -57,7 +57,7 @@ impl Preset {
             cfg.converge_s = 0.0;
             cfg.replan_shift_m = f64::INFINITY;
             cfg.pipeline.perception.slope.method = SlopeMethod::MeanNormal;
-            cfg.pipeline.affordance.contact.strategy = ContactStrategy::ClosestToBase;
+            cfg.pipeline.affordance.contact.strategy = Strategy::ClosestToBase;
             cfg.push_frame = PushFrame::Base;
             cfg.home_ramp_s = 0.0;
             cfg.navigation_clip = 1.0;
@@ -79,7 +79,7 @@ mod tests {
         assert!(!p.approach.enabled && !p.dock.enabled && p.converge_s == 0.0);
         assert_eq!(p.replan_shift_m, f64::INFINITY);
         assert_eq!(p.pipeline.perception.slope.method, SlopeMethod::MeanNormal);
-        assert_eq!(p.strategy(), ContactStrategy::ClosestToBase);
+        assert_eq!(p.strategy(), Strategy::ClosestToBase);
         assert_eq!((p.push_frame, p.home_ramp_s, p.navigation_clip), (PushFrame::Base, 0.0, 1.0));
         // Everything else is the default: no difference left unnamed.
         let named = MissionConfig {

@@ -15,15 +15,10 @@ use super::phase::Phase;
 use crate::control::TickReport;
 use crate::control::supervisor::Fault;
 use crate::record::RecordHandle;
-use crate::record::samples::{ControlState, MissionPhase, ObjectFeatures, PerceptionSnapshot, PolicyVector, Sample, TrialMetrics};
+use crate::record::samples::{ControlState, ObjectFeatures, PhaseChange, PerceptionSnapshot, PolicyVector, Sample, TrialMetrics};
 use crate::record::tap::SimTap;
 use crate::sim::Truth;
 use crate::sim::lidar::LidarScan;
-
-/// The phase's name as recorded (`perceive`, `plan_base`, … the report's spelling).
-pub fn phase_name(p: Phase) -> String {
-    serde_json::to_value(p).ok().and_then(|v| v.as_str().map(str::to_owned)).unwrap_or_else(|| format!("{p:?}"))
-}
 
 /// A mission's recorder side: the sampling tap, and the last perceived object for the index row.
 pub struct MissionTap {
@@ -70,7 +65,7 @@ impl MissionTap {
 
     /// A phase change.
     pub fn phase(&mut self, t_s: f64, phase: Phase, detail: String) {
-        self.handle.record(t_s, Sample::Mission(MissionPhase { phase: phase_name(phase), detail }));
+        self.handle.record(t_s, Sample::Mission(PhaseChange { phase, detail }));
     }
 
     /// A policy step: the observation it saw and the raw action it gave (`None`: inference failed).
@@ -105,14 +100,14 @@ pub fn trial_metrics(report: &MissionReport, arrival: Option<&TraceSample>, obje
         object_points: object.map(|o| o.points),
         target_base_pose: report.goal.map(|g| [g.x_m, g.y_m, g.yaw_deg.to_radians()]),
         achieved_base_pose: arrival.map(|s| [s.p_base_w[0], s.p_base_w[1], s.yaw]),
-        strategy: Some(report.strategy.clone()),
+        strategy: Some(report.strategy.name().to_string()),
         contact_point_w: contact_w,
         waypoint_errors_m: t.waypoint_errors_m,
         max_force_n: t.max_force_n,
         displacement_m: t.displacement_m,
         efficiency: t.efficiency,
         outcome: Some(if report.failure.is_some() { "failed" } else { "done" }.into()),
-        failure: report.failure.as_ref().map(|f| format!("{}: {}", phase_name(f.phase), f.reason)),
+        failure: report.failure.as_ref().map(|f| format!("{}: {}", f.phase.name(), f.reason)),
     }
 }
 
@@ -155,11 +150,5 @@ mod tests {
         let why = m.failure.unwrap();
         assert!(why.starts_with("plan_base: ") && why.contains("navigation"), "{why}");
         assert_eq!(m.achieved_base_pose, None);
-    }
-
-    #[test]
-    fn phase_names_are_the_reports_spelling() {
-        assert_eq!(phase_name(Phase::PlanBase), "plan_base");
-        assert_eq!(phase_name(Phase::ReturnHome), "return_home");
     }
 }

@@ -4,6 +4,7 @@
 //! base-pose goal (sphere + heading arrow), the push heading, the contact points of every
 //! strategy, the push spline and its waypoints.
 
+use felis_shared::mission::Strategy;
 use foxglove::messages as fg;
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use prost::Message as _;
@@ -215,11 +216,11 @@ fn arrow_along(p: [f64; 3], dir: [f64; 3], length: f64, c: Option<fg::Color>) ->
     fg::ArrowPrimitive { pose: pose(p, uq(&q)), ..arrow(p, 0.0, length, c) }
 }
 
-fn strategy_color(name: &str) -> Option<fg::Color> {
-    match name {
-        "closest-to-base" => color(0.2, 0.4, 1.0, 1.0),
-        "closest-to-foot" => color(1.0, 0.2, 1.0, 1.0),
-        _ => color(1.0, 1.0, 0.2, 1.0),
+fn strategy_color(s: Strategy) -> Option<fg::Color> {
+    match s {
+        Strategy::ClosestToBase => color(0.2, 0.4, 1.0, 1.0),
+        Strategy::ClosestToFoot => color(1.0, 0.2, 1.0, 1.0),
+        Strategy::Centre => color(1.0, 1.0, 0.2, 1.0),
     }
 }
 
@@ -267,8 +268,8 @@ pub fn scene(t_ns: u64, s: &PerceptionSnapshot) -> fg::SceneUpdate {
         let mut e = entity("contacts".into());
         for c in &f.contacts {
             let d = if c.strategy == f.strategy { 0.08 } else { 0.05 };
-            e.spheres.push(sphere(c.p_w, d, strategy_color(&c.strategy)));
-            e.texts.push(text(c.p_w, &c.strategy));
+            e.spheres.push(sphere(c.p_w, d, strategy_color(c.strategy)));
+            e.texts.push(text(c.p_w, c.strategy.name()));
         }
         entities.push(e);
         let mut e = entity("spline".into());

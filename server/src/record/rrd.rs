@@ -117,7 +117,7 @@ pub fn export(rec: &Recording, out: &Path) -> Result<ExportReport, RrdError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::record::samples::{Cloud, Frames, MissionPhase, PerceptionSnapshot, PolicyVector, Sample, TrialMeta, WorldPose};
+    use crate::record::samples::{Cloud, Frames, PerceptionSnapshot, PhaseChange, PolicyVector, Sample, TrialMeta, WorldPose};
     use crate::record::{Recorder, RecorderOptions};
 
     #[test]
@@ -137,7 +137,7 @@ mod tests {
         }
         rec.record(0.1, Sample::Lidar(Cloud { frame: "world".into(), points: vec![[1.0, 0.0, 0.0]; 100], hits: vec![1; 100] }));
         rec.record(0.2, Sample::Perception(Box::new(PerceptionSnapshot::from_run(&run, "world"))));
-        rec.record(0.3, Sample::Mission(MissionPhase { phase: "push".into(), detail: String::new() }));
+        rec.record(0.3, Sample::Mission(PhaseChange { phase: felis_shared::mission::Phase::Push, detail: String::new() }));
         assert!(rec.finish(None).is_recorded());
         let out = dir.join("t.rrd");
         let r = export(&Recording::open(&mcap).unwrap(), &out).unwrap();

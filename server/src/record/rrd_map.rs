@@ -431,7 +431,7 @@ fn json_items(topic: Topic, v: &serde_json::Value, st: &mut MapState, out: &mut 
 mod tests {
     use super::*;
     use crate::record::encode::{encode, scene};
-    use crate::record::samples::{Cloud, ControlState, Frames, JointStates, MissionPhase, PolicyVector, Sample, WorldPose};
+    use crate::record::samples::{Cloud, ControlState, Frames, JointStates, PhaseChange, PolicyVector, Sample, WorldPose};
     use felis_shared::modes::Mode;
 
     fn message(topic: Topic, data: Vec<u8>) -> RecordedMessage {
@@ -478,7 +478,7 @@ mod tests {
         let standing = encoded(Sample::Control(ControlState::fixed(Mode::Standing)));
         assert_eq!(message_items(&standing[0], &mut st).len(), 1);
         assert_eq!(message_items(&standing[0], &mut st).len(), 0);
-        let phase = encoded(Sample::Mission(MissionPhase { phase: "failed".into(), detail: "no rock".into() }));
+        let phase = encoded(Sample::Mission(PhaseChange { phase: felis_shared::mission::Phase::Failed, detail: "no rock".into() }));
         assert!(matches!(&message_items(&phase[0], &mut st)[..], [Item::Text { text, level: "WARN", .. }] if text == "phase failed: no rock"));
         // Policy series are named once per policy and kind.
         let obs = encoded(Sample::Observation(PolicyVector::new("pedipulation", &[0.5, 1.5])));

@@ -248,9 +248,9 @@ impl ControlState {
 
 /// A mission phase change.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct MissionPhase {
-    /// Phase name.
-    pub phase: String,
+pub struct PhaseChange {
+    /// The phase entered (its snake_case name in the JSON).
+    pub phase: felis_shared::mission::Phase,
     /// Free detail.
     pub detail: String,
 }
@@ -332,8 +332,8 @@ pub struct TargetBasePose {
 /// A contact point of one strategy.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ContactPoint {
-    /// Strategy name.
-    pub strategy: String,
+    /// Strategy.
+    pub strategy: felis_shared::mission::Strategy,
     /// Point, world frame, m.
     pub p_w: [f64; 3],
 }
@@ -342,7 +342,7 @@ pub struct ContactPoint {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TargetFootPoses {
     /// Strategy feeding the spline.
-    pub strategy: String,
+    pub strategy: felis_shared::mission::Strategy,
     /// Every strategy's contact point.
     pub contacts: Vec<ContactPoint>,
     /// p_push after clamping: x, y in the goal base frame, z above the ground, m.
@@ -491,8 +491,8 @@ impl PerceptionSnapshot {
                 let wps = plan.spline.waypoints();
                 let samples = plan.spline.samples(SPLINE_SAMPLES);
                 let foot = TargetFootPoses {
-                    strategy: plan.strategy.name().into(),
-                    contacts: plan.contacts.iter().map(|(s, p)| ContactPoint { strategy: s.name().into(), p_w: arr(p) }).collect(),
+                    strategy: plan.strategy,
+                    contacts: plan.contacts.iter().map(|(s, p)| ContactPoint { strategy: *s, p_w: arr(p) }).collect(),
                     p_push_b: varr(&plan.p_push_b),
                     waypoints_b: wps.map(|w| varr(&w)),
                     waypoints_w: wps.map(|w| to_world(&w)),
@@ -574,7 +574,7 @@ impl TrialMetrics {
             self.target_base_pose = Some([b.p_goal_w[0], b.p_goal_w[1], b.yaw_goal_w]);
         }
         if let Some(f) = &s.foot {
-            self.strategy = Some(f.strategy.clone());
+            self.strategy = Some(f.strategy.name().to_string());
             self.contact_point_w = f.contacts.iter().find(|c| c.strategy == f.strategy).map(|c| c.p_w);
         }
         self
@@ -602,7 +602,7 @@ pub enum Sample {
     /// `/control/state`.
     Control(ControlState),
     /// `/mission/phase`.
-    Mission(MissionPhase),
+    Mission(PhaseChange),
     /// `/policy/observation`.
     Observation(PolicyVector),
     /// `/policy/action`.

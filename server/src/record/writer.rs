@@ -512,7 +512,7 @@ fn writer_thread<W: Write + Seek>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::record::samples::{MissionPhase, PolicyVector};
+    use crate::record::samples::{PhaseChange, PolicyVector};
     use std::io::Cursor;
     use std::time::{Duration, Instant};
 
@@ -521,7 +521,7 @@ mod tests {
     }
 
     fn phase(i: usize) -> Sample {
-        Sample::Mission(MissionPhase { phase: format!("p{i}"), detail: String::new() })
+        Sample::Mission(PhaseChange { phase: felis_shared::mission::Phase::ALL[i % 9], detail: String::new() })
     }
 
     /// A sink that shares its bytes with the test.

@@ -15,7 +15,7 @@ use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 
 use axum::body::Bytes;
 use felis_shared::modes::{Mode, Request};
-use felis_shared::protocol::{self, BaseGoal, Command, FaultInfo, MissionMetrics, MissionPhase, ReplayStatus, ServerMsg, Stats, TraceSample};
+use felis_shared::protocol::{self, BaseGoal, Command, FaultInfo, MissionMetrics, Phase, ReplayStatus, ServerMsg, Stats, TraceSample};
 use serde::Serialize;
 use tokio::sync::{mpsc, watch};
 
@@ -135,8 +135,10 @@ pub struct ApiState {
     pub mode: Mode,
     /// Every request with its verdict for an operator now.
     pub allowed_requests: Vec<ApiVerdict>,
-    /// Mission phase.
-    pub mission_phase: MissionPhase,
+    /// The mission's phase (its snake_case name), null when none runs or ran.
+    pub mission_phase: Option<Phase>,
+    /// The console's label of the mission stage (`READY`, `NAVIGATING`, `ABORTED`, …).
+    pub mission_stage: &'static str,
     /// The running (or last) mission's figures: goal distance, awaited button, peak force, failure.
     pub mission: MissionMetrics,
     /// The preset live missions start from (`felis serve --preset`; none in a replay).

@@ -10,7 +10,7 @@
 use std::sync::mpsc::{self, Receiver};
 
 use felis_shared::modes::Request;
-use felis_shared::protocol::MissionPhase;
+use felis_shared::mission::MissionStage;
 
 use crate::mission::{Confirmation, Failure, Mission, MissionConfig, NavigationMode, Phase, Policies};
 use crate::sim::Scenario;
@@ -31,21 +31,12 @@ pub fn live_config(base: &MissionConfig, locomotion: Option<&std::path::Path>) -
     cfg
 }
 
-/// The protocol's phase for a mission phase (`failure`: why a Failed mission ended).
-pub fn protocol_phase(phase: Phase, failure: Option<&Failure>) -> MissionPhase {
-    match phase {
-        Phase::Perceive => MissionPhase::Perceiving,
-        Phase::PlanBase => MissionPhase::Planned,
-        Phase::Navigate => MissionPhase::Navigating,
-        Phase::Settle => MissionPhase::Settling,
-        Phase::Pedipulate => MissionPhase::Pedipulating,
-        Phase::Push => MissionPhase::Pushing,
-        Phase::ReturnHome => MissionPhase::Returning,
-        Phase::Done => MissionPhase::Done,
-        Phase::Failed => match failure {
-            Some(Failure::Aborted(_)) => MissionPhase::Aborted,
-            _ => MissionPhase::Failed,
-        },
+/// The console's stage for a mission in `phase` (`failure`: why a Failed mission ended; an
+/// operator's abort is shown as such).
+pub fn stage(phase: Phase, failure: Option<&Failure>) -> MissionStage {
+    match (phase, failure) {
+        (Phase::Failed, Some(Failure::Aborted(_))) => MissionStage::Aborted,
+        _ => MissionStage::At(phase),
     }
 }
 
@@ -120,17 +111,15 @@ mod tests {
     use super::*;
 
     #[test]
-    fn phases_map_onto_the_protocol() {
-        assert_eq!(protocol_phase(Phase::PlanBase, None), MissionPhase::Planned);
-        assert_eq!(protocol_phase(Phase::Pedipulate, None), MissionPhase::Pedipulating);
-        assert_eq!(protocol_phase(Phase::ReturnHome, None), MissionPhase::Returning);
-        assert_eq!(protocol_phase(Phase::Failed, Some(&Failure::Aborted("operator".into()))), MissionPhase::Aborted);
-        assert_eq!(protocol_phase(Phase::Failed, Some(&Failure::TimeLimit(90.0))), MissionPhase::Failed);
+    fn an_operators_abort_is_a_stage_of_its_own() {
+        assert_eq!(stage(Phase::PlanBase, None), MissionStage::At(Phase::PlanBase));
+        assert_eq!(stage(Phase::Failed, Some(&Failure::Aborted("operator".into()))), MissionStage::Aborted);
+        assert_eq!(stage(Phase::Failed, Some(&Failure::TimeLimit(90.0))), MissionStage::At(Phase::Failed));
         // Every phase but the end is "running" on the console.
         for p in Phase::SEQUENCE.iter().take(7) {
-            assert!(protocol_phase(*p, None).is_running(), "{p:?}");
+            assert!(stage(*p, None).is_running(), "{p:?}");
         }
-        assert!(!protocol_phase(Phase::Done, None).is_running());
+        assert!(!stage(Phase::Done, None).is_running());
     }
 
     #[test]

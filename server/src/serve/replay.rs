@@ -26,9 +26,9 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use felis_shared::modes::{Mode, Request, RequestVerdict, Refusal};
 use felis_shared::protocol::{
-    BaseGoal, ClusterBox, Command, ContactPoint, ControlStatus, GeomInfo, GeomRole, Hello, LabelSource, MissionMetrics, MissionPhase,
+    BaseGoal, ClusterBox, Command, ContactPoint, ControlStatus, GeomInfo, GeomRole, Hello, LabelSource, MissionMetrics, MissionStage,
     Outcome, PointCloud, PointLabel, Pose, Rates, ReplayControl, ReplayStatus, Reply, RobotState, Scene, ServerMsg, Shape, SlopeArrow, SplineView,
-    Strategy, Telemetry, Terrain, TraceSample, Traces, MAX_WARNINGS, REPLAY_SPEED_RANGE,
+    Telemetry, Terrain, TraceSample, Traces, MAX_WARNINGS, REPLAY_SPEED_RANGE,
 };
 use foxglove::messages as fg;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
@@ -102,7 +102,7 @@ pub enum ReplayEvent {
     /// `/control/state`.
     Control(ControlState),
     /// `/mission/phase` (phase name).
-    Mission(String),
+    Mission(felis_shared::mission::Phase),
     /// `/lidar/points` (decoded when published: the message index).
     Lidar,
     /// `/perception/points` (decoded when published).
@@ -180,10 +180,7 @@ pub fn event_of(m: &RecordedMessage) -> Result<Option<ReplayEvent>, String> {
         Topic::FootForces => ReplayEvent::Feet(typed(json(reader::decode(topic, &m.data)?)?)?),
         Topic::BaseTwist => ReplayEvent::Twist(typed(json(reader::decode(topic, &m.data)?)?)?),
         Topic::ControlState => ReplayEvent::Control(typed(json(reader::decode(topic, &m.data)?)?)?),
-        Topic::MissionPhase => {
-            let v = json(reader::decode(topic, &m.data)?)?;
-            ReplayEvent::Mission(v.get("phase").and_then(|p| p.as_str()).unwrap_or("").to_string())
-        }
+        Topic::MissionPhase => ReplayEvent::Mission(typed::<crate::record::samples::PhaseChange>(json(reader::decode(topic, &m.data)?)?)?.phase),
         Topic::AffordanceObject => ReplayEvent::Object(typed(json(reader::decode(topic, &m.data)?)?)?),
         Topic::AffordanceBasePose => ReplayEvent::BasePose(typed(json(reader::decode(topic, &m.data)?)?)?),
         Topic::AffordanceFootPoses => ReplayEvent::FootPoses(typed(json(reader::decode(topic, &m.data)?)?)?),
@@ -290,8 +287,8 @@ pub struct ReplayModel {
     pub tf: Option<TfFrames>,
     /// Latest FSM state.
     pub control: Option<ControlState>,
-    /// Latest mission phase name.
-    pub mission: Option<String>,
+    /// Latest mission phase.
+    pub mission: Option<felis_shared::mission::Phase>,
     /// Message index of the newest cloud not yet published.
     pub pending_lidar: Option<usize>,
     /// Message index of the newest perception cloud.
@@ -328,7 +325,7 @@ impl ReplayModel {
                 self.tf = Some(t.clone());
             }
             ReplayEvent::Control(c) => self.control = Some(c.clone()),
-            ReplayEvent::Mission(m) => self.mission = Some(m.clone()),
+            ReplayEvent::Mission(p) => self.mission = Some(*p),
             ReplayEvent::Lidar => self.pending_lidar = Some(i),
             ReplayEvent::PerceptionPoints => {
                 self.perception_points = Some(i);
@@ -407,16 +404,10 @@ impl ReplayModel {
             push_heading_w: b.push_heading_w as f32,
             from_slope: b.heading_source == "slope",
         });
-        let strategy = |s: &str| match s {
-            "closest-to-base" => Some(Strategy::ClosestToBase),
-            "closest-to-foot" => Some(Strategy::ClosestToFoot),
-            "centre" => Some(Strategy::Centre),
-            _ => None,
-        };
         let (contacts, chosen, spline) = match &self.foot_poses {
             Some(f) => (
-                f.contacts.iter().filter_map(|c| Some(ContactPoint { strategy: strategy(&c.strategy)?, p_w: f3(&c.p_w) })).take(16).collect(),
-                strategy(&f.strategy),
+                f.contacts.iter().filter_map(|c| Some(ContactPoint { strategy: c.strategy, p_w: f3(&c.p_w) })).take(16).collect(),
+                Some(f.strategy),
                 Some(SplineView {
                     samples_w: f.spline_w.iter().take(protocol_max_list()).map(f3).collect(),
                     waypoints_w: f.waypoints_w.map(|w| f3(&w)),
@@ -837,7 +828,8 @@ impl ReplayLoop {
                 .iter()
                 .map(|v| ApiVerdict { request: v.request, allowed: v.is_allowed(), reason: v.refusal.as_ref().map(|r| r.to_string()) })
                 .collect(),
-            mission_phase: telemetry.mission_phase,
+            mission_phase: telemetry.mission_stage.phase(),
+            mission_stage: telemetry.mission_stage.label(),
             mission: telemetry.metrics.clone(),
             mission_preset: None,
             robot_pose: ApiPose {
@@ -897,10 +889,7 @@ impl ReplayLoop {
             pedipulation_ready: false,
             autonomy_armed: false,
         };
-        let mission_phase = match m.mission.as_deref() {
-            Some(p) => mission_phase(p),
-            None => MissionPhase::Unavailable,
-        };
+        let mission_stage = m.mission.map_or(MissionStage::Unavailable, MissionStage::At);
         let mut robot = robot;
         robot.geom_poses = self.body.poses(&self.model);
         Telemetry {
@@ -909,30 +898,9 @@ impl ReplayLoop {
             sent_unix_us: now_unix_us(),
             robot,
             control,
-            mission_phase,
+            mission_stage,
             metrics,
         }
-    }
-}
-
-/// A recorded phase name as the console's phase (unknown names: unavailable).
-pub fn mission_phase(name: &str) -> MissionPhase {
-    let n = name.to_ascii_lowercase();
-    match n.as_str() {
-        // The orchestrator's phase names as recorded (`mission::Phase`, snake_case), and the
-        // protocol's labels.
-        "idle" | "ready" => MissionPhase::Idle,
-        "perceive" | "perceiving" => MissionPhase::Perceiving,
-        "plan_base" | "planned" => MissionPhase::Planned,
-        "navigate" | "navigating" => MissionPhase::Navigating,
-        "settle" | "settling" => MissionPhase::Settling,
-        "pedipulate" | "pedipulating" => MissionPhase::Pedipulating,
-        "push" | "pushing" => MissionPhase::Pushing,
-        "return_home" | "returning" => MissionPhase::Returning,
-        "done" => MissionPhase::Done,
-        "aborted" => MissionPhase::Aborted,
-        "failed" => MissionPhase::Failed,
-        _ => MissionPhase::Unavailable,
     }
 }
 
@@ -945,14 +913,6 @@ pub fn spawn(hub: Arc<Hub>, src: ReplaySource, opts: ReplayOptions) -> anyhow::R
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn phase_names_map() {
-        assert_eq!(mission_phase("Pushing"), MissionPhase::Pushing);
-        assert_eq!(mission_phase("plan_base"), MissionPhase::Planned);
-        assert_eq!(mission_phase("return_home"), MissionPhase::Returning);
-        assert_eq!(mission_phase("something else"), MissionPhase::Unavailable);
-    }
 
     #[test]
     fn clouds_with_bad_strides_give_no_points() {

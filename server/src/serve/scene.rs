@@ -19,14 +19,14 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use felis_shared::protocol::{
-    BaseGoal, ClusterBox, ContactPoint, LabelSource, PointCloud, PointLabel, Scene, ServerMsg, SlopeArrow, SplineView, Strategy,
+    BaseGoal, ClusterBox, ContactPoint, LabelSource, PointCloud, PointLabel, Scene, ServerMsg, SlopeArrow, SplineView,
 };
 use nalgebra::{Point3, Quaternion, Rotation2, UnitQuaternion, Vector2};
 
 use super::hub::{self, Hub, lock};
 use super::sim_loop::CloudJob;
 use crate::affordance::pipeline::{self, PipelineConfig, PipelineRun};
-use crate::affordance::{ContactStrategy, RobotPose};
+use crate::affordance::RobotPose;
 
 /// Voxel edge of the label model, m.
 pub const LABEL_VOXEL_M: f32 = 0.03;
@@ -85,14 +85,6 @@ pub fn labels_of(run: &PipelineRun) -> Vec<PointLabel> {
         }
     }
     labels
-}
-
-fn strategy(s: ContactStrategy) -> Strategy {
-    match s {
-        ContactStrategy::ClosestToBase => Strategy::ClosestToBase,
-        ContactStrategy::ClosestToFoot => Strategy::ClosestToFoot,
-        ContactStrategy::Centre => Strategy::Centre,
-    }
 }
 
 fn f3(p: &Point3<f64>) -> [f32; 3] {
@@ -162,8 +154,8 @@ pub fn scene_for(run: &PipelineRun, plan: Option<&crate::affordance::Plan>, cfg:
         push_heading_w: plan.push_heading_w as f32,
         from_slope: plan.heading_source == crate::affordance::base_pose::HeadingSource::Slope,
     });
-    scene.contacts = plan.contacts.iter().map(|(s, p)| ContactPoint { strategy: strategy(*s), p_w: f3(p) }).collect();
-    scene.chosen = Some(strategy(plan.strategy));
+    scene.contacts = plan.contacts.iter().map(|(s, p)| ContactPoint { strategy: *s, p_w: f3(p) }).collect();
+    scene.chosen = Some(plan.strategy);
     // The spline is x, y in the goal base frame (yaw only), z above the local ground.
     let rot = Rotation2::new(g.yaw_goal_w);
     let to_world = |v: &nalgebra::Vector3<f64>| {

@@ -22,7 +22,7 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 use anyhow::{Context, Result};
 use felis_shared::modes::{Mode, Request, RequestSource};
 use felis_shared::protocol::{
-    self, Command, ControlStatus, FaultInfo, Hello, MissionMetrics, MissionPhase, Outcome, Pose, Rates, Reply, RobotState, ServerMsg,
+    self, Command, ControlStatus, FaultInfo, Hello, MissionMetrics, MissionStage, Outcome, Pose, Rates, Reply, RobotState, ServerMsg,
     Telemetry, TraceSample, Traces,
 };
 
@@ -105,7 +105,7 @@ pub struct SimLoop {
     /// A mission being built, and who asked for it.
     pending: Option<(Pending, u32, tokio::sync::mpsc::Sender<axum::body::Bytes>)>,
     /// How the last mission ended (phase, reason), shown until the next one or a reset.
-    ended: Option<(MissionPhase, Option<String>)>,
+    ended: Option<(MissionStage, Option<String>)>,
     /// Perception runs of the mission already streamed.
     mission_perceptions: usize,
     /// Scene revisions streamed from missions.
@@ -486,7 +486,7 @@ impl SimLoop {
         if self.mission.as_ref().is_some_and(Mission::finished)
             && let Some(m) = self.mission.take()
         {
-            let phase = live_mission::protocol_phase(m.phase(), m.failure());
+            let phase = live_mission::stage(m.phase(), m.failure());
             let why = m.failure().map(|f| f.to_string());
             tracing::info!(?phase, reason = why.as_deref().unwrap_or(""), "mission ended; the loop goes on with its robot");
             if let Some(r) = &mut self.record {
@@ -528,16 +528,16 @@ impl SimLoop {
     }
 
     /// The mission's phase, awaited button, failure and FR-foot target for the console.
-    fn mission_view(&self) -> (MissionPhase, Option<Request>, Option<String>, Option<[f64; 3]>) {
+    fn mission_view(&self) -> (MissionStage, Option<Request>, Option<String>, Option<[f64; 3]>) {
         match (&self.mission, &self.ended) {
             (Some(m), _) => (
-                live_mission::protocol_phase(m.phase(), m.failure()),
+                live_mission::stage(m.phase(), m.failure()),
                 m.awaiting().map(live_mission::request_of),
                 m.failure().map(|f| f.to_string()),
                 m.foot_target_w(),
             ),
             (None, Some((phase, why))) => (*phase, None, why.clone(), None),
-            (None, None) => (MissionPhase::Idle, None, None, None),
+            (None, None) => (MissionStage::Idle, None, None, None),
         }
     }
 
@@ -637,7 +637,7 @@ impl SimLoop {
             sent_unix_us,
             robot,
             control,
-            mission_phase: phase,
+            mission_stage: phase,
             metrics,
         };
         let mission = telemetry.metrics.clone();
@@ -659,7 +659,8 @@ impl SimLoop {
                 .iter()
                 .map(|v| ApiVerdict { request: v.request, allowed: v.is_allowed(), reason: v.refusal.as_ref().map(|r| r.to_string()) })
                 .collect(),
-            mission_phase: phase,
+            mission_phase: phase.phase(),
+            mission_stage: phase.label(),
             mission,
             mission_preset: Some(self.hub.cfg.mission.preset),
             robot_pose: ApiPose { p: base.p, q_wxyz: base.q_wxyz, yaw_rad: yaw as f32 },
