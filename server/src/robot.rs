@@ -3,6 +3,11 @@
 //! It mirrors the Unitree low-level interface: a `LowState` of sensors comes in, a `LowCmd` of
 //! per-motor PD targets goes out, both in SDK motor order. The simulator (`sim::SimRobot`) implements
 //! it now, the DDS bridge to the real Go2 later; nothing above this trait knows which one it drives.
+//!
+//! [`MissionRobot`] adds what a mission and the console need beyond the motors: the base's state
+//! ([`BaseState`], an estimator's output on the real robot), the LiDAR and the terrain height. The
+//! simulator's ground truth reaches the caller only through [`MissionRobot::sim`], which is `None`
+//! on a real robot: what reads it (metrics, the console's truth overlay) is sim-only by type.
 
 use crate::go2::{NUM_FEET, NUM_JOINTS};
 
@@ -107,5 +112,72 @@ pub trait Robot {
     /// Control tick, s.
     fn dt(&self) -> f64 {
         crate::go2::PHYSICS_DT
+    }
+}
+
+/// The base's state as the policies and the mission read it: pose and velocity, the joints, the
+/// feet and the terrain under the base. On the real robot a state estimator produces it from
+/// `LowState` (paper V); the simulator reports its truth in its place, as in training.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct BaseState {
+    /// Time of the state, s.
+    pub time_s: f64,
+    /// Base position, world frame, m.
+    pub p_base_w: [f64; 3],
+    /// Base orientation, world frame, quaternion (w, x, y, z).
+    pub q_base_w: [f64; 4],
+    /// Heading: the yaw of `q_base_w`, rad.
+    pub yaw_rad: f64,
+    /// Base linear velocity, base frame, m/s.
+    pub v_base_b: [f64; 3],
+    /// Base angular velocity, base frame, rad/s.
+    pub w_base_b: [f64; 3],
+    /// Gravity direction in the base frame (unit vector; (0, 0, −1) when level).
+    pub g_proj_b: [f64; 3],
+    /// Joint positions, SDK order, rad.
+    pub q: [f64; NUM_JOINTS],
+    /// Joint velocities, SDK order, rad/s.
+    pub dq: [f64; NUM_JOINTS],
+    /// Foot centres, world frame, m.
+    pub p_feet_w: [[f64; 3]; NUM_FEET],
+    /// Normal contact force per foot (FR, FL, RR, RL), N.
+    pub foot_force: [f64; NUM_FEET],
+    /// Terrain height under the base, world z, m.
+    pub ground_z_m: f64,
+}
+
+impl BaseState {
+    /// The base pose, world frame.
+    pub fn pose_w(&self) -> (nalgebra::Point3<f64>, nalgebra::UnitQuaternion<f64>) {
+        let [w, x, y, z] = self.q_base_w;
+        (nalgebra::Point3::from(self.p_base_w), nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z)))
+    }
+
+    /// Base height over the terrain under it, m.
+    pub fn height_m(&self) -> f64 {
+        self.p_base_w[2] - self.ground_z_m
+    }
+}
+
+/// A robot a mission can run on: the motors of [`Robot`], the base's state, the LiDAR and the
+/// terrain (the simulated Go2 now, the real one over DDS).
+pub trait MissionRobot: Robot + Send {
+    /// The base's state now (the estimate; the simulator's truth in its place).
+    fn base_state(&self) -> BaseState;
+    /// Terrain height at world (x, y), m (the simulator's terrain; the perceived ground on the
+    /// real robot).
+    fn terrain_height_w(&self, x: f64, y: f64) -> f64;
+    /// Seconds between LiDAR clouds.
+    fn lidar_period_s(&self) -> f64;
+    /// The LiDAR cloud now.
+    fn lidar_scan(&mut self) -> crate::sim::lidar::LidarScan;
+    /// The simulator behind this robot, for what only a simulation has (ground truth for metrics
+    /// and the console's truth overlay, contact-based falls, teleporting); `None` on a real robot.
+    fn sim(&self) -> Option<&crate::sim::SimRobot> {
+        None
+    }
+    /// The simulator, mutably (teleporting the base in experiments); `None` on a real robot.
+    fn sim_mut(&mut self) -> Option<&mut crate::sim::SimRobot> {
+        None
     }
 }

@@ -143,6 +143,19 @@ pub fn plan(perception: &Perception, robot: &RobotPose, cfg: &AffordanceConfig) 
     plan_on_points(perception, choice.index, &points, psi, heading_source, goal, cfg)
 }
 
+/// The plan for `base`'s target with the pushing heading forced to `psi` (world, rad): Algorithm 1
+/// for ψ from the base pose `robot`, the contact points at that goal, the spline of the chosen one
+/// (`felis mission --push-heading-deg`, `felis experiment approach`); `None` when the strategy
+/// finds no point there.
+pub fn with_heading(perception: &Perception, base: &Plan, robot: &RobotPose, cfg: &AffordanceConfig, psi: f64) -> Option<Plan> {
+    let cluster = &perception.clusters[base.target];
+    let points = cluster.points(&perception.cloud.points);
+    let o_w = cluster.centre;
+    let psi = super::transforms::wrap_to_pi(psi);
+    let goal = base_pose::base_pose_goal(psi, &robot.p_w, &robot.q_w, &o_w, &cfg.base_pose.p_ee_d_for(&points, &o_w, psi), &cfg.base_pose.q_ee());
+    plan_on_points(perception, base.target, &points, psi, base.heading_source, goal, cfg).ok().flatten()
+}
+
 /// The contact points at `goal` on target `target` (pushed along `psi`), and the spline of the
 /// configured strategy's point; `Ok(None)` when that strategy finds no point. Shared by [`plan`]
 /// and plans with a forced heading (`felis experiment approach`).

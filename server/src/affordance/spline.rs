@@ -150,6 +150,14 @@ pub fn clamp_push_point(p: &Vector3<f64>, cfg: &PushSplineConfig) -> Vector3<f64
     Vector3::from_fn(|i, _| p[i].clamp(cfg.push_min[i], cfg.push_max[i]))
 }
 
+/// Algorithm 2 for a push point in the command frame of the base pose at the push (x, y in the
+/// base's heading frame, z above the ground): the point clamped into the executor's ranges and the
+/// spline through it. The mission re-anchors the plan's contact point at the base pose reached.
+pub fn anchored(p_push_c: &Vector3<f64>, cfg: &PushSplineConfig) -> Result<(Vector3<f64>, PushSpline), SplineError> {
+    let p = clamp_push_point(p_push_c, cfg);
+    PushSpline::from_config(&p, cfg).map(|s| (p, s))
+}
+
 /// The pedipulation trajectory of Algorithm 2.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PushSpline {

@@ -963,7 +963,7 @@ mod tests {
 
     #[test]
     fn a_summary_counts_touches_moved_rocks_bumps_and_leaning_apart() {
-        use crate::mission::orchestrator::test_support::report;
+        use crate::mission::report::test_support::report;
         // A touch that moved the rock 0.2 m; a push under 25 N that moved it 0.05 m with the
         // trunk on the rock; a push that left it (1 cm) after the approach had bumped it 3 cm.
         let touch = report(None);
@@ -981,7 +981,7 @@ mod tests {
         never.table = crate::mission::metrics::table_row(&[], &Default::default());
         never.table.position_error_m = Some(0.5);
         let f = crate::mission::Failure::TimeLimit(90.0);
-        never.failure = Some(crate::mission::orchestrator::FailureReport { phase: Phase::Navigate, reason: f.to_string(), detail: f });
+        never.failure = Some(crate::mission::report::FailureReport { phase: Phase::Navigate, reason: f.to_string(), detail: f });
         let rows: Vec<Row> = [touch, slid, stuck, never].into_iter().map(|report| Row { group: "all".into(), report }).collect();
         let s = summarise("all", &rows.iter().collect::<Vec<_>>());
         assert_eq!((s.n, s.done, s.pushed, s.touch, s.moved, s.bumped, s.body_on_rock), (4, 3, 3, 1, 2, 1, 1));
@@ -1006,7 +1006,7 @@ mod tests {
 
     #[test]
     fn touches_are_counted_by_the_force_that_slides_the_rock() {
-        use crate::mission::orchestrator::test_support::report;
+        use crate::mission::report::test_support::report;
         let with = |slide: f64, force: Option<f64>, disp: f64| {
             let mut r = report(None);
             r.rock.as_mut().unwrap().slide_force_n = slide;
@@ -1030,7 +1030,7 @@ mod tests {
 
     #[test]
     fn an_efficiency_gap_within_two_standard_errors_is_no_ordering() {
-        use crate::mission::orchestrator::test_support::report;
+        use crate::mission::report::test_support::report;
         let group = |name: &str, effs: &[f64]| {
             let rows: Vec<Row> = effs
                 .iter()
@@ -1058,7 +1058,7 @@ mod tests {
 
     #[test]
     fn the_presets_table_sets_the_papers_figures_beside_both_presets() {
-        use crate::mission::orchestrator::test_support::report;
+        use crate::mission::report::test_support::report;
         let run = |name: &str, preset: Preset, groups: &[&str], disp: f64| {
             let rows: Vec<Row> = groups.iter().map(|g| {
                 let mut r = report(None);

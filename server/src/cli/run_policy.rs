@@ -87,7 +87,7 @@ pub fn run(args: Args) -> Result<()> {
     let mut min_h = f64::INFINITY;
     let mut fell_at_s = None;
     for k in 0..steps {
-        let low = driver.act(&world, &cmd)?;
+        let low = driver.act(&crate::sim::robot::base_state(&world, &world.truth()), &cmd)?;
         world.set_command(&low)?;
         for _ in 0..go2::POLICY_DECIMATION {
             world.step();

@@ -113,7 +113,7 @@ fn episode(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, draw: 
                 CommandDraw::Saturated => crate::train::locomotion::saturated_command([[-1.0, 1.0]; 3], rng.random()),
             };
         }
-        match driver.act(&world, &cmd) {
+        match driver.act(&crate::sim::robot::base_state(&world, &world.truth()), &cmd) {
             Ok(low) => world.set_command(&low)?,
             Err(e) => {
                 tracing::warn!("policy step failed: {e}");

@@ -5,7 +5,10 @@
 //! `phase` (phases, confirmations, failures), `config` (thresholds, timings, policy files),
 //! `approach` (intermediate goals behind the goal and around the object), `dock` (the proportional
 //! last centimetres of the approach),
-//! `orchestrator` (the trial on the simulator through the Robot / ControlLoop / FSM stack),
+//! `transition` (the phase rules as a pure function of one tick's facts), `target` (what a
+//! perception run means for the mission), `policies` (the three ONNX policies and how the base
+//! reaches the goal), `orchestrator` (the trial on a `MissionRobot` through the ControlLoop / FSM
+//! stack), `report` (one trial's report),
 //! `metrics` (Table III's columns as pure functions of the trace, and the paper's aggregates),
 //! `preset` (the `felis` defaults and the paper-faithful `paper` settings), `record` (the trial as a
 //! recording and its index row, issue 9).
@@ -16,10 +19,16 @@ pub mod dock;
 pub mod metrics;
 pub mod orchestrator;
 pub mod phase;
+pub mod policies;
 pub mod preset;
 pub mod record;
+pub mod report;
+pub mod target;
+pub mod transition;
 
 pub use config::{MissionConfig, MissionConfigError, PushFrame};
-pub use orchestrator::{Actor, InjectedFault, Mission, MissionError, MissionReport, NavigationMode, Policies};
+pub use orchestrator::{Mission, MissionError};
+pub use policies::{Actor, InjectedFault, NavigationMode, Policies};
+pub use report::MissionReport;
 pub use phase::{Confirmation, Failure, Phase};
 pub use preset::Preset;

@@ -10,7 +10,7 @@
 //! unrecorded trial of the same seed run the same ticks.
 
 use super::metrics::TraceSample;
-use super::orchestrator::MissionReport;
+use super::report::MissionReport;
 use super::phase::Phase;
 use crate::control::TickReport;
 use crate::control::supervisor::Fault;
@@ -114,8 +114,8 @@ pub fn trial_metrics(report: &MissionReport, arrival: Option<&TraceSample>, obje
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mission::orchestrator::test_support::report;
-    use crate::mission::orchestrator::FailureReport;
+    use crate::mission::report::test_support::report;
+    use crate::mission::report::FailureReport;
     use crate::mission::phase::Failure;
 
     #[test]

@@ -7,7 +7,7 @@ use super::action::{self, ActionError};
 use super::observation::{self, Proprio};
 use super::onnx::{OnnxPolicy, PolicyError};
 use crate::go2::{self, NUM_JOINTS};
-use crate::robot::LowCmd;
+use crate::robot::{BaseState, LowCmd};
 use crate::sim::{Truth, World};
 
 /// Observation layout of a locomotion policy.
@@ -52,18 +52,14 @@ pub enum DriverError {
     Action(#[from] ActionError),
 }
 
-/// Proprioception from ground truth (the estimator stands in for it on the real robot).
+/// Proprioception of the base's state (an estimate on the real robot, truth in simulation).
+pub fn proprio(s: &BaseState, last_action: [f32; NUM_JOINTS]) -> Proprio {
+    Proprio { v_base_b: s.v_base_b, w_base_b: s.w_base_b, base_height: s.height_m(), g_proj_b: s.g_proj_b, q: s.q, dq: s.dq, last_action }
+}
+
+/// Proprioception from ground truth (training and evaluation).
 pub fn proprio_from_truth(world: &World, truth: &Truth, last_action: [f32; NUM_JOINTS]) -> Proprio {
-    let ground = world.spec.ground_height(truth.p_base_w[0], truth.p_base_w[1]);
-    Proprio {
-        v_base_b: truth.v_base_b,
-        w_base_b: truth.w_base_b,
-        base_height: truth.p_base_w[2] - ground,
-        g_proj_b: truth.g_proj_b,
-        q: truth.q,
-        dq: truth.dq,
-        last_action,
-    }
+    proprio(&crate::sim::robot::base_state(world, truth), last_action)
 }
 
 /// A paper-layout (49-D) locomotion policy's memory between its steps, the last action: the
@@ -86,7 +82,12 @@ impl Walker {
         self.last_action = [0.0; NUM_JOINTS];
     }
 
-    /// The 49-D observation for velocity command `cmd` (noise-free).
+    /// The 49-D observation of the base's state for velocity command `cmd`.
+    pub fn observe(&self, state: &BaseState, cmd: &[f64; 3]) -> Vec<f32> {
+        observation::locomotion(&proprio(state, self.last_action), cmd)
+    }
+
+    /// The 49-D observation from ground truth for velocity command `cmd` (noise-free; training).
     pub fn observation(&self, world: &World, truth: &Truth, cmd: &[f64; 3]) -> Vec<f32> {
         observation::locomotion(&proprio_from_truth(world, truth, self.last_action), cmd)
     }
@@ -120,28 +121,27 @@ impl<'p> LocomotionDriver<'p> {
     }
 
     /// The observation for a velocity command `(v_x, v_y, ω_z)` in the base frame.
-    pub fn observe(&self, world: &World, truth: &Truth, cmd: &[f64; 3]) -> Vec<f32> {
+    pub fn observe(&self, s: &BaseState, cmd: &[f64; 3]) -> Vec<f32> {
         let default = self.layout.default_pos();
         // go2_rl_ws' legacy nodes start from (q − default)/0.25 as the "last action"; ours from zero.
         let last = self.last_action.unwrap_or_else(|| match self.layout {
             LocomotionLayout::Locomotion => [0.0; NUM_JOINTS],
             _ => {
-                let rel: [f64; NUM_JOINTS] = std::array::from_fn(|j| (truth.q[j] - default[j]) / go2::ACTION_SCALE);
+                let rel: [f64; NUM_JOINTS] = std::array::from_fn(|j| (s.q[j] - default[j]) / go2::ACTION_SCALE);
                 go2::sdk_to_isaac(&rel).map(|v| v as f32)
             }
         });
-        let p = proprio_from_truth(world, truth, last);
+        let p = proprio(s, last);
         match self.layout {
             LocomotionLayout::Locomotion => observation::locomotion(&p, cmd),
             LocomotionLayout::Legacy45 => observation::legacy45(&p, cmd),
-            LocomotionLayout::Legacy49Contacts => observation::legacy49_contacts(&p, cmd, &truth.foot_force),
+            LocomotionLayout::Legacy49Contacts => observation::legacy49_contacts(&p, cmd, &s.foot_force),
         }
     }
 
     /// One 50 Hz policy step: the walking command to apply for the next 20 ms.
-    pub fn act(&mut self, world: &World, cmd: &[f64; 3]) -> Result<LowCmd, DriverError> {
-        let truth = world.truth();
-        let obs = self.observe(world, &truth, cmd);
+    pub fn act(&mut self, s: &BaseState, cmd: &[f64; 3]) -> Result<LowCmd, DriverError> {
+        let obs = self.observe(s, cmd);
         let raw = self.policy.run(&obs)?;
         let targets = action::joint_targets(&raw, &self.layout.default_pos())?;
         self.last_action = Some(std::array::from_fn(|i| raw[i]));

@@ -8,10 +8,11 @@ use mujoco_rs::mujoco_c::_mjtObjBase::*;
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion};
 
 use crate::go2;
+use crate::robot::MissionRobot;
 use crate::sim::World;
 
 /// The drawable geoms of a world: their ids and descriptions, in the same order.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct DrawModel {
     /// MuJoCo geom ids.
     pub geom_ids: Vec<usize>,
@@ -101,9 +102,24 @@ fn mesh_shape(world: &World, mesh: usize) -> Shape {
     Shape::Mesh { vertices, triangles }
 }
 
+/// Sim-only: the terrain of the simulated world (level without a simulator).
+pub fn terrain(robot: &dyn MissionRobot) -> Terrain {
+    robot.sim().map_or(Terrain { slope_rad: 0.0, ascent_azimuth_rad: 0.0 }, |s| terrain_of(s.world()))
+}
+
 /// The terrain of a world.
-pub fn terrain(world: &World) -> Terrain {
+pub fn terrain_of(world: &World) -> Terrain {
     Terrain { slope_rad: world.spec.slope_rad as f32, ascent_azimuth_rad: world.spec.slope_dir_rad as f32 }
+}
+
+/// Sim-only: the geoms the console draws (none without a simulator).
+pub fn draw_model(robot: &dyn MissionRobot) -> DrawModel {
+    robot.sim().map_or_else(DrawModel::default, |s| DrawModel::of(s.world()))
+}
+
+/// Sim-only: the rock's position, world frame (none without a simulator).
+pub fn rock_w(robot: &dyn MissionRobot) -> Option<[f64; 3]> {
+    robot.sim().and_then(|s| s.truth().p_rock_w)
 }
 
 /// Yaw of a (w, x, y, z) quaternion, rad.

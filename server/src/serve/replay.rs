@@ -513,7 +513,7 @@ impl Body {
 
     fn terrain(&self) -> Terrain {
         match self {
-            Body::World(w, _) => model::terrain(w),
+            Body::World(w, _) => model::terrain_of(w),
             Body::Simple(_) => Terrain { slope_rad: 0.0, ascent_azimuth_rad: 0.0 },
         }
     }

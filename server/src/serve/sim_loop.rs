@@ -31,14 +31,15 @@ use super::live_mission::{self, Pending, Route};
 use crate::mission::Mission;
 use super::model::{self, DrawModel};
 use super::ServeConfig;
-use crate::control::actions::{Action, ActionError, ActionSource, NoPolicy};
+use crate::control::actions::{Action, ActionError, NoPolicy};
+use crate::mission::policies::Prepared;
 use crate::control::control_loop::{Clock, jitter_summary};
 use crate::control::controller::{Controller, TickReport};
 use crate::control::fsm;
 use crate::go2::{self, POLICY_DECIMATION};
 use crate::policy::driver::{LocomotionDriver, LocomotionLayout};
 use crate::policy::onnx::OnnxPolicy;
-use crate::robot::{LowState, Robot};
+use crate::robot::MissionRobot;
 use crate::sim::{Scenario, SimRobot};
 
 /// Telemetry every this many ticks (200 Hz / 4 = 50 Hz).
@@ -64,16 +65,6 @@ pub struct CloudJob {
     pub world_revision: u32,
 }
 
-/// The locomotion policy's answer for the coming tick.
-#[derive(Default)]
-struct Prepared(Option<Result<Action, ActionError>>);
-
-impl ActionSource for Prepared {
-    fn poll(&mut self, _now_s: f64, _state: &LowState) -> Result<Option<Action>, ActionError> {
-        self.0.take().transpose()
-    }
-}
-
 /// A request waiting for the verdict of its tick.
 struct Waiting {
     id: u32,
@@ -86,7 +77,9 @@ pub struct SimLoop {
     hub: Arc<Hub>,
     scenario: Scenario,
     seed: u64,
-    robot: SimRobot,
+    /// The robot: the simulated Go2 (what only a simulation has, the console's truth overlay and
+    /// the rock's measures, is read through `MissionRobot::sim`).
+    robot: Box<dyn MissionRobot>,
     controller: Controller,
     draw: DrawModel,
     policy: Option<OnnxPolicy>,
@@ -119,7 +112,7 @@ pub struct SimLoop {
 impl SimLoop {
     /// Builds the world of `scenario` with `cfg.seed` and loads the policy when there is one.
     pub fn new(cfg: &ServeConfig, scenario: Scenario, hub: Arc<Hub>, clouds: SyncSender<CloudJob>) -> Result<Self> {
-        let robot = SimRobot::from_scenario(&scenario, cfg.seed).context("building the world")?;
+        let robot: Box<dyn MissionRobot> = Box::new(SimRobot::from_scenario(&scenario, cfg.seed).context("building the world")?);
         let policy = cfg.policy.as_ref().and_then(|p| match OnnxPolicy::load(p, LocomotionLayout::Locomotion.obs_dim(), 12) {
             Ok(pol) => {
                 tracing::info!(path = %p.display(), "locomotion policy loaded");
@@ -131,7 +124,7 @@ impl SimLoop {
             }
         });
         let commands = hub.take_commands().context("the command queue was already taken")?;
-        let draw = DrawModel::of(robot.world());
+        let draw = model::draw_model(&*robot);
         let record = cfg.record.as_ref().and_then(|dir| match super::session_record::SessionRecorder::start(hub.clone(), dir, &cfg.scenario, cfg.seed) {
             Ok(r) => Some(r),
             Err(e) => {
@@ -143,7 +136,7 @@ impl SimLoop {
             hub,
             scenario,
             seed: cfg.seed,
-            rock_start_w: robot.truth().p_rock_w,
+            rock_start_w: model::rock_w(&*robot),
             robot,
             controller: Controller::new(),
             draw,
@@ -190,7 +183,7 @@ impl SimLoop {
             scenario: self.hub.cfg.scenario.clone(),
             seed: self.seed,
             world_revision: self.world_revision,
-            terrain: model::terrain(self.robot.world()),
+            terrain: model::terrain(&*self.robot),
             geoms: self.draw.geoms.clone(),
             rates: Rates {
                 control_hz: (1.0 / go2::PHYSICS_DT) as f32,
@@ -207,7 +200,7 @@ impl SimLoop {
 
     /// Rebuilds the world (same scenario) with `seed`.
     fn reset(&mut self, seed: u64) -> Result<(), String> {
-        let robot = SimRobot::from_scenario(&self.scenario, seed).map_err(|e| e.to_string())?;
+        let robot = Box::new(SimRobot::from_scenario(&self.scenario, seed).map_err(|e| e.to_string())?);
         if self.mission.take().is_some() {
             tracing::info!("world reset: the running mission is dropped");
         }
@@ -216,11 +209,11 @@ impl SimLoop {
         self.robot = robot;
         self.seed = seed;
         self.controller = Controller::new();
-        self.draw = DrawModel::of(self.robot.world());
+        self.draw = model::draw_model(&*self.robot);
         self.world_revision = self.world_revision.wrapping_add(1);
         self.tick = 0;
         self.last_scan_s = f64::NEG_INFINITY;
-        self.rock_start_w = self.robot.truth().p_rock_w;
+        self.rock_start_w = model::rock_w(&*self.robot);
         self.peak_fr_force_n = 0.0;
         if let Some(r) = &mut self.record {
             r.rotate(&self.hub.cfg.scenario, seed, self.world_revision);
@@ -339,7 +332,7 @@ impl SimLoop {
         let cmd = if now_s <= self.cmd_vel_until_s { self.cmd_vel } else { [0.0; 3] };
         source.0 = Some(
             driver
-                .act(self.robot.world(), &cmd)
+                .act(&self.robot.base_state(), &cmd)
                 .map(|c| Action { time_s: now_s, targets: c.q.to_vec() })
                 .map_err(|e| ActionError::Inference(e.to_string())),
         );
@@ -389,8 +382,8 @@ impl SimLoop {
                     }
                     continue;
                 }
-                if let Some(r) = &mut self.record {
-                    r.tick(&self.robot.truth(), &report, self.controller.last_fault());
+                if let (Some(r), Some(sim)) = (&mut self.record, self.robot.sim()) {
+                    r.tick(&sim.truth(), &report, self.controller.last_fault());
                 }
                 self.note_rock_force();
                 if self.tick.is_multiple_of(TELEMETRY_DECIMATION) {
@@ -436,8 +429,8 @@ impl SimLoop {
                 return;
             }
         };
-        self.draw = DrawModel::of(m.robot().world());
-        self.rock_start_w = m.robot().truth().p_rock_w;
+        self.draw = model::draw_model(m.robot());
+        self.rock_start_w = model::rock_w(m.robot());
         self.peak_fr_force_n = 0.0;
         self.world_revision = self.world_revision.wrapping_add(1);
         self.cmd_vel_until_s = f64::NEG_INFINITY;
@@ -471,8 +464,8 @@ impl SimLoop {
         let report = m.last_report().cloned();
         if let Some(report) = &report {
             Self::answer(waiting, report);
-            if let Some(r) = &mut self.record {
-                r.tick(&m.robot().truth(), report, m.controller().last_fault());
+            if let (Some(r), Some(sim)) = (&mut self.record, m.sim()) {
+                r.tick(&sim.truth(), report, m.controller().last_fault());
             }
         }
         let now_s = m.now_s();
@@ -519,7 +512,7 @@ impl SimLoop {
         let scene = super::scene::scene_for(run, m.plan(), &m.config().pipeline, self.mission_scene_revision, m.now_s(), 0.0);
         let labels = super::scene::labels_of(run);
         let points: Vec<[f32; 3]> = run.perception.cloud.points.iter().map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect();
-        let origin = m.robot().truth().p_base_w.map(|v| v as f32);
+        let origin = m.robot().base_state().p_base_w.map(|v| v as f32);
         self.hub.publish_msg(&ServerMsg::Cloud(protocol::PointCloud::quantise(m.now_s(), origin, &points, &labels, protocol::LabelSource::Perceived)));
         *lock(&self.hub.goal) = scene.goal;
         if let Some(frame) = hub::encode(&ServerMsg::Scene(scene)) {
@@ -542,7 +535,7 @@ impl SimLoop {
     }
 
     fn maybe_scan(&mut self) {
-        let t = self.robot.world().time();
+        let t = self.robot.low_state().time_s;
         if t - self.last_scan_s < self.robot.lidar_period_s() - 1e-9 {
             return;
         }
@@ -551,12 +544,12 @@ impl SimLoop {
         if let Some(r) = &mut self.record {
             r.lidar(&scan);
         }
-        let truth = self.robot.truth();
+        let state = self.robot.base_state();
         let job = CloudJob {
             time_s: scan.time_s,
             points_w: scan.points_w,
-            p_base_w: truth.p_base_w,
-            q_base_w: truth.q_base_w,
+            p_base_w: state.p_base_w,
+            q_base_w: state.q_base_w,
             world_revision: self.world_revision,
         };
         match self.clouds.try_send(job) {
@@ -573,7 +566,7 @@ impl SimLoop {
     fn note_rock_force(&mut self) {
         let now_n = match &self.mission {
             Some(m) => m.fr_rock_force_n(),
-            None => self.robot.world().contact_forces().fr_rock_n(),
+            None => self.robot.sim().map_or(0.0, |s| s.world().contact_forces().fr_rock_n()),
         };
         self.peak_fr_force_n = self.peak_fr_force_n.max(now_n);
     }
@@ -582,26 +575,31 @@ impl SimLoop {
         let (phase, awaiting, failure, foot_target_w) = self.mission_view();
         let (robot, last_fault) = match &self.mission {
             Some(m) => (m.robot(), m.controller().last_fault()),
-            None => (&self.robot, self.controller.last_fault()),
+            None => (&*self.robot, self.controller.last_fault()),
         };
-        let truth = robot.truth();
+        // The base as the robot reports it; the rock's force, its position and the bodies' poses
+        // for drawing are the simulator's (sim-only: none on a real robot).
+        let base_state = robot.base_state();
+        let truth = robot.sim().map(SimRobot::truth);
+        let fr_rock_force_n = truth.as_ref().map_or(0.0, |t| t.fr_rock_force_n);
+        let p_rock_w = truth.as_ref().and_then(|t| t.p_rock_w);
         let state = robot.low_state();
         let arr3 = |a: &[f64; 3]| a.map(|v| v as f32);
         let cmd_vel = if now_s <= self.cmd_vel_until_s { self.cmd_vel } else { [0.0; 3] };
-        self.peak_fr_force_n = self.peak_fr_force_n.max(truth.fr_rock_force_n);
-        let base = Pose { p: arr3(&truth.p_base_w), q_wxyz: truth.q_base_w.map(|v| v as f32) };
+        self.peak_fr_force_n = self.peak_fr_force_n.max(fr_rock_force_n);
+        let base = Pose { p: arr3(&base_state.p_base_w), q_wxyz: base_state.q_base_w.map(|v| v as f32) };
         let robot = RobotState {
             base,
-            v_base_b: arr3(&truth.v_base_b),
-            w_base_b: arr3(&truth.w_base_b),
+            v_base_b: arr3(&base_state.v_base_b),
+            w_base_b: arr3(&base_state.w_base_b),
             cmd_vel: arr3(&cmd_vel),
             q: state.q.map(|v| v as f32),
             dq: state.dq.map(|v| v as f32),
             foot_force: state.foot_force.map(|v| v as f32),
-            fr_foot_force_n: truth.fr_rock_force_n as f32,
-            feet_w: truth.p_feet_w.map(|p| arr3(&p)),
+            fr_foot_force_n: fr_rock_force_n as f32,
+            feet_w: base_state.p_feet_w.map(|p| arr3(&p)),
             fr_foot_target_w: foot_target_w.map(|p| arr3(&p)),
-            geom_poses: self.draw.poses(robot.world()),
+            geom_poses: robot.sim().map_or_else(Vec::new, |sim| self.draw.poses(sim.world())),
         };
         let allowed = fsm::allowed_requests(report.mode, &report.status, RequestSource::Operator);
         let last_fault = last_fault.map(FaultInfo::from);
@@ -615,13 +613,13 @@ impl SimLoop {
             autonomy_armed: report.status.autonomy_armed,
         };
         let goal = *lock(&self.hub.goal);
-        let yaw = model::yaw_of(&truth.q_base_w);
-        let fr = truth.p_feet_w[go2::FR_FOOT];
+        let yaw = base_state.yaw_rad;
+        let fr = base_state.p_feet_w[go2::FR_FOOT];
         let foot_target_err = foot_target_w.map(|t| ((t[0] - fr[0]).powi(2) + (t[1] - fr[1]).powi(2) + (t[2] - fr[2]).powi(2)).sqrt() as f32);
         let metrics = MissionMetrics {
-            goal_distance_m: goal.map(|g| ((g.p_w[0] as f64 - truth.p_base_w[0]).hypot(g.p_w[1] as f64 - truth.p_base_w[1])) as f32),
+            goal_distance_m: goal.map(|g| ((g.p_w[0] as f64 - base_state.p_base_w[0]).hypot(g.p_w[1] as f64 - base_state.p_base_w[1])) as f32),
             goal_heading_err_rad: goal.map(|g| crate::sim::scenario::wrap_angle(g.yaw_w as f64 - yaw) as f32),
-            rock_displacement_m: match (self.rock_start_w, truth.p_rock_w) {
+            rock_displacement_m: match (self.rock_start_w, p_rock_w) {
                 (Some(a), Some(b)) => Some((a[0] - b[0]).hypot(a[1] - b[1]) as f32),
                 _ => None,
             },
@@ -643,10 +641,10 @@ impl SimLoop {
         let mission = telemetry.metrics.clone();
         let trace = TraceSample {
             time_s: now_s,
-            fr_foot_w: arr3(&truth.p_feet_w[go2::FR_FOOT]),
-            fr_force_n: truth.fr_rock_force_n as f32,
+            fr_foot_w: arr3(&fr),
+            fr_force_n: fr_rock_force_n as f32,
             foot_target_err_m: foot_target_err,
-            vx: [truth.v_base_b[0] as f32, cmd_vel[0] as f32],
+            vx: [base_state.v_base_b[0] as f32, cmd_vel[0] as f32],
         };
         let api = ApiState {
             scenario: self.hub.cfg.scenario.clone(),

@@ -6,7 +6,7 @@ use super::scenario::{Scenario, WorldSpec};
 use super::sensors::SensorModel;
 use super::world::{Truth, World};
 use super::SimError;
-use crate::robot::{LowCmd, LowState, Robot, RobotError};
+use crate::robot::{BaseState, LowCmd, LowState, MissionRobot, Robot, RobotError};
 
 /// A simulated robot in its world.
 pub struct SimRobot {
@@ -42,6 +42,11 @@ impl SimRobot {
     /// Ground truth.
     pub fn truth(&self) -> Truth {
         self.world.truth()
+    }
+
+    /// The base's state of `truth`, over this world's terrain.
+    pub fn base_state_of(&self, truth: &Truth) -> BaseState {
+        base_state(&self.world, truth)
     }
 
     /// The world (for evaluation, rendering and tests).
@@ -81,5 +86,50 @@ impl Robot for SimRobot {
         }
         self.state = self.sensors.read(&self.world);
         Ok(())
+    }
+}
+
+/// The base's state of `truth`, over `world`'s terrain: what the simulator reports in place of the
+/// real robot's estimate.
+pub fn base_state(world: &World, truth: &Truth) -> BaseState {
+    BaseState {
+        time_s: truth.time_s,
+        p_base_w: truth.p_base_w,
+        q_base_w: truth.q_base_w,
+        yaw_rad: world.base_rotation().euler_angles().2,
+        v_base_b: truth.v_base_b,
+        w_base_b: truth.w_base_b,
+        g_proj_b: truth.g_proj_b,
+        q: truth.q,
+        dq: truth.dq,
+        p_feet_w: truth.p_feet_w,
+        foot_force: truth.foot_force,
+        ground_z_m: world.spec.ground_height(truth.p_base_w[0], truth.p_base_w[1]),
+    }
+}
+
+impl MissionRobot for SimRobot {
+    fn base_state(&self) -> BaseState {
+        self.base_state_of(&self.world.truth())
+    }
+
+    fn terrain_height_w(&self, x: f64, y: f64) -> f64 {
+        self.world.spec.ground_height(x, y)
+    }
+
+    fn lidar_period_s(&self) -> f64 {
+        SimRobot::lidar_period_s(self)
+    }
+
+    fn lidar_scan(&mut self) -> LidarScan {
+        SimRobot::lidar_scan(self)
+    }
+
+    fn sim(&self) -> Option<&SimRobot> {
+        Some(self)
+    }
+
+    fn sim_mut(&mut self) -> Option<&mut SimRobot> {
+        Some(self)
     }
 }

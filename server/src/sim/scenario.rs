@@ -300,10 +300,7 @@ impl Scenario {
 }
 
 /// Wraps an angle into [−π, π).
-pub fn wrap_angle(a: f64) -> f64 {
-    use std::f64::consts::PI;
-    (a + PI).rem_euclid(2.0 * PI) - PI
-}
+pub use crate::affordance::transforms::wrap_to_pi as wrap_angle;
 
 /// One concrete world, drawn from a scenario.
 #[derive(Debug, Clone, PartialEq)]
