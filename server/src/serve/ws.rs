@@ -24,7 +24,7 @@
 
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use axum::body::Bytes;
 use axum::extract::{RawQuery, State};
@@ -33,6 +33,7 @@ use axum::response::Response;
 use felis_shared::protocol::{self, ClientMsg, Outcome, Reply, ServerMsg, Traces};
 use futures_util::{Sink, SinkExt, Stream, StreamExt};
 use tokio::sync::mpsc;
+use tokio::time::Instant;
 
 use super::hub::{self, ClientCounters, ClientHandle, Hub, PendingCommand, lock};
 
@@ -50,8 +51,18 @@ pub async fn ws_handler(ws: WebSocketUpgrade, State(hub): State<Arc<Hub>>, RawQu
 async fn handle_socket(socket: WebSocket, hub: Arc<Hub>, acking: bool) {
     let client = hub.register();
     client.counters.acking.store(acking, Ordering::Relaxed);
-    let id = client.id;
     let (sink, stream) = socket.split();
+    serve_connection(sink, stream, hub, client).await;
+}
+
+/// Serves one registered client over `sink` / `stream` until either side ends, then unregisters
+/// it (what `/ws` does with its socket; tests drive it over channels).
+pub async fn serve_connection<S, R>(sink: S, stream: R, hub: Arc<Hub>, client: ClientHandle)
+where
+    S: Sink<Message> + Unpin + Send + 'static,
+    R: Stream<Item = Result<Message, axum::Error>> + Unpin + Send + 'static,
+{
+    let id = client.id;
     run_connection(sink, stream, hub.clone(), client).await;
     hub.unregister(id);
 }
@@ -169,7 +180,7 @@ pub struct Deferred {
     pub scene: bool,
     /// The replay status changed since it was last sent.
     pub replay: bool,
-    /// A stats frame is due, since this instant.
+    /// A stats frame is due, since this instant (tokio's clock: a paused test clock governs the wait).
     pub stats_since: Option<Instant>,
     /// The last frame that took a slot of the window was a stream frame (telemetry, cloud).
     pub last_was_stream: bool,

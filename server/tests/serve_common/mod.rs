@@ -2,6 +2,8 @@
 //! tokio-tungstenite that decodes frames with the shared protocol.
 #![allow(dead_code)]
 
+pub mod channel;
+
 use std::net::SocketAddr;
 use std::time::Duration;
 
