@@ -203,11 +203,11 @@ fn the_session_recorder_writes_every_tick_of_each_world_to_its_own_file() {
     // Fewer samples per world than the recorder's channel holds: none can be dropped, however slow
     // the writer, so every count is exact.
     let mut robot = SimRobot::from_scenario(&scenario, 1).unwrap();
-    let clouds0 = run_world(&mut rec, &mut robot, 400, Some(20));
+    let clouds0 = run_world(&mut rec, &mut robot, 402, Some(20));
     rec.rotate("default", 2, 1);
     wait_open(&mut rec, 1);
     let mut robot = SimRobot::from_scenario(&scenario, 2).unwrap();
-    let clouds1 = run_world(&mut rec, &mut robot, 200, None);
+    let clouds1 = run_world(&mut rec, &mut robot, 201, None);
     drop(rec);
     let state = hub.recording.lock().unwrap().clone().unwrap();
     assert_eq!(state.files_done, 2);
@@ -217,8 +217,8 @@ fn the_session_recorder_writes_every_tick_of_each_world_to_its_own_file() {
     assert_eq!(s.metadata["felis.trial"]["command"], "felis serve");
     assert_eq!(s.metadata["felis.trial"]["seed"], "1");
     assert_eq!(s.metadata["felis.trial"]["world_revision"], "0");
-    assert_eq!(s.count("/joint_states"), 400, "the state of every tick");
-    assert_eq!(s.count("/tf"), 100, "/tf every 4th tick");
+    assert_eq!(s.count("/joint_states"), 402, "the state of every tick");
+    assert_eq!(s.count("/tf"), 101, "/tf every 4th tick, from the first");
     assert_eq!(s.count("/lidar/points"), clouds0);
     assert_eq!(modes.first().map(String::as_str), Some("Idle"), "{modes:?}");
     assert!(modes.iter().any(|m| m == "Standing"), "the operator's Stand is in the file: {modes:?}");
@@ -227,8 +227,8 @@ fn the_session_recorder_writes_every_tick_of_each_world_to_its_own_file() {
     assert!(s.complete, "{:?}", s.warnings);
     assert_eq!(s.metadata["felis.trial"]["seed"], "2");
     assert_eq!(s.metadata["felis.trial"]["world_revision"], "1");
-    assert_eq!(s.count("/joint_states"), 200, "the new world's ticks, and only those");
-    assert_eq!(s.count("/tf"), 50);
+    assert_eq!(s.count("/joint_states"), 201, "the new world's ticks, and only those");
+    assert_eq!(s.count("/tf"), 51, "every 4th tick counted from the new file's first");
     assert_eq!(s.count("/lidar/points"), clouds1);
     assert!(modes.iter().all(|m| m == "Idle"), "{modes:?}");
 
