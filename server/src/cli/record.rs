@@ -25,7 +25,7 @@ use crate::mission::{Mission, MissionReport};
 use crate::affordance::pipeline::{self, PipelineConfig};
 use crate::record::samples::{ControlState, PerceptionSnapshot};
 use crate::record::tap::{NullSink, SimTap};
-use crate::record::{RecordHandle, Recorder, RecorderOptions, RecordingReport, Sample, TrialIndex, TrialMeta, TrialMetrics, TrialRow};
+use crate::record::{RecordError, RecordHandle, Recorder, RecorderOptions, RecordingReport, Sample, TrialIndex, TrialMeta, TrialMetrics, TrialRow};
 use crate::robot::LowCmd;
 use crate::sim::lidar::LidarScan;
 use crate::sim::{Scenario, Truth};
@@ -125,15 +125,12 @@ impl SimRecording {
 
 /// Starts a recorder into `dir` (file `<stem>_<n>.mcap`, or `<scenario>_seed<seed>_<n>.mcap`), or
 /// says why it could not start (the run then goes on unrecorded).
-pub fn start_recorder(dir: &Path, stem: Option<&str>, meta: TrialMeta, opts: RecorderOptions) -> Result<Recorder, String> {
+pub fn start_recorder(dir: &Path, stem: Option<&str>, meta: TrialMeta, opts: RecorderOptions) -> Result<Recorder, RecordError> {
     let r = match stem {
         Some(stem) => Recorder::start_named(dir, stem, meta, opts),
         None => Recorder::start(dir, meta, opts),
     };
-    r.map_err(|e| {
-        tracing::error!(error = %e, "recorder did not start; the run goes on unrecorded");
-        e.to_string()
-    })
+    r.inspect_err(|e| tracing::error!(error = %e, "recorder did not start; the run goes on unrecorded"))
 }
 
 /// Writes `/trial/metrics`, closes the file and appends the trial's row to `DIR/trials.csv`
@@ -199,7 +196,7 @@ pub fn record_mission(m: &mut Mission, scenario: &str, seed: u64, to: &MissionRe
     let meta = mission_meta(m, scenario, seed, to);
     let (recorder, start_error) = match start_recorder(&to.dir, to.stem.as_deref(), meta, RecorderOptions::blocking()) {
         Ok(r) => (Some(r), None),
-        Err(e) => (None, Some(e)),
+        Err(e) => (None, Some(e.to_string())),
     };
     if let Some(r) = &recorder {
         m.record_to(r.handle());

@@ -65,7 +65,7 @@ pub fn run(args: Args) -> Result<()> {
             let body = match (m.topic, reader::decode(t, &m.data)) {
                 (Some(_), Ok(d)) => d.to_json(),
                 (None, _) => serde_json::json!({"undecoded_bytes": m.data.len()}),
-                (_, Err(e)) => serde_json::json!({"decode_error": e}),
+                (_, Err(e)) => serde_json::json!({"decode_error": e.to_string()}),
             };
             println!("{}", serde_json::json!({"t": reader::secs(m.log_time_ns), "seq": m.sequence, "msg": body}));
         }

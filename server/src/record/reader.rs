@@ -133,21 +133,39 @@ impl Decoded {
 }
 
 /// Decodes a payload of `topic`.
-pub fn decode(topic: Topic, data: &[u8]) -> Result<Decoded, String> {
-    let e = |e: prost::DecodeError| e.to_string();
+pub fn decode(topic: Topic, data: &[u8]) -> Result<Decoded, DecodeError> {
     Ok(match topic.schema_name() {
-        "foxglove.FrameTransforms" => Decoded::Frames(fg::FrameTransforms::decode(data).map_err(e)?),
-        "foxglove.PoseInFrame" => Decoded::Pose(fg::PoseInFrame::decode(data).map_err(e)?),
+        "foxglove.FrameTransforms" => Decoded::Frames(fg::FrameTransforms::decode(data)?),
+        "foxglove.PoseInFrame" => Decoded::Pose(fg::PoseInFrame::decode(data)?),
         "foxglove.PointCloud" => {
-            let c = fg::PointCloud::decode(data).map_err(e)?;
+            let c = fg::PointCloud::decode(data)?;
             if c.point_stride == 0 || c.data.len() % c.point_stride as usize != 0 {
-                return Err(format!("point cloud of {} bytes does not divide into points of stride {}", c.data.len(), c.point_stride));
+                return Err(DecodeError::CloudStride { bytes: c.data.len(), stride: c.point_stride });
             }
             Decoded::Cloud(c)
         }
-        "foxglove.SceneUpdate" => Decoded::Scene(fg::SceneUpdate::decode(data).map_err(e)?),
-        _ => Decoded::Json(serde_json::from_slice(data).map_err(|e| e.to_string())?),
+        "foxglove.SceneUpdate" => Decoded::Scene(fg::SceneUpdate::decode(data)?),
+        _ => Decoded::Json(serde_json::from_slice(data)?),
     })
+}
+
+/// Why a message does not decode as its topic's schema.
+#[derive(Debug, thiserror::Error)]
+pub enum DecodeError {
+    /// Not the Foxglove protobuf message of the topic.
+    #[error("{0}")]
+    Protobuf(#[from] prost::DecodeError),
+    /// A point cloud whose data is not a whole number of points.
+    #[error("point cloud of {bytes} bytes does not divide into points of stride {stride}")]
+    CloudStride {
+        /// Data bytes.
+        bytes: usize,
+        /// Bytes per point.
+        stride: u32,
+    },
+    /// Not JSON (the topics of Felis' own JSON schemas).
+    #[error("{0}")]
+    Json(#[from] serde_json::Error),
 }
 
 /// What the summary says about one channel.

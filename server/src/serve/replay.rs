@@ -149,15 +149,53 @@ fn quat(q: &[f64; 4]) -> UnitQuaternion<f64> {
     UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3]))
 }
 
+/// Why a recorded message gives no replay event.
+#[derive(Debug, thiserror::Error)]
+pub enum EventError {
+    /// The payload does not decode as the topic's schema.
+    #[error(transparent)]
+    Decode(#[from] reader::DecodeError),
+    /// It decoded as another kind of message than the topic carries.
+    #[error("expected {0}")]
+    Unexpected(&'static str),
+    /// A transform tree without the base's pose in the world.
+    #[error("no world → base transform")]
+    NoBaseTransform,
+    /// A pose missing its position or orientation.
+    #[error("pose without position or orientation")]
+    IncompletePose,
+    /// JSON that is not the topic's sample type.
+    #[error("{0}")]
+    Fields(#[from] serde_json::Error),
+}
+
+/// Why the replay refuses a console's control.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ControlError {
+    /// Seek to NaN or infinity.
+    #[error("seek time is not finite")]
+    SeekNotFinite,
+    /// A speed outside [`REPLAY_SPEED_RANGE`].
+    #[error("speed {x} is outside {lo}–{hi}× real time")]
+    Speed {
+        /// The speed asked for.
+        x: f32,
+        /// Slowest allowed.
+        lo: f32,
+        /// Fastest allowed.
+        hi: f32,
+    },
+}
+
 /// Decodes one message into an event (`Ok(None)`: a topic the console does not use).
-pub fn event_of(m: &RecordedMessage) -> Result<Option<ReplayEvent>, String> {
+pub fn event_of(m: &RecordedMessage) -> Result<Option<ReplayEvent>, EventError> {
     let Some(topic) = m.topic else { return Ok(None) };
     let json = |d: Decoded| match d {
         Decoded::Json(v) => Ok(v),
-        _ => Err("expected a JSON message".to_string()),
+        _ => Err(EventError::Unexpected("a JSON message")),
     };
-    fn typed<T: serde::de::DeserializeOwned>(v: serde_json::Value) -> Result<T, String> {
-        serde_json::from_value(v).map_err(|e| e.to_string())
+    fn typed<T: serde::de::DeserializeOwned>(v: serde_json::Value) -> Result<T, EventError> {
+        Ok(serde_json::from_value(v)?)
     }
     Ok(Some(match topic {
         Topic::LidarPoints => ReplayEvent::Lidar,
@@ -165,16 +203,16 @@ pub fn event_of(m: &RecordedMessage) -> Result<Option<ReplayEvent>, String> {
         Topic::Tf => match reader::decode(topic, &m.data)? {
             Decoded::Frames(f) => match tf_frames(&f) {
                 Some(t) => ReplayEvent::Tf(t),
-                None => return Err("no world → base transform".into()),
+                None => return Err(EventError::NoBaseTransform),
             },
-            _ => return Err("expected frame transforms".into()),
+            _ => return Err(EventError::Unexpected("frame transforms")),
         },
         Topic::OdomTruth | Topic::OdomEstimate => match reader::decode(topic, &m.data)? {
             Decoded::Pose(p) => match pose_of(&p.pose) {
                 Some(p) => ReplayEvent::Odom(p),
-                None => return Err("pose without position or orientation".into()),
+                None => return Err(EventError::IncompletePose),
             },
-            _ => return Err("expected a pose".into()),
+            _ => return Err(EventError::Unexpected("a pose")),
         },
         Topic::JointStates => ReplayEvent::Joints(typed(json(reader::decode(topic, &m.data)?)?)?),
         Topic::FootForces => ReplayEvent::Feet(typed(json(reader::decode(topic, &m.data)?)?)?),
@@ -230,7 +268,7 @@ impl ReplaySource {
             .map(|m| match event_of(m) {
                 Ok(e) => e,
                 Err(e) => {
-                    let f = failures.entry(m.topic_name.clone()).or_insert((0, e));
+                    let f = failures.entry(m.topic_name.clone()).or_insert_with(|| (0, e.to_string()));
                     f.0 += 1;
                     None
                 }
@@ -687,7 +725,7 @@ impl ReplayLoop {
         self.hub.publish_msg(&ServerMsg::Traces(Traces { samples: Vec::new() }));
     }
 
-    fn control(&mut self, c: ReplayControl) -> Result<(), String> {
+    fn control(&mut self, c: ReplayControl) -> Result<(), ControlError> {
         match c {
             ReplayControl::Play => {
                 if self.player.at_end() {
@@ -700,7 +738,7 @@ impl ReplayLoop {
             ReplayControl::Pause => self.player.pause(),
             ReplayControl::Seek { t_s } => {
                 if !t_s.is_finite() {
-                    return Err("seek time is not finite".into());
+                    return Err(ControlError::SeekNotFinite);
                 }
                 self.player.seek(crate::record::writer::to_ns(t_s));
                 self.rebuild_model();
@@ -708,7 +746,7 @@ impl ReplayLoop {
             ReplayControl::Speed { x } => {
                 let (lo, hi) = REPLAY_SPEED_RANGE;
                 if !(x.is_finite() && (lo..=hi).contains(&x)) {
-                    return Err(format!("speed {x} is outside {lo}–{hi}× real time"));
+                    return Err(ControlError::Speed { x, lo, hi });
                 }
                 self.player.set_speed(x as f64);
                 self.current_speed = x as f64;
@@ -726,7 +764,7 @@ impl ReplayLoop {
                         changed = true;
                         Outcome::Accepted(self.model.mode())
                     }
-                    Err(why) => Outcome::Refused(why),
+                    Err(why) => Outcome::Refused(why.to_string()),
                 },
                 Command::Request(_) | Command::Velocity { .. } | Command::MissionStart | Command::MissionAbort | Command::ResetScenario { .. } => {
                     Outcome::Refused(REPLAY_REFUSAL.into())

@@ -27,7 +27,7 @@ use crate::control::TickReport;
 use crate::control::supervisor::Fault;
 use crate::record::samples::{ControlState, PerceptionSnapshot};
 use crate::record::tap::{NullSink, SimTap};
-use crate::record::{RecordHandle, Recorder, RecorderOptions, RecordingStatus, Sample, TrialIndex, TrialMeta, TrialMetrics, TrialRow};
+use crate::record::{RecordError, RecordHandle, Recorder, RecorderOptions, RecordingStatus, Sample, TrialIndex, TrialMeta, TrialMetrics, TrialRow};
 use crate::sim::Truth;
 use crate::sim::lidar::LidarScan;
 
@@ -38,7 +38,7 @@ enum Ctl {
 }
 
 /// What the manager hands back after opening a file.
-type Opened = Result<(RecordHandle, PathBuf), String>;
+type Opened = Result<(RecordHandle, PathBuf), RecordError>;
 
 /// The perception hand-off between the scene thread and the session recorder.
 #[derive(Default)]
@@ -127,7 +127,7 @@ fn manager(dir: PathBuf, ctl: Receiver<Ctl>, opened: SyncSender<Opened>) {
                 }
                 Err(e) => {
                     tracing::error!(error = %e, "session recorder did not start; the session goes on unrecorded");
-                    Err(e.to_string())
+                    Err(e)
                 }
             };
             if opened.send(answer).is_err() {
@@ -218,10 +218,10 @@ impl SessionRecorder {
                 self.file = Some(path.display().to_string());
                 self.last_reason = None;
             }
-            Err(reason) => {
+            Err(e) => {
                 self.handle = None;
                 self.file = None;
-                self.last_reason = Some(reason);
+                self.last_reason = Some(e.to_string());
             }
         }
         self.publish_state();
