@@ -88,8 +88,8 @@ pub struct ActorCritic {
     pub norm: RunningNorm,
     /// Whether `norm` is applied.
     pub normalize_obs: bool,
-    /// Statistics of the critic's privileged observations (`None`: a symmetric critic, as every
-    /// checkpoint written before they existed).
+    /// Statistics of the critic's privileged observations (`None`: a symmetric critic, as in a
+    /// checkpoint without the field).
     #[serde(default)]
     pub priv_norm: Option<RunningNorm>,
 }

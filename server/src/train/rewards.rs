@@ -70,45 +70,40 @@ pub fn base_height_l2(height_m: f64, target_m: f64) -> f64 {
 
 /// Penalty on the base's horizontal drift from where it stood when the current foot command began:
 /// `‖p_xy − p_xy,anchor‖²`, m² (not in R^p). The base-frame command alone lets a policy that slides
-/// its foot forward on the ground back the whole body away instead (measured: ~0.17 m within a push
-/// with `lin_vel_l2` at −4), so the foot never reaches an object the base was placed in front of.
+/// its foot forward on the ground back the whole body away instead, so the foot never reaches an
+/// object the base was placed in front of.
 pub fn base_drift_l2(p_base_w: &[f64; 3], anchor_xy_w: &[f64; 2]) -> f64 {
     (p_base_w[0] - anchor_xy_w[0]).powi(2) + (p_base_w[1] - anchor_xy_w[1]).powi(2)
 }
 
 /// Penalty on the base's turn from its heading when the current foot command began:
 /// `wrap(ψ − ψ_anchor)²`, rad² (not in R^p). In the missions the push point is held in the world;
-/// a base that turns 20° during the push swings it toward the body, where the command box clamps it,
-/// and the foot passes beside the rock (measured: 5 touches in 29 missions against 21 at 13°).
+/// a base that turns during the push swings it toward the body, where the command box clamps it,
+/// and the foot passes beside the rock.
 pub fn base_turn_l2(yaw: f64, anchor_yaw: f64) -> f64 {
     crate::sim::scenario::wrap_angle(yaw - anchor_yaw).powi(2)
 }
 
 /// Penalty on feet that slide while they stand on the ground (Isaac Lab `mdp.feet_slide`):
-/// `Σ_i ‖v_xy,i‖ · c_i`, m/s, with `c_i` whether foot i bears on the terrain (not in R^p). Added because
-/// the pedipulation policy slid the front-right foot forward along the ground instead of lifting it,
-/// and the friction backed the whole base away from the rock (measured: ~0.13 m within a push).
-/// Weight 0 in the shipped config (the pedipulation card has the run that tried it).
+/// `Σ_i ‖v_xy,i‖ · c_i`, m/s, with `c_i` whether foot i bears on the terrain (not in R^p). A
+/// front-right foot slid forward along the ground instead of lifted backs the whole base away from
+/// the rock by its friction.
 pub fn feet_slide(v_feet_xy_w: &[[f64; 2]; 4], on_ground: &[bool; 4]) -> f64 {
     v_feet_xy_w.iter().zip(on_ground).filter(|(_, c)| **c).map(|(v, _)| (v[0] * v[0] + v[1] * v[1]).sqrt()).sum()
 }
 
 /// Penalty on the foot's height error alone: `|z_foot − z_cmd|`, m, in the command frame (not in
 /// R^p). R_ee's kernel of the 3-D distance barely rewards lifting while the horizontal error is
-/// several centimetres, and the pedipulation policy trained without this term never lifted the
-/// front-right foot at all (its centre stayed at the sphere's 0.022 m for targets up to 0.28 m).
-/// Alone it did not make the foot lift; with `foot_grounded` it keeps the lifted foot at the
-/// command's height (the shipped config weighs it −5; the pedipulation card has the runs).
+/// several centimetres; this term pays for the height on its own.
 pub fn foot_height_l1(foot_z_m: f64, cmd_z_m: f64) -> f64 {
     (foot_z_m - cmd_z_m).abs()
 }
 
 /// Penalty on the front-right foot bearing on the terrain while it is farther than `delta_m` from
-/// its target: 1 or 0 (not in R^p). R^p pays for a foot near its target however it got there, and
-/// every earlier pedipulation policy tracked by sliding the foot along the ground (it never rose
-/// above the sphere's 0.022 m, even for targets 0.28 m high), the friction backing the base away
-/// from the rock; `feet_slide` and `foot_height_l1` did not change that. Resting on the ground at a
-/// ground-level target (within `delta_m`, R_b's radius) is not penalised; walking there is.
+/// its target: 1 or 0 (not in R^p). R^p pays for a foot near its target however it got there, so a
+/// foot slid along the ground to its target scores as one lifted there; this term makes walking the
+/// foot there cost. Resting on the ground at a ground-level target (within `delta_m`, R_b's radius)
+/// is not penalised.
 pub fn foot_grounded(on_ground: bool, d_m: f64, delta_m: f64) -> f64 {
     f64::from(u8::from(on_ground && d_m > delta_m))
 }
@@ -116,11 +111,8 @@ pub fn foot_grounded(on_ground: bool, d_m: f64, delta_m: f64) -> f64 {
 /// Reward for pushing the rock away from the foot: the horizontal force the front-right leg exerts on
 /// the rock along the direction from the foot to the rock's centre, clipped to `[0, cap_n]` and
 /// divided by `cap_n` (not in R^p). `f_rock_on_leg_w` is the force the rock exerts on the leg (the
-/// leg pushes with its opposite). The policy that lifted its foot (`foot_grounded`) tracked targets in
-/// the air but pressed on the rock above 25 N (paper V's touch) in 8 % of the rock episodes against
-/// 56 % for the one that slid its foot; R^p pays for being near a target behind the rock's face, not
-/// for pressing on the face. Weight 0 in the shipped config (the pedipulation card has the runs that
-/// tried it).
+/// leg pushes with its opposite). R^p pays for being near a target behind the rock's face, not for
+/// pressing on the face; this term pays for the press.
 pub fn rock_push(f_rock_on_leg_w: &[f64; 3], p_foot_w: &[f64; 3], p_rock_w: &[f64; 3], cap_n: f64) -> f64 {
     let (ux, uy) = (p_rock_w[0] - p_foot_w[0], p_rock_w[1] - p_foot_w[1]);
     let n = (ux * ux + uy * uy).sqrt();
@@ -133,11 +125,9 @@ pub fn rock_push(f_rock_on_leg_w: &[f64; 3], p_foot_w: &[f64; 3], p_rock_w: &[f6
 
 /// Reward for paper V's touch: 1 when the largest force between the front-right leg and the rock
 /// over the policy step's physics steps (5 ms, as the missions measure it) reaches `threshold_n`
-/// (25 N), else 0 (not in R^p). In the missions most pushes that count no touch press on the rock
-/// with 1–25 N and slide it: a steady push cannot exceed the rock's slide force (μ m g, 12.9 N on
-/// average for the default rocks), only a blow can. `rock_push` paid for the steady push and the
-/// missions' touches fell; this pays for what paper V counts, and so targets the missions' touch
-/// metric (the shipped config weighs it 30; the pedipulation card has the runs).
+/// (25 N), else 0 (not in R^p). A steady push cannot exceed the rock's slide force (μ m g), only a
+/// blow can: this pays for what paper V counts, the missions' touch metric, where `rock_push` pays
+/// for the steady push.
 pub fn rock_touch(peak_n: f64, threshold_n: f64) -> f64 {
     f64::from(u8::from(peak_n.is_finite() && peak_n >= threshold_n))
 }
