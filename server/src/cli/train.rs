@@ -14,6 +14,7 @@ use crate::train::locomotion::{LocomotionConfig, LocomotionTask};
 use crate::train::pedipulation::{PedipulationConfig, PedipulationTask};
 use crate::train::ppo::PpoConfig;
 use crate::train::runner::{train, RunOptions};
+use crate::train::terms::WeightedTerms;
 
 /// Which policy to train.
 #[derive(clap::Subcommand)]
@@ -67,7 +68,7 @@ pub fn run(target: TrainTarget) -> Result<()> {
 fn locomotion(args: Args) -> Result<()> {
     let config_path = args.config.clone().unwrap_or_else(|| assets_dir().join("train/locomotion.toml"));
     let mut cfg: LocomotionConfig = load_toml(&config_path).map_err(anyhow::Error::msg)?;
-    cfg.rewards.resolve(&crate::train::locomotion::TERMS).map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
+    WeightedTerms::new(crate::train::locomotion::TERMS, &cfg.rewards).map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
     if let Some(n) = args.num_envs {
         cfg.env.num_envs = n;
     }
@@ -83,7 +84,7 @@ fn locomotion(args: Args) -> Result<()> {
 fn pedipulation(args: Args) -> Result<()> {
     let config_path = args.config.clone().unwrap_or_else(|| assets_dir().join("train/pedipulation.toml"));
     let mut cfg: PedipulationConfig = load_toml(&config_path).map_err(anyhow::Error::msg)?;
-    cfg.rewards.resolve(&crate::train::pedipulation::TERMS).map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
+    WeightedTerms::new(crate::train::pedipulation::TERMS, &cfg.rewards).map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
     cfg.env.validate().map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
     if let Some(n) = args.num_envs {
         cfg.env.num_envs = n;

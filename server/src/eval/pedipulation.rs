@@ -40,7 +40,7 @@ use crate::go2::reach::FrontRightReach;
 use crate::policy::foot_target::{self, COMMAND_BOX, PAPER_BOX};
 use crate::policy::onnx::OnnxPolicy;
 use crate::train::env::Task;
-use crate::train::pedipulation::{ContactHeight, PedipulationConfig, PedipulationTask, Segment};
+use crate::train::pedipulation::{rock, ContactHeight, PedipulationConfig, PedipulationTask, Segment};
 
 /// What can stop an evaluation.
 #[derive(Debug, thiserror::Error)]
@@ -216,9 +216,8 @@ fn trace_row(task: &PedipulationTask, slope_deg: f64, episode: usize, with_rock:
     let world = task.world();
     let t = world.truth();
     let foot = task.foot_c(&t);
-    let yaw = world.base_rotation().euler_angles().2;
     let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
-    let rock = t.p_rock_w.filter(|_| with_rock).map_or([f64::NAN; 3], |p| foot_target::world_to_command(&p, &t.p_base_w, yaw, ground));
+    let rock = rock::centre_c(world, &t).filter(|_| with_rock).unwrap_or([f64::NAN; 3]);
     TraceRow {
         slope_deg,
         episode,
@@ -251,7 +250,7 @@ fn episode(
     trace: bool,
 ) -> Result<EpisodeResult, EvalError> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let rock = with_rock.then(|| PedipulationTask::draw_rock(&cfg.env, &mut rng));
+    let rock = with_rock.then(|| rock::draw(&cfg.env, &mut rng));
     let slope_dir = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
     let mut task = PedipulationTask::new(cfg.clone(), slope_deg.to_radians(), slope_dir, rock)?;
     task.randomize = false;
@@ -273,7 +272,7 @@ fn episode(
         let p_ee_d = crate::affordance::base_pose::BasePoseConfig::default().p_ee_d_b();
         let e = [rng.random_range(-ROCK_PLACEMENT_ERROR_M..=ROCK_PLACEMENT_ERROR_M), rng.random_range(-ROCK_PLACEMENT_ERROR_M..=ROCK_PLACEMENT_ERROR_M)];
         let t = task.world().truth();
-        let yaw = task.world().base_rotation().euler_angles().2;
+        let yaw = task.yaw();
         let c = foot_target::command_to_world(&[p_ee_d[0] + e[0], p_ee_d[1] + e[1], 0.0], &t.p_base_w, yaw, 0.0);
         task.put_rock([c[0], c[1]], rock_yaw);
     }
@@ -300,7 +299,7 @@ fn episode(
         // The contact point as the mission takes it: the rock's surface toward the foot, now, the
         // drawn height up from the rock's ground (the mission's points are LiDAR returns off the
         // rock; above the terrain under the base, a rock uphill would be pushed under its ground).
-        if let Some(p) = task.rock_surface_toward_foot(ContactHeight::OnRock(push[2])) {
+        if let Some(p) = rock::surface_toward_foot(task.world(), s, ContactHeight::OnRock(push[2])) {
             push = p;
         }
     } else {
@@ -345,7 +344,7 @@ fn episode(
                 rock_start = rock_start.or(truth.p_rock_w);
                 let start = *r.spline_start_xy_w.get_or_insert([truth.p_base_w[0], truth.p_base_w[1]]);
                 r.drift_max = r.drift_max.max(crate::train::rewards::base_drift_l2(&truth.p_base_w, &start).sqrt());
-                let yaw = task.world().base_rotation().euler_angles().2;
+                let yaw = task.yaw();
                 let yaw0 = *r.spline_start_yaw.get_or_insert(yaw);
                 r.yaw_change_max = r.yaw_change_max.max(crate::sim::scenario::wrap_angle(yaw - yaw0).abs());
                 let p_foot_w = truth.p_feet_w[go2::FR_FOOT];
@@ -356,7 +355,7 @@ fn episode(
                     let d = dist(&foot, &w);
                     if d < r.wp_min[k] {
                         r.wp_min[k] = d;
-                        r.wp_in_rock[k] = task.rock_covers_xy(&w);
+                        r.wp_in_rock[k] = rock::covers_xy(task.world(), &w);
                     }
                     r.wp_floor_min[k] = r.wp_floor_min[k].min(task.reach_floor(reach, &w));
                 }
@@ -471,8 +470,7 @@ mod tests {
     }
 
     fn standing_task(slope_deg: f64, slope_dir_rad: f64) -> PedipulationTask {
-        let cfg: Arc<PedipulationConfig> = Arc::new(crate::train::config::load_toml(&crate::sim::scenario::assets_dir().join("train/pedipulation.toml")).unwrap());
-        let mut task = PedipulationTask::new(cfg, slope_deg.to_radians(), slope_dir_rad, None).unwrap();
+        let mut task = PedipulationTask::new(crate::train::pedipulation::config::shipped(), slope_deg.to_radians(), slope_dir_rad, None).unwrap();
         task.randomize = false;
         task.noiseless = true;
         task.reset(&mut ChaCha8Rng::seed_from_u64(1));
@@ -487,7 +485,7 @@ mod tests {
         assert_eq!(flat.onto_terrain(&[0.4, -0.2, 0.15]), [0.4, -0.2, 0.15], "a command above the terrain is kept");
         // 10° rising along the heading: 0.20 tan 10° = 0.03527 m higher 0.20 m ahead, and the
         // radius along the normal is 0.022 / cos 10° = 0.02234 m of height.
-        let uphill = standing_task(10.0, flat.world().base_rotation().euler_angles().2);
+        let uphill = standing_task(10.0, flat.yaw());
         let home = uphill.onto_terrain(&[0.20, -0.30, 0.0]);
         assert!((home[2] - (0.03527 + 0.02234)).abs() < 1e-4, "{home:?}");
     }

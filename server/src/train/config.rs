@@ -1,9 +1,55 @@
-//! Shared pieces of the training configs (`assets/train/*.toml`): reward weights by term name and
-//! the run section.
+//! Shared pieces of the training configs (`assets/train/*.toml`): reward weights by term name, the
+//! run section, reading a config file, and the errors of all three.
 
 use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
+
+/// What is wrong with a training config.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    /// The file could not be read.
+    #[error("{}: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The file is not valid TOML for the config.
+    #[error("{}: {message}", path.display())]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The TOML parser's message.
+        message: String,
+    },
+    /// `[rewards]` weighs a name that is not one of the task's terms.
+    #[error("unknown reward term `{name}` in [rewards]; known terms: {known}")]
+    UnknownRewardTerm {
+        /// The name in the config.
+        name: String,
+        /// The task's terms, comma-separated.
+        known: String,
+    },
+    /// `[rewards]` leaves one of the task's terms out.
+    #[error("reward term `{name}` has no weight in [rewards]; give it one (0.0 turns it off)")]
+    MissingRewardTerm {
+        /// The task's term.
+        name: &'static str,
+    },
+    /// A key of `[env]` holds an unusable value.
+    #[error("[env] {key} = {value}: want {want}")]
+    Invalid {
+        /// The key.
+        key: &'static str,
+        /// The value as configured.
+        value: String,
+        /// What it must be.
+        want: &'static str,
+    },
+}
 
 /// Reward weights keyed by term function name; the sign lives in the weight.
 #[derive(Debug, Clone, Default, Deserialize)]
@@ -11,15 +57,13 @@ use serde::Deserialize;
 pub struct RewardWeights(pub BTreeMap<String, f64>);
 
 impl RewardWeights {
-    /// Weights in the order of `terms`; a term missing from the config weighs 0, a name that is not
-    /// a term is an error naming it and the known terms.
-    pub fn resolve<const N: usize>(&self, terms: &[&str; N]) -> Result<[f64; N], String> {
-        for name in self.0.keys() {
-            if !terms.contains(&name.as_str()) {
-                return Err(format!("unknown reward term `{name}` in [rewards]; known terms: {}", terms.join(", ")));
-            }
+    /// Weights in the order of `terms`. Every term must be weighed (0.0 turns one off) and every
+    /// weighed name must be a term; the error names the first that is not.
+    pub fn resolve(&self, terms: &[&'static str]) -> Result<Vec<f64>, ConfigError> {
+        if let Some(name) = self.0.keys().find(|name| !terms.contains(&name.as_str())) {
+            return Err(ConfigError::UnknownRewardTerm { name: name.clone(), known: terms.join(", ") });
         }
-        Ok(std::array::from_fn(|i| self.0.get(terms[i]).copied().unwrap_or(0.0)))
+        terms.iter().map(|&name| self.0.get(name).copied().ok_or(ConfigError::MissingRewardTerm { name })).collect()
     }
 }
 
@@ -44,10 +88,10 @@ impl Default for TrainSection {
     }
 }
 
-/// Reads and parses a TOML config file with a message naming the file.
-pub fn load_toml<T: serde::de::DeserializeOwned>(path: &std::path::Path) -> Result<T, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e.message()))
+/// Reads and parses a TOML config file; the error names the file.
+pub fn load_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, ConfigError> {
+    let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read { path: path.to_path_buf(), source })?;
+    toml::from_str(&text).map_err(|e| ConfigError::Parse { path: path.to_path_buf(), message: e.message().to_string() })
 }
 
 #[cfg(test)]
@@ -55,19 +99,36 @@ mod tests {
     use super::*;
 
     #[test]
-    fn unknown_terms_are_refused_by_name() {
+    fn unknown_and_missing_terms_are_refused_by_name() {
+        let terms = ["track_lin_vel_xy_exp", "feet_air_time"];
         let w: RewardWeights = toml::from_str("track_lin_vel_xy_exp = 1.5\nfeet_airtime = 0.2").unwrap();
-        let err = w.resolve(&["track_lin_vel_xy_exp", "feet_air_time"]).unwrap_err();
-        assert!(err.contains("feet_airtime") && err.contains("feet_air_time"), "{err}");
+        let err = w.resolve(&terms).unwrap_err();
+        assert!(matches!(&err, ConfigError::UnknownRewardTerm { name, .. } if name == "feet_airtime"), "{err}");
+        assert!(err.to_string().contains("feet_airtime") && err.to_string().contains("feet_air_time"), "{err}");
         let w: RewardWeights = toml::from_str("track_lin_vel_xy_exp = 1.5").unwrap();
-        assert_eq!(w.resolve(&["track_lin_vel_xy_exp", "feet_air_time"]).unwrap(), [1.5, 0.0]);
+        let err = w.resolve(&terms).unwrap_err();
+        assert!(matches!(err, ConfigError::MissingRewardTerm { name: "feet_air_time" }), "{err}");
+        let w: RewardWeights = toml::from_str("feet_air_time = 0.0\ntrack_lin_vel_xy_exp = 1.5").unwrap();
+        assert_eq!(w.resolve(&terms).unwrap(), [1.5, 0.0], "in the order of the terms");
+    }
+
+    #[test]
+    fn a_missing_or_malformed_file_is_named() {
+        let missing = Path::new("/nonexistent/felis-train.toml");
+        let err = load_toml::<TrainSection>(missing).unwrap_err();
+        assert!(matches!(err, ConfigError::Read { .. }) && err.to_string().starts_with("/nonexistent/felis-train.toml: "), "{err}");
+        let path = std::env::temp_dir().join(format!("felis-config-{}.toml", std::process::id()));
+        std::fs::write(&path, "iterations = \"many\"").unwrap();
+        let err = load_toml::<TrainSection>(&path).unwrap_err();
+        assert!(matches!(err, ConfigError::Parse { .. }) && err.to_string().contains(&path.display().to_string()), "{err}");
+        std::fs::remove_file(&path).ok();
     }
 
     #[test]
     fn shipped_locomotion_config_parses() {
         let path = crate::sim::scenario::assets_dir().join("train/locomotion.toml");
         let cfg: super::super::locomotion::LocomotionConfig = load_toml(&path).unwrap();
-        cfg.rewards.resolve(&super::super::locomotion::TERMS).unwrap();
+        cfg.rewards.resolve(&crate::train::terms::names(super::super::locomotion::TERMS)).unwrap();
         assert_eq!(cfg.ppo.num_mini_batches, 4);
     }
 }

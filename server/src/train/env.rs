@@ -16,6 +16,11 @@ pub struct StepResult {
     pub timeout: bool,
 }
 
+impl StepResult {
+    /// A refused action (NaN, wrong length): no reward, the episode ends as a failure.
+    pub const REFUSED: Self = Self { reward: 0.0, terminated: true, timeout: false };
+}
+
 /// One environment instance.
 pub trait Task: Send {
     /// Observation width.

@@ -1,8 +1,8 @@
 //! Pieces every legged training task shares (locomotion III-A, pedipulation III-A, IV-A): the
 //! proprioceptive reading with Isaac Lab's observation noise, one policy step of PD control at the
 //! physics rate (returning the RMS of the applied torques), the randomised reset (falls:
-//! `sim::fall`), and `Body`, which holds a task's world with the memory every step needs (last action, last joint
-//! velocities, episode time).
+//! `sim::fall`), each env's terrain, and `Body`, which holds a task's world with the memory every step
+//! needs (last action, last joint velocities, episode time).
 
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -10,9 +10,33 @@ use rand_chacha::ChaCha8Rng;
 use crate::go2::{self, Gains, NUM_FEET, NUM_JOINTS};
 use crate::policy::observation::Proprio;
 use crate::robot::LowCmd;
-use crate::sim::randomization::DomainRandomization;
 use crate::sim::fall::{fallen, fell};
-use crate::sim::{Truth, World};
+use crate::sim::randomization::DomainRandomization;
+use crate::sim::rock::RockSpec;
+use crate::sim::scenario::WorldSpec;
+use crate::sim::{SimError, Truth, World};
+
+/// The terrain of training env `i`: `slopes_deg[i % len]` (flat when empty), rad, ascending toward a
+/// direction drawn from `rng`.
+pub fn env_terrain(slopes_deg: &[f64], i: usize, rng: &mut impl Rng) -> (f64, f64) {
+    let slope = if slopes_deg.is_empty() { 0.0 } else { slopes_deg[i % slopes_deg.len()] };
+    (slope.to_radians(), rng.random_range(-std::f64::consts::PI..std::f64::consts::PI))
+}
+
+/// A training env's world: flat ground tilted by `slope_rad`, ascending toward `slope_dir_rad`, with
+/// `rock` when given.
+pub fn sloped_world(slope_rad: f64, slope_dir_rad: f64, rock: Option<RockSpec>) -> Result<World, SimError> {
+    let mut spec = WorldSpec::flat();
+    spec.slope_rad = slope_rad;
+    spec.slope_dir_rad = slope_dir_rad;
+    spec.rock = rock;
+    World::new(spec)
+}
+
+/// A draw from `[r[0], r[1])`, or `r[0]` when that range is empty.
+pub fn uniform(rng: &mut impl Rng, r: [f64; 2]) -> f64 {
+    if r[1] > r[0] { rng.random_range(r[0]..r[1]) } else { r[0] }
+}
 
 /// Proprioception of the base and joints; with `rng`, Isaac Lab's uniform noise (lin vel ±0.1,
 /// ang vel ±0.2, gravity ±0.05, q ±0.01, dq ±1.5; height ±0.02).
@@ -105,6 +129,9 @@ pub struct Body {
     /// The trunk or a thigh touching the rock ends the episode ([`fallen`], training); when false
     /// only a fall does ([`fell`], evaluations).
     pub bump_ends: bool,
+    /// A joint beyond the robot's monitor limits ends the episode as a failure too
+    /// ([`beyond_monitor_limits`]; a task's `terminate_on_joint_limits`).
+    pub limits_end: bool,
     /// When set, the largest FR-leg/rock force over the physics steps (5 ms) since it was last
     /// taken, N (evaluations, as the missions measure it); `None` in training, which skips the work.
     pub fr_rock_peak_n: Option<f64>,
@@ -121,7 +148,8 @@ pub struct BodyStep {
     pub tau_rms: [f64; NUM_JOINTS],
     /// The raw action applied, Isaac order.
     pub action: [f32; NUM_JOINTS],
-    /// The episode ended by failure.
+    /// The episode ended by failure (a fall, and with [`Body::limits_end`] a joint beyond the monitor
+    /// limits).
     pub terminated: bool,
     /// The largest FR-leg/rock force over this step's physics steps (5 ms), N, when
     /// [`Body::step_peak`] is on; else the force at the step's end.
@@ -132,7 +160,7 @@ impl Body {
     /// A body in `world`, memory cleared.
     pub fn new(world: World) -> Self {
         let feet_prev_w = world.truth().p_feet_w;
-        Self { world, last_action: [0.0; NUM_JOINTS], dq_prev: [0.0; NUM_JOINTS], t: 0.0, feet_prev_w, bump_ends: true, fr_rock_peak_n: None, step_peak: false }
+        Self { world, last_action: [0.0; NUM_JOINTS], dq_prev: [0.0; NUM_JOINTS], t: 0.0, feet_prev_w, bump_ends: true, limits_end: false, fr_rock_peak_n: None, step_peak: false }
     }
 
     /// [`reset_robot`] and a cleared memory. Returns the yaw.
@@ -164,7 +192,8 @@ impl Body {
         });
         self.fr_rock_peak_n = peak;
         let truth = self.world.truth();
-        let terminated = if self.bump_ends { fallen(&self.world, &truth) } else { fell(&self.world, &truth) };
+        let failed = if self.bump_ends { fallen(&self.world, &truth) } else { fell(&self.world, &truth) };
+        let terminated = failed || (self.limits_end && beyond_monitor_limits(&truth));
         let fr_rock_step_peak_n = if track_step { step_peak.max(truth.fr_rock_force_n) } else { truth.fr_rock_force_n };
         Some(BodyStep { truth, tau_rms, action: std::array::from_fn(|i| raw[i]), terminated, fr_rock_step_peak_n })
     }
@@ -174,13 +203,14 @@ impl Body {
         proprio(&self.world, truth, &self.last_action, rng)
     }
 
-    /// The penalties both tasks share, unweighted: ‖τ‖², ‖q̈‖², ‖Δa‖².
-    pub fn effort_terms(&self, s: &BodyStep) -> [f64; 3] {
-        [
-            super::rewards::dof_torques_l2(&s.tau_rms),
-            super::rewards::dof_acc_l2(&s.truth.dq, &self.dq_prev, go2::POLICY_DT),
-            super::rewards::action_rate_l2(&s.action, &self.last_action),
-        ]
+    /// `dof_acc_l2` of this step, unweighted: ‖(q̇ − q̇_prev) / dt‖².
+    pub fn dof_acc_l2(&self, s: &BodyStep) -> f64 {
+        super::rewards::dof_acc_l2(&s.truth.dq, &self.dq_prev, go2::POLICY_DT)
+    }
+
+    /// `action_rate_l2` of this step, unweighted: ‖a_t − a_{t−1}‖².
+    pub fn action_rate_l2(&self, s: &BodyStep) -> f64 {
+        super::rewards::action_rate_l2(&s.action, &self.last_action)
     }
 
     /// `feet_slide` of this step, unweighted: each foot's horizontal velocity since the previous step,
@@ -202,30 +232,5 @@ impl Body {
         self.feet_prev_w = s.truth.p_feet_w;
         self.t += go2::POLICY_DT;
         self.t >= episode_s - 1e-9
-    }
-}
-
-/// The step reward: each term times its signed weight times the policy dt (Isaac Lab's scaling),
-/// written per term into `terms` for the logs; returns their sum.
-pub fn weigh(values: &[f64], weights: &[f64], terms: &mut [f32]) -> f64 {
-    let mut reward = 0.0;
-    for (k, (v, w)) in values.iter().zip(weights).enumerate() {
-        let weighted = w * v * go2::POLICY_DT;
-        terms[k] = weighted as f32;
-        reward += weighted;
-    }
-    reward
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn weigh_scales_each_term_by_weight_and_dt() {
-        let mut terms = [0.0f32; 2];
-        let r = weigh(&[2.0, 1.0], &[1.5, -4.0], &mut terms);
-        assert!((r - (3.0 - 4.0) * 0.02).abs() < 1e-12, "{r}");
-        assert!((terms[0] - 0.06).abs() < 1e-7 && (terms[1] + 0.08).abs() < 1e-7, "{terms:?}");
     }
 }

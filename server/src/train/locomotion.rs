@@ -13,11 +13,12 @@ use super::env::{StepResult, Task};
 use super::legged;
 use super::ppo::PpoConfig;
 use super::rewards;
+use super::terms::{RewardTerm, WeightedTerms};
 use crate::go2::{self, NUM_JOINTS};
 use crate::policy::observation;
 use crate::sim::randomization::DomainRandomization;
-use crate::sim::scenario::{wrap_angle, WorldSpec};
-use crate::sim::{SimError, World};
+use crate::sim::scenario::wrap_angle;
+use crate::sim::{SimError, Truth, World};
 
 /// The env section of the locomotion config.
 #[derive(Debug, Clone, Deserialize)]
@@ -43,7 +44,7 @@ pub struct LocomotionEnvConfig {
     pub standing_fraction: f64,
     /// Fraction of commands with every component at a bound of its range, signs at random: what a
     /// navigation policy clipped at its bound commands most, from a standstill at the start of its
-    /// goal (the falls of `felis eval navigation` at ±1.0). 0 draws nothing extra.
+    /// goal. 0 draws nothing extra.
     pub saturated_fraction: f64,
     /// Terrain slopes, degrees; env i gets `slopes_deg[i % len]` toward a random direction.
     pub slopes_deg: Vec<f64>,
@@ -117,21 +118,37 @@ pub struct LocomotionConfig {
     pub train: TrainSection,
 }
 
+/// What one locomotion step produced, for its reward terms.
+pub struct LocomotionStep {
+    /// The body's step.
+    s: legged::BodyStep,
+    /// Each foot's time in the air that ended with this step's touchdown, s.
+    air_time: [f64; 4],
+    /// Each foot touched down this step.
+    first_contact: [bool; 4],
+}
+
+impl LocomotionStep {
+    fn truth(&self) -> &Truth {
+        &self.s.truth
+    }
+}
+
 /// The reward terms of R^l, in log order, and `is_terminated` (not in the paper's R^l: a penalty on the
 /// step that ends in a fall, Isaac Lab's `mdp.is_terminated`) and `joint_pos_limits` (the soft zone of
 /// the robot's joint-limit monitor); weight 0 on both gives the paper's sum exactly.
-pub const TERMS: [&str; 11] = [
-    "track_lin_vel_xy_exp",
-    "track_ang_vel_z_exp",
-    "feet_air_time",
-    "lin_vel_z_l2",
-    "ang_vel_xy_l2",
-    "dof_torques_l2",
-    "dof_acc_l2",
-    "action_rate_l2",
-    "flat_orientation_l2",
-    "is_terminated",
-    "joint_pos_limits",
+pub const TERMS: &[RewardTerm<LocomotionTask, LocomotionStep>] = &[
+    RewardTerm { name: "track_lin_vel_xy_exp", f: |t, x| rewards::track_lin_vel_xy_exp(&x.truth().v_base_b, &t.cmd, t.cfg.reward_params.tracking_sigma) },
+    RewardTerm { name: "track_ang_vel_z_exp", f: |t, x| rewards::track_ang_vel_z_exp(&x.truth().w_base_b, &t.cmd, t.cfg.reward_params.tracking_sigma) },
+    RewardTerm { name: "feet_air_time", f: |t, x| rewards::feet_air_time(&x.air_time, &x.first_contact, &t.cmd, t.cfg.reward_params.air_time_threshold) },
+    RewardTerm { name: "lin_vel_z_l2", f: |_, x| rewards::lin_vel_z_l2(&x.truth().v_base_b) },
+    RewardTerm { name: "ang_vel_xy_l2", f: |_, x| rewards::ang_vel_xy_l2(&x.truth().w_base_b) },
+    RewardTerm { name: "dof_torques_l2", f: |_, x| rewards::dof_torques_l2(&x.s.tau_rms) },
+    RewardTerm { name: "dof_acc_l2", f: |t, x| t.body.dof_acc_l2(&x.s) },
+    RewardTerm { name: "action_rate_l2", f: |t, x| t.body.action_rate_l2(&x.s) },
+    RewardTerm { name: "flat_orientation_l2", f: |_, x| rewards::flat_orientation_l2(&x.truth().g_proj_b) },
+    RewardTerm { name: "is_terminated", f: |_, x| rewards::is_terminated(x.s.terminated) },
+    RewardTerm { name: "joint_pos_limits", f: |_, x| legged::monitor_limit_penalty(x.truth()) },
 ];
 
 /// A command with each component at one end of its range: component i takes `ranges[i][1]` when bit
@@ -146,7 +163,7 @@ pub const CONTACT_FORCE_N: f64 = 1.0;
 /// One locomotion env.
 pub struct LocomotionTask {
     cfg: Arc<LocomotionConfig>,
-    weights: [f64; TERMS.len()],
+    reward: WeightedTerms<LocomotionTask, LocomotionStep>,
     body: legged::Body,
     /// Velocity command (v_x, v_y, ω_z), base frame.
     pub cmd: [f64; 3],
@@ -163,15 +180,13 @@ pub struct LocomotionTask {
 impl LocomotionTask {
     /// An env on `slope_rad` terrain ascending toward `slope_dir_rad`.
     pub fn new(cfg: Arc<LocomotionConfig>, slope_rad: f64, slope_dir_rad: f64) -> Result<Self, SimError> {
-        let weights = cfg.rewards.resolve(&TERMS).map_err(SimError::Model)?;
-        let mut spec = WorldSpec::flat();
-        spec.slope_rad = slope_rad;
-        spec.slope_dir_rad = slope_dir_rad;
-        let world = World::new(spec)?;
+        let reward = WeightedTerms::new(TERMS, &cfg.rewards).map_err(|e| SimError::Model(e.to_string()))?;
+        let mut body = legged::Body::new(legged::sloped_world(slope_rad, slope_dir_rad, None)?);
+        body.limits_end = cfg.env.terminate_on_joint_limits;
         Ok(Self {
             cfg,
-            weights,
-            body: legged::Body::new(world),
+            reward,
+            body,
             cmd: [0.0; 3],
             heading: None,
             cmd_timer: 0.0,
@@ -186,9 +201,8 @@ impl LocomotionTask {
     pub fn make_all(cfg: &Arc<LocomotionConfig>, n: usize, rng: &mut impl Rng) -> Result<Vec<Self>, SimError> {
         (0..n)
             .map(|i| {
-                let slopes = &cfg.env.slopes_deg;
-                let slope = if slopes.is_empty() { 0.0 } else { slopes[i % slopes.len()] };
-                Self::new(cfg.clone(), slope.to_radians(), rng.random_range(-std::f64::consts::PI..std::f64::consts::PI))
+                let (slope_rad, slope_dir_rad) = legged::env_terrain(&cfg.env.slopes_deg, i, rng);
+                Self::new(cfg.clone(), slope_rad, slope_dir_rad)
             })
             .collect()
     }
@@ -207,7 +221,6 @@ impl LocomotionTask {
 
     fn sample_command(&mut self, rng: &mut ChaCha8Rng) {
         let e = &self.cfg.env;
-        let u = |rng: &mut ChaCha8Rng, r: [f64; 2]| if r[1] > r[0] { rng.random_range(r[0]..r[1]) } else { r[0] };
         if rng.random_bool(e.standing_fraction.clamp(0.0, 1.0)) {
             self.cmd = [0.0; 3];
             self.heading = None;
@@ -215,7 +228,7 @@ impl LocomotionTask {
             self.cmd = saturated_command([e.lin_vel_x, e.lin_vel_y, e.ang_vel_z], rng.random());
             self.heading = None;
         } else {
-            self.cmd = [u(rng, e.lin_vel_x), u(rng, e.lin_vel_y), u(rng, e.ang_vel_z)];
+            self.cmd = [legged::uniform(rng, e.lin_vel_x), legged::uniform(rng, e.lin_vel_y), legged::uniform(rng, e.ang_vel_z)];
             self.heading = e.heading_command.then(|| rng.random_range(-std::f64::consts::PI..std::f64::consts::PI));
         }
         self.cmd_timer = e.command_resample_s;
@@ -225,7 +238,7 @@ impl LocomotionTask {
         self.body.world.base_rotation().euler_angles().2
     }
 
-    fn refresh_obs(&mut self, truth: &crate::sim::Truth, rng: &mut ChaCha8Rng) {
+    fn refresh_obs(&mut self, truth: &Truth, rng: &mut ChaCha8Rng) {
         let noisy = self.cfg.env.obs_noise && !self.noiseless;
         let p = self.body.proprio(truth, noisy.then_some(rng));
         self.obs = observation::locomotion(&p, &self.cmd);
@@ -242,7 +255,7 @@ impl Task for LocomotionTask {
     }
 
     fn term_names(&self) -> Vec<&'static str> {
-        TERMS.to_vec()
+        self.reward.names()
     }
 
     fn reset(&mut self, rng: &mut ChaCha8Rng) {
@@ -261,15 +274,12 @@ impl Task for LocomotionTask {
         let dt = go2::POLICY_DT;
         let dr = self.randomize.then_some(&self.cfg.randomization);
         let Some(s) = self.body.step(raw, &go2::LOCOMOTION_DEFAULT_POS, dr, rng) else {
-            return StepResult { reward: 0.0, terminated: true, timeout: false };
+            return StepResult::REFUSED;
         };
-        let limit_hit = self.cfg.env.terminate_on_joint_limits && legged::beyond_monitor_limits(&s.truth);
-        let s = legged::BodyStep { terminated: s.terminated || limit_hit, ..s };
-        let truth = &s.truth;
         let mut air_time = [0.0; 4];
         let mut first_contact = [false; 4];
         for leg in 0..4 {
-            let contact = truth.foot_force[leg] > CONTACT_FORCE_N;
+            let contact = s.truth.foot_force[leg] > CONTACT_FORCE_N;
             if contact {
                 if self.air_time[leg] > 0.0 {
                     first_contact[leg] = true;
@@ -280,25 +290,12 @@ impl Task for LocomotionTask {
                 self.air_time[leg] += dt;
             }
         }
-        let p = &self.cfg.reward_params;
-        let [torques, acc, action_rate] = self.body.effort_terms(&s);
-        let values = [
-            rewards::track_lin_vel_xy_exp(&truth.v_base_b, &self.cmd, p.tracking_sigma),
-            rewards::track_ang_vel_z_exp(&truth.w_base_b, &self.cmd, p.tracking_sigma),
-            rewards::feet_air_time(&air_time, &first_contact, &self.cmd, p.air_time_threshold),
-            rewards::lin_vel_z_l2(&truth.v_base_b),
-            rewards::ang_vel_xy_l2(&truth.w_base_b),
-            torques,
-            acc,
-            action_rate,
-            rewards::flat_orientation_l2(&truth.g_proj_b),
-            rewards::is_terminated(s.terminated),
-            legged::monitor_limit_penalty(truth),
-        ];
-        let mut reward = legged::weigh(&values, &self.weights, terms);
+        let x = LocomotionStep { s, air_time, first_contact };
+        let mut reward = self.reward.weigh(self, &x, dt, terms);
         if self.cfg.env.only_positive_rewards {
             reward = reward.max(0.0);
         }
+        let s = x.s;
         let timeout = self.body.finish(&s, self.cfg.env.episode_s);
         self.cmd_timer -= dt;
         if self.cmd_timer <= 0.0 {
@@ -331,8 +328,8 @@ mod tests {
         assert_eq!(saturated_command(r, 0b000), [-1.0, -0.5, -1.0]);
         assert_eq!(saturated_command(r, 0b011), [1.0, 0.8, -1.0]);
         assert_eq!(saturated_command(r, 0b1111_0100), [-1.0, -0.5, 2.0]);
-        // Drawn by an env: every component at a bound, and none when the fraction is 0 (the draws
-        // of the shipped config are unchanged).
+        // Drawn by an env: every component at a bound, and none when the fraction is 0 (no extra
+        // draw then).
         let mut cfg = (*config()).clone();
         cfg.env.saturated_fraction = 1.0;
         let mut task = LocomotionTask::new(Arc::new(cfg), 0.0, 0.0).unwrap();

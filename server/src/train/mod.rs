@@ -14,6 +14,7 @@ pub mod pedipulation;
 pub mod ppo;
 pub mod rewards;
 pub mod runner;
+pub mod terms;
 
 #[cfg(test)]
 mod tests {

@@ -18,8 +18,8 @@
 //! * `is_terminated`: 1 on the step that ends in a fall (Isaac Lab's termination penalty).
 //! * `command_speed_excess_l2` = (max(0, ‖(v_x, v_y)‖ − v_soft))², the commanded planar speed beyond
 //!   `speed_soft_mps`. Not in the paper: the locomotion policy beneath falls on an 8° slope under
-//!   commands near the ±1 m/s bound (14 % of the evaluation's slope episodes at ±1.0, none at ±0.6),
-//!   so the navigation policy is taught to stay below it itself.
+//!   commands near the ±1 m/s bound more often than under slower ones, so the navigation policy is
+//!   taught to stay below it itself.
 //!
 //! # The frozen locomotion policy
 //! Loaded once per run (`[locomotion] onnx`, the paper's 49-D layout) and shared by every env
@@ -35,17 +35,18 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
-use super::config::{RewardWeights, TrainSection};
+use super::config::{ConfigError, RewardWeights, TrainSection};
 use super::env::{StepResult, Task};
 use super::legged;
 use super::ppo::PpoConfig;
 use super::rewards;
+use super::terms::{RewardTerm, WeightedTerms};
 use crate::go2::{self, NUM_JOINTS};
 use crate::policy::driver::Walker;
 use crate::policy::observation;
 use crate::policy::onnx::{OnnxPolicy, PolicyError};
 use crate::sim::randomization::DomainRandomization;
-use crate::sim::scenario::{assets_dir, wrap_angle, WorldSpec};
+use crate::sim::scenario::{assets_dir, wrap_angle};
 use crate::sim::{SimError, Truth, World};
 
 pub use crate::policy::navigation::{pose_command_b, velocity_command, ACT_DIM, DECIMATION as NAV_DECIMATION, DT as NAV_DT};
@@ -62,6 +63,9 @@ pub enum NavigationError {
     /// A config value is unusable.
     #[error("navigation config: {0}")]
     Config(String),
+    /// `[rewards]` does not weigh the task's terms.
+    #[error("navigation config: {0}")]
+    Rewards(#[from] ConfigError),
 }
 
 /// The env section of the navigation config.
@@ -219,15 +223,29 @@ impl NavigationConfig {
         if !(p.speed_soft_mps.is_finite() && p.speed_soft_mps >= 0.0) {
             return bad("reward_params.speed_soft_mps must be finite and not negative");
         }
-        self.rewards.resolve(&TERMS).map_err(NavigationError::Config)?;
+        self.rewards.resolve(&super::terms::names(TERMS))?;
         Ok(())
     }
+}
+
+/// What one navigation step produced, for its reward terms.
+pub struct NavigationStep {
+    /// The pose command after the step (base heading frame).
+    pose: [f64; 4],
+    /// The step ended in a fall.
+    terminated: bool,
 }
 
 /// The reward terms in log order: R^n's two (`position_tracking_tanh` = the bracket of R_t^n,
 /// `yaw_command_l1` = |ω^z_g|), then `heading_command_error_abs`, `is_terminated` and
 /// `command_speed_excess_l2` (see the module comment; weight 0 gives the paper's R^n).
-pub const TERMS: [&str; 5] = ["position_tracking_tanh", "yaw_command_l1", "heading_command_error_abs", "is_terminated", "command_speed_excess_l2"];
+pub const TERMS: &[RewardTerm<NavigationTask, NavigationStep>] = &[
+    RewardTerm { name: "position_tracking_tanh", f: |t, x| rewards::position_tracking_tanh(&[x.pose[0], x.pose[1]], t.cfg.reward_params.sigma1_m, t.cfg.reward_params.sigma2_m) },
+    RewardTerm { name: "yaw_command_l1", f: |t, _| rewards::yaw_command_l1(&t.cmd) },
+    RewardTerm { name: "heading_command_error_abs", f: |_, x| heading_command_error_abs(&x.pose) },
+    RewardTerm { name: "is_terminated", f: |_, x| rewards::is_terminated(x.terminated) },
+    RewardTerm { name: "command_speed_excess_l2", f: |t, _| command_speed_excess_l2(&t.cmd, t.cfg.reward_params.speed_soft_mps) },
+];
 
 /// (max(0, ‖(v_x, v_y)‖ − `soft_mps`))²: the commanded planar speed beyond `soft_mps`, (m/s)².
 pub fn command_speed_excess_l2(cmd: &[f64; 3], soft_mps: f64) -> f64 {
@@ -269,7 +287,7 @@ fn walk(walker: &mut Walker, policy: &OnnxPolicy, world: &mut World, cmd: &[f64;
 /// One navigation env.
 pub struct NavigationTask {
     cfg: Arc<NavigationConfig>,
-    weights: [f64; TERMS.len()],
+    reward: WeightedTerms<NavigationTask, NavigationStep>,
     policy: Arc<OnnxPolicy>,
     world: World,
     walker: Walker,
@@ -293,15 +311,12 @@ pub struct NavigationTask {
 impl NavigationTask {
     /// An env on `slope_rad` terrain ascending toward `slope_dir_rad`, driving `policy`.
     pub fn new(cfg: Arc<NavigationConfig>, policy: Arc<OnnxPolicy>, slope_rad: f64, slope_dir_rad: f64) -> Result<Self, NavigationError> {
-        let weights = cfg.rewards.resolve(&TERMS).map_err(NavigationError::Config)?;
-        let mut spec = WorldSpec::flat();
-        spec.slope_rad = slope_rad;
-        spec.slope_dir_rad = slope_dir_rad;
-        let world = World::new(spec)?;
+        let reward = WeightedTerms::new(TERMS, &cfg.rewards)?;
+        let world = legged::sloped_world(slope_rad, slope_dir_rad, None)?;
         let action_clip = cfg.env.action_clip;
         Ok(Self {
             cfg,
-            weights,
+            reward,
             policy,
             world,
             walker: Walker::default(),
@@ -323,9 +338,8 @@ impl NavigationTask {
         let policy = Arc::new(cfg.locomotion.load()?);
         (0..n)
             .map(|i| {
-                let slopes = &cfg.env.slopes_deg;
-                let slope = if slopes.is_empty() { 0.0 } else { slopes[i % slopes.len()] };
-                let mut task = Self::new(cfg.clone(), policy.clone(), slope.to_radians(), rng.random_range(-std::f64::consts::PI..std::f64::consts::PI))?;
+                let (slope_rad, slope_dir_rad) = legged::env_terrain(&cfg.env.slopes_deg, i, rng);
+                let mut task = Self::new(cfg.clone(), policy.clone(), slope_rad, slope_dir_rad)?;
                 task.action_clip = env_action_clip(&cfg.env, i);
                 Ok(task)
             })
@@ -383,7 +397,7 @@ impl Task for NavigationTask {
     }
 
     fn term_names(&self) -> Vec<&'static str> {
-        TERMS.to_vec()
+        self.reward.names()
     }
 
     fn reset(&mut self, rng: &mut ChaCha8Rng) {
@@ -392,10 +406,9 @@ impl Task for NavigationTask {
         self.t = 0.0;
         self.cmd = [0.0; 3];
         let e = &self.cfg.env;
-        let u = |rng: &mut ChaCha8Rng, r: [f64; 2]| if r[1] > r[0] { rng.random_range(r[0]..r[1]) } else { r[0] };
         let p0 = self.world.truth().p_base_w;
-        let (gx, gy) = (p0[0] + u(rng, e.goal_x_m), p0[1] + u(rng, e.goal_y_m));
-        let heading = u(rng, e.goal_heading_deg).to_radians();
+        let (gx, gy) = (p0[0] + legged::uniform(rng, e.goal_x_m), p0[1] + legged::uniform(rng, e.goal_y_m));
+        let heading = legged::uniform(rng, e.goal_heading_deg).to_radians();
         self.set_goal([gx, gy], heading);
         let truth = self.world.truth();
         self.refresh_obs(&truth, rng);
@@ -420,22 +433,9 @@ impl Task for NavigationTask {
                 break;
             }
         }
-        let pose = pose_command_b(&truth.p_base_w, self.yaw(), &self.p_goal_w, self.heading_goal_w);
-        let p = &self.cfg.reward_params;
-        let values = [
-            rewards::position_tracking_tanh(&[pose[0], pose[1]], p.sigma1_m, p.sigma2_m),
-            rewards::yaw_command_l1(&self.cmd),
-            heading_command_error_abs(&pose),
-            rewards::is_terminated(terminated),
-            command_speed_excess_l2(&self.cmd, p.speed_soft_mps),
-        ];
-        // Isaac Lab's scaling, by the navigation step (not the 50 Hz policy dt of `legged::weigh`).
-        let mut reward = 0.0;
-        for (k, (v, w)) in values.iter().zip(&self.weights).enumerate() {
-            let weighted = w * v * NAV_DT;
-            terms[k] = weighted as f32;
-            reward += weighted;
-        }
+        let x = NavigationStep { pose: pose_command_b(&truth.p_base_w, self.yaw(), &self.p_goal_w, self.heading_goal_w), terminated };
+        // Isaac Lab's scaling, by the navigation step (not the 50 Hz policy dt).
+        let reward = self.reward.weigh(self, &x, NAV_DT, terms);
         self.t += NAV_DT;
         let timeout = self.t >= e.episode_s - 1e-9;
         if !terminated {
@@ -478,9 +478,9 @@ mod tests {
     fn shipped_config_parses_and_is_the_papers_reward() {
         let cfg = config();
         cfg.validate().unwrap();
-        let w = cfg.rewards.resolve(&TERMS).unwrap();
-        assert!(w[0] > 0.0, "position tracking must pay");
-        assert!(w[1] < 0.0, "the yaw command is a penalty");
+        let w = WeightedTerms::new(TERMS, &cfg.rewards).unwrap();
+        assert!(w.weight("position_tracking_tanh").unwrap() > 0.0, "position tracking must pay");
+        assert!(w.weight("yaw_command_l1").unwrap() < 0.0, "the yaw command is a penalty");
         assert_eq!((cfg.reward_params.sigma1_m, cfg.reward_params.sigma2_m), (2.0, 0.2));
         assert_eq!(cfg.env.goal_x_m, [-3.0, 3.0]);
     }

@@ -7,233 +7,50 @@
 //! moving targets along Algorithm-2 splines (home → push point → offset → home, as the executor
 //! runs them), both clamped into `COMMAND_BOX`. A share of the envs carries a rock that is put in
 //! front of the foot in part of the episodes, so the policy learns to push against contact.
+//!
+//! The config lives in [`config`], the rock's geometry in [`rock`] (the evaluation's too) and the
+//! critic's privileged observations in [`privileged`]; this file holds the task and its reward table.
+
+pub mod config;
+pub mod privileged;
+pub mod rock;
 
 use std::sync::Arc;
 
 use nalgebra::Vector3;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
-use serde::Deserialize;
 
-use super::config::{RewardWeights, TrainSection};
 use super::env::{StepResult, Task};
 use super::legged;
-use super::ppo::PpoConfig;
 use super::rewards;
-use crate::affordance::spline::{PushSpline, PushSplineConfig};
+use super::terms::{RewardTerm, WeightedTerms};
+use crate::affordance::spline::PushSpline;
 use crate::go2::reach::FrontRightReach;
 use crate::go2::{self, NUM_JOINTS};
 use crate::policy::foot_target::{self, COMMAND_BOX, IDENTITY_QUAT, PAPER_BOX};
 use crate::policy::observation;
-use crate::sim::randomization::DomainRandomization;
-use crate::sim::rock::{RockShape, RockSpec};
-use crate::sim::scenario::WorldSpec;
+use crate::sim::rock::RockSpec;
 use crate::sim::{SimError, Truth, World};
 
-/// The env section of the pedipulation config.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct PedipulationEnvConfig {
-    /// Parallel envs.
-    pub num_envs: usize,
-    /// Rollout steps per env per iteration.
-    pub steps_per_env: usize,
-    /// Episode length, s.
-    pub episode_s: f64,
-    /// How long a static target is held, s (uniform).
-    pub static_hold_s: [f64; 2],
-    /// Share of segments that follow an Algorithm-2 spline instead of a static target.
-    pub spline_fraction: f64,
-    /// Height range of the spline's push point, command frame z (above the terrain under the base;
-    /// a rock's with `rock_push_on_surface`, above the terrain under the point), m (the executor caps
-    /// z at δ_h).
-    pub push_point_z_m: [f64; 2],
-    /// Home hold after a spline, s (uniform).
-    pub home_hold_s: [f64; 2],
-    /// Terrain slopes, degrees; env i gets `slopes_deg[i % len]` toward a random direction.
-    pub slopes_deg: Vec<f64>,
-    /// Share of envs that carry a rock.
-    pub rock_env_fraction: f64,
-    /// Share of a rock env's episodes with the rock in front of the foot (else it lies 6 m away).
-    pub rock_in_front_fraction: f64,
-    /// Largest rock extent, m.
-    pub rock_size_m: [f64; 2],
-    /// Rock mass, kg.
-    pub rock_mass_kg: [f64; 2],
-    /// Rock centre ahead of the base (heading frame x), m.
-    pub rock_ahead_m: [f64; 2],
-    /// Rock centre beside the base (heading frame y, right negative), m.
-    pub rock_side_m: [f64; 2],
-    /// Rock sliding friction (the rock's own; MuJoCo takes the larger of rock and ground).
-    pub rock_friction: [f64; 2],
-    /// When set, a rock placed in front is moved straight ahead until its footprint circle clears
-    /// the front-right foot by this much, m, so a large rock is never spawned on the standing foot
-    /// (the mission's rocks, up to 0.35 m across, would be at Algorithm 1's p_ee,d).
-    pub rock_foot_clearance_m: Option<f64>,
-    /// With the rock in front, share of the splines whose push point is the rock's surface facing
-    /// the foot (the contact point as the mission takes it), so Algorithm 2's push → offset segment
-    /// drives the foot into the rock.
-    pub rock_push_fraction: f64,
-    /// Of those pushes, the share whose push point is instead the rock's surface toward the base
-    /// (the missions' default closest-to-base contact point, farther left than the one facing the
-    /// foot, so the foot sweeps across toward the body as it does in a mission).
-    pub rock_push_toward_base_fraction: f64,
-    /// Draw a free push point (not on the rock) again, up to [`PUSH_DRAWS`] times from the command
-    /// box and raised onto the terrain, until its spline's push and offset points lie in the leg's
-    /// reach ([`PedipulationTask::push_in_reach`]; the evaluation's rule). Off: the paper's box, whose
-    /// offset points lie mostly out of reach.
-    pub free_push_in_reach: bool,
-    /// Take a rock push point's drawn height (`push_point_z_m`) above the terrain under the point,
-    /// below the rock's top ([`ContactHeight::OnRock`]: a point of the rock's surface, as the
-    /// missions' perceived contact points are). Off: above the terrain under the base, which on a
-    /// slope rising toward the rock puts the point under the rock's ground.
-    pub rock_push_on_surface: bool,
-    /// Start from the pedipulation default pose (else the walking stand, as after locomotion).
-    pub start_from_default_fraction: f64,
-    /// Share of episodes that start instead with the front-right foot lifted ([`LIFTED_START_POS`])
-    /// and a static target from the paper's box, so the policy meets standing on three legs from
-    /// the first step.
-    pub start_lifted_fraction: f64,
-    /// When set, the walking-stand starts begin from this posture, SDK order, rad (else go2_rl_ws'
-    /// `StandPos`): the stance the shipped locomotion policy leaves at the missions' switch to
-    /// Pedipulation, which differs from `StandPos` by up to 0.23 rad per joint on average.
-    pub walking_stand_pos: Option<[f64; NUM_JOINTS]>,
-    /// When set, a spline is held in the world at the base pose where it began, each sample moved
-    /// at most this far, m (the missions' `push_frame = "world"` and `push_max_shift_m`); else it
-    /// moves with the base (the robot executor's way).
-    pub spline_world_max_shift_m: Option<f64>,
-    /// When set, each spline's duration T is drawn uniformly from this range, s (else the
-    /// `[spline]` section's `duration_s`): the missions may push faster than the authors' 4 s.
-    pub spline_duration_s: Option<[f64; 2]>,
-    /// Joint noise at reset, rad.
-    pub joint_noise_rad: f64,
-    /// Add Isaac Lab's uniform observation noise.
-    pub obs_noise: bool,
-    /// End the episode as a failure when a joint leaves the robot's monitor limits (go2_rl_ws
-    /// `check_joint_limits`: the deployed controller goes to EmergencySitting there).
-    pub terminate_on_joint_limits: bool,
-    /// Give the critic (not the actor) the simulator's truth of [`privileged`]: the rock, the
-    /// foot's force on it, the coming target. The policy is blind to the rock, so without it the
-    /// critic cannot tell a push that is blocked from a reach that is slow.
-    pub privileged_critic: bool,
+pub use config::{PedipulationConfig, PedipulationEnvConfig, PedipulationRewardParams};
+pub use privileged::{PrivilegedInputs, RockTruth, PRIVILEGED_DIM};
+pub use rock::ContactHeight;
+
+/// What one pedipulation step produced, for its reward terms.
+pub struct PedipulationStep {
+    /// The body's step.
+    s: legged::BodyStep,
+    /// The front-right foot, command frame, m.
+    foot_c: [f64; 3],
+    /// The foot's distance to the command in force, m.
+    d: f64,
 }
 
-impl Default for PedipulationEnvConfig {
-    fn default() -> Self {
-        Self {
-            num_envs: 512,
-            steps_per_env: 24,
-            episode_s: 12.0,
-            static_hold_s: [1.5, 3.5],
-            spline_fraction: 0.5,
-            push_point_z_m: [0.0, 0.12],
-            home_hold_s: [0.3, 1.0],
-            slopes_deg: vec![0.0, 0.0, 4.0, 8.0, 10.0],
-            rock_env_fraction: 0.5,
-            rock_in_front_fraction: 0.6,
-            rock_size_m: [0.12, 0.25],
-            rock_mass_kg: [0.5, 3.0],
-            rock_ahead_m: [0.50, 0.70],
-            rock_side_m: [-0.32, -0.12],
-            rock_friction: [0.4, 0.8],
-            rock_foot_clearance_m: None,
-            rock_push_fraction: 0.0,
-            rock_push_toward_base_fraction: 0.0,
-            free_push_in_reach: false,
-            rock_push_on_surface: false,
-            start_from_default_fraction: 0.5,
-            start_lifted_fraction: 0.0,
-            walking_stand_pos: None,
-            spline_world_max_shift_m: None,
-            spline_duration_s: None,
-            joint_noise_rad: 0.1,
-            obs_noise: true,
-            terminate_on_joint_limits: false,
-            privileged_critic: false,
-        }
+impl PedipulationStep {
+    fn truth(&self) -> &Truth {
+        &self.s.truth
     }
-}
-
-impl PedipulationEnvConfig {
-    /// Every drawn range finite with its low end at most its high end (and durations positive), so a
-    /// config cannot make a draw panic mid-run; the error names the key.
-    pub fn validate(&self) -> Result<(), String> {
-        let ranges = [
-            ("static_hold_s", Some(self.static_hold_s), true),
-            ("push_point_z_m", Some(self.push_point_z_m), false),
-            ("home_hold_s", Some(self.home_hold_s), true),
-            ("rock_size_m", Some(self.rock_size_m), true),
-            ("rock_mass_kg", Some(self.rock_mass_kg), true),
-            ("rock_ahead_m", Some(self.rock_ahead_m), false),
-            ("rock_side_m", Some(self.rock_side_m), false),
-            ("rock_friction", Some(self.rock_friction), false),
-            ("spline_duration_s", self.spline_duration_s, true),
-        ];
-        for (key, range, positive) in ranges {
-            let Some([lo, hi]) = range else { continue };
-            if !(lo.is_finite() && hi.is_finite() && lo <= hi) || (positive && lo <= 0.0) {
-                let want = if positive { "finite, 0 < low <= high" } else { "finite, low <= high" };
-                return Err(format!("[env] {key} = [{lo}, {hi}]: want {want}"));
-            }
-        }
-        if self.slopes_deg.is_empty() || self.slopes_deg.iter().any(|d| !d.is_finite()) {
-            return Err(format!("[env] slopes_deg = {:?}: want at least one finite slope", self.slopes_deg));
-        }
-        Ok(())
-    }
-}
-
-/// Reward shape parameters of R^p.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct PedipulationRewardParams {
-    /// δ_ee: bonus radius, m.
-    pub delta_ee_m: f64,
-    /// t_min: time inside δ_ee before the bonus pays, s.
-    pub t_min_s: f64,
-    /// σ_ee of R_ee, m.
-    pub sigma_ee_m: f64,
-    /// Base height over the terrain that `base_height_l2` pulls toward, m (go2_rl_ws' reach node
-    /// starts from 0.25 m).
-    pub base_height_target_m: f64,
-    /// Push force along the foot-to-rock direction at which `rock_push` saturates, N.
-    pub rock_push_cap_n: f64,
-    /// Force on the rock at which `rock_touch` pays, N (paper V's touch).
-    pub rock_touch_force_n: f64,
-}
-
-impl Default for PedipulationRewardParams {
-    fn default() -> Self {
-        Self { delta_ee_m: 0.04, t_min_s: 0.25, sigma_ee_m: 0.1, base_height_target_m: 0.25, rock_push_cap_n: 40.0, rock_touch_force_n: 25.0 }
-    }
-}
-
-/// The whole pedipulation training config (`assets/train/pedipulation.toml`).
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PedipulationConfig {
-    /// Env.
-    #[serde(default)]
-    pub env: PedipulationEnvConfig,
-    /// Reward weights by term name.
-    pub rewards: RewardWeights,
-    /// Reward parameters.
-    #[serde(default)]
-    pub reward_params: PedipulationRewardParams,
-    /// Algorithm-2 constants (home, offset, T, δ_h); without a `[spline]` table the executor's
-    /// (T = 4 s, not the missions' 1.0 s). A `[spline]` table that leaves out `duration_s` gets the
-    /// missions' default, so the configs in `assets/` all name it.
-    #[serde(default = "PushSplineConfig::executor")]
-    pub spline: PushSplineConfig,
-    /// Domain randomisation.
-    #[serde(default)]
-    pub randomization: DomainRandomization,
-    /// PPO.
-    #[serde(default)]
-    pub ppo: PpoConfig,
-    /// Iterations, seed, checkpoints.
-    #[serde(default)]
-    pub train: TrainSection,
 }
 
 /// The reward terms of R^p in log order, then ten that are not in R^p: `is_terminated` (see the
@@ -244,52 +61,30 @@ pub struct PedipulationConfig {
 /// (the leg pushes the rock away from the foot), `base_turn_l2` (the base keeps the heading the
 /// command found it at) and `rock_touch` (the leg hits the rock with paper V's touch force); weight
 /// 0 on these gives the paper's sum.
-pub const TERMS: [&str; 17] = [
-    "foot_bonus",
-    "foot_tracking",
-    "lin_vel_l2",
-    "ang_vel_l2",
-    "dof_torques_l2",
-    "dof_acc_l2",
-    "action_rate_l2",
-    "is_terminated",
-    "base_height_l2",
-    "joint_pos_limits",
-    "base_drift_l2",
-    "feet_slide",
-    "foot_height_l1",
-    "foot_grounded",
-    "rock_push",
-    "base_turn_l2",
-    "rock_touch",
+pub const TERMS: &[RewardTerm<PedipulationTask, PedipulationStep>] = &[
+    RewardTerm { name: "foot_bonus", f: |t, x| rewards::foot_bonus(x.d, t.time_in_range, t.cfg.reward_params.delta_ee_m, t.cfg.reward_params.t_min_s) },
+    RewardTerm { name: "foot_tracking", f: |t, x| rewards::foot_tracking(x.d, t.cfg.reward_params.sigma_ee_m) },
+    RewardTerm { name: "lin_vel_l2", f: |_, x| rewards::lin_vel_l2(&x.truth().v_base_b) },
+    RewardTerm { name: "ang_vel_l2", f: |_, x| rewards::ang_vel_l2(&x.truth().w_base_b) },
+    RewardTerm { name: "dof_torques_l2", f: |_, x| rewards::dof_torques_l2(&x.s.tau_rms) },
+    RewardTerm { name: "dof_acc_l2", f: |t, x| t.body.dof_acc_l2(&x.s) },
+    RewardTerm { name: "action_rate_l2", f: |t, x| t.body.action_rate_l2(&x.s) },
+    RewardTerm { name: "is_terminated", f: |_, x| rewards::is_terminated(x.s.terminated) },
+    RewardTerm { name: "base_height_l2", f: |t, x| rewards::base_height_l2(t.base_height_m(x.truth()), t.cfg.reward_params.base_height_target_m) },
+    RewardTerm { name: "joint_pos_limits", f: |_, x| legged::monitor_limit_penalty(x.truth()) },
+    RewardTerm { name: "base_drift_l2", f: |t, x| rewards::base_drift_l2(&x.truth().p_base_w, &[t.anchor.0[0], t.anchor.0[1]]) },
+    RewardTerm { name: "feet_slide", f: |t, x| t.body.feet_slide(x.truth()) },
+    RewardTerm { name: "foot_height_l1", f: |t, x| rewards::foot_height_l1(x.foot_c[2], t.target_c[2]) },
+    RewardTerm { name: "foot_grounded", f: |t, x| rewards::foot_grounded(legged::bears_on_terrain(x.truth(), go2::FR_FOOT), x.d, t.cfg.reward_params.delta_ee_m) },
+    RewardTerm { name: "rock_push", f: |t, x| rock_push(x.truth(), t.cfg.reward_params.rock_push_cap_n) },
+    RewardTerm { name: "base_turn_l2", f: |t, _| rewards::base_turn_l2(t.yaw(), t.anchor.1) },
+    RewardTerm { name: "rock_touch", f: |t, x| rewards::rock_touch(x.s.fr_rock_step_peak_n, t.cfg.reward_params.rock_touch_force_n) },
 ];
 
-/// The rock's horizontal extent in one direction (`PedipulationTask::rock_extent_toward`).
-struct RockExtent {
-    /// Rock centre, command frame, m.
-    centre_c: [f64; 3],
-    /// The rock's highest point, command frame z, m.
-    top_c: f64,
-    /// Unit direction from the centre (command frame xy).
-    u_c: [f64; 2],
-    /// Horizontal distance from the centre to the point asked about, m.
-    distance_m: f64,
-    /// The hull's support distance along `u_c`, m.
-    support_m: f64,
+/// `rock_push` of a step: the front-right leg's push on the rock, 0 without a rock.
+fn rock_push(truth: &Truth, cap_n: f64) -> f64 {
+    truth.p_rock_w.map_or(0.0, |p_rock_w| rewards::rock_push(&truth.fr_rock_force_w, &truth.p_feet_w[go2::FR_FOOT], &p_rock_w, cap_n))
 }
-
-/// How high a contact point on the rock lies.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum ContactHeight {
-    /// z in the command frame: above the terrain under the base, m.
-    Command(f64),
-    /// Above the terrain under the point, and at least [`ROCK_TOP_MARGIN_M`] below the rock's top:
-    /// a point of the rock's surface, m.
-    OnRock(f64),
-}
-
-/// How far below the rock's top a contact point on its surface stays, m.
-pub const ROCK_TOP_MARGIN_M: f64 = 0.01;
 
 /// Draws of a free push point before the best of them is taken, in reach or not.
 pub const PUSH_DRAWS: usize = 100;
@@ -340,7 +135,7 @@ impl Segment {
 /// One pedipulation env.
 pub struct PedipulationTask {
     cfg: Arc<PedipulationConfig>,
-    weights: [f64; TERMS.len()],
+    reward: WeightedTerms<PedipulationTask, PedipulationStep>,
     body: legged::Body,
     has_rock: bool,
     /// Schedule of the episode; the front one runs.
@@ -357,7 +152,7 @@ pub struct PedipulationTask {
     /// of `base_drift_l2` and `base_turn_l2`, and the pose a spline held in the world is fixed at.
     anchor: foot_target::CommandPose,
     obs: Vec<f32>,
-    /// The critic's privileged observations ([`privileged`]; empty unless `privileged_critic`).
+    /// The critic's privileged observations ([`privileged::privileged`]; empty unless `privileged_critic`).
     priv_obs: Vec<f32>,
     /// Rock centroid at the episode start, world frame.
     pub rock_start_w: Option<[f64; 3]>,
@@ -372,19 +167,15 @@ pub struct PedipulationTask {
 impl PedipulationTask {
     /// An env on `slope_rad` terrain ascending toward `slope_dir_rad`, with a rock when `rock` is given.
     pub fn new(cfg: Arc<PedipulationConfig>, slope_rad: f64, slope_dir_rad: f64, rock: Option<RockSpec>) -> Result<Self, SimError> {
-        let weights = cfg.rewards.resolve(&TERMS).map_err(SimError::Model)?;
-        let mut spec = WorldSpec::flat();
-        spec.slope_rad = slope_rad;
-        spec.slope_dir_rad = slope_dir_rad;
+        let reward = WeightedTerms::new(TERMS, &cfg.rewards).map_err(|e| SimError::Model(e.to_string()))?;
         let has_rock = rock.is_some();
-        spec.rock = rock;
-        let world = World::new(spec)?;
-        let mut body = legged::Body::new(world);
-        body.step_peak = TERMS.iter().zip(&weights).any(|(term, w)| *term == "rock_touch" && *w != 0.0);
+        let mut body = legged::Body::new(legged::sloped_world(slope_rad, slope_dir_rad, rock)?);
+        body.limits_end = cfg.env.terminate_on_joint_limits;
+        body.step_peak = reward.weight("rock_touch").is_some_and(|w| w != 0.0);
         let priv_dim = if cfg.env.privileged_critic { PRIVILEGED_DIM } else { 0 };
         Ok(Self {
             cfg,
-            weights,
+            reward,
             body,
             has_rock,
             schedule: Default::default(),
@@ -403,26 +194,15 @@ impl PedipulationTask {
         })
     }
 
-    /// A rock drawn from the config's ranges.
-    pub fn draw_rock(cfg: &PedipulationEnvConfig, rng: &mut impl Rng) -> RockSpec {
-        let shape = if rng.random_bool(0.5) { RockShape::Hull } else { RockShape::Ellipsoid };
-        let size = rng.random_range(cfg.rock_size_m[0]..=cfg.rock_size_m[1]);
-        let aspect = [rng.random_range(0.6..1.0), rng.random_range(0.5..1.0)];
-        let mass = rng.random_range(cfg.rock_mass_kg[0]..=cfg.rock_mass_kg[1]);
-        let friction = rng.random_range(cfg.rock_friction[0]..=cfg.rock_friction[1]);
-        RockSpec::generate(shape, size, aspect, mass, friction, 0.0, rng)
-    }
-
     /// The envs of a training run: terrains from `env.slopes_deg` in turn, random directions, rocks in
     /// `rock_env_fraction` of them.
     pub fn make_all(cfg: &Arc<PedipulationConfig>, n: usize, rng: &mut impl Rng) -> Result<Vec<Self>, SimError> {
         let every = if cfg.env.rock_env_fraction > 0.0 { (1.0 / cfg.env.rock_env_fraction).round().max(1.0) as usize } else { usize::MAX };
         (0..n)
             .map(|i| {
-                let slopes = &cfg.env.slopes_deg;
-                let slope = if slopes.is_empty() { 0.0 } else { slopes[i % slopes.len()] };
-                let rock = (i % every == 0).then(|| Self::draw_rock(&cfg.env, rng));
-                Self::new(cfg.clone(), slope.to_radians(), rng.random_range(-std::f64::consts::PI..std::f64::consts::PI), rock)
+                let rock = (i % every == 0).then(|| rock::draw(&cfg.env, rng));
+                let (slope_rad, slope_dir_rad) = legged::env_terrain(&cfg.env.slopes_deg, i, rng);
+                Self::new(cfg.clone(), slope_rad, slope_dir_rad, rock)
             })
             .collect()
     }
@@ -485,21 +265,17 @@ impl PedipulationTask {
 
     /// Front-right foot centre in the command frame, m.
     pub fn foot_c(&self, truth: &Truth) -> [f64; 3] {
-        let ground = self.body.world.spec.ground_height(truth.p_base_w[0], truth.p_base_w[1]);
-        foot_target::world_to_command(&truth.p_feet_w[go2::FR_FOOT], &truth.p_base_w, self.yaw(), ground)
+        rock::foot_c(&self.body.world, truth)
     }
 
-    fn yaw(&self) -> f64 {
-        self.body.world.base_rotation().euler_angles().2
+    /// Base yaw, rad.
+    pub fn yaw(&self) -> f64 {
+        rock::yaw(&self.body.world)
     }
 
-    /// The point of the rock's surface that faces the foot (the support point of its hull in the
-    /// horizontal direction from the rock's centre to the foot), in the command frame, at `height`,
-    /// clamped into the executor's push ranges: the contact point as the mission takes it. `None`
-    /// without a rock.
-    pub fn rock_surface_toward_foot(&self, height: ContactHeight) -> Option<[f64; 3]> {
-        let foot_c = self.foot_c(&self.body.world.truth());
-        self.rock_surface_toward([foot_c[0], foot_c[1]], height)
+    /// Base height over the terrain under it, m.
+    fn base_height_m(&self, truth: &Truth) -> f64 {
+        truth.p_base_w[2] - self.body.world.spec.ground_height(truth.p_base_w[0], truth.p_base_w[1])
     }
 
     /// The least foot error at command `p_c` (command frame) with the trunk where it is now
@@ -516,7 +292,7 @@ impl PedipulationTask {
     /// `p_c` raised, where it lies lower, to the lowest the foot's centre can be over the terrain
     /// under it (the sphere's radius above it along the terrain's normal), in the command frame of now.
     pub fn onto_terrain(&self, p_c: &[f64; 3]) -> [f64; 3] {
-        let lowest_c = self.terrain_c([p_c[0], p_c[1]]) + go2::reach::FOOT_RADIUS_M / self.body.world.spec.slope_rad.cos();
+        let lowest_c = rock::terrain_c(&self.body.world, [p_c[0], p_c[1]]) + go2::reach::FOOT_RADIUS_M / self.body.world.spec.slope_rad.cos();
         [p_c[0], p_c[1], p_c[2].max(lowest_c)]
     }
 
@@ -543,67 +319,6 @@ impl PedipulationTask {
         best.1
     }
 
-    /// The same toward the base's centre (the command frame's origin): the missions' default
-    /// closest-to-base contact point.
-    pub fn rock_surface_toward_base(&self, height: ContactHeight) -> Option<[f64; 3]> {
-        self.rock_surface_toward([0.0, 0.0], height)
-    }
-
-    /// The rock's surface point in the horizontal direction from its centre toward `toward_c`
-    /// (command frame xy), at `height`, clamped into the executor's push ranges.
-    fn rock_surface_toward(&self, toward_c: [f64; 2], height: ContactHeight) -> Option<[f64; 3]> {
-        let e = self.rock_extent_toward(toward_c)?;
-        let (x, y) = (e.centre_c[0] + e.support_m * e.u_c[0], e.centre_c[1] + e.support_m * e.u_c[1]);
-        let z = match height {
-            ContactHeight::Command(z) => z,
-            ContactHeight::OnRock(h) => {
-                let ground_c = self.terrain_c([x, y]);
-                (ground_c + h).min(e.top_c - ROCK_TOP_MARGIN_M).max(ground_c)
-            }
-        };
-        let p = Vector3::new(x, y, z);
-        Some(crate::affordance::spline::clamp_push_point(&p, &self.cfg.spline).into())
-    }
-
-    /// Whether `p_c` (command frame) lies horizontally inside the rock's outline: nearer its centre
-    /// than the hull's support point in that direction. False without a rock.
-    pub fn rock_covers_xy(&self, p_c: &[f64; 3]) -> bool {
-        self.rock_extent_toward([p_c[0], p_c[1]]).is_some_and(|e| e.distance_m < 1e-9 || e.distance_m < e.support_m)
-    }
-
-    /// The rock's horizontal extent in the direction from its centre toward `toward_c` (command
-    /// frame xy); `None` without a rock.
-    fn rock_extent_toward(&self, toward_c: [f64; 2]) -> Option<RockExtent> {
-        let world = &self.body.world;
-        let t = world.truth();
-        let (p_rock_w, q_rock_w) = (t.p_rock_w?, t.q_rock_w?);
-        let rock = world.spec.rock.as_ref()?;
-        let yaw = self.yaw();
-        let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
-        let c = foot_target::world_to_command(&p_rock_w, &t.p_base_w, yaw, ground);
-        let (dx, dy) = (toward_c[0] - c[0], toward_c[1] - c[1]);
-        let distance_m = (dx * dx + dy * dy).sqrt();
-        let n = distance_m.max(1e-9);
-        let u_c = [dx / n, dy / n];
-        // The same direction in the world frame, and the hull's support distance along it.
-        let (sy, cy) = yaw.sin_cos();
-        let u_w = Vector3::new(cy * u_c[0] - sy * u_c[1], sy * u_c[0] + cy * u_c[1], 0.0);
-        let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q_rock_w[0], q_rock_w[1], q_rock_w[2], q_rock_w[3]));
-        let support_m = rock.vertices.iter().map(|v| (q * Vector3::from(*v)).dot(&u_w)).fold(f64::MIN, f64::max);
-        let top_c = c[2] + rock.vertices.iter().map(|v| (q * Vector3::from(*v)).z).fold(f64::MIN, f64::max);
-        Some(RockExtent { centre_c: c, top_c, u_c, distance_m, support_m })
-    }
-
-    /// The terrain's height under `p_c` (command frame xy) in the command frame of now: its
-    /// height above the terrain under the base, m.
-    pub fn terrain_c(&self, p_c: [f64; 2]) -> f64 {
-        let world = &self.body.world;
-        let t = world.truth();
-        let ground = world.spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
-        let p_w = foot_target::command_to_world(&[p_c[0], p_c[1], 0.0], &t.p_base_w, self.yaw(), ground);
-        world.spec.ground_height(p_w[0], p_w[1]) - ground
-    }
-
     /// A free push point whose spline stays in reach: `first` raised onto the terrain, else the best
     /// of up to [`PUSH_DRAWS`] draws from the command box at heights `z_m`, each raised onto the
     /// terrain ([`Self::push_in_reach`]); the evaluation's rule, and training's with
@@ -625,7 +340,8 @@ impl PedipulationTask {
             if self.rock_in_front && rng.random_bool(e.rock_push_fraction.clamp(0.0, 1.0)) {
                 let toward_base = e.rock_push_toward_base_fraction > 0.0 && rng.random_bool(e.rock_push_toward_base_fraction.clamp(0.0, 1.0));
                 let height = if e.rock_push_on_surface { ContactHeight::OnRock(push[2]) } else { ContactHeight::Command(push[2]) };
-                let surface = if toward_base { self.rock_surface_toward_base(height) } else { self.rock_surface_toward_foot(height) };
+                let (world, spline) = (&self.body.world, &self.cfg.spline);
+                let surface = if toward_base { rock::surface_toward_base(world, spline, height) } else { rock::surface_toward_foot(world, spline, height) };
                 if let Some(p) = surface {
                     push = p;
                     on_rock = true;
@@ -696,9 +412,9 @@ impl PedipulationTask {
         let xy = if self.rock_in_front {
             let mut ahead = rng.random_range(e.rock_ahead_m[0]..=e.rock_ahead_m[1]);
             let side = rng.random_range(e.rock_side_m[0]..=e.rock_side_m[1]);
-            if let (Some(clearance), Some(rock)) = (e.rock_foot_clearance_m, self.body.world.spec.rock.as_ref()) {
+            if let (Some(clearance), Some(spec)) = (e.rock_foot_clearance_m, self.body.world.spec.rock.as_ref()) {
                 let foot_c = self.foot_c(&truth);
-                ahead = ahead_clear_of_foot([ahead, side], rock.footprint_radius(), [foot_c[0], foot_c[1]], clearance);
+                ahead = rock::ahead_clear_of_foot([ahead, side], spec.footprint_radius(), [foot_c[0], foot_c[1]], clearance);
             }
             let p = foot_target::command_to_world(&[ahead, side, 0.0], &truth.p_base_w, yaw, 0.0);
             [p[0], p[1]]
@@ -707,19 +423,15 @@ impl PedipulationTask {
             [truth.p_base_w[0] + 6.0 * a.cos(), truth.p_base_w[1] + 6.0 * a.sin()]
         };
         let rock_yaw = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
-        let p = self.body.world.spec.rock.as_ref().map(|r| crate::sim::mjcf::rock_rest_pos(&self.body.world.spec, r, xy, rock_yaw));
-        if let Some(p) = p {
-            self.body.world.place_rock(&p, rock_yaw);
-        }
+        rock::rest_at(&mut self.body.world, xy, rock_yaw);
         self.rock_start_w = self.body.world.truth().p_rock_w;
     }
 
     /// Puts the rock at `xy` (world) with `yaw`, resting on the terrain (evaluation).
     pub fn put_rock(&mut self, xy: [f64; 2], yaw: f64) -> bool {
-        let Some(p) = self.body.world.spec.rock.as_ref().map(|r| crate::sim::mjcf::rock_rest_pos(&self.body.world.spec, r, xy, yaw)) else {
+        if !rock::rest_at(&mut self.body.world, xy, yaw) {
             return false;
-        };
-        self.body.world.place_rock(&p, yaw);
+        }
         self.rock_start_w = self.body.world.truth().p_rock_w;
         self.rock_in_front = true;
         true
@@ -740,122 +452,7 @@ impl PedipulationTask {
         }
     }
 
-    /// The critic's privileged observations now: see [`privileged`].
-    fn privileged(&self, truth: &Truth) -> [f32; PRIVILEGED_DIM] {
-        let world = &self.body.world;
-        let ground = world.spec.ground_height(truth.p_base_w[0], truth.p_base_w[1]);
-        let yaw = self.yaw();
-        let foot_c = self.foot_c(truth);
-        let rock = world.spec.rock.as_ref().zip(truth.p_rock_w).map(|(spec, p_rock_w)| RockTruth {
-            centre_c: foot_target::world_to_command(&p_rock_w, &truth.p_base_w, yaw, ground),
-            mass_kg: spec.mass_kg,
-            friction: spec.friction,
-            radius_m: spec.footprint_radius(),
-        });
-        // The command 0.25 s on, as it will be given (held in the world when so configured).
-        let ahead = self.schedule.front().map_or(foot_target::NEUTRAL, |seg| {
-            let t = (self.seg_t + PRIVILEGED_LOOKAHEAD_S).min(seg.duration_s());
-            self.spline_point_now(&seg.target(t))
-        });
-        let phase = self.schedule.front().map_or((false, 0.0), |seg| (matches!(seg, Segment::Spline(_)), self.seg_t / seg.duration_s().max(1e-6)));
-        privileged(&PrivilegedInputs {
-            v_base_b: truth.v_base_b,
-            w_base_b: truth.w_base_b,
-            base_height_m: truth.p_base_w[2] - ground,
-            foot_c,
-            target_c: self.target_c,
-            target_ahead_c: COMMAND_BOX.clamp(&ahead).0,
-            rock,
-            f_rock_c: world_vector_to_command(&truth.fr_rock_force_w, yaw),
-            foot_grounded: legged::bears_on_terrain(truth, go2::FR_FOOT),
-            spline: phase.0,
-            phase: phase.1,
-        })
-    }
-}
 
-/// Seconds ahead at which the critic is shown the coming target.
-const PRIVILEGED_LOOKAHEAD_S: f64 = 0.25;
-
-/// Width of [`privileged`].
-pub const PRIVILEGED_DIM: usize = 31;
-
-/// The rock as the simulator knows it, for the critic.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RockTruth {
-    /// Centroid in the command frame, m.
-    pub centre_c: [f64; 3],
-    /// Mass, kg.
-    pub mass_kg: f64,
-    /// Sliding friction.
-    pub friction: f64,
-    /// Footprint radius, m.
-    pub radius_m: f64,
-}
-
-/// What [`privileged`] is made of (simulator truth, noise-free).
-#[derive(Debug, Clone, PartialEq)]
-pub struct PrivilegedInputs {
-    /// Base linear velocity, base frame, m/s.
-    pub v_base_b: [f64; 3],
-    /// Base angular velocity, base frame, rad/s.
-    pub w_base_b: [f64; 3],
-    /// Base height over the terrain under it, m.
-    pub base_height_m: f64,
-    /// Front-right foot, command frame, m.
-    pub foot_c: [f64; 3],
-    /// Command in force, command frame, m.
-    pub target_c: [f64; 3],
-    /// Command [`PRIVILEGED_LOOKAHEAD_S`] on, command frame, m.
-    pub target_ahead_c: [f64; 3],
-    /// The rock, if the env has one.
-    pub rock: Option<RockTruth>,
-    /// The FR leg's force on the rock, command frame axes, N.
-    pub f_rock_c: [f64; 3],
-    /// The FR foot bears on the terrain.
-    pub foot_grounded: bool,
-    /// A spline runs (else a hold).
-    pub spline: bool,
-    /// Fraction of the running segment done.
-    pub phase: f64,
-}
-
-/// The critic's privileged observations, in this order: base velocity 3 · angular velocity 3 ·
-/// base height 1 · foot 3 · foot − command 3 · command 0.25 s on − command 3 · rock present 1 ·
-/// rock centre − foot 3 · rock mass, friction, footprint radius 3 · force on the rock / 50 N 3 ·
-/// foot on the ground 1 · spline running 1 · segment phase 1 · |foot − command| 1 · foot to rock
-/// centre, horizontal 1 (= 31). Without a rock its seven numbers are 0.
-pub fn privileged(x: &PrivilegedInputs) -> [f32; PRIVILEGED_DIM] {
-    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
-    let err = sub(x.foot_c, x.target_c);
-    let (rock_rel, rock_facts, rock_xy) = x.rock.map_or(([0.0; 3], [0.0; 3], 0.0), |r| {
-        let rel = sub(r.centre_c, x.foot_c);
-        (rel, [r.mass_kg, r.friction, r.radius_m], rel[0].hypot(rel[1]))
-    });
-    let flag = |b: bool| if b { 1.0 } else { 0.0 };
-    let mut out = Vec::with_capacity(PRIVILEGED_DIM);
-    out.extend(x.v_base_b);
-    out.extend(x.w_base_b);
-    out.push(x.base_height_m);
-    out.extend(x.foot_c);
-    out.extend(err);
-    out.extend(sub(x.target_ahead_c, x.target_c));
-    out.push(flag(x.rock.is_some()));
-    out.extend(rock_rel);
-    out.extend(rock_facts);
-    out.extend(x.f_rock_c.map(|f| f / 50.0));
-    out.push(flag(x.foot_grounded));
-    out.push(flag(x.spline));
-    out.push(x.phase);
-    out.push((err[0] * err[0] + err[1] * err[1] + err[2] * err[2]).sqrt());
-    out.push(rock_xy);
-    std::array::from_fn(|i| out[i] as f32)
-}
-
-/// A world-frame vector in the command frame's axes (turned by −yaw about z).
-fn world_vector_to_command(v_w: &[f64; 3], yaw: f64) -> [f64; 3] {
-    let (s, c) = yaw.sin_cos();
-    [c * v_w[0] + s * v_w[1], -s * v_w[0] + c * v_w[1], v_w[2]]
 }
 
 impl Task for PedipulationTask {
@@ -868,12 +465,12 @@ impl Task for PedipulationTask {
     }
 
     fn term_names(&self) -> Vec<&'static str> {
-        TERMS.to_vec()
+        self.reward.names()
     }
 
     fn reset(&mut self, rng: &mut ChaCha8Rng) {
         let e = &self.cfg.env;
-        // No draw when lifted starts are off, so the episodes of a config without them stay as they were.
+        // No draw when lifted starts are off: a config without them draws its episodes as one without the key.
         let lifted = e.start_lifted_fraction > 0.0 && rng.random_bool(e.start_lifted_fraction.min(1.0));
         let pose = if lifted {
             LIFTED_START_POS
@@ -914,36 +511,15 @@ impl Task for PedipulationTask {
         let dt = go2::POLICY_DT;
         let dr = self.randomize.then_some(&self.cfg.randomization);
         let Some(s) = self.body.step(raw, &go2::PEDIPULATION_DEFAULT_POS, dr, rng) else {
-            return StepResult { reward: 0.0, terminated: true, timeout: false };
+            return StepResult::REFUSED;
         };
-        let limit_hit = self.cfg.env.terminate_on_joint_limits && legged::beyond_monitor_limits(&s.truth);
-        let s = legged::BodyStep { terminated: s.terminated || limit_hit, ..s };
-        let truth = &s.truth;
-        let foot = self.foot_c(truth);
-        let d = (0..3).map(|i| (foot[i] - self.target_c[i]).powi(2)).sum::<f64>().sqrt();
+        let foot_c = self.foot_c(&s.truth);
+        let d = (0..3).map(|i| (foot_c[i] - self.target_c[i]).powi(2)).sum::<f64>().sqrt();
         let p = &self.cfg.reward_params;
         self.time_in_range = rewards::time_in_range(self.time_in_range, d, p.delta_ee_m, dt);
-        let [torques, acc, action_rate] = self.body.effort_terms(&s);
-        let values = [
-            rewards::foot_bonus(d, self.time_in_range, p.delta_ee_m, p.t_min_s),
-            rewards::foot_tracking(d, p.sigma_ee_m),
-            rewards::lin_vel_l2(&truth.v_base_b),
-            rewards::ang_vel_l2(&truth.w_base_b),
-            torques,
-            acc,
-            action_rate,
-            rewards::is_terminated(s.terminated),
-            rewards::base_height_l2(truth.p_base_w[2] - self.body.world.spec.ground_height(truth.p_base_w[0], truth.p_base_w[1]), p.base_height_target_m),
-            legged::monitor_limit_penalty(truth),
-            rewards::base_drift_l2(&truth.p_base_w, &[self.anchor.0[0], self.anchor.0[1]]),
-            self.body.feet_slide(truth),
-            rewards::foot_height_l1(foot[2], self.target_c[2]),
-            rewards::foot_grounded(legged::bears_on_terrain(truth, go2::FR_FOOT), d, p.delta_ee_m),
-            truth.p_rock_w.map_or(0.0, |p_rock_w| rewards::rock_push(&truth.fr_rock_force_w, &truth.p_feet_w[go2::FR_FOOT], &p_rock_w, p.rock_push_cap_n)),
-            rewards::base_turn_l2(self.yaw(), self.anchor.1),
-            rewards::rock_touch(s.fr_rock_step_peak_n, p.rock_touch_force_n),
-        ];
-        let reward = legged::weigh(&values, &self.weights, terms);
+        let x = PedipulationStep { s, foot_c, d };
+        let reward = self.reward.weigh(self, &x, dt, terms);
+        let s = x.s;
         let timeout = self.body.finish(&s, self.cfg.env.episode_s);
         self.advance_command(dt, rng);
         if !s.terminated {
@@ -953,46 +529,18 @@ impl Task for PedipulationTask {
     }
 }
 
-/// How far ahead (heading-frame x) a rock centred at `centre_c` with footprint radius `radius_m`
-/// must lie so that its footprint circle stays `clearance_m` clear of the foot at `foot_c`: the
-/// drawn `centre_c[0]` when it already does, else the nearest x ahead of the foot that does.
-pub fn ahead_clear_of_foot(centre_c: [f64; 2], radius_m: f64, foot_c: [f64; 2], clearance_m: f64) -> f64 {
-    let reach = radius_m + clearance_m;
-    let dy = centre_c[1] - foot_c[1];
-    if dy.abs() >= reach {
-        return centre_c[0];
-    }
-    let dx_min = (reach * reach - dy * dy).sqrt();
-    centre_c[0].max(foot_c[0] + dx_min)
-}
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::affordance::spline::PushSplineConfig;
     use rand::SeedableRng;
-
-    fn config() -> Arc<PedipulationConfig> {
-        let path = crate::sim::scenario::assets_dir().join("train/pedipulation.toml");
-        Arc::new(crate::train::config::load_toml(&path).unwrap())
-    }
-
-    #[test]
-    fn a_rock_on_the_standing_foot_is_moved_ahead_until_it_clears_it() {
-        // Radius 0.15 + clearance 0.03 = 0.18 from the foot at (0.19, -0.14); the centre 0.06 to its
-        // right needs dx = sqrt(0.18^2 - 0.06^2) = 0.16971 ahead of the foot.
-        let ahead = ahead_clear_of_foot([0.30, -0.20], 0.15, [0.19, -0.14], 0.03);
-        assert!((ahead - (0.19 + 0.169_705)).abs() < 1e-5, "{ahead}");
-        // Already clear: the drawn x stays.
-        assert_eq!(ahead_clear_of_foot([0.45, -0.20], 0.15, [0.19, -0.14], 0.03), 0.45);
-        // Far enough to the side: the drawn x stays, even beside the foot.
-        assert_eq!(ahead_clear_of_foot([0.19, -0.40], 0.15, [0.19, -0.14], 0.03), 0.19);
-    }
 
     #[test]
     fn the_rock_force_peak_is_tracked_only_when_asked_and_restarts_when_taken() {
-        let cfg = config();
+        let cfg = config::shipped();
         let mut rng = ChaCha8Rng::seed_from_u64(3);
-        let rock = PedipulationTask::draw_rock(&cfg.env, &mut rng);
+        let rock = rock::draw(&cfg.env, &mut rng);
         let mut task = PedipulationTask::new(cfg.clone(), 0.0, 0.0, Some(rock)).unwrap();
         task.randomize = false;
         task.reset(&mut rng);
@@ -1031,12 +579,12 @@ mod tests {
 
     #[test]
     fn rock_touch_pays_for_the_legs_peak_force_on_the_rock_over_each_step() {
-        let mut cfg = (*config()).clone();
+        let mut cfg = (*config::shipped()).clone();
         assert!(!PedipulationTask::new(Arc::new(cfg.clone()), 0.0, 0.0, None).unwrap().body.step_peak, "off at weight 0");
         cfg.rewards.0.insert("rock_touch".into(), 1.0);
-        let k = TERMS.iter().position(|t| *t == "rock_touch").unwrap();
+        let k = TERMS.iter().position(|t| t.name == "rock_touch").unwrap();
         let mut rng = ChaCha8Rng::seed_from_u64(3);
-        let rock = PedipulationTask::draw_rock(&cfg.env, &mut rng);
+        let rock = rock::draw(&cfg.env, &mut rng);
         // A leg bearing on the rock meets a threshold of 0.5 N at once; nothing meets 1 MN.
         for (threshold, pays) in [(0.5, true), (1.0e6, false)] {
             cfg.reward_params.rock_touch_force_n = threshold;
@@ -1064,67 +612,8 @@ mod tests {
     }
 
     #[test]
-    fn the_privileged_observations_are_laid_out_as_documented() {
-        let x = PrivilegedInputs {
-            v_base_b: [0.1, 0.2, 0.3],
-            w_base_b: [0.4, 0.5, 0.6],
-            base_height_m: 0.3,
-            foot_c: [0.30, -0.20, 0.05],
-            target_c: [0.40, -0.20, 0.05],
-            target_ahead_c: [0.45, -0.25, 0.05],
-            rock: Some(RockTruth { centre_c: [0.60, -0.16, 0.08], mass_kg: 1.5, friction: 0.7, radius_m: 0.12 }),
-            f_rock_c: [25.0, -5.0, 10.0],
-            foot_grounded: true,
-            spline: true,
-            phase: 0.5,
-        };
-        let o = privileged(&x);
-        let expect = [
-            0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.3, // velocities, height
-            0.30, -0.20, 0.05, -0.10, 0.0, 0.0, 0.05, -0.05, 0.0, // foot, foot − command, command ahead − command
-            1.0, 0.30, 0.04, 0.03, 1.5, 0.7, 0.12, // rock: present, centre − foot, facts
-            0.5, -0.1, 0.2, 1.0, 1.0, 0.5, 0.10, 0.302_654_919, // force / 50, grounded, spline, phase, |error|, √(0.3² + 0.04²)
-        ];
-        assert_eq!(o.len(), PRIVILEGED_DIM);
-        for (i, (a, b)) in o.iter().zip(expect).enumerate() {
-            assert!((*a as f64 - b).abs() < 1e-5, "element {i}: {a} against {b}");
-        }
-        // Without a rock its seven numbers (presence, offset, facts) and the distance are 0.
-        let bare = privileged(&PrivilegedInputs { rock: None, ..x });
-        assert!(bare[16..23].iter().chain(&bare[30..31]).all(|v| *v == 0.0), "{bare:?}");
-    }
-
-    #[test]
-    fn a_privileged_critic_is_offered_only_when_configured() {
-        use crate::train::env::Task;
-        let mut cfg = (*config()).clone();
-        let task = PedipulationTask::new(Arc::new(cfg.clone()), 0.0, 0.0, None).unwrap();
-        assert_eq!(task.privileged_dim(), 0);
-        cfg.env.privileged_critic = true;
-        let mut rng = ChaCha8Rng::seed_from_u64(3);
-        let rock = PedipulationTask::draw_rock(&cfg.env, &mut rng);
-        let mut task = PedipulationTask::new(Arc::new(cfg), 0.0, 0.0, Some(rock)).unwrap();
-        task.reset(&mut rng);
-        let mut out = vec![0.0f32; task.privileged_dim()];
-        task.observe_privileged(&mut out);
-        assert_eq!(out.len(), PRIVILEGED_DIM);
-        // Standing still on flat ground at the trunk's height, with its rock's mass among the facts.
-        assert!(out.iter().all(|v| v.is_finite()));
-        assert!(out[6] > 0.2 && out[6] < 0.45, "base height {}", out[6]);
-        assert_eq!(out[16], 1.0, "the env has a rock");
-        let [lo, hi] = task.cfg.env.rock_mass_kg;
-        assert!(out[20] as f64 >= lo - 1e-6 && out[20] as f64 <= hi + 1e-6, "rock mass {} outside {lo}–{hi}", out[20]);
-    }
-
-    #[test]
-    fn the_footprint_radius_is_the_farthest_vertex_in_the_plane() {
-        let rock = RockSpec { shape: RockShape::Hull, vertices: vec![[0.1, 0.0, 0.3], [0.0, -0.2, 0.0], [-0.03, 0.04, -0.3]], mass_kg: 1.0, friction: 0.5, yaw: 0.0 };
-        assert!((rock.footprint_radius() - 0.2).abs() < 1e-12);
-    }
-
-    #[test]
     fn with_a_clearance_no_rock_in_front_starts_on_the_front_right_foot() {
-        let mut env = PedipulationConfig::clone(&config());
+        let mut env = PedipulationConfig::clone(&config::shipped());
         env.env.rock_size_m = [0.34, 0.35];
         env.env.rock_ahead_m = [0.25, 0.30];
         env.env.rock_in_front_fraction = 1.0;
@@ -1132,7 +621,7 @@ mod tests {
         let cfg = Arc::new(env);
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         for _ in 0..4 {
-            let rock = PedipulationTask::draw_rock(&cfg.env, &mut rng);
+            let rock = rock::draw(&cfg.env, &mut rng);
             let radius = rock.footprint_radius();
             let mut task = PedipulationTask::new(cfg.clone(), 0.0, 0.3, Some(rock)).unwrap();
             task.randomize = false;
@@ -1146,47 +635,18 @@ mod tests {
     }
 
     #[test]
-    fn a_reversed_or_non_finite_range_is_refused_by_key() {
-        let mut cfg = (*config()).clone();
-        assert_eq!(cfg.env.validate(), Ok(()));
-        cfg.env.spline_duration_s = Some([4.0, 1.5]);
-        let err = cfg.env.validate().unwrap_err();
-        assert!(err.contains("spline_duration_s"), "{err}");
-        cfg.env.spline_duration_s = Some([0.0, 2.0]);
-        assert!(cfg.env.validate().unwrap_err().contains("spline_duration_s"));
-        cfg.env.spline_duration_s = None;
-        cfg.env.rock_mass_kg = [f64::NAN, 2.0];
-        assert!(cfg.env.validate().unwrap_err().contains("rock_mass_kg"));
-        cfg.env.rock_mass_kg = [0.5, 2.0];
-        cfg.env.rock_side_m = [-0.3, -0.1];
-        assert_eq!(cfg.env.validate(), Ok(()), "negative ranges are fine where positions are drawn");
-    }
-
-    /// Training follows the executor's 4 s splines, not the missions' 1.0 s: the shipped config
-    /// says so, and a config without a `[spline]` table gets them too.
-    #[test]
-    fn training_splines_take_the_executors_duration() {
-        assert_eq!(config().spline.duration_s, crate::affordance::spline::EXECUTOR_DURATION_S);
-        let text = std::fs::read_to_string(crate::sim::scenario::assets_dir().join("train/pedipulation.toml")).unwrap();
-        let start = text.find("\n[spline]").unwrap();
-        let end = text[start + 1..].find("\n[").map_or(text.len(), |i| start + 1 + i);
-        let without: PedipulationConfig = toml::from_str(&format!("{}{}", &text[..start], &text[end..])).unwrap();
-        assert_eq!(without.spline, PushSplineConfig::executor());
-    }
-
-    #[test]
     fn shipped_config_parses_and_names_known_terms() {
-        let cfg = config();
-        let w = cfg.rewards.resolve(&TERMS).unwrap();
-        assert!(w[1] > 0.0, "foot tracking must pay");
+        let cfg = config::shipped();
+        let reward = WeightedTerms::new(TERMS, &cfg.rewards).unwrap();
+        assert!(reward.weight("foot_tracking").unwrap() > 0.0, "foot tracking must pay");
         cfg.env.validate().unwrap();
     }
 
     #[test]
     fn zero_action_stands_and_the_command_stays_in_the_box() {
-        let cfg = config();
+        let cfg = config::shipped();
         let mut rng = ChaCha8Rng::seed_from_u64(2);
-        let rock = PedipulationTask::draw_rock(&cfg.env, &mut rng);
+        let rock = rock::draw(&cfg.env, &mut rng);
         let mut task = PedipulationTask::new(cfg.clone(), 8f64.to_radians(), 0.4, Some(rock)).unwrap();
         task.randomize = false;
         task.reset(&mut rng);
@@ -1208,7 +668,7 @@ mod tests {
 
     #[test]
     fn a_lifted_start_holds_the_front_right_foot_above_and_ahead_of_the_others() {
-        let mut cfg = (*config()).clone();
+        let mut cfg = (*config::shipped()).clone();
         cfg.env.start_lifted_fraction = 1.0;
         cfg.env.joint_noise_rad = 0.0;
         let mut task = PedipulationTask::new(Arc::new(cfg), 0.0, 0.0, None).unwrap();
@@ -1224,7 +684,7 @@ mod tests {
 
     #[test]
     fn a_scripted_spline_is_followed_then_its_end_held() {
-        let cfg = config();
+        let cfg = config::shipped();
         let s = &cfg.spline;
         let spline = PushSpline::new(&Vector3::from(s.home), &Vector3::new(0.45, -0.2, 0.05), &Vector3::from(s.offset), 4.0, s.z_cap_m).unwrap();
         let mut task = PedipulationTask::new(cfg.clone(), 0.0, 0.0, None).unwrap();
@@ -1246,7 +706,7 @@ mod tests {
 
     #[test]
     fn spline_durations_are_drawn_from_the_configured_range() {
-        let mut cfg = (*config()).clone();
+        let mut cfg = (*config::shipped()).clone();
         cfg.env.spline_fraction = 1.0;
         let durations = |cfg: &PedipulationConfig| {
             let task = PedipulationTask::new(Arc::new(cfg.clone()), 0.0, 0.0, None).unwrap();
@@ -1263,7 +723,7 @@ mod tests {
 
     #[test]
     fn walking_stand_starts_begin_from_the_configured_stance() {
-        let mut cfg = (*config()).clone();
+        let mut cfg = (*config::shipped()).clone();
         cfg.env.start_from_default_fraction = 0.0;
         cfg.env.start_lifted_fraction = 0.0;
         cfg.env.joint_noise_rad = 0.0;
@@ -1281,7 +741,7 @@ mod tests {
     /// A task whose splines are held in the world (no randomisation, no noise) and a spline with
     /// its push waypoint inside the command box.
     fn world_held_task() -> (PedipulationTask, PushSpline, PushSplineConfig) {
-        let mut cfg = (*config()).clone();
+        let mut cfg = (*config::shipped()).clone();
         cfg.env.spline_world_max_shift_m = Some(1.0);
         let s = cfg.spline.clone();
         let spline = PushSpline::new(&Vector3::from(s.home), &Vector3::new(0.40, -0.2, 0.05), &Vector3::from(s.offset), 4.0, s.z_cap_m).unwrap();
@@ -1361,7 +821,7 @@ mod tests {
         // without it, most offset points lie more than 3 cm out of reach.
         let reach = FrontRightReach::shared();
         let floors_of = |in_reach: bool| {
-            let mut cfg = (*config()).clone();
+            let mut cfg = (*config::shipped()).clone();
             cfg.env.spline_fraction = 1.0;
             cfg.env.free_push_in_reach = in_reach;
             let mut task = PedipulationTask::new(Arc::new(cfg), 0.0, 0.0, None).unwrap();
@@ -1391,11 +851,11 @@ mod tests {
     /// base's); one asked higher than the rock stops 0.01 m under its top.
     #[test]
     fn a_contact_point_on_the_rock_counts_its_height_from_the_rocks_ground() {
-        let cfg = config();
+        let cfg = config::shipped();
         // The reset's heading, then the same reset on a slope that rises along it.
         let task_on = |slope_dir: f64| {
             let mut rng = ChaCha8Rng::seed_from_u64(4);
-            let rock = PedipulationTask::draw_rock(&cfg.env, &mut rng);
+            let rock = rock::draw(&cfg.env, &mut rng);
             let mut task = PedipulationTask::new(cfg.clone(), 10f64.to_radians(), slope_dir, Some(rock)).unwrap();
             task.randomize = false;
             task.reset(&mut rng);
@@ -1406,15 +866,15 @@ mod tests {
         let t = task.world().truth();
         let yaw = task.world().base_rotation().euler_angles().2;
         assert!((yaw - heading).abs() < 1e-6, "{yaw} vs {heading}");
-        assert!((task.terrain_c([0.45, 0.0]) - 0.0793).abs() < 1e-4, "{}", task.terrain_c([0.45, 0.0]));
-        assert!(task.terrain_c([0.0, 0.0]).abs() < 1e-12 && task.terrain_c([0.0, -0.3]).abs() < 1e-9);
+        assert!((rock::terrain_c(task.world(), [0.45, 0.0]) - 0.0793).abs() < 1e-4, "{}", rock::terrain_c(task.world(), [0.45, 0.0]));
+        assert!(rock::terrain_c(task.world(), [0.0, 0.0]).abs() < 1e-12 && rock::terrain_c(task.world(), [0.0, -0.3]).abs() < 1e-9);
         let ground = task.world().spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
         let c_w = foot_target::command_to_world(&[0.45, -0.20, 0.0], &t.p_base_w, yaw, ground);
         assert!(task.put_rock([c_w[0], c_w[1]], 0.3));
-        let on = task.rock_surface_toward_foot(ContactHeight::OnRock(0.03)).unwrap();
-        let cmd = task.rock_surface_toward_foot(ContactHeight::Command(0.03)).unwrap();
+        let on = rock::surface_toward_foot(task.world(), &cfg.spline, ContactHeight::OnRock(0.03)).unwrap();
+        let cmd = rock::surface_toward_foot(task.world(), &cfg.spline, ContactHeight::Command(0.03)).unwrap();
         assert_eq!([on[0], on[1]], [cmd[0], cmd[1]], "the height moves the point up, not across");
-        assert!((on[2] - (task.terrain_c([on[0], on[1]]) + 0.03)).abs() < 1e-9, "{on:?}");
+        assert!((on[2] - (rock::terrain_c(task.world(), [on[0], on[1]]) + 0.03)).abs() < 1e-9, "{on:?}");
         assert_eq!(cmd[2], 0.03);
         assert!(on[2] > 0.07, "uphill, the rock's ground lies higher than the base's: {on:?}");
         // Higher than the rock: its top, less the margin.
@@ -1423,15 +883,15 @@ mod tests {
         let q = t.q_rock_w.unwrap();
         let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[0], q[1], q[2], q[3]));
         let top = c[2] + task.world().spec.rock.as_ref().unwrap().vertices.iter().map(|v| (q * Vector3::from(*v)).z).fold(f64::MIN, f64::max);
-        let high = task.rock_surface_toward_foot(ContactHeight::OnRock(1.0)).unwrap();
-        assert!((high[2] - (top - ROCK_TOP_MARGIN_M)).abs() < 1e-9, "{high:?}, top {top}");
+        let high = rock::surface_toward_foot(task.world(), &cfg.spline, ContactHeight::OnRock(1.0)).unwrap();
+        assert!((high[2] - (top - rock::ROCK_TOP_MARGIN_M)).abs() < 1e-9, "{high:?}, top {top}");
     }
 
     #[test]
     fn the_rock_surface_point_lies_between_the_rocks_centre_and_the_foot() {
-        let cfg = config();
+        let cfg = config::shipped();
         let mut rng = ChaCha8Rng::seed_from_u64(4);
-        let rock = PedipulationTask::draw_rock(&cfg.env, &mut rng);
+        let rock = rock::draw(&cfg.env, &mut rng);
         let radius = rock.vertices.iter().map(|v| (v[0] * v[0] + v[1] * v[1]).sqrt()).fold(0.0, f64::max);
         let mut task = PedipulationTask::new(cfg.clone(), 0.0, 0.0, Some(rock)).unwrap();
         task.randomize = false;
@@ -1445,7 +905,7 @@ mod tests {
         let ground = task.world().spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
         let c = foot_target::world_to_command(&t.p_rock_w.unwrap(), &t.p_base_w, yaw, ground);
         let foot = task.foot_c(&t);
-        let p = task.rock_surface_toward_foot(ContactHeight::Command(0.05)).unwrap();
+        let p = rock::surface_toward_foot(task.world(), &cfg.spline, ContactHeight::Command(0.05)).unwrap();
         assert_eq!(p[2], 0.05);
         // Within the hull's horizontal radius of the centre, on the foot's side of it.
         let (d_cp, d_cf, d_pf) = (
@@ -1457,19 +917,19 @@ mod tests {
         assert!(d_pf < d_cf, "the point faces the foot: {p:?}, centre {c:?}, foot {foot:?}");
         // Toward the base: on the base's side of the centre, and left of the foot's point (the base
         // lies left of the line from the rock to the foot).
-        let b = task.rock_surface_toward_base(ContactHeight::Command(0.05)).unwrap();
+        let b = rock::surface_toward_base(task.world(), &cfg.spline, ContactHeight::Command(0.05)).unwrap();
         let (d_cb, d_b0) = (((b[0] - c[0]).powi(2) + (b[1] - c[1]).powi(2)).sqrt(), b[0].hypot(b[1]));
         assert!(d_cb > 0.02 && d_cb <= radius + 1e-6 && d_b0 < c[0].hypot(c[1]), "{b:?}, centre {c:?}");
         assert!(b[1] > p[1], "closest-to-base {b:?} lies left of the foot's point {p:?}");
         // The outline: the centre and a point just short of the surface point are inside, one just
         // beyond it and the foot are not.
         let along = |f: f64| [c[0] + f * (p[0] - c[0]), c[1] + f * (p[1] - c[1]), 0.05];
-        assert!(task.rock_covers_xy(&along(0.0)) && task.rock_covers_xy(&along(0.95)), "{p:?}, centre {c:?}");
-        assert!(!task.rock_covers_xy(&along(1.05)) && !task.rock_covers_xy(&foot), "{p:?}, centre {c:?}");
+        assert!(rock::covers_xy(task.world(), &along(0.0)) && rock::covers_xy(task.world(), &along(0.95)), "{p:?}, centre {c:?}");
+        assert!(!rock::covers_xy(task.world(), &along(1.05)) && !rock::covers_xy(task.world(), &foot), "{p:?}, centre {c:?}");
         // No rock, no point.
-        let mut bare = PedipulationTask::new(cfg, 0.0, 0.0, None).unwrap();
+        let mut bare = PedipulationTask::new(cfg.clone(), 0.0, 0.0, None).unwrap();
         bare.reset(&mut rng);
-        assert!(bare.rock_surface_toward_foot(ContactHeight::Command(0.05)).is_none());
-        assert!(!bare.rock_covers_xy(&[0.5, -0.2, 0.05]));
+        assert!(rock::surface_toward_foot(bare.world(), &cfg.spline, ContactHeight::Command(0.05)).is_none());
+        assert!(!rock::covers_xy(bare.world(), &[0.5, -0.2, 0.05]));
     }
 }
