@@ -124,6 +124,37 @@ mod tests {
         std::fs::remove_file(&path).ok();
     }
 
+    /// The shipped configs and the run configs kept beside the policy cards weigh exactly their
+    /// task's terms, so each of them still trains as written.
+    #[test]
+    fn every_config_in_the_assets_weighs_exactly_its_tasks_terms() {
+        use crate::train::terms::names;
+        let assets = crate::sim::scenario::assets_dir();
+        let tasks = [
+            ("locomotion", names(crate::train::locomotion::TERMS)),
+            ("navigation", names(crate::train::navigation::TERMS)),
+            ("pedipulation", names(crate::train::pedipulation::TERMS)),
+        ];
+        let mut checked = 0;
+        for (task, terms) in &tasks {
+            let mut files = vec![assets.join(format!("train/{task}.toml"))];
+            for entry in std::fs::read_dir(assets.join("policies/training").join(task)).unwrap() {
+                let path = entry.unwrap().path();
+                if path.extension().is_some_and(|e| e == "toml") {
+                    files.push(path);
+                }
+            }
+            for path in files {
+                let table: toml::Table = toml::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+                let Some(rewards) = table.get("rewards") else { continue };
+                let weights: RewardWeights = rewards.clone().try_into().unwrap();
+                weights.resolve(terms).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                checked += 1;
+            }
+        }
+        assert!(checked > 3, "only {checked} configs found");
+    }
+
     #[test]
     fn shipped_locomotion_config_parses() {
         let path = crate::sim::scenario::assets_dir().join("train/locomotion.toml");
