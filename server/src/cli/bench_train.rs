@@ -31,14 +31,14 @@ pub struct Args {
 /// Runs the benchmark.
 pub fn run(args: Args) -> Result<()> {
     let mut cfg: LocomotionConfig = load_toml(&assets_dir().join("train/locomotion.toml")).map_err(anyhow::Error::msg)?;
-    cfg.env.num_envs = args.num_envs;
+    cfg.env.rollout.num_envs = args.num_envs;
     let cfg = Arc::new(cfg);
     let n = args.num_envs;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
     let tasks = LocomotionTask::make_all(&cfg, n, &mut rng)?;
     let mut env = VecEnv::new(tasks, 0);
-    let mut ac = ActorCritic::new(env.obs_dim(), env.act_dim(), &cfg.ppo, &mut rng);
-    let mut ppo = Ppo::new(cfg.ppo.clone(), &ac);
+    let mut ac = ActorCritic::new(env.obs_dim(), env.act_dim(), &cfg.common.ppo, &mut rng);
+    let mut ppo = Ppo::new(cfg.common.ppo.clone(), &ac);
 
     // Bare mj_step on the same (flat) model, all cores: the physics floor.
     let bare_steps = 200;
@@ -100,7 +100,7 @@ pub fn run(args: Args) -> Result<()> {
     println!("  bare mj_step, {n} worlds:           {:>9.0} physics steps/s  = {:>7.0} policy steps/s (÷{})", bare, bare / go2::POLICY_DECIMATION as f64, go2::POLICY_DECIMATION);
     println!("  env, 1 world, no resets:           {:>9.0} policy steps/s  (one core)", one_env);
     println!("  rollout, {n} envs (resets, DR):     {:>9.0} policy steps/s  = {:.0}% of bare  ({:.2} s: policy {:.2} s, env {:.2} s)", samples as f64 / rollout_s, 100.0 * (samples as f64 / rollout_s) / (bare / go2::POLICY_DECIMATION as f64), rollout_s, t_policy, t_env);
-    println!("  PPO update ({} epochs × {} minibatches): {:.2} s  = {:.0} samples/s (issue's burn figure: ~3.0 s for 24,576)", cfg.ppo.num_learning_epochs, cfg.ppo.num_mini_batches, update_s, samples as f64 / update_s);
+    println!("  PPO update ({} epochs × {} minibatches): {:.2} s  = {:.0} samples/s (issue's burn figure: ~3.0 s for 24,576)", cfg.common.ppo.num_learning_epochs, cfg.common.ppo.num_mini_batches, update_s, samples as f64 / update_s);
     println!("  iteration: {:.2} s  → {:.0} env steps/s end to end", rollout_s + update_s, samples as f64 / (rollout_s + update_s));
     Ok(())
 }

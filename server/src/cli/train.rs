@@ -68,33 +68,33 @@ pub fn run(target: TrainTarget) -> Result<()> {
 fn locomotion(args: Args) -> Result<()> {
     let config_path = args.config.clone().unwrap_or_else(|| assets_dir().join("train/locomotion.toml"));
     let mut cfg: LocomotionConfig = load_toml(&config_path).map_err(anyhow::Error::msg)?;
-    WeightedTerms::new(crate::train::locomotion::TERMS, &cfg.rewards).map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
+    WeightedTerms::new(crate::train::locomotion::TERMS, &cfg.common.rewards).map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
     if let Some(n) = args.num_envs {
-        cfg.env.num_envs = n;
+        cfg.env.rollout.num_envs = n;
     }
     let cfg = Arc::new(cfg);
     let doc = "Felis locomotion policy: obs 49 (paper layout) -> actions 12, Isaac Lab joint order";
-    let job = Job { name: "locomotion", config_path, train: cfg.train.clone(), ppo: cfg.ppo.clone(), steps_per_env: cfg.env.steps_per_env, doc };
+    let job = Job { name: "locomotion", config_path, train: cfg.common.train.clone(), ppo: cfg.common.ppo.clone(), steps_per_env: cfg.env.rollout.steps_per_env, doc };
     job.run(&args, |seed| {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        LocomotionTask::make_all(&cfg, cfg.env.num_envs, &mut rng)
+        LocomotionTask::make_all(&cfg, cfg.env.rollout.num_envs, &mut rng)
     })
 }
 
 fn pedipulation(args: Args) -> Result<()> {
     let config_path = args.config.clone().unwrap_or_else(|| assets_dir().join("train/pedipulation.toml"));
     let mut cfg: PedipulationConfig = load_toml(&config_path).map_err(anyhow::Error::msg)?;
-    WeightedTerms::new(crate::train::pedipulation::TERMS, &cfg.rewards).map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
+    WeightedTerms::new(crate::train::pedipulation::TERMS, &cfg.common.rewards).map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
     cfg.env.validate().map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
     if let Some(n) = args.num_envs {
-        cfg.env.num_envs = n;
+        cfg.env.rollout.num_envs = n;
     }
     let cfg = Arc::new(cfg);
     let doc = "Felis pedipulation policy: obs 53 (paper layout, FR-foot target in the command frame) -> actions 12, Isaac Lab joint order";
-    let job = Job { name: "pedipulation", config_path, train: cfg.train.clone(), ppo: cfg.ppo.clone(), steps_per_env: cfg.env.steps_per_env, doc };
+    let job = Job { name: "pedipulation", config_path, train: cfg.common.train.clone(), ppo: cfg.common.ppo.clone(), steps_per_env: cfg.env.rollout.steps_per_env, doc };
     job.run(&args, |seed| {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        PedipulationTask::make_all(&cfg, cfg.env.num_envs, &mut rng)
+        PedipulationTask::make_all(&cfg, cfg.env.rollout.num_envs, &mut rng)
     })
 }
 
@@ -104,14 +104,14 @@ fn navigation(args: Args) -> Result<()> {
     let mut cfg: NavigationConfig = load_toml(&config_path).map_err(anyhow::Error::msg)?;
     cfg.validate().map_err(|e| anyhow::anyhow!("{}: {e}", config_path.display()))?;
     if let Some(n) = args.num_envs {
-        cfg.env.num_envs = n;
+        cfg.env.rollout.num_envs = n;
     }
     let cfg = Arc::new(cfg);
     let doc = "Felis navigation policy: obs 10 (base lin vel, projected gravity, pose command x y z heading) -> actions 3 (velocity command = clip(0.25 a, +-1))";
-    let job = Job { name: "navigation", config_path, train: cfg.train.clone(), ppo: cfg.ppo.clone(), steps_per_env: cfg.env.steps_per_env, doc };
+    let job = Job { name: "navigation", config_path, train: cfg.common.train.clone(), ppo: cfg.common.ppo.clone(), steps_per_env: cfg.env.rollout.steps_per_env, doc };
     job.run(&args, |seed| {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        NavigationTask::make_all(&cfg, cfg.env.num_envs, &mut rng).map_err(|e| crate::sim::SimError::Model(e.to_string()))
+        NavigationTask::make_all(&cfg, cfg.env.rollout.num_envs, &mut rng).map_err(|e| crate::sim::SimError::Model(e.to_string()))
     })
 }
 

@@ -154,7 +154,7 @@ pub fn episode(nav: &OnnxPolicy, loco: &Arc<OnnxPolicy>, cfg: &Arc<NavigationCon
     task.noiseless = true;
     task.reset(&mut rng);
     let pc0 = task.pose_command();
-    let steps = (cfg.env.episode_s / crate::policy::navigation::DT).round() as usize;
+    let steps = (cfg.env.rollout.episode_s / crate::policy::navigation::DT).round() as usize;
     let mut obs = vec![0.0f32; task.obs_dim()];
     let mut terms = vec![0.0f32; task.term_names().len()];
     let mut out = EpisodeOutcome {

@@ -1,10 +1,15 @@
-//! Shared pieces of the training configs (`assets/train/*.toml`): reward weights by term name, the
-//! run section, reading a config file, and the errors of all three.
+//! Shared pieces of the training configs (`assets/train/*.toml`): the sections and the `[env]` keys
+//! every task has, reward weights by term name, the run section, reading a config file, and the
+//! errors of all of them.
 
 use std::collections::BTreeMap;
+use std::marker::PhantomData;
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
+
+use super::ppo::PpoConfig;
+use crate::sim::randomization::DomainRandomization;
 
 /// What is wrong with a training config.
 #[derive(Debug, thiserror::Error)]
@@ -64,6 +69,62 @@ impl RewardWeights {
             return Err(ConfigError::UnknownRewardTerm { name: name.clone(), known: terms.join(", ") });
         }
         terms.iter().map(|&name| self.0.get(name).copied().ok_or(ConfigError::MissingRewardTerm { name })).collect()
+    }
+}
+
+/// The sections every task's config has beside its own, flattened into it: `[rewards]`,
+/// `[randomization]`, `[ppo]` and `[train]`.
+#[derive(Debug, Clone, Deserialize)]
+pub struct Sections {
+    /// Reward weights by term name.
+    pub rewards: RewardWeights,
+    /// Domain randomisation (paper IV-A).
+    #[serde(default)]
+    pub randomization: DomainRandomization,
+    /// PPO (paper Table II).
+    #[serde(default)]
+    pub ppo: PpoConfig,
+    /// Iterations, seed, checkpoints.
+    #[serde(default)]
+    pub train: TrainSection,
+}
+
+/// A task's defaults for the [`Rollout`] keys of its `[env]`.
+pub trait RolloutDefaults {
+    /// `num_envs`.
+    const NUM_ENVS: usize;
+    /// `steps_per_env`.
+    const STEPS_PER_ENV: usize;
+    /// `episode_s`.
+    const EPISODE_S: f64;
+    /// `slopes_deg`.
+    const SLOPES_DEG: &'static [f64];
+}
+
+/// The keys of `[env]` every task has, flattened into its env section: how many envs, how long their
+/// rollouts and episodes are, on which terrains, with observation noise or not; `D` holds the task's
+/// defaults.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(default, bound = "D: RolloutDefaults")]
+pub struct Rollout<D> {
+    /// Parallel envs.
+    pub num_envs: usize,
+    /// Rollout steps (the task's own steps) per env per iteration.
+    pub steps_per_env: usize,
+    /// Episode length, s.
+    pub episode_s: f64,
+    /// Terrain slopes, degrees; env i gets `slopes_deg[i % len]` toward a random direction
+    /// (`legged::env_terrain`).
+    pub slopes_deg: Vec<f64>,
+    /// Add Isaac Lab's uniform observation noise (the task's bounds).
+    pub obs_noise: bool,
+    #[serde(skip)]
+    defaults: PhantomData<fn() -> D>,
+}
+
+impl<D: RolloutDefaults> Default for Rollout<D> {
+    fn default() -> Self {
+        Self { num_envs: D::NUM_ENVS, steps_per_env: D::STEPS_PER_ENV, episode_s: D::EPISODE_S, slopes_deg: D::SLOPES_DEG.to_vec(), obs_noise: true, defaults: PhantomData }
     }
 }
 
@@ -156,10 +217,30 @@ mod tests {
     }
 
     #[test]
+    fn the_shared_keys_take_each_tasks_defaults_and_unknown_keys_are_still_refused() {
+        use crate::train::{locomotion::LocomotionConfig, navigation::NavigationConfig, pedipulation::PedipulationConfig};
+        let loco: LocomotionConfig = toml::from_str("[env]\nlin_vel_x = [-0.5, 0.5]\n[rewards]\n").unwrap();
+        let r = &loco.env.rollout;
+        assert_eq!((r.num_envs, r.episode_s, r.slopes_deg.len(), r.obs_noise, loco.env.lin_vel_x), (1024, 20.0, 6, true, [-0.5, 0.5]));
+        let nav: NavigationConfig = toml::from_str("[rewards]\nis_terminated = -1.0\n").unwrap();
+        assert_eq!((nav.env.rollout.num_envs, nav.env.rollout.episode_s, nav.common.rewards.0.len()), (256, 10.0, 1));
+        let pedi: PedipulationConfig = toml::from_str("[env]\nnum_envs = 7\nobs_noise = false\n[rewards]\n[ppo]\ngamma = 0.9\n").unwrap();
+        let r = &pedi.env.rollout;
+        assert_eq!((r.num_envs, r.steps_per_env, r.episode_s, r.obs_noise, pedi.common.ppo.gamma), (7, 24, 12.0, false, 0.9));
+        assert_eq!(pedi.common.train.iterations, TrainSection::default().iterations);
+        for text in ["[env]\nnum_env = 7\n[rewards]\n", "[rewards]\n[ppo_]\n", "[rewards]\n[ppo]\ngama = 0.9\n"] {
+            let err = toml::from_str::<PedipulationConfig>(text).unwrap_err();
+            assert!(err.message().contains("unknown field"), "{text}: {err}");
+        }
+        let err = toml::from_str::<PedipulationConfig>("[env]\n").unwrap_err();
+        assert!(err.message().contains("missing field `rewards`"), "{err}");
+    }
+
+    #[test]
     fn shipped_locomotion_config_parses() {
         let path = crate::sim::scenario::assets_dir().join("train/locomotion.toml");
         let cfg: super::super::locomotion::LocomotionConfig = load_toml(&path).unwrap();
-        cfg.rewards.resolve(&crate::train::terms::names(super::super::locomotion::TERMS)).unwrap();
-        assert_eq!(cfg.ppo.num_mini_batches, 4);
+        cfg.common.rewards.resolve(&crate::train::terms::names(super::super::locomotion::TERMS)).unwrap();
+        assert_eq!(cfg.common.ppo.num_mini_batches, 4);
     }
 }

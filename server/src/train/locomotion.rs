@@ -8,15 +8,13 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
-use super::config::{RewardWeights, TrainSection};
+use super::config::{Rollout, RolloutDefaults, Sections};
 use super::env::{StepResult, Task};
 use super::legged;
-use super::ppo::PpoConfig;
 use super::rewards;
 use super::terms::{RewardTerm, WeightedTerms};
 use crate::go2::{self, NUM_JOINTS};
 use crate::policy::observation;
-use crate::sim::randomization::DomainRandomization;
 use crate::sim::scenario::wrap_angle;
 use crate::sim::{SimError, Truth, World};
 
@@ -24,12 +22,9 @@ use crate::sim::{SimError, Truth, World};
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LocomotionEnvConfig {
-    /// Parallel envs.
-    pub num_envs: usize,
-    /// Rollout steps per env per iteration.
-    pub steps_per_env: usize,
-    /// Episode length, s.
-    pub episode_s: f64,
+    /// Envs, rollouts, episodes, terrains, observation noise.
+    #[serde(flatten)]
+    pub rollout: Rollout<LocomotionEnvConfig>,
     /// Command resampling period, s.
     pub command_resample_s: f64,
     /// Forward velocity command range, m/s.
@@ -46,10 +41,6 @@ pub struct LocomotionEnvConfig {
     /// navigation policy clipped at its bound commands most, from a standstill at the start of its
     /// goal. 0 draws nothing extra.
     pub saturated_fraction: f64,
-    /// Terrain slopes, degrees; env i gets `slopes_deg[i % len]` toward a random direction.
-    pub slopes_deg: Vec<f64>,
-    /// Add Isaac Lab's uniform observation noise.
-    pub obs_noise: bool,
     /// Clip each step's total reward at zero (legged_gym's `only_positive_rewards`, used by Unitree's
     /// own Go2 training): without it the penalties of the first, random policy make falling early pay.
     pub only_positive_rewards: bool,
@@ -61,9 +52,7 @@ pub struct LocomotionEnvConfig {
 impl Default for LocomotionEnvConfig {
     fn default() -> Self {
         Self {
-            num_envs: 1024,
-            steps_per_env: 24,
-            episode_s: 20.0,
+            rollout: Rollout::default(),
             command_resample_s: 10.0,
             lin_vel_x: [-1.0, 1.0],
             lin_vel_y: [-1.0, 1.0],
@@ -71,12 +60,17 @@ impl Default for LocomotionEnvConfig {
             heading_command: true,
             standing_fraction: 0.02,
             saturated_fraction: 0.0,
-            slopes_deg: vec![0.0, 0.0, 4.0, 8.0, 12.0, 15.0],
-            obs_noise: true,
             only_positive_rewards: true,
             terminate_on_joint_limits: false,
         }
     }
+}
+
+impl RolloutDefaults for LocomotionEnvConfig {
+    const NUM_ENVS: usize = 1024;
+    const STEPS_PER_ENV: usize = 24;
+    const EPISODE_S: f64 = 20.0;
+    const SLOPES_DEG: &'static [f64] = &[0.0, 0.0, 4.0, 8.0, 12.0, 15.0];
 }
 
 /// Reward shape parameters.
@@ -102,20 +96,12 @@ pub struct LocomotionConfig {
     /// Env.
     #[serde(default)]
     pub env: LocomotionEnvConfig,
-    /// Reward weights by term name.
-    pub rewards: RewardWeights,
     /// Reward parameters.
     #[serde(default)]
     pub reward_params: LocomotionRewardParams,
-    /// Domain randomisation.
-    #[serde(default)]
-    pub randomization: DomainRandomization,
-    /// PPO.
-    #[serde(default)]
-    pub ppo: PpoConfig,
-    /// Iterations, seed, checkpoints.
-    #[serde(default)]
-    pub train: TrainSection,
+    /// Rewards, randomisation, PPO, run.
+    #[serde(flatten)]
+    pub common: Sections,
 }
 
 /// What one locomotion step produced, for its reward terms.
@@ -180,7 +166,7 @@ pub struct LocomotionTask {
 impl LocomotionTask {
     /// An env on `slope_rad` terrain ascending toward `slope_dir_rad`.
     pub fn new(cfg: Arc<LocomotionConfig>, slope_rad: f64, slope_dir_rad: f64) -> Result<Self, SimError> {
-        let reward = WeightedTerms::new(TERMS, &cfg.rewards).map_err(|e| SimError::Model(e.to_string()))?;
+        let reward = WeightedTerms::new(TERMS, &cfg.common.rewards).map_err(|e| SimError::Model(e.to_string()))?;
         let mut body = legged::Body::new(legged::sloped_world(slope_rad, slope_dir_rad, None)?);
         body.limits_end = cfg.env.terminate_on_joint_limits;
         Ok(Self {
@@ -201,7 +187,7 @@ impl LocomotionTask {
     pub fn make_all(cfg: &Arc<LocomotionConfig>, n: usize, rng: &mut impl Rng) -> Result<Vec<Self>, SimError> {
         (0..n)
             .map(|i| {
-                let (slope_rad, slope_dir_rad) = legged::env_terrain(&cfg.env.slopes_deg, i, rng);
+                let (slope_rad, slope_dir_rad) = legged::env_terrain(&cfg.env.rollout.slopes_deg, i, rng);
                 Self::new(cfg.clone(), slope_rad, slope_dir_rad)
             })
             .collect()
@@ -239,7 +225,7 @@ impl LocomotionTask {
     }
 
     fn refresh_obs(&mut self, truth: &Truth, rng: &mut ChaCha8Rng) {
-        let noisy = self.cfg.env.obs_noise && !self.noiseless;
+        let noisy = self.cfg.env.rollout.obs_noise && !self.noiseless;
         let p = self.body.proprio(truth, noisy.then_some(rng));
         self.obs = observation::locomotion(&p, &self.cmd);
     }
@@ -259,7 +245,7 @@ impl Task for LocomotionTask {
     }
 
     fn reset(&mut self, rng: &mut ChaCha8Rng) {
-        self.body.reset(&self.cfg.randomization, self.randomize, &go2::LOCOMOTION_DEFAULT_POS, 0.05, rng);
+        self.body.reset(&self.cfg.common.randomization, self.randomize, &go2::LOCOMOTION_DEFAULT_POS, 0.05, rng);
         self.air_time = [0.0; 4];
         self.sample_command(rng);
         let truth = self.body.world.truth();
@@ -272,7 +258,7 @@ impl Task for LocomotionTask {
 
     fn step(&mut self, raw: &[f32], rng: &mut ChaCha8Rng, terms: &mut [f32]) -> StepResult {
         let dt = go2::POLICY_DT;
-        let dr = self.randomize.then_some(&self.cfg.randomization);
+        let dr = self.randomize.then_some(&self.cfg.common.randomization);
         let Some(s) = self.body.step(raw, &go2::LOCOMOTION_DEFAULT_POS, dr, rng) else {
             return StepResult::REFUSED;
         };
@@ -296,7 +282,7 @@ impl Task for LocomotionTask {
             reward = reward.max(0.0);
         }
         let s = x.s;
-        let timeout = self.body.finish(&s, self.cfg.env.episode_s);
+        let timeout = self.body.finish(&s, self.cfg.env.rollout.episode_s);
         self.cmd_timer -= dt;
         if self.cmd_timer <= 0.0 {
             self.sample_command(rng);

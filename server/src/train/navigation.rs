@@ -35,10 +35,9 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
-use super::config::{ConfigError, RewardWeights, TrainSection};
+use super::config::{ConfigError, Rollout, RolloutDefaults, Sections};
 use super::env::{StepResult, Task};
 use super::legged;
-use super::ppo::PpoConfig;
 use super::rewards;
 use super::terms::{RewardTerm, WeightedTerms};
 use crate::go2::{self, NUM_JOINTS};
@@ -72,20 +71,16 @@ pub enum NavigationError {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct NavigationEnvConfig {
-    /// Parallel envs.
-    pub num_envs: usize,
-    /// Rollout steps (navigation steps) per env per iteration.
-    pub steps_per_env: usize,
-    /// Episode length, s.
-    pub episode_s: f64,
+    /// Envs, rollouts (navigation steps), episodes, terrains, observation noise (lin vel ±0.1,
+    /// gravity ±0.05 on the navigation observation).
+    #[serde(flatten)]
+    pub rollout: Rollout<NavigationEnvConfig>,
     /// Goal x offset from the start, world frame, m.
     pub goal_x_m: [f64; 2],
     /// Goal y offset from the start, world frame, m.
     pub goal_y_m: [f64; 2],
     /// Goal heading range, degrees.
     pub goal_heading_deg: [f64; 2],
-    /// Terrain slopes, degrees; env i gets `slopes_deg[i % len]` toward a random direction.
-    pub slopes_deg: Vec<f64>,
     /// Base height the goal's z is taken at above the terrain, m (Isaac Lab: the default root height).
     pub nominal_height_m: f64,
     /// Navigation output scale (go2_rl_ws `nav_output_scale`).
@@ -96,27 +91,28 @@ pub struct NavigationEnvConfig {
     /// Bounds to train under, crossed with the terrains: env i gets `action_clips[(i / slopes) % len]`, so
     /// every terrain sees every bound (e.g. `[0.6, 1.0]`: the missions' and go2_rl_ws'). Empty: `action_clip`.
     pub action_clips: Vec<f64>,
-    /// Add Isaac Lab's uniform noise to the navigation observation (lin vel ±0.1, gravity ±0.05).
-    pub obs_noise: bool,
 }
 
 impl Default for NavigationEnvConfig {
     fn default() -> Self {
         Self {
-            num_envs: 256,
-            steps_per_env: 24,
-            episode_s: 10.0,
+            rollout: Rollout::default(),
             goal_x_m: [-3.0, 3.0],
             goal_y_m: [-3.0, 3.0],
             goal_heading_deg: [-180.0, 180.0],
-            slopes_deg: vec![0.0, 0.0, 4.0, 8.0],
             nominal_height_m: crate::policy::navigation::NOMINAL_HEIGHT_M,
             action_scale: crate::policy::navigation::OUTPUT_SCALE,
             action_clip: 1.0,
             action_clips: Vec::new(),
-            obs_noise: true,
         }
     }
+}
+
+impl RolloutDefaults for NavigationEnvConfig {
+    const NUM_ENVS: usize = 256;
+    const STEPS_PER_ENV: usize = 24;
+    const EPISODE_S: f64 = 10.0;
+    const SLOPES_DEG: &'static [f64] = &[0.0, 0.0, 4.0, 8.0];
 }
 
 /// σ's of R_t^n.
@@ -170,23 +166,15 @@ pub struct NavigationConfig {
     /// Env.
     #[serde(default)]
     pub env: NavigationEnvConfig,
-    /// Reward weights by term name.
-    pub rewards: RewardWeights,
     /// σ's.
     #[serde(default)]
     pub reward_params: NavigationRewardParams,
     /// The frozen locomotion policy.
     #[serde(default)]
     pub locomotion: FrozenLocomotion,
-    /// Domain randomisation (body, friction, pushes).
-    #[serde(default)]
-    pub randomization: DomainRandomization,
-    /// PPO.
-    #[serde(default)]
-    pub ppo: PpoConfig,
-    /// Iterations, seed, checkpoints.
-    #[serde(default)]
-    pub train: TrainSection,
+    /// Rewards, randomisation (body, friction, pushes), PPO, run.
+    #[serde(flatten)]
+    pub common: Sections,
 }
 
 impl NavigationConfig {
@@ -194,10 +182,10 @@ impl NavigationConfig {
     pub fn validate(&self) -> Result<(), NavigationError> {
         let e = &self.env;
         let bad = |what: &str| Err(NavigationError::Config(what.to_string()));
-        if e.num_envs == 0 || e.steps_per_env == 0 {
+        if e.rollout.num_envs == 0 || e.rollout.steps_per_env == 0 {
             return bad("env.num_envs and env.steps_per_env must be positive");
         }
-        if !(e.episode_s.is_finite() && e.episode_s > NAV_DT) {
+        if !(e.rollout.episode_s.is_finite() && e.rollout.episode_s > NAV_DT) {
             return bad("env.episode_s must be longer than one navigation step (0.08 s)");
         }
         for (k, r) in [("env.goal_x_m", e.goal_x_m), ("env.goal_y_m", e.goal_y_m), ("env.goal_heading_deg", e.goal_heading_deg)] {
@@ -223,7 +211,7 @@ impl NavigationConfig {
         if !(p.speed_soft_mps.is_finite() && p.speed_soft_mps >= 0.0) {
             return bad("reward_params.speed_soft_mps must be finite and not negative");
         }
-        self.rewards.resolve(&super::terms::names(TERMS))?;
+        self.common.rewards.resolve(&super::terms::names(TERMS))?;
         Ok(())
     }
 }
@@ -264,7 +252,7 @@ pub fn heading_command_error_abs(pose_command_b: &[f64; 4]) -> f64 {
 pub fn env_action_clip(env: &NavigationEnvConfig, i: usize) -> f64 {
     match env.action_clips.len() {
         0 => env.action_clip,
-        n => env.action_clips[(i / env.slopes_deg.len().max(1)) % n],
+        n => env.action_clips[(i / env.rollout.slopes_deg.len().max(1)) % n],
     }
 }
 
@@ -311,7 +299,7 @@ pub struct NavigationTask {
 impl NavigationTask {
     /// An env on `slope_rad` terrain ascending toward `slope_dir_rad`, driving `policy`.
     pub fn new(cfg: Arc<NavigationConfig>, policy: Arc<OnnxPolicy>, slope_rad: f64, slope_dir_rad: f64) -> Result<Self, NavigationError> {
-        let reward = WeightedTerms::new(TERMS, &cfg.rewards)?;
+        let reward = WeightedTerms::new(TERMS, &cfg.common.rewards)?;
         let world = legged::sloped_world(slope_rad, slope_dir_rad, None)?;
         let action_clip = cfg.env.action_clip;
         Ok(Self {
@@ -338,7 +326,7 @@ impl NavigationTask {
         let policy = Arc::new(cfg.locomotion.load()?);
         (0..n)
             .map(|i| {
-                let (slope_rad, slope_dir_rad) = legged::env_terrain(&cfg.env.slopes_deg, i, rng);
+                let (slope_rad, slope_dir_rad) = legged::env_terrain(&cfg.env.rollout.slopes_deg, i, rng);
                 let mut task = Self::new(cfg.clone(), policy.clone(), slope_rad, slope_dir_rad)?;
                 task.action_clip = env_action_clip(&cfg.env, i);
                 Ok(task)
@@ -377,7 +365,7 @@ impl NavigationTask {
 
     fn refresh_obs(&mut self, truth: &Truth, rng: &mut ChaCha8Rng) {
         let mut o = observe(truth, self.yaw(), &self.p_goal_w, self.heading_goal_w);
-        if self.cfg.env.obs_noise && !self.noiseless {
+        if self.cfg.env.rollout.obs_noise && !self.noiseless {
             for (i, v) in o.iter_mut().take(6).enumerate() {
                 let b = if i < 3 { 0.1 } else { 0.05 };
                 *v += rng.random_range(-b..b) as f32;
@@ -401,7 +389,7 @@ impl Task for NavigationTask {
     }
 
     fn reset(&mut self, rng: &mut ChaCha8Rng) {
-        legged::reset_robot(&mut self.world, &self.cfg.randomization, self.randomize, &go2::LOCOMOTION_DEFAULT_POS, 0.05, rng);
+        legged::reset_robot(&mut self.world, &self.cfg.common.randomization, self.randomize, &go2::LOCOMOTION_DEFAULT_POS, 0.05, rng);
         self.walker.reset();
         self.t = 0.0;
         self.cmd = [0.0; 3];
@@ -421,7 +409,7 @@ impl Task for NavigationTask {
     fn step(&mut self, raw: &[f32], rng: &mut ChaCha8Rng, terms: &mut [f32]) -> StepResult {
         let e = &self.cfg.env;
         self.cmd = velocity_command(raw, e.action_scale, self.action_clip);
-        let dr = self.randomize.then_some(&self.cfg.randomization);
+        let dr = self.randomize.then_some(&self.cfg.common.randomization);
         let mut ok = true;
         let mut terminated = false;
         let mut truth = self.world.truth();
@@ -437,7 +425,7 @@ impl Task for NavigationTask {
         // Isaac Lab's scaling, by the navigation step (not the 50 Hz policy dt).
         let reward = self.reward.weigh(self, &x, NAV_DT, terms);
         self.t += NAV_DT;
-        let timeout = self.t >= e.episode_s - 1e-9;
+        let timeout = self.t >= e.rollout.episode_s - 1e-9;
         if !terminated {
             self.refresh_obs(&truth, rng);
         }
@@ -478,7 +466,7 @@ mod tests {
     fn shipped_config_parses_and_is_the_papers_reward() {
         let cfg = config();
         cfg.validate().unwrap();
-        let w = WeightedTerms::new(TERMS, &cfg.rewards).unwrap();
+        let w = WeightedTerms::new(TERMS, &cfg.common.rewards).unwrap();
         assert!(w.weight("position_tracking_tanh").unwrap() > 0.0, "position tracking must pay");
         assert!(w.weight("yaw_command_l1").unwrap() < 0.0, "the yaw command is a penalty");
         assert_eq!((cfg.reward_params.sigma1_m, cfg.reward_params.sigma2_m), (2.0, 0.2));
@@ -496,13 +484,13 @@ mod tests {
     #[test]
     fn action_clips_cross_the_terrains() {
         let mut env = NavigationEnvConfig::default();
-        assert_eq!(env.slopes_deg.len(), 4);
+        assert_eq!(env.rollout.slopes_deg.len(), 4);
         assert_eq!((0..8).map(|i| env_action_clip(&env, i)).collect::<Vec<_>>(), vec![1.0; 8]);
         env.action_clips = vec![0.6, 1.0];
         // Envs 0–3 (0°, 0°, 4°, 8°) under 0.6, envs 4–7 (the same terrains) under 1.0, then again.
         let clips: Vec<f64> = (0..10).map(|i| env_action_clip(&env, i)).collect();
         assert_eq!(clips, vec![0.6, 0.6, 0.6, 0.6, 1.0, 1.0, 1.0, 1.0, 0.6, 0.6]);
-        env.slopes_deg.clear();
+        env.rollout.slopes_deg.clear();
         assert_eq!(env_action_clip(&env, 3), 1.0);
         let mut cfg = (*config()).clone();
         cfg.env.action_clips = vec![0.6, 0.0];

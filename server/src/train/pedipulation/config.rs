@@ -6,20 +6,15 @@ use serde::Deserialize;
 
 use crate::affordance::spline::PushSplineConfig;
 use crate::go2::NUM_JOINTS;
-use crate::sim::randomization::DomainRandomization;
-use crate::train::config::{ConfigError, RewardWeights, TrainSection};
-use crate::train::ppo::PpoConfig;
+use crate::train::config::{ConfigError, Rollout, RolloutDefaults, Sections};
 
 /// The env section of the pedipulation config.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PedipulationEnvConfig {
-    /// Parallel envs.
-    pub num_envs: usize,
-    /// Rollout steps per env per iteration.
-    pub steps_per_env: usize,
-    /// Episode length, s.
-    pub episode_s: f64,
+    /// Envs, rollouts, episodes, terrains, observation noise.
+    #[serde(flatten)]
+    pub rollout: Rollout<PedipulationEnvConfig>,
     /// How long a static target is held, s (uniform).
     pub static_hold_s: [f64; 2],
     /// Share of segments that follow an Algorithm-2 spline instead of a static target.
@@ -30,8 +25,6 @@ pub struct PedipulationEnvConfig {
     pub push_point_z_m: [f64; 2],
     /// Home hold after a spline, s (uniform).
     pub home_hold_s: [f64; 2],
-    /// Terrain slopes, degrees; env i gets `slopes_deg[i % len]` toward a random direction.
-    pub slopes_deg: Vec<f64>,
     /// Share of envs that carry a rock.
     pub rock_env_fraction: f64,
     /// Share of a rock env's episodes with the rock in front of the foot (else it lies 6 m away).
@@ -87,8 +80,6 @@ pub struct PedipulationEnvConfig {
     pub spline_duration_s: Option<[f64; 2]>,
     /// Joint noise at reset, rad.
     pub joint_noise_rad: f64,
-    /// Add Isaac Lab's uniform observation noise.
-    pub obs_noise: bool,
     /// End the episode as a failure when a joint leaves the robot's monitor limits (go2_rl_ws
     /// `check_joint_limits`: the deployed controller goes to EmergencySitting there).
     pub terminate_on_joint_limits: bool,
@@ -101,14 +92,11 @@ pub struct PedipulationEnvConfig {
 impl Default for PedipulationEnvConfig {
     fn default() -> Self {
         Self {
-            num_envs: 512,
-            steps_per_env: 24,
-            episode_s: 12.0,
+            rollout: Rollout::default(),
             static_hold_s: [1.5, 3.5],
             spline_fraction: 0.5,
             push_point_z_m: [0.0, 0.12],
             home_hold_s: [0.3, 1.0],
-            slopes_deg: vec![0.0, 0.0, 4.0, 8.0, 10.0],
             rock_env_fraction: 0.5,
             rock_in_front_fraction: 0.6,
             rock_size_m: [0.12, 0.25],
@@ -127,11 +115,17 @@ impl Default for PedipulationEnvConfig {
             spline_world_max_shift_m: None,
             spline_duration_s: None,
             joint_noise_rad: 0.1,
-            obs_noise: true,
             terminate_on_joint_limits: false,
             privileged_critic: false,
         }
     }
+}
+
+impl RolloutDefaults for PedipulationEnvConfig {
+    const NUM_ENVS: usize = 512;
+    const STEPS_PER_ENV: usize = 24;
+    const EPISODE_S: f64 = 12.0;
+    const SLOPES_DEG: &'static [f64] = &[0.0, 0.0, 4.0, 8.0, 10.0];
 }
 
 impl PedipulationEnvConfig {
@@ -156,8 +150,8 @@ impl PedipulationEnvConfig {
                 return Err(ConfigError::Invalid { key, value: format!("[{lo}, {hi}]"), want });
             }
         }
-        if self.slopes_deg.is_empty() || self.slopes_deg.iter().any(|d| !d.is_finite()) {
-            return Err(ConfigError::Invalid { key: "slopes_deg", value: format!("{:?}", self.slopes_deg), want: "at least one finite slope" });
+        if self.rollout.slopes_deg.is_empty() || self.rollout.slopes_deg.iter().any(|d| !d.is_finite()) {
+            return Err(ConfigError::Invalid { key: "slopes_deg", value: format!("{:?}", self.rollout.slopes_deg), want: "at least one finite slope" });
         }
         Ok(())
     }
@@ -195,8 +189,6 @@ pub struct PedipulationConfig {
     /// Env.
     #[serde(default)]
     pub env: PedipulationEnvConfig,
-    /// Reward weights by term name.
-    pub rewards: RewardWeights,
     /// Reward parameters.
     #[serde(default)]
     pub reward_params: PedipulationRewardParams,
@@ -205,15 +197,9 @@ pub struct PedipulationConfig {
     /// missions' default, so the configs in `assets/` all name it.
     #[serde(default = "PushSplineConfig::executor")]
     pub spline: PushSplineConfig,
-    /// Domain randomisation.
-    #[serde(default)]
-    pub randomization: DomainRandomization,
-    /// PPO.
-    #[serde(default)]
-    pub ppo: PpoConfig,
-    /// Iterations, seed, checkpoints.
-    #[serde(default)]
-    pub train: TrainSection,
+    /// Rewards, randomisation, PPO, run.
+    #[serde(flatten)]
+    pub common: Sections,
 }
 
 /// The shipped config (`assets/train/pedipulation.toml`), for the tests.
@@ -242,7 +228,7 @@ mod tests {
         cfg.env.rock_mass_kg = [0.5, 2.0];
         cfg.env.rock_side_m = [-0.3, -0.1];
         assert!(cfg.env.validate().is_ok(), "negative ranges are fine where positions are drawn");
-        cfg.env.slopes_deg.clear();
+        cfg.env.rollout.slopes_deg.clear();
         assert_eq!(cfg.env.validate().unwrap_err().to_string(), "[env] slopes_deg = []: want at least one finite slope");
     }
 

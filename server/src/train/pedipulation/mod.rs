@@ -167,7 +167,7 @@ pub struct PedipulationTask {
 impl PedipulationTask {
     /// An env on `slope_rad` terrain ascending toward `slope_dir_rad`, with a rock when `rock` is given.
     pub fn new(cfg: Arc<PedipulationConfig>, slope_rad: f64, slope_dir_rad: f64, rock: Option<RockSpec>) -> Result<Self, SimError> {
-        let reward = WeightedTerms::new(TERMS, &cfg.rewards).map_err(|e| SimError::Model(e.to_string()))?;
+        let reward = WeightedTerms::new(TERMS, &cfg.common.rewards).map_err(|e| SimError::Model(e.to_string()))?;
         let has_rock = rock.is_some();
         let mut body = legged::Body::new(legged::sloped_world(slope_rad, slope_dir_rad, rock)?);
         body.limits_end = cfg.env.terminate_on_joint_limits;
@@ -201,7 +201,7 @@ impl PedipulationTask {
         (0..n)
             .map(|i| {
                 let rock = (i % every == 0).then(|| rock::draw(&cfg.env, rng));
-                let (slope_rad, slope_dir_rad) = legged::env_terrain(&cfg.env.slopes_deg, i, rng);
+                let (slope_rad, slope_dir_rad) = legged::env_terrain(&cfg.env.rollout.slopes_deg, i, rng);
                 Self::new(cfg.clone(), slope_rad, slope_dir_rad, rock)
             })
             .collect()
@@ -444,7 +444,7 @@ impl PedipulationTask {
     }
 
     fn refresh_obs(&mut self, truth: &Truth, rng: &mut ChaCha8Rng) {
-        let noisy = self.cfg.env.obs_noise && !self.noiseless;
+        let noisy = self.cfg.env.rollout.obs_noise && !self.noiseless;
         let p = self.body.proprio(truth, noisy.then_some(rng));
         self.obs = observation::pedipulation(&p, &self.target_c, &IDENTITY_QUAT);
         if self.cfg.env.privileged_critic {
@@ -479,7 +479,7 @@ impl Task for PedipulationTask {
         } else {
             e.walking_stand_pos.unwrap_or(go2::LOCOMOTION_DEFAULT_POS)
         };
-        self.body.reset(&self.cfg.randomization, self.randomize, &pose, e.joint_noise_rad, rng);
+        self.body.reset(&self.cfg.common.randomization, self.randomize, &pose, e.joint_noise_rad, rng);
         self.place_rock(rng);
         self.time_in_range = 0.0;
         self.seg_t = 0.0;
@@ -509,7 +509,7 @@ impl Task for PedipulationTask {
 
     fn step(&mut self, raw: &[f32], rng: &mut ChaCha8Rng, terms: &mut [f32]) -> StepResult {
         let dt = go2::POLICY_DT;
-        let dr = self.randomize.then_some(&self.cfg.randomization);
+        let dr = self.randomize.then_some(&self.cfg.common.randomization);
         let Some(s) = self.body.step(raw, &go2::PEDIPULATION_DEFAULT_POS, dr, rng) else {
             return StepResult::REFUSED;
         };
@@ -520,7 +520,7 @@ impl Task for PedipulationTask {
         let x = PedipulationStep { s, foot_c, d };
         let reward = self.reward.weigh(self, &x, dt, terms);
         let s = x.s;
-        let timeout = self.body.finish(&s, self.cfg.env.episode_s);
+        let timeout = self.body.finish(&s, self.cfg.env.rollout.episode_s);
         self.advance_command(dt, rng);
         if !s.terminated {
             self.refresh_obs(&s.truth, rng);
@@ -581,7 +581,7 @@ mod tests {
     fn rock_touch_pays_for_the_legs_peak_force_on_the_rock_over_each_step() {
         let mut cfg = (*config::shipped()).clone();
         assert!(!PedipulationTask::new(Arc::new(cfg.clone()), 0.0, 0.0, None).unwrap().body.step_peak, "off at weight 0");
-        cfg.rewards.0.insert("rock_touch".into(), 1.0);
+        cfg.common.rewards.0.insert("rock_touch".into(), 1.0);
         let k = TERMS.iter().position(|t| t.name == "rock_touch").unwrap();
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         let rock = rock::draw(&cfg.env, &mut rng);
@@ -637,7 +637,7 @@ mod tests {
     #[test]
     fn shipped_config_parses_and_names_known_terms() {
         let cfg = config::shipped();
-        let reward = WeightedTerms::new(TERMS, &cfg.rewards).unwrap();
+        let reward = WeightedTerms::new(TERMS, &cfg.common.rewards).unwrap();
         assert!(reward.weight("foot_tracking").unwrap() > 0.0, "foot tracking must pay");
         cfg.env.validate().unwrap();
     }
