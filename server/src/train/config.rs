@@ -1,6 +1,6 @@
-//! Shared pieces of the training configs (`assets/train/*.toml`): the sections and the `[env]` keys
-//! every task has, reward weights by term name, the run section, reading a config file, and the
-//! errors of all of them.
+//! Shared pieces of the training configs (`assets/train/*.toml`; paper IV-A and Table II): the
+//! sections and the `[env]` keys every task has, reward weights by term name, the run section,
+//! reading a config file, and the errors of all of them.
 
 use std::collections::BTreeMap;
 use std::marker::PhantomData;

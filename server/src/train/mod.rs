@@ -1,5 +1,6 @@
 //! Training the paper's policies in Rust (paper III-A/B, IV-A, Table II): PPO as rsl_rl does it over
-//! vectorised MuJoCo worlds, reward terms as named functions with weights in TOML, ONNX export.
+//! vectorised MuJoCo worlds, each reward a table of named terms (`terms`) weighed by name from TOML, ONNX
+//! export.
 
 pub mod config;
 pub mod env;

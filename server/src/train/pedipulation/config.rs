@@ -53,19 +53,19 @@ pub struct PedipulationEnvConfig {
     pub rock_push_toward_base_fraction: f64,
     /// Draw a free push point (not on the rock) again, up to [`super::PUSH_DRAWS`] times from the
     /// command box and raised onto the terrain, until its spline's push and offset points lie in the
-    /// leg's reach ([`super::PedipulationTask::push_in_reach`]; the evaluation's rule). Off: the paper's box, whose
-    /// offset points lie mostly out of reach.
+    /// leg's reach ([`super::PedipulationTask::push_in_reach`]; the evaluation's rule). Off: the
+    /// paper's box, whose offset points lie mostly out of reach.
     pub free_push_in_reach: bool,
     /// Take a rock push point's drawn height (`push_point_z_m`) above the terrain under the point,
-    /// below the rock's top ([`super::rock::ContactHeight::OnRock`]: a point of the rock's surface, as the
-    /// missions' perceived contact points are). Off: above the terrain under the base, which on a
-    /// slope rising toward the rock puts the point under the rock's ground.
+    /// below the rock's top ([`super::rock::ContactHeight::OnRock`]: a point of the rock's surface,
+    /// as the missions' perceived contact points are). Off: above the terrain under the base, which
+    /// on a slope rising toward the rock puts the point under the rock's ground.
     pub rock_push_on_surface: bool,
     /// Start from the pedipulation default pose (else the walking stand, as after locomotion).
     pub start_from_default_fraction: f64,
-    /// Share of episodes that start instead with the front-right foot lifted ([`super::LIFTED_START_POS`])
-    /// and a static target from the paper's box, so the policy meets standing on three legs from
-    /// the first step.
+    /// Share of episodes that start instead with the front-right foot lifted
+    /// ([`super::LIFTED_START_POS`]) and a static target from the paper's box, so the policy meets
+    /// standing on three legs from the first step.
     pub start_lifted_fraction: f64,
     /// When set, the walking-stand starts begin from this posture, SDK order, rad (else go2_rl_ws'
     /// `StandPos`): the stance the shipped locomotion policy leaves at the missions' switch to
@@ -83,9 +83,9 @@ pub struct PedipulationEnvConfig {
     /// End the episode as a failure when a joint leaves the robot's monitor limits (go2_rl_ws
     /// `check_joint_limits`: the deployed controller goes to EmergencySitting there).
     pub terminate_on_joint_limits: bool,
-    /// Give the critic (not the actor) the simulator's truth of [`super::privileged::privileged`]: the rock, the
-    /// foot's force on it, the coming target. The policy is blind to the rock, so without it the
-    /// critic cannot tell a push that is blocked from a reach that is slow.
+    /// Give the critic (not the actor) the simulator's truth of [`super::privileged::privileged`]:
+    /// the rock, the foot's force on it, the coming target. The policy is blind to the rock, so
+    /// without it the critic cannot tell a push that is blocked from a reach that is slow.
     pub privileged_critic: bool,
 }
 
