@@ -10,7 +10,7 @@ use crate::sim::Truth;
 use crate::train::legged;
 
 /// Seconds ahead at which the critic is shown the coming target.
-const PRIVILEGED_LOOKAHEAD_S: f64 = 0.25;
+pub const PRIVILEGED_LOOKAHEAD_S: f64 = 0.25;
 
 /// Width of [`privileged`].
 pub const PRIVILEGED_DIM: usize = 31;
