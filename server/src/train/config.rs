@@ -1,9 +1,60 @@
-//! Shared pieces of the training configs (`assets/train/*.toml`): reward weights by term name and
-//! the run section.
+//! Shared pieces of the training configs (`assets/train/*.toml`; paper IV-A and Table II): the
+//! sections and the `[env]` keys every task has, reward weights by term name, the run section,
+//! reading a config file, and the errors of all of them.
 
 use std::collections::BTreeMap;
+use std::marker::PhantomData;
+use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
+
+use super::ppo::PpoConfig;
+use crate::sim::randomization::DomainRandomization;
+
+/// What is wrong with a training config.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    /// The file could not be read.
+    #[error("{}: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The file is not valid TOML for the config.
+    #[error("{}: {message}", path.display())]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The TOML parser's message.
+        message: String,
+    },
+    /// `[rewards]` weighs a name that is not one of the task's terms.
+    #[error("unknown reward term `{name}` in [rewards]; known terms: {known}")]
+    UnknownRewardTerm {
+        /// The name in the config.
+        name: String,
+        /// The task's terms, comma-separated.
+        known: String,
+    },
+    /// `[rewards]` leaves one of the task's terms out.
+    #[error("reward term `{name}` has no weight in [rewards]; give it one (0.0 turns it off)")]
+    MissingRewardTerm {
+        /// The task's term.
+        name: &'static str,
+    },
+    /// A key of `[env]` holds an unusable value.
+    #[error("[env] {key} = {value}: want {want}")]
+    Invalid {
+        /// The key.
+        key: &'static str,
+        /// The value as configured.
+        value: String,
+        /// What it must be.
+        want: &'static str,
+    },
+}
 
 /// Reward weights keyed by term function name; the sign lives in the weight.
 #[derive(Debug, Clone, Default, Deserialize)]
@@ -11,15 +62,69 @@ use serde::Deserialize;
 pub struct RewardWeights(pub BTreeMap<String, f64>);
 
 impl RewardWeights {
-    /// Weights in the order of `terms`; a term missing from the config weighs 0, a name that is not
-    /// a term is an error naming it and the known terms.
-    pub fn resolve<const N: usize>(&self, terms: &[&str; N]) -> Result<[f64; N], String> {
-        for name in self.0.keys() {
-            if !terms.contains(&name.as_str()) {
-                return Err(format!("unknown reward term `{name}` in [rewards]; known terms: {}", terms.join(", ")));
-            }
+    /// Weights in the order of `terms`. Every term must be weighed (0.0 turns one off) and every
+    /// weighed name must be a term; the error names the first that is not.
+    pub fn resolve(&self, terms: &[&'static str]) -> Result<Vec<f64>, ConfigError> {
+        if let Some(name) = self.0.keys().find(|name| !terms.contains(&name.as_str())) {
+            return Err(ConfigError::UnknownRewardTerm { name: name.clone(), known: terms.join(", ") });
         }
-        Ok(std::array::from_fn(|i| self.0.get(terms[i]).copied().unwrap_or(0.0)))
+        terms.iter().map(|&name| self.0.get(name).copied().ok_or(ConfigError::MissingRewardTerm { name })).collect()
+    }
+}
+
+/// The sections every task's config has beside its own, flattened into it: `[rewards]`,
+/// `[randomization]`, `[ppo]` and `[train]`.
+#[derive(Debug, Clone, Deserialize)]
+pub struct Sections {
+    /// Reward weights by term name.
+    pub rewards: RewardWeights,
+    /// Domain randomisation (paper IV-A).
+    #[serde(default)]
+    pub randomization: DomainRandomization,
+    /// PPO (paper Table II).
+    #[serde(default)]
+    pub ppo: PpoConfig,
+    /// Iterations, seed, checkpoints.
+    #[serde(default)]
+    pub train: TrainSection,
+}
+
+/// A task's defaults for the [`Rollout`] keys of its `[env]`.
+pub trait RolloutDefaults {
+    /// `num_envs`.
+    const NUM_ENVS: usize;
+    /// `steps_per_env`.
+    const STEPS_PER_ENV: usize;
+    /// `episode_s`.
+    const EPISODE_S: f64;
+    /// `slopes_deg`.
+    const SLOPES_DEG: &'static [f64];
+}
+
+/// The keys of `[env]` every task has, flattened into its env section: how many envs, how long their
+/// rollouts and episodes are, on which terrains, with observation noise or not; `D` holds the task's
+/// defaults.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(default, bound = "D: RolloutDefaults")]
+pub struct Rollout<D> {
+    /// Parallel envs.
+    pub num_envs: usize,
+    /// Rollout steps (the task's own steps) per env per iteration.
+    pub steps_per_env: usize,
+    /// Episode length, s.
+    pub episode_s: f64,
+    /// Terrain slopes, degrees; env i gets `slopes_deg[i % len]` toward a random direction
+    /// (`legged::env_terrain`).
+    pub slopes_deg: Vec<f64>,
+    /// Add Isaac Lab's uniform observation noise (the task's bounds).
+    pub obs_noise: bool,
+    #[serde(skip)]
+    defaults: PhantomData<fn() -> D>,
+}
+
+impl<D: RolloutDefaults> Default for Rollout<D> {
+    fn default() -> Self {
+        Self { num_envs: D::NUM_ENVS, steps_per_env: D::STEPS_PER_ENV, episode_s: D::EPISODE_S, slopes_deg: D::SLOPES_DEG.to_vec(), obs_noise: true, defaults: PhantomData }
     }
 }
 
@@ -44,10 +149,10 @@ impl Default for TrainSection {
     }
 }
 
-/// Reads and parses a TOML config file with a message naming the file.
-pub fn load_toml<T: serde::de::DeserializeOwned>(path: &std::path::Path) -> Result<T, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e.message()))
+/// Reads and parses a TOML config file; the error names the file.
+pub fn load_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, ConfigError> {
+    let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read { path: path.to_path_buf(), source })?;
+    toml::from_str(&text).map_err(|e| ConfigError::Parse { path: path.to_path_buf(), message: e.message().to_string() })
 }
 
 #[cfg(test)]
@@ -55,19 +160,87 @@ mod tests {
     use super::*;
 
     #[test]
-    fn unknown_terms_are_refused_by_name() {
+    fn unknown_and_missing_terms_are_refused_by_name() {
+        let terms = ["track_lin_vel_xy_exp", "feet_air_time"];
         let w: RewardWeights = toml::from_str("track_lin_vel_xy_exp = 1.5\nfeet_airtime = 0.2").unwrap();
-        let err = w.resolve(&["track_lin_vel_xy_exp", "feet_air_time"]).unwrap_err();
-        assert!(err.contains("feet_airtime") && err.contains("feet_air_time"), "{err}");
+        let err = w.resolve(&terms).unwrap_err();
+        assert!(matches!(&err, ConfigError::UnknownRewardTerm { name, .. } if name == "feet_airtime"), "{err}");
+        assert!(err.to_string().contains("feet_airtime") && err.to_string().contains("feet_air_time"), "{err}");
         let w: RewardWeights = toml::from_str("track_lin_vel_xy_exp = 1.5").unwrap();
-        assert_eq!(w.resolve(&["track_lin_vel_xy_exp", "feet_air_time"]).unwrap(), [1.5, 0.0]);
+        let err = w.resolve(&terms).unwrap_err();
+        assert!(matches!(err, ConfigError::MissingRewardTerm { name: "feet_air_time" }), "{err}");
+        let w: RewardWeights = toml::from_str("feet_air_time = 0.0\ntrack_lin_vel_xy_exp = 1.5").unwrap();
+        assert_eq!(w.resolve(&terms).unwrap(), [1.5, 0.0], "in the order of the terms");
+    }
+
+    #[test]
+    fn a_missing_or_malformed_file_is_named() {
+        let missing = Path::new("/nonexistent/felis-train.toml");
+        let err = load_toml::<TrainSection>(missing).unwrap_err();
+        assert!(matches!(err, ConfigError::Read { .. }) && err.to_string().starts_with("/nonexistent/felis-train.toml: "), "{err}");
+        let path = std::env::temp_dir().join(format!("felis-config-{}.toml", std::process::id()));
+        std::fs::write(&path, "iterations = \"many\"").unwrap();
+        let err = load_toml::<TrainSection>(&path).unwrap_err();
+        assert!(matches!(err, ConfigError::Parse { .. }) && err.to_string().contains(&path.display().to_string()), "{err}");
+        std::fs::remove_file(&path).ok();
+    }
+
+    /// The shipped configs and the run configs kept beside the policy cards weigh exactly their
+    /// task's terms, so each of them still trains as written.
+    #[test]
+    fn every_config_in_the_assets_weighs_exactly_its_tasks_terms() {
+        use crate::train::terms::names;
+        let assets = crate::sim::scenario::assets_dir();
+        let tasks = [
+            ("locomotion", names(crate::train::locomotion::TERMS)),
+            ("navigation", names(crate::train::navigation::TERMS)),
+            ("pedipulation", names(crate::train::pedipulation::TERMS)),
+        ];
+        let mut checked = 0;
+        for (task, terms) in &tasks {
+            let mut files = vec![assets.join(format!("train/{task}.toml"))];
+            for entry in std::fs::read_dir(assets.join("policies/training").join(task)).unwrap() {
+                let path = entry.unwrap().path();
+                if path.extension().is_some_and(|e| e == "toml") {
+                    files.push(path);
+                }
+            }
+            for path in files {
+                let table: toml::Table = toml::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+                let Some(rewards) = table.get("rewards") else { continue };
+                let weights: RewardWeights = rewards.clone().try_into().unwrap();
+                weights.resolve(terms).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                checked += 1;
+            }
+        }
+        assert!(checked > 3, "only {checked} configs found");
+    }
+
+    #[test]
+    fn the_shared_keys_take_each_tasks_defaults_and_unknown_keys_are_still_refused() {
+        use crate::train::{locomotion::LocomotionConfig, navigation::NavigationConfig, pedipulation::PedipulationConfig};
+        let loco: LocomotionConfig = toml::from_str("[env]\nlin_vel_x = [-0.5, 0.5]\n[rewards]\n").unwrap();
+        let r = &loco.env.rollout;
+        assert_eq!((r.num_envs, r.episode_s, r.slopes_deg.len(), r.obs_noise, loco.env.lin_vel_x), (1024, 20.0, 6, true, [-0.5, 0.5]));
+        let nav: NavigationConfig = toml::from_str("[rewards]\nis_terminated = -1.0\n").unwrap();
+        assert_eq!((nav.env.rollout.num_envs, nav.env.rollout.episode_s, nav.common.rewards.0.len()), (256, 10.0, 1));
+        let pedi: PedipulationConfig = toml::from_str("[env]\nnum_envs = 7\nobs_noise = false\n[rewards]\n[ppo]\ngamma = 0.9\n").unwrap();
+        let r = &pedi.env.rollout;
+        assert_eq!((r.num_envs, r.steps_per_env, r.episode_s, r.obs_noise, pedi.common.ppo.gamma), (7, 24, 12.0, false, 0.9));
+        assert_eq!(pedi.common.train.iterations, TrainSection::default().iterations);
+        for text in ["[env]\nnum_env = 7\n[rewards]\n", "[rewards]\n[ppo_]\n", "[rewards]\n[ppo]\ngama = 0.9\n"] {
+            let err = toml::from_str::<PedipulationConfig>(text).unwrap_err();
+            assert!(err.message().contains("unknown field"), "{text}: {err}");
+        }
+        let err = toml::from_str::<PedipulationConfig>("[env]\n").unwrap_err();
+        assert!(err.message().contains("missing field `rewards`"), "{err}");
     }
 
     #[test]
     fn shipped_locomotion_config_parses() {
         let path = crate::sim::scenario::assets_dir().join("train/locomotion.toml");
         let cfg: super::super::locomotion::LocomotionConfig = load_toml(&path).unwrap();
-        cfg.rewards.resolve(&super::super::locomotion::TERMS).unwrap();
-        assert_eq!(cfg.ppo.num_mini_batches, 4);
+        cfg.common.rewards.resolve(&crate::train::terms::names(super::super::locomotion::TERMS)).unwrap();
+        assert_eq!(cfg.common.ppo.num_mini_batches, 4);
     }
 }

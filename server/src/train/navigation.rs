@@ -18,8 +18,8 @@
 //! * `is_terminated`: 1 on the step that ends in a fall (Isaac Lab's termination penalty).
 //! * `command_speed_excess_l2` = (max(0, ‖(v_x, v_y)‖ − v_soft))², the commanded planar speed beyond
 //!   `speed_soft_mps`. Not in the paper: the locomotion policy beneath falls on an 8° slope under
-//!   commands near the ±1 m/s bound (14 % of the evaluation's slope episodes at ±1.0, none at ±0.6),
-//!   so the navigation policy is taught to stay below it itself.
+//!   commands near the ±1 m/s bound more often than under slower ones, so the navigation policy is
+//!   taught to stay below it itself.
 //!
 //! # The frozen locomotion policy
 //! Loaded once per run (`[locomotion] onnx`, the paper's 49-D layout) and shared by every env
@@ -35,17 +35,17 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
-use super::config::{RewardWeights, TrainSection};
+use super::config::{ConfigError, Rollout, RolloutDefaults, Sections};
 use super::env::{StepResult, Task};
 use super::legged;
-use super::ppo::PpoConfig;
 use super::rewards;
+use super::terms::{RewardTerm, WeightedTerms};
 use crate::go2::{self, NUM_JOINTS};
 use crate::policy::driver::Walker;
 use crate::policy::observation;
 use crate::policy::onnx::{OnnxPolicy, PolicyError};
 use crate::sim::randomization::DomainRandomization;
-use crate::sim::scenario::{assets_dir, wrap_angle, WorldSpec};
+use crate::sim::scenario::{assets_dir, wrap_angle};
 use crate::sim::{SimError, Truth, World};
 
 pub use crate::policy::navigation::{pose_command_b, velocity_command, ACT_DIM, DECIMATION as NAV_DECIMATION, DT as NAV_DT};
@@ -62,26 +62,25 @@ pub enum NavigationError {
     /// A config value is unusable.
     #[error("navigation config: {0}")]
     Config(String),
+    /// `[rewards]` does not weigh the task's terms.
+    #[error("navigation config: {0}")]
+    Rewards(#[from] ConfigError),
 }
 
 /// The env section of the navigation config.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct NavigationEnvConfig {
-    /// Parallel envs.
-    pub num_envs: usize,
-    /// Rollout steps (navigation steps) per env per iteration.
-    pub steps_per_env: usize,
-    /// Episode length, s.
-    pub episode_s: f64,
+    /// Envs, rollouts (navigation steps), episodes, terrains, observation noise (lin vel ±0.1,
+    /// gravity ±0.05 on the navigation observation).
+    #[serde(flatten)]
+    pub rollout: Rollout<NavigationEnvConfig>,
     /// Goal x offset from the start, world frame, m.
     pub goal_x_m: [f64; 2],
     /// Goal y offset from the start, world frame, m.
     pub goal_y_m: [f64; 2],
     /// Goal heading range, degrees.
     pub goal_heading_deg: [f64; 2],
-    /// Terrain slopes, degrees; env i gets `slopes_deg[i % len]` toward a random direction.
-    pub slopes_deg: Vec<f64>,
     /// Base height the goal's z is taken at above the terrain, m (Isaac Lab: the default root height).
     pub nominal_height_m: f64,
     /// Navigation output scale (go2_rl_ws `nav_output_scale`).
@@ -92,27 +91,28 @@ pub struct NavigationEnvConfig {
     /// Bounds to train under, crossed with the terrains: env i gets `action_clips[(i / slopes) % len]`, so
     /// every terrain sees every bound (e.g. `[0.6, 1.0]`: the missions' and go2_rl_ws'). Empty: `action_clip`.
     pub action_clips: Vec<f64>,
-    /// Add Isaac Lab's uniform noise to the navigation observation (lin vel ±0.1, gravity ±0.05).
-    pub obs_noise: bool,
 }
 
 impl Default for NavigationEnvConfig {
     fn default() -> Self {
         Self {
-            num_envs: 256,
-            steps_per_env: 24,
-            episode_s: 10.0,
+            rollout: Rollout::default(),
             goal_x_m: [-3.0, 3.0],
             goal_y_m: [-3.0, 3.0],
             goal_heading_deg: [-180.0, 180.0],
-            slopes_deg: vec![0.0, 0.0, 4.0, 8.0],
             nominal_height_m: crate::policy::navigation::NOMINAL_HEIGHT_M,
             action_scale: crate::policy::navigation::OUTPUT_SCALE,
             action_clip: 1.0,
             action_clips: Vec::new(),
-            obs_noise: true,
         }
     }
+}
+
+impl RolloutDefaults for NavigationEnvConfig {
+    const NUM_ENVS: usize = 256;
+    const STEPS_PER_ENV: usize = 24;
+    const EPISODE_S: f64 = 10.0;
+    const SLOPES_DEG: &'static [f64] = &[0.0, 0.0, 4.0, 8.0];
 }
 
 /// σ's of R_t^n.
@@ -166,23 +166,15 @@ pub struct NavigationConfig {
     /// Env.
     #[serde(default)]
     pub env: NavigationEnvConfig,
-    /// Reward weights by term name.
-    pub rewards: RewardWeights,
     /// σ's.
     #[serde(default)]
     pub reward_params: NavigationRewardParams,
     /// The frozen locomotion policy.
     #[serde(default)]
     pub locomotion: FrozenLocomotion,
-    /// Domain randomisation (body, friction, pushes).
-    #[serde(default)]
-    pub randomization: DomainRandomization,
-    /// PPO.
-    #[serde(default)]
-    pub ppo: PpoConfig,
-    /// Iterations, seed, checkpoints.
-    #[serde(default)]
-    pub train: TrainSection,
+    /// Rewards, randomisation (body, friction, pushes), PPO, run.
+    #[serde(flatten)]
+    pub common: Sections,
 }
 
 impl NavigationConfig {
@@ -190,10 +182,10 @@ impl NavigationConfig {
     pub fn validate(&self) -> Result<(), NavigationError> {
         let e = &self.env;
         let bad = |what: &str| Err(NavigationError::Config(what.to_string()));
-        if e.num_envs == 0 || e.steps_per_env == 0 {
+        if e.rollout.num_envs == 0 || e.rollout.steps_per_env == 0 {
             return bad("env.num_envs and env.steps_per_env must be positive");
         }
-        if !(e.episode_s.is_finite() && e.episode_s > NAV_DT) {
+        if !(e.rollout.episode_s.is_finite() && e.rollout.episode_s > NAV_DT) {
             return bad("env.episode_s must be longer than one navigation step (0.08 s)");
         }
         for (k, r) in [("env.goal_x_m", e.goal_x_m), ("env.goal_y_m", e.goal_y_m), ("env.goal_heading_deg", e.goal_heading_deg)] {
@@ -219,15 +211,29 @@ impl NavigationConfig {
         if !(p.speed_soft_mps.is_finite() && p.speed_soft_mps >= 0.0) {
             return bad("reward_params.speed_soft_mps must be finite and not negative");
         }
-        self.rewards.resolve(&TERMS).map_err(NavigationError::Config)?;
+        self.common.rewards.resolve(&super::terms::names(TERMS))?;
         Ok(())
     }
+}
+
+/// What one navigation step produced, for its reward terms.
+pub struct NavigationStep {
+    /// The pose command after the step (base heading frame).
+    pose: [f64; 4],
+    /// The step ended in a fall.
+    terminated: bool,
 }
 
 /// The reward terms in log order: R^n's two (`position_tracking_tanh` = the bracket of R_t^n,
 /// `yaw_command_l1` = |ω^z_g|), then `heading_command_error_abs`, `is_terminated` and
 /// `command_speed_excess_l2` (see the module comment; weight 0 gives the paper's R^n).
-pub const TERMS: [&str; 5] = ["position_tracking_tanh", "yaw_command_l1", "heading_command_error_abs", "is_terminated", "command_speed_excess_l2"];
+pub const TERMS: &[RewardTerm<NavigationTask, NavigationStep>] = &[
+    RewardTerm { name: "position_tracking_tanh", f: |t, x| rewards::position_tracking_tanh(&[x.pose[0], x.pose[1]], t.cfg.reward_params.sigma1_m, t.cfg.reward_params.sigma2_m) },
+    RewardTerm { name: "yaw_command_l1", f: |t, _| rewards::yaw_command_l1(&t.cmd) },
+    RewardTerm { name: "heading_command_error_abs", f: |_, x| heading_command_error_abs(&x.pose) },
+    RewardTerm { name: "is_terminated", f: |_, x| rewards::is_terminated(x.terminated) },
+    RewardTerm { name: "command_speed_excess_l2", f: |t, _| command_speed_excess_l2(&t.cmd, t.cfg.reward_params.speed_soft_mps) },
+];
 
 /// (max(0, ‖(v_x, v_y)‖ − `soft_mps`))²: the commanded planar speed beyond `soft_mps`, (m/s)².
 pub fn command_speed_excess_l2(cmd: &[f64; 3], soft_mps: f64) -> f64 {
@@ -246,7 +252,7 @@ pub fn heading_command_error_abs(pose_command_b: &[f64; 4]) -> f64 {
 pub fn env_action_clip(env: &NavigationEnvConfig, i: usize) -> f64 {
     match env.action_clips.len() {
         0 => env.action_clip,
-        n => env.action_clips[(i / env.slopes_deg.len().max(1)) % n],
+        n => env.action_clips[(i / env.rollout.slopes_deg.len().max(1)) % n],
     }
 }
 
@@ -269,7 +275,7 @@ fn walk(walker: &mut Walker, policy: &OnnxPolicy, world: &mut World, cmd: &[f64;
 /// One navigation env.
 pub struct NavigationTask {
     cfg: Arc<NavigationConfig>,
-    weights: [f64; TERMS.len()],
+    reward: WeightedTerms<NavigationTask, NavigationStep>,
     policy: Arc<OnnxPolicy>,
     world: World,
     walker: Walker,
@@ -293,15 +299,12 @@ pub struct NavigationTask {
 impl NavigationTask {
     /// An env on `slope_rad` terrain ascending toward `slope_dir_rad`, driving `policy`.
     pub fn new(cfg: Arc<NavigationConfig>, policy: Arc<OnnxPolicy>, slope_rad: f64, slope_dir_rad: f64) -> Result<Self, NavigationError> {
-        let weights = cfg.rewards.resolve(&TERMS).map_err(NavigationError::Config)?;
-        let mut spec = WorldSpec::flat();
-        spec.slope_rad = slope_rad;
-        spec.slope_dir_rad = slope_dir_rad;
-        let world = World::new(spec)?;
+        let reward = WeightedTerms::new(TERMS, &cfg.common.rewards)?;
+        let world = legged::sloped_world(slope_rad, slope_dir_rad, None)?;
         let action_clip = cfg.env.action_clip;
         Ok(Self {
             cfg,
-            weights,
+            reward,
             policy,
             world,
             walker: Walker::default(),
@@ -323,9 +326,8 @@ impl NavigationTask {
         let policy = Arc::new(cfg.locomotion.load()?);
         (0..n)
             .map(|i| {
-                let slopes = &cfg.env.slopes_deg;
-                let slope = if slopes.is_empty() { 0.0 } else { slopes[i % slopes.len()] };
-                let mut task = Self::new(cfg.clone(), policy.clone(), slope.to_radians(), rng.random_range(-std::f64::consts::PI..std::f64::consts::PI))?;
+                let (slope_rad, slope_dir_rad) = legged::env_terrain(&cfg.env.rollout.slopes_deg, i, rng);
+                let mut task = Self::new(cfg.clone(), policy.clone(), slope_rad, slope_dir_rad)?;
                 task.action_clip = env_action_clip(&cfg.env, i);
                 Ok(task)
             })
@@ -363,7 +365,7 @@ impl NavigationTask {
 
     fn refresh_obs(&mut self, truth: &Truth, rng: &mut ChaCha8Rng) {
         let mut o = observe(truth, self.yaw(), &self.p_goal_w, self.heading_goal_w);
-        if self.cfg.env.obs_noise && !self.noiseless {
+        if self.cfg.env.rollout.obs_noise && !self.noiseless {
             for (i, v) in o.iter_mut().take(6).enumerate() {
                 let b = if i < 3 { 0.1 } else { 0.05 };
                 *v += rng.random_range(-b..b) as f32;
@@ -383,19 +385,18 @@ impl Task for NavigationTask {
     }
 
     fn term_names(&self) -> Vec<&'static str> {
-        TERMS.to_vec()
+        self.reward.names()
     }
 
     fn reset(&mut self, rng: &mut ChaCha8Rng) {
-        legged::reset_robot(&mut self.world, &self.cfg.randomization, self.randomize, &go2::LOCOMOTION_DEFAULT_POS, 0.05, rng);
+        legged::reset_robot(&mut self.world, &self.cfg.common.randomization, self.randomize, &go2::LOCOMOTION_DEFAULT_POS, 0.05, rng);
         self.walker.reset();
         self.t = 0.0;
         self.cmd = [0.0; 3];
         let e = &self.cfg.env;
-        let u = |rng: &mut ChaCha8Rng, r: [f64; 2]| if r[1] > r[0] { rng.random_range(r[0]..r[1]) } else { r[0] };
         let p0 = self.world.truth().p_base_w;
-        let (gx, gy) = (p0[0] + u(rng, e.goal_x_m), p0[1] + u(rng, e.goal_y_m));
-        let heading = u(rng, e.goal_heading_deg).to_radians();
+        let (gx, gy) = (p0[0] + legged::uniform(rng, e.goal_x_m), p0[1] + legged::uniform(rng, e.goal_y_m));
+        let heading = legged::uniform(rng, e.goal_heading_deg).to_radians();
         self.set_goal([gx, gy], heading);
         let truth = self.world.truth();
         self.refresh_obs(&truth, rng);
@@ -408,7 +409,7 @@ impl Task for NavigationTask {
     fn step(&mut self, raw: &[f32], rng: &mut ChaCha8Rng, terms: &mut [f32]) -> StepResult {
         let e = &self.cfg.env;
         self.cmd = velocity_command(raw, e.action_scale, self.action_clip);
-        let dr = self.randomize.then_some(&self.cfg.randomization);
+        let dr = self.randomize.then_some(&self.cfg.common.randomization);
         let mut ok = true;
         let mut terminated = false;
         let mut truth = self.world.truth();
@@ -420,24 +421,11 @@ impl Task for NavigationTask {
                 break;
             }
         }
-        let pose = pose_command_b(&truth.p_base_w, self.yaw(), &self.p_goal_w, self.heading_goal_w);
-        let p = &self.cfg.reward_params;
-        let values = [
-            rewards::position_tracking_tanh(&[pose[0], pose[1]], p.sigma1_m, p.sigma2_m),
-            rewards::yaw_command_l1(&self.cmd),
-            heading_command_error_abs(&pose),
-            rewards::is_terminated(terminated),
-            command_speed_excess_l2(&self.cmd, p.speed_soft_mps),
-        ];
-        // Isaac Lab's scaling, by the navigation step (not the 50 Hz policy dt of `legged::weigh`).
-        let mut reward = 0.0;
-        for (k, (v, w)) in values.iter().zip(&self.weights).enumerate() {
-            let weighted = w * v * NAV_DT;
-            terms[k] = weighted as f32;
-            reward += weighted;
-        }
+        let x = NavigationStep { pose: pose_command_b(&truth.p_base_w, self.yaw(), &self.p_goal_w, self.heading_goal_w), terminated };
+        // Isaac Lab's scaling, by the navigation step (not the 50 Hz policy dt).
+        let reward = self.reward.weigh(self, &x, NAV_DT, terms);
         self.t += NAV_DT;
-        let timeout = self.t >= e.episode_s - 1e-9;
+        let timeout = self.t >= e.rollout.episode_s - 1e-9;
         if !terminated {
             self.refresh_obs(&truth, rng);
         }
@@ -478,9 +466,9 @@ mod tests {
     fn shipped_config_parses_and_is_the_papers_reward() {
         let cfg = config();
         cfg.validate().unwrap();
-        let w = cfg.rewards.resolve(&TERMS).unwrap();
-        assert!(w[0] > 0.0, "position tracking must pay");
-        assert!(w[1] < 0.0, "the yaw command is a penalty");
+        let w = WeightedTerms::new(TERMS, &cfg.common.rewards).unwrap();
+        assert!(w.weight("position_tracking_tanh").unwrap() > 0.0, "position tracking must pay");
+        assert!(w.weight("yaw_command_l1").unwrap() < 0.0, "the yaw command is a penalty");
         assert_eq!((cfg.reward_params.sigma1_m, cfg.reward_params.sigma2_m), (2.0, 0.2));
         assert_eq!(cfg.env.goal_x_m, [-3.0, 3.0]);
     }
@@ -496,13 +484,13 @@ mod tests {
     #[test]
     fn action_clips_cross_the_terrains() {
         let mut env = NavigationEnvConfig::default();
-        assert_eq!(env.slopes_deg.len(), 4);
+        assert_eq!(env.rollout.slopes_deg.len(), 4);
         assert_eq!((0..8).map(|i| env_action_clip(&env, i)).collect::<Vec<_>>(), vec![1.0; 8]);
         env.action_clips = vec![0.6, 1.0];
         // Envs 0–3 (0°, 0°, 4°, 8°) under 0.6, envs 4–7 (the same terrains) under 1.0, then again.
         let clips: Vec<f64> = (0..10).map(|i| env_action_clip(&env, i)).collect();
         assert_eq!(clips, vec![0.6, 0.6, 0.6, 0.6, 1.0, 1.0, 1.0, 1.0, 0.6, 0.6]);
-        env.slopes_deg.clear();
+        env.rollout.slopes_deg.clear();
         assert_eq!(env_action_clip(&env, 3), 1.0);
         let mut cfg = (*config()).clone();
         cfg.env.action_clips = vec![0.6, 0.0];
