@@ -17,10 +17,10 @@ fn shipped_locomotion_policy_stands_for_five_seconds_at_zero_command() {
         let mut spec = WorldSpec::flat();
         spec.slope_rad = slope_deg.to_radians();
         let mut world = World::new(spec).unwrap();
-        let mut driver = LocomotionDriver::new(&policy, LocomotionLayout::Locomotion);
+        let mut driver = LocomotionDriver::new(LocomotionLayout::Locomotion);
         let p0 = world.truth().p_base_w;
         for _ in 0..(5.0 / go2::POLICY_DT) as usize {
-            let cmd = driver.act(&felis_server::sim::robot::base_state(&world, &world.truth()), &[0.0, 0.0, 0.0]).expect("finite actions");
+            let cmd = driver.act(&policy, &felis_server::sim::robot::base_state(&world, &world.truth()), &[0.0, 0.0, 0.0]).expect("finite actions");
             world.set_command(&cmd).unwrap();
             for _ in 0..go2::POLICY_DECIMATION {
                 world.step();

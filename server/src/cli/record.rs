@@ -19,7 +19,6 @@ use felis_shared::modes::Mode;
 use nalgebra::{Point3, UnitQuaternion};
 use serde::Serialize;
 
-use super::sim::StandObserver;
 use crate::affordance::RobotPose;
 use crate::mission::{Mission, MissionReport};
 use crate::affordance::pipeline::{self, PipelineConfig};
@@ -29,6 +28,15 @@ use crate::record::{RecordError, RecordHandle, Recorder, RecorderOptions, Record
 use crate::robot::LowCmd;
 use crate::sim::lidar::LidarScan;
 use crate::sim::{Scenario, Truth};
+
+/// What a stand run shows an observer (the recorder of `--record`): each tick's truth with the
+/// command in force, each published LiDAR cloud.
+pub trait StandObserver {
+    /// After each physics tick.
+    fn tick(&mut self, truth: &Truth, cmd: &LowCmd);
+    /// Each published cloud.
+    fn scan(&mut self, scan: &LidarScan);
+}
 
 /// What `--record` did, for the run's report.
 #[derive(Debug, Clone, Serialize)]

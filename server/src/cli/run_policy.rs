@@ -78,7 +78,7 @@ pub fn run(args: Args) -> Result<()> {
     let mut spec = WorldSpec::flat();
     spec.slope_rad = args.slope_deg.to_radians();
     let mut world = World::new(spec)?;
-    let mut driver = LocomotionDriver::new(&policy, layout);
+    let mut driver = LocomotionDriver::new(layout);
     let cmd = [args.vx, args.vy, args.wz];
     let steps = (args.seconds / go2::POLICY_DT).round() as usize;
     let settle = (1.0 / go2::POLICY_DT) as usize;
@@ -87,7 +87,7 @@ pub fn run(args: Args) -> Result<()> {
     let mut min_h = f64::INFINITY;
     let mut fell_at_s = None;
     for k in 0..steps {
-        let low = driver.act(&crate::sim::robot::base_state(&world, &world.truth()), &cmd)?;
+        let low = driver.act(&policy, &crate::sim::robot::base_state(&world, &world.truth()), &cmd)?;
         world.set_command(&low)?;
         for _ in 0..go2::POLICY_DECIMATION {
             world.step();

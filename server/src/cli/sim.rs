@@ -8,8 +8,7 @@ use serde::Serialize;
 
 use crate::go2;
 use crate::robot::{LowCmd, Robot};
-use crate::sim::lidar::LidarScan;
-use crate::sim::{Scenario, SimRobot, Truth};
+use crate::sim::{Scenario, SimRobot};
 
 /// Arguments of `felis sim`.
 #[derive(clap::Args)]
@@ -27,15 +26,6 @@ pub struct Args {
     /// (docs/recording.md).
     #[arg(long, value_name = "DIR")]
     pub record: Option<PathBuf>,
-}
-
-/// What a stand run shows an observer (the recorder of `--record`): each tick's truth with the
-/// command in force, each published LiDAR cloud.
-pub trait StandObserver {
-    /// After each physics tick.
-    fn tick(&mut self, truth: &Truth, cmd: &LowCmd);
-    /// Each published cloud.
-    fn scan(&mut self, scan: &LidarScan);
 }
 
 /// The report of a run.
@@ -77,7 +67,7 @@ pub fn stand(scenario_name: &str, seed: u64, seconds: f64) -> Result<SimReport> 
 }
 
 /// [`stand`], showing every tick and cloud to `observer`.
-pub fn stand_observed(scenario_name: &str, seed: u64, seconds: f64, mut observer: Option<&mut dyn StandObserver>) -> Result<SimReport> {
+pub fn stand_observed(scenario_name: &str, seed: u64, seconds: f64, mut observer: Option<&mut dyn super::record::StandObserver>) -> Result<SimReport> {
     anyhow::ensure!(seconds.is_finite() && seconds > 0.0, "--seconds must be a positive number, got {seconds}");
     let scenario = Scenario::load(scenario_name)?;
     let mut robot = SimRobot::from_scenario(&scenario, seed).with_context(|| format!("building the world of scenario {scenario_name}"))?;

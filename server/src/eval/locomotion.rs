@@ -99,7 +99,7 @@ fn episode(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, draw: 
     spec.slope_dir_rad = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
     spec.robot_yaw = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
     let mut world = World::new(spec)?;
-    let mut driver = LocomotionDriver::new(policy, layout);
+    let mut driver = LocomotionDriver::new(layout);
     let steps = (EPISODE_S / go2::POLICY_DT).round() as usize;
     let per_cmd = (COMMAND_S / go2::POLICY_DT).round() as usize;
     let settle = (SETTLE_S / go2::POLICY_DT).round() as usize;
@@ -113,7 +113,7 @@ fn episode(policy: &OnnxPolicy, layout: LocomotionLayout, slope_deg: f64, draw: 
                 CommandDraw::Saturated => crate::train::locomotion::saturated_command([[-1.0, 1.0]; 3], rng.random()),
             };
         }
-        match driver.act(&crate::sim::robot::base_state(&world, &world.truth()), &cmd) {
+        match driver.act(policy, &crate::sim::robot::base_state(&world, &world.truth()), &cmd) {
             Ok(low) => world.set_command(&low)?,
             Err(e) => {
                 tracing::warn!("policy step failed: {e}");

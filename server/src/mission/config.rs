@@ -15,7 +15,7 @@ use crate::sim::scenario::assets_dir;
 pub struct MissionConfig {
     /// The preset whose values stand where the file names none (`mission::preset`): `preset =
     /// "paper"` at the top of a mission TOML, or `--preset paper`.
-    pub preset: super::preset::Preset,
+    pub preset: Preset,
     /// Perception and pose affordance (contact strategy included).
     pub pipeline: PipelineConfig,
     /// Navigation policy (10 → 3).
@@ -136,7 +136,7 @@ impl Default for MissionConfig {
     fn default() -> Self {
         let policies = assets_dir().join("policies");
         Self {
-            preset: super::preset::Preset::Felis,
+            preset: Preset::Felis,
             pipeline: PipelineConfig::default(),
             navigation_onnx: policies.join("navigation.onnx"),
             // The navigation policy's partner: it was trained with this file frozen inside its env.
@@ -215,17 +215,17 @@ impl MissionConfig {
     /// A mission config from a TOML file: every key optional (the preset the file or `preset`
     /// names fills the rest), unknown keys refused; the values checked. A file naming another
     /// preset than `preset` is refused.
-    pub fn load(path: &std::path::Path, preset: Option<super::preset::Preset>) -> Result<Self, MissionConfigError> {
+    pub fn load(path: &std::path::Path, preset: Option<Preset>) -> Result<Self, MissionConfigError> {
         let text = std::fs::read_to_string(path).map_err(|cause| MissionConfigError::Read { path: path.to_path_buf(), cause })?;
         Self::from_toml_str(&text, preset).map_err(|e| MissionConfigError::InFile { path: path.to_path_buf(), cause: Box::new(e) })
     }
 
     /// As [`Self::load`], from the file's text.
-    pub fn from_toml_str(text: &str, preset: Option<super::preset::Preset>) -> Result<Self, MissionConfigError> {
+    pub fn from_toml_str(text: &str, preset: Option<Preset>) -> Result<Self, MissionConfigError> {
         let parse = |e: toml::de::Error| MissionConfigError::Parse(e.message().to_string());
         let file: toml::Table = toml::from_str(text).map_err(parse)?;
         let named = match file.get("preset") {
-            Some(v) => Some(v.clone().try_into::<super::preset::Preset>().map_err(|e| MissionConfigError::Parse(format!("preset: {}", e.message())))?),
+            Some(v) => Some(v.clone().try_into::<Preset>().map_err(|e| MissionConfigError::Parse(format!("preset: {}", e.message())))?),
             None => None,
         };
         let preset = match (named, preset) {
@@ -240,7 +240,7 @@ impl MissionConfig {
     }
 
     /// The config of `preset`, or of the file when there is one (`Self::load`).
-    pub fn resolve(file: Option<&std::path::Path>, preset: Option<super::preset::Preset>) -> Result<Self, MissionConfigError> {
+    pub fn resolve(file: Option<&std::path::Path>, preset: Option<Preset>) -> Result<Self, MissionConfigError> {
         match file {
             Some(p) => Self::load(p, preset),
             None => Ok(preset.unwrap_or_default().config()),
@@ -292,6 +292,28 @@ impl MissionConfig {
     }
 }
 
+/// A named set of mission defaults.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum Preset {
+    /// Our settings (the defaults).
+    #[default]
+    Felis,
+    /// The paper's and go2_rl_ws' settings.
+    Paper,
+}
+
+impl Preset {
+    /// The name as written in TOML and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Felis => "felis",
+            Preset::Paper => "paper",
+        }
+    }
+
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -321,7 +343,7 @@ mod tests {
 
     #[test]
     fn a_preset_fills_the_keys_a_file_leaves_out() {
-        use super::super::preset::Preset;
+        use super::Preset;
         // The file's preset, one key of its own over it.
         let cfg = MissionConfig::from_toml_str("preset = \"paper\"\nnavigation_clip = 0.8\n[pipeline.affordance.spline]\nz_cap_m = 0.1\n", None).unwrap();
         let paper = Preset::Paper.config();

@@ -33,10 +33,10 @@ use crate::affordance::{Plan, RobotPose, Strategy};
 use crate::control::actions::{Action, ActionError};
 use crate::control::control_loop::ControlLoop;
 use crate::control::controller::{Controller, TickReport};
-use crate::go2::{self, NUM_JOINTS, POLICY_DECIMATION};
-use crate::policy::driver::Walker;
+use crate::go2::{self, POLICY_DECIMATION};
+use crate::policy::driver::{LocomotionDriver, PedipulationDriver};
 use crate::policy::foot_target::{self, CommandPose, FootTargetInput, COMMAND_BOX, IDENTITY_QUAT};
-use crate::policy::{action, navigation, observation};
+use crate::policy::navigation;
 use crate::record::samples::PerceptionSnapshot;
 use crate::robot::{BaseState, MissionRobot};
 use crate::sim::lidar::LidarScan;
@@ -115,8 +115,8 @@ struct Gate {
 struct Drivers {
     walk_src: Prepared,
     pedi_src: Prepared,
-    walker: Walker,
-    pedi_last: [f32; NUM_JOINTS],
+    walker: LocomotionDriver,
+    pedipulator: PedipulationDriver,
 }
 
 /// Sim-only measures: forces on the rock and where the body first touched it.

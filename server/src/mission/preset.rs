@@ -20,33 +20,14 @@
 //! Algorithm 1 text names the training box's mean, x 0.45 m, which `p_ee_d_b = None` gives), the
 //! perception pipeline's clean-ups, and the policies shipped in `assets/policies/`.
 
-use serde::{Deserialize, Serialize};
-
 use super::config::{MissionConfig, PushFrame};
 use crate::affordance::spline::EXECUTOR_DURATION_S;
 use crate::affordance::Strategy;
 use crate::perception::slope::SlopeMethod;
 
-/// A named set of mission defaults.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "snake_case")]
-pub enum Preset {
-    /// Our settings (the defaults).
-    #[default]
-    Felis,
-    /// The paper's and go2_rl_ws' settings.
-    Paper,
-}
+pub use super::config::Preset;
 
 impl Preset {
-    /// The name as written in TOML and on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            Preset::Felis => "felis",
-            Preset::Paper => "paper",
-        }
-    }
-
     /// The mission config of this preset, every other key at its default.
     pub fn config(self) -> MissionConfig {
         let mut cfg = MissionConfig { preset: self, ..MissionConfig::default() };

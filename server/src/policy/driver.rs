@@ -1,7 +1,8 @@
-//! Drives a simulated Go2 with an ONNX locomotion policy at 50 Hz (paper III-A; sim-to-sim of Isaac
-//! Lab exports): builds the observation of the policy's layout, runs it, turns the action into a
-//! walking `LowCmd` (loco gains 25 / 0.5). Used by `felis run-policy`, `felis eval locomotion`, and
-//! the navigation / mission code that commands velocities.
+//! The deployed policies' drivers (paper III-A; sim-to-sim of Isaac Lab exports), one per policy
+//! kind: each builds its policy's observation from the robot's `BaseState`, keeps the last action
+//! the observation carries, and turns a raw action into joint targets (a walking `LowCmd` with the
+//! loco gains 25 / 0.5 for locomotion). Training, evaluations, the console's walk and the missions
+//! all drive policies through them; the navigation policy's is `policy::navigation`.
 
 use super::action::{self, ActionError};
 use super::observation::{self, Proprio};
@@ -62,57 +63,28 @@ pub fn proprio_from_truth(world: &World, truth: &Truth, last_action: [f32; NUM_J
     proprio(&crate::sim::robot::base_state(world, truth), last_action)
 }
 
-/// A paper-layout (49-D) locomotion policy's memory between its steps, the last action: the
-/// observation for a velocity command in, joint targets out. The policy itself runs outside it (the
-/// mission's `Actor`, training's frozen ONNX file), so training and the missions drive it alike.
+/// A locomotion policy's memory between its 50 Hz steps (the last action) and its layout: the
+/// observation of a base state for a velocity command in, joint targets out. The policy runs
+/// outside it (an ONNX file, the mission's `Actor`), so training, evaluations, the console's walk
+/// and the missions drive it alike.
 #[derive(Debug, Clone)]
-pub struct Walker {
-    last_action: [f32; NUM_JOINTS],
-}
-
-impl Default for Walker {
-    fn default() -> Self {
-        Self { last_action: [0.0; NUM_JOINTS] }
-    }
-}
-
-impl Walker {
-    /// Forgets the last action (new episode).
-    pub fn reset(&mut self) {
-        self.last_action = [0.0; NUM_JOINTS];
-    }
-
-    /// The 49-D observation of the base's state for velocity command `cmd`.
-    pub fn observe(&self, state: &BaseState, cmd: &[f64; 3]) -> Vec<f32> {
-        observation::locomotion(&proprio(state, self.last_action), cmd)
-    }
-
-    /// The 49-D observation from ground truth for velocity command `cmd` (noise-free; training).
-    pub fn observation(&self, world: &World, truth: &Truth, cmd: &[f64; 3]) -> Vec<f32> {
-        observation::locomotion(&proprio_from_truth(world, truth, self.last_action), cmd)
-    }
-
-    /// Joint targets (SDK order) for a raw locomotion action, remembering it; `None` for an action
-    /// the checks refuse (non-finite, wrong length, absurd).
-    pub fn targets(&mut self, raw: &[f32]) -> Option<[f64; NUM_JOINTS]> {
-        let targets = action::joint_targets(raw, &go2::LOCOMOTION_DEFAULT_POS).ok()?;
-        self.last_action = std::array::from_fn(|i| raw[i]);
-        Some(targets)
-    }
-}
-
-/// A locomotion policy and its memory (the last action).
-pub struct LocomotionDriver<'p> {
-    policy: &'p OnnxPolicy,
+pub struct LocomotionDriver {
     /// Its layout.
     pub layout: LocomotionLayout,
     last_action: Option<[f32; NUM_JOINTS]>,
 }
 
-impl<'p> LocomotionDriver<'p> {
-    /// Wraps a loaded policy (its width must match the layout).
-    pub fn new(policy: &'p OnnxPolicy, layout: LocomotionLayout) -> Self {
-        Self { policy, layout, last_action: None }
+impl Default for LocomotionDriver {
+    /// The paper's 49-D layout (Felis' own policies).
+    fn default() -> Self {
+        Self::new(LocomotionLayout::Locomotion)
+    }
+}
+
+impl LocomotionDriver {
+    /// A driver for a policy of `layout`.
+    pub fn new(layout: LocomotionLayout) -> Self {
+        Self { layout, last_action: None }
     }
 
     /// Forgets the last action (new episode).
@@ -139,12 +111,44 @@ impl<'p> LocomotionDriver<'p> {
         }
     }
 
-    /// One 50 Hz policy step: the walking command to apply for the next 20 ms.
-    pub fn act(&mut self, s: &BaseState, cmd: &[f64; 3]) -> Result<LowCmd, DriverError> {
-        let obs = self.observe(s, cmd);
-        let raw = self.policy.run(&obs)?;
-        let targets = action::joint_targets(&raw, &self.layout.default_pos())?;
+    /// The observation from ground truth (training).
+    pub fn observation(&self, world: &World, truth: &Truth, cmd: &[f64; 3]) -> Vec<f32> {
+        self.observe(&crate::sim::robot::base_state(world, truth), cmd)
+    }
+
+    /// Joint targets (SDK order) for a raw action, remembering it; an action the checks refuse
+    /// (non-finite, wrong length, absurd) is not remembered.
+    pub fn targets(&mut self, raw: &[f32]) -> Result<[f64; NUM_JOINTS], ActionError> {
+        let targets = action::joint_targets(raw, &self.layout.default_pos())?;
         self.last_action = Some(std::array::from_fn(|i| raw[i]));
-        Ok(LowCmd::pd(targets, go2::GAINS_LOCO))
+        Ok(targets)
+    }
+
+    /// One 50 Hz step of `policy`: the walking command to apply for the next 20 ms.
+    pub fn act(&mut self, policy: &OnnxPolicy, s: &BaseState, cmd: &[f64; 3]) -> Result<LowCmd, DriverError> {
+        let raw = policy.run(&self.observe(s, cmd))?;
+        Ok(LowCmd::pd(self.targets(&raw)?, go2::GAINS_LOCO))
+    }
+}
+
+/// The pedipulation policy's memory between its 50 Hz steps (the last action): the 53-D
+/// observation of a base state for a foot target in, joint targets out (paper III-A).
+#[derive(Debug, Clone, Default)]
+pub struct PedipulationDriver {
+    last_action: [f32; NUM_JOINTS],
+}
+
+impl PedipulationDriver {
+    /// The observation for the FR-foot target `p_target_c` (command frame) and the target foot
+    /// orientation `q_target`.
+    pub fn observe(&self, s: &BaseState, p_target_c: &[f64; 3], q_target: &[f64; 4]) -> Vec<f32> {
+        observation::pedipulation(&proprio(s, self.last_action), p_target_c, q_target)
+    }
+
+    /// Joint targets (SDK order) for a raw action around the pedipulation pose, remembering it.
+    pub fn targets(&mut self, raw: &[f32]) -> Result<[f64; NUM_JOINTS], ActionError> {
+        let targets = action::joint_targets(raw, &go2::PEDIPULATION_DEFAULT_POS)?;
+        self.last_action = std::array::from_fn(|i| raw[i]);
+        Ok(targets)
     }
 }

@@ -16,6 +16,8 @@ use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 use axum::body::Bytes;
 use felis_shared::modes::{Mode, Request};
 use felis_shared::protocol::{self, BaseGoal, Command, FaultInfo, MissionMetrics, Phase, ReplayStatus, ServerMsg, Stats, TraceSample};
+use crate::record::samples::{PerceptionSnapshot, Sample};
+use crate::record::RecordHandle;
 use serde::Serialize;
 use tokio::sync::{mpsc, watch};
 
@@ -191,7 +193,7 @@ pub struct Hub {
     /// The session recording's state (`--record` only).
     pub recording: Mutex<Option<RecordingState>>,
     /// Where the scene thread records perception runs (`--record` only).
-    pub perception_tap: Mutex<super::session_record::PerceptionTap>,
+    pub perception_tap: Mutex<PerceptionTap>,
     commands_tx: SyncSender<PendingCommand>,
     commands_rx: Mutex<Option<Receiver<PendingCommand>>>,
     /// Latest `/api/state` (none before the first tick).
@@ -335,3 +337,26 @@ pub fn encode(msg: &ServerMsg) -> Option<Bytes> {
         }
     }
 }
+
+/// The perception hand-off between the scene thread and the session recorder.
+#[derive(Default)]
+pub struct PerceptionTap {
+    /// The current file's handle and the world revision it records.
+    pub handle: Option<(u32, RecordHandle)>,
+    /// The latest snapshot of that world (for the index row).
+    pub latest: Option<Box<PerceptionSnapshot>>,
+}
+
+impl PerceptionTap {
+    /// Records a perception run of world `revision` at `t_s` (dropped when it belongs to another world).
+    pub fn record(&mut self, revision: u32, t_s: f64, snap: PerceptionSnapshot) {
+        let Some((rev, h)) = &self.handle else { return };
+        if *rev != revision {
+            return;
+        }
+        h.record(t_s, Sample::Perception(Box::new(snap.clone())));
+        self.latest = Some(Box::new(snap));
+    }
+}
+
+

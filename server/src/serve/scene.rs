@@ -24,9 +24,22 @@ use felis_shared::protocol::{
 use nalgebra::{Point3, Quaternion, Rotation2, UnitQuaternion, Vector2};
 
 use super::hub::{self, Hub, lock};
-use super::sim_loop::CloudJob;
 use crate::affordance::pipeline::{self, PipelineConfig, PipelineRun};
 use crate::affordance::RobotPose;
+
+/// A cloud on its way to the scene thread.
+pub struct CloudJob {
+    /// Sim time of the scan, s.
+    pub time_s: f64,
+    /// Points, world frame, m.
+    pub points_w: Vec<[f32; 3]>,
+    /// Base position, world frame, m.
+    pub p_base_w: [f64; 3],
+    /// Base orientation (w, x, y, z).
+    pub q_base_w: [f64; 4],
+    /// World revision it belongs to.
+    pub world_revision: u32,
+}
 
 /// Voxel edge of the label model, m.
 pub const LABEL_VOXEL_M: f32 = 0.03;

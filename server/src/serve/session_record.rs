@@ -25,9 +25,9 @@ use std::thread::JoinHandle;
 use super::hub::{Hub, RecordingState, lock};
 use crate::control::TickReport;
 use crate::control::supervisor::Fault;
-use crate::record::samples::{ControlState, PerceptionSnapshot};
+use crate::record::samples::ControlState;
 use crate::record::tap::{NullSink, SimTap};
-use crate::record::{RecordError, RecordHandle, Recorder, RecorderOptions, RecordingStatus, Sample, TrialIndex, TrialMeta, TrialMetrics, TrialRow};
+use crate::record::{RecordError, RecordHandle, Recorder, RecorderOptions, RecordingStatus, TrialIndex, TrialMeta, TrialMetrics, TrialRow};
 use crate::sim::Truth;
 use crate::sim::lidar::LidarScan;
 
@@ -39,27 +39,6 @@ enum Ctl {
 
 /// What the manager hands back after opening a file.
 type Opened = Result<(RecordHandle, PathBuf), RecordError>;
-
-/// The perception hand-off between the scene thread and the session recorder.
-#[derive(Default)]
-pub struct PerceptionTap {
-    /// The current file's handle and the world revision it records.
-    pub handle: Option<(u32, RecordHandle)>,
-    /// The latest snapshot of that world (for the index row).
-    pub latest: Option<Box<PerceptionSnapshot>>,
-}
-
-impl PerceptionTap {
-    /// Records a perception run of world `revision` at `t_s` (dropped when it belongs to another world).
-    pub fn record(&mut self, revision: u32, t_s: f64, snap: PerceptionSnapshot) {
-        let Some((rev, h)) = &self.handle else { return };
-        if *rev != revision {
-            return;
-        }
-        h.record(t_s, Sample::Perception(Box::new(snap.clone())));
-        self.latest = Some(Box::new(snap));
-    }
-}
 
 /// The loop's side of the session recording.
 pub struct SessionRecorder {

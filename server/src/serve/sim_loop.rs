@@ -31,6 +31,7 @@ use super::live_mission::{self, Pending, Route};
 use crate::mission::Mission;
 use super::model::{self, DrawModel};
 use super::ServeConfig;
+use super::scene::CloudJob;
 use crate::control::actions::{Action, ActionError, NoPolicy};
 use crate::mission::policies::Prepared;
 use crate::control::control_loop::{Clock, jitter_summary};
@@ -50,20 +51,6 @@ pub const VELOCITY_TIMEOUT_S: f64 = 0.5;
 pub const NOT_A_REPLAY: &str = "this server runs live (felis serve): replay controls need `felis replay FILE.mcap --bind ADDR`";
 /// Reason given for Abort mission when none runs.
 pub const NO_MISSION: &str = "no mission is running";
-
-/// A cloud on its way to the scene thread.
-pub struct CloudJob {
-    /// Sim time of the scan, s.
-    pub time_s: f64,
-    /// Points, world frame, m.
-    pub points_w: Vec<[f32; 3]>,
-    /// Base position, world frame, m.
-    pub p_base_w: [f64; 3],
-    /// Base orientation (w, x, y, z).
-    pub q_base_w: [f64; 4],
-    /// World revision it belongs to.
-    pub world_revision: u32,
-}
 
 /// A request waiting for the verdict of its tick.
 struct Waiting {
@@ -324,15 +311,15 @@ impl SimLoop {
     }
 
     /// The policy's action for this tick (every 4th tick, when a policy is loaded).
-    fn policy_step(&mut self, now_s: f64, source: &mut Prepared, driver: &mut Option<LocomotionDriver<'_>>) {
-        let Some(driver) = driver.as_mut() else { return };
+    fn policy_step(&mut self, now_s: f64, source: &mut Prepared, driver: &mut Option<(OnnxPolicy, LocomotionDriver)>) {
+        let Some((policy, driver)) = driver.as_mut() else { return };
         if !self.tick.is_multiple_of(POLICY_DECIMATION as u64) {
             return;
         }
         let cmd = if now_s <= self.cmd_vel_until_s { self.cmd_vel } else { [0.0; 3] };
         source.0 = Some(
             driver
-                .act(&self.robot.base_state(), &cmd)
+                .act(policy, &self.robot.base_state(), &cmd)
                 .map(|c| Action { time_s: now_s, targets: c.q.to_vec() })
                 .map_err(|e| ActionError::Inference(e.to_string())),
         );
@@ -340,8 +327,7 @@ impl SimLoop {
 
     /// Runs until the hub says stop.
     pub fn run(mut self) {
-        let policy = self.policy.take();
-        let mut driver = policy.as_ref().map(|p| LocomotionDriver::new(p, LocomotionLayout::Locomotion));
+        let mut driver = self.policy.take().map(|p| (p, LocomotionDriver::new(LocomotionLayout::Locomotion)));
         let mut source = Prepared::default();
         let mut clock = Clock::wall(go2::PHYSICS_DT);
         let mut lateness: Vec<f64> = Vec::with_capacity(256);
@@ -357,7 +343,7 @@ impl SimLoop {
             if self.world_revision != last_revision || self.robot_swapped {
                 last_revision = self.world_revision;
                 self.robot_swapped = false;
-                if let Some(d) = driver.as_mut() {
+                if let Some((_, d)) = driver.as_mut() {
                     d.reset();
                 }
             }

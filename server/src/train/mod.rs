@@ -202,3 +202,68 @@ mod tests {
         assert!(dir.join("snapshots/policy-00040.onnx").exists(), "the last checkpoint's actor is kept under snapshots/");
     }
 }
+
+/// The configs in the assets against the tasks that read them.
+#[cfg(test)]
+mod config_tests {
+    use super::config::{load_toml, RewardWeights};
+
+    /// The shipped configs and the run configs kept beside the policy cards weigh exactly their
+    /// task's terms, so each of them still trains as written.
+    #[test]
+    fn every_config_in_the_assets_weighs_exactly_its_tasks_terms() {
+        use crate::train::terms::names;
+        let assets = crate::sim::scenario::assets_dir();
+        let tasks = [
+            ("locomotion", names(crate::train::locomotion::TERMS)),
+            ("navigation", names(crate::train::navigation::TERMS)),
+            ("pedipulation", names(crate::train::pedipulation::TERMS)),
+        ];
+        let mut checked = 0;
+        for (task, terms) in &tasks {
+            let mut files = vec![assets.join(format!("train/{task}.toml"))];
+            for entry in std::fs::read_dir(assets.join("policies/training").join(task)).unwrap() {
+                let path = entry.unwrap().path();
+                if path.extension().is_some_and(|e| e == "toml") {
+                    files.push(path);
+                }
+            }
+            for path in files {
+                let table: toml::Table = toml::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+                let Some(rewards) = table.get("rewards") else { continue };
+                let weights: RewardWeights = rewards.clone().try_into().unwrap();
+                weights.resolve(terms).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                checked += 1;
+            }
+        }
+        assert!(checked > 3, "only {checked} configs found");
+    }
+
+    #[test]
+    fn the_shared_keys_take_each_tasks_defaults_and_unknown_keys_are_still_refused() {
+        use crate::train::{locomotion::LocomotionConfig, navigation::NavigationConfig, pedipulation::PedipulationConfig};
+        let loco: LocomotionConfig = toml::from_str("[env]\nlin_vel_x = [-0.5, 0.5]\n[rewards]\n").unwrap();
+        let r = &loco.env.rollout;
+        assert_eq!((r.num_envs, r.episode_s, r.slopes_deg.len(), r.obs_noise, loco.env.lin_vel_x), (1024, 20.0, 6, true, [-0.5, 0.5]));
+        let nav: NavigationConfig = toml::from_str("[rewards]\nis_terminated = -1.0\n").unwrap();
+        assert_eq!((nav.env.rollout.num_envs, nav.env.rollout.episode_s, nav.common.rewards.0.len()), (256, 10.0, 1));
+        let pedi: PedipulationConfig = toml::from_str("[env]\nnum_envs = 7\nobs_noise = false\n[rewards]\n[ppo]\ngamma = 0.9\n").unwrap();
+        let r = &pedi.env.rollout;
+        assert_eq!((r.num_envs, r.steps_per_env, r.episode_s, r.obs_noise, pedi.common.ppo.gamma), (7, 24, 12.0, false, 0.9));
+        assert_eq!(pedi.common.train.iterations, super::config::TrainSection::default().iterations);
+        for text in ["[env]\nnum_env = 7\n[rewards]\n", "[rewards]\n[ppo_]\n", "[rewards]\n[ppo]\ngama = 0.9\n"] {
+            let err = toml::from_str::<PedipulationConfig>(text).unwrap_err();
+            assert!(err.message().contains("unknown field"), "{text}: {err}");
+        }
+        let err = toml::from_str::<PedipulationConfig>("[env]\n").unwrap_err();
+        assert!(err.message().contains("missing field `rewards`"), "{err}");
+    }
+
+    #[test]
+    fn shipped_locomotion_config_parses() {
+        let path = crate::sim::scenario::assets_dir().join("train/locomotion.toml");
+        let cfg: super::locomotion::LocomotionConfig = load_toml(&path).unwrap();
+        cfg.common.rewards.resolve(&crate::train::terms::names(super::locomotion::TERMS)).unwrap();
+        assert_eq!(cfg.common.ppo.num_mini_batches, 4);
+    }
+}

@@ -41,7 +41,7 @@ use super::legged;
 use super::rewards;
 use super::terms::{RewardTerm, WeightedTerms};
 use crate::go2::{self, NUM_JOINTS};
-use crate::policy::driver::Walker;
+use crate::policy::driver::LocomotionDriver;
 use crate::policy::observation;
 use crate::policy::onnx::{OnnxPolicy, PolicyError};
 use crate::sim::randomization::DomainRandomization;
@@ -263,11 +263,11 @@ pub fn observe(truth: &Truth, yaw: f64, p_goal_w: &[f64; 3], heading_goal_w: f64
 
 /// One 50 Hz step of the frozen locomotion policy under `cmd`: observation, inference, PD at the
 /// physics rate. Returns false when the policy failed or gave an unusable action.
-fn walk(walker: &mut Walker, policy: &OnnxPolicy, world: &mut World, cmd: &[f64; 3], dr: Option<&DomainRandomization>, rng: &mut ChaCha8Rng) -> bool {
+fn walk(walker: &mut LocomotionDriver, policy: &OnnxPolicy, world: &mut World, cmd: &[f64; 3], dr: Option<&DomainRandomization>, rng: &mut ChaCha8Rng) -> bool {
     let truth = world.truth();
     let obs = walker.observation(world, &truth, cmd);
     let Ok(raw) = policy.run(&obs) else { return false };
-    let Some(targets) = walker.targets(&raw) else { return false };
+    let Ok(targets) = walker.targets(&raw) else { return false };
     legged::step_pd(world, targets, go2::GAINS_LOCO, dr, rng);
     true
 }
@@ -278,7 +278,7 @@ pub struct NavigationTask {
     reward: WeightedTerms<NavigationTask, NavigationStep>,
     policy: Arc<OnnxPolicy>,
     world: World,
-    walker: Walker,
+    walker: LocomotionDriver,
     /// Goal, world frame (z at the nominal height above the terrain there), m.
     pub p_goal_w: [f64; 3],
     /// Goal heading, world frame, rad.
@@ -307,7 +307,7 @@ impl NavigationTask {
             reward,
             policy,
             world,
-            walker: Walker::default(),
+            walker: LocomotionDriver::default(),
             p_goal_w: [0.0; 3],
             heading_goal_w: 0.0,
             cmd: [0.0; 3],

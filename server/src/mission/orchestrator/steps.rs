@@ -29,7 +29,7 @@ impl Mission {
                 rec.policy(now, "locomotion", &obs, raw.as_deref().ok());
             }
             let out = raw.map_err(ActionError::Inference).and_then(|raw| {
-                self.drivers.walker.targets(&raw).ok_or_else(|| ActionError::Inference("locomotion action refused (non-finite or out of range)".into()))
+                self.drivers.walker.targets(&raw).map_err(|e| ActionError::Inference(format!("locomotion action refused: {e}")))
             });
             self.drivers.walk_src.0 = Some(out.map(|t| Action { time_s: now, targets: t.to_vec() }));
         }
@@ -38,19 +38,12 @@ impl Mission {
             && let Ok(pedi) = &self.policies.pedipulation
         {
             let (target, _) = self.push.foot.command(now);
-            let p = crate::policy::driver::proprio(&state, self.drivers.pedi_last);
-            let obs = observation::pedipulation(&p, &target, &IDENTITY_QUAT);
+            let obs = self.drivers.pedipulator.observe(&state, &target, &IDENTITY_QUAT);
             let raw = pedi.act(&obs);
             if let Some(rec) = &mut self.rec {
                 rec.policy(now, "pedipulation", &obs, raw.as_deref().ok());
             }
-            let out = raw.map_err(ActionError::Inference).and_then(|raw| match action::joint_targets(&raw, &go2::PEDIPULATION_DEFAULT_POS) {
-                Ok(t) => {
-                    self.drivers.pedi_last = std::array::from_fn(|i| raw[i]);
-                    Ok(t)
-                }
-                Err(e) => Err(ActionError::Inference(e.to_string())),
-            });
+            let out = raw.map_err(ActionError::Inference).and_then(|raw| self.drivers.pedipulator.targets(&raw).map_err(|e| ActionError::Inference(e.to_string())));
             self.drivers.pedi_src.0 = Some(out.map(|t| Action { time_s: now, targets: t.to_vec() }));
         }
     }
