@@ -17,13 +17,13 @@ use felis_shared::modes::Mode;
 struct Zeros(usize);
 
 impl Actor for Zeros {
-    fn act(&self, _obs: &[f32]) -> Result<Vec<f32>, String> {
+    fn act(&self, _obs: &[f32]) -> Result<Vec<f32>, felis_server::policy::onnx::PolicyError> {
         Ok(vec![0.0; self.0])
     }
 }
 
 fn scripted() -> Policies {
-    Policies { locomotion: Err("not used".into()), navigation: Err("not used".into()), pedipulation: Ok(Arc::new(Zeros(12))) }
+    Policies { locomotion: Err(Arc::new(felis_server::policy::onnx::PolicyError::Inference("not used".into()))), navigation: Err(Arc::new(felis_server::policy::onnx::PolicyError::Inference("not used".into()))), pedipulation: Ok(Arc::new(Zeros(12))) }
 }
 
 fn quick() -> MissionConfig {
@@ -129,7 +129,7 @@ fn a_goal_beyond_the_navigation_range_is_out_of_reach() {
 #[test]
 fn a_missing_navigation_policy_fails_with_its_path_before_moving_and_is_deterministic() {
     let cfg = MissionConfig { navigation_onnx: "/no/such/navigation.onnx".into(), ..quick() };
-    let policies = || Policies { navigation: Err(felis_server::policy::onnx::OnnxPolicy::load(std::path::Path::new("/no/such/navigation.onnx"), 10, 3).unwrap_err().to_string()), ..scripted() };
+    let policies = || Policies { navigation: Err(felis_server::policy::onnx::OnnxPolicy::load(std::path::Path::new("/no/such/navigation.onnx"), 10, 3).unwrap_err().into()), ..scripted() };
     let mut policies_a = policies();
     // The locomotion slot is fine here: the navigation one is what is missing.
     policies_a.locomotion = Ok(Arc::new(Zeros(12)));
@@ -174,7 +174,7 @@ fn a_fault_mid_push_ends_in_damping() {
 struct Constant(Vec<f32>);
 
 impl Actor for Constant {
-    fn act(&self, _obs: &[f32]) -> Result<Vec<f32>, String> {
+    fn act(&self, _obs: &[f32]) -> Result<Vec<f32>, felis_server::policy::onnx::PolicyError> {
         Ok(self.0.clone())
     }
 }

@@ -26,7 +26,7 @@ use rand::{Rng, SeedableRng};
 struct Constant(Vec<f32>);
 
 impl Actor for Constant {
-    fn act(&self, _obs: &[f32]) -> Result<Vec<f32>, String> {
+    fn act(&self, _obs: &[f32]) -> Result<Vec<f32>, felis_server::policy::onnx::PolicyError> {
         Ok(self.0.clone())
     }
 }
@@ -66,7 +66,7 @@ fn run(dir: &Path, seed: u64, cfg: MissionConfig, policies: Policies, nav: Navig
 }
 
 fn push_trial(dir: &Path) -> Trial {
-    let policies = Policies { locomotion: Err("not used".into()), navigation: Err("not used".into()), pedipulation: Ok(Arc::new(Constant(vec![0.0; 12]))) };
+    let policies = Policies { locomotion: Err(Arc::new(felis_server::policy::onnx::PolicyError::Inference("not used".into()))), navigation: Err(Arc::new(felis_server::policy::onnx::PolicyError::Inference("not used".into()))), pedipulation: Ok(Arc::new(Constant(vec![0.0; 12]))) };
     run(dir, 3, quick(), policies, NavigationMode::Teleport)
 }
 
@@ -74,7 +74,7 @@ fn walk_trial(dir: &Path) -> Trial {
     let policies = Policies {
         locomotion: Ok(Arc::new(Constant(vec![0.0; 12]))),
         navigation: Ok(Arc::new(Constant(vec![4.0, 0.0, 0.0]))),
-        pedipulation: Err("not used".into()),
+        pedipulation: Err(Arc::new(felis_server::policy::onnx::PolicyError::Inference("not used".into()))),
     };
     run(dir, 7, MissionConfig { navigate_timeout_s: 1.0, ..quick() }, policies, NavigationMode::Policy)
 }

@@ -12,23 +12,23 @@ use crate::control::actions::{Action, ActionError, ActionSource};
 use crate::go2::NUM_JOINTS;
 use crate::policy::navigation;
 use crate::policy::observation;
-use crate::policy::onnx::OnnxPolicy;
+use crate::policy::onnx::{OnnxPolicy, PolicyError};
 use crate::robot::LowState;
 
 /// A policy: observation in, raw action out.
 pub trait Actor: Send + Sync {
     /// Runs the policy on one observation.
-    fn act(&self, obs: &[f32]) -> Result<Vec<f32>, String>;
+    fn act(&self, obs: &[f32]) -> Result<Vec<f32>, PolicyError>;
 }
 
 impl Actor for OnnxPolicy {
-    fn act(&self, obs: &[f32]) -> Result<Vec<f32>, String> {
-        self.run(obs).map_err(|e| e.to_string())
+    fn act(&self, obs: &[f32]) -> Result<Vec<f32>, PolicyError> {
+        self.run(obs)
     }
 }
 
 /// A policy, or why there is none.
-pub type Slot = Result<Arc<dyn Actor>, String>;
+pub type Slot = Result<Arc<dyn Actor>, Arc<PolicyError>>;
 
 /// The three policies of a mission.
 #[derive(Clone)]
@@ -45,7 +45,7 @@ impl Policies {
     /// Loads the files named in `cfg`; each failure is kept as its reason.
     pub fn load(cfg: &MissionConfig) -> Self {
         let load = |path: &std::path::Path, obs: usize, act: usize| -> Slot {
-            OnnxPolicy::load(path, obs, act).map(|p| Arc::new(p) as Arc<dyn Actor>).map_err(|e| e.to_string())
+            OnnxPolicy::load(path, obs, act).map(|p| Arc::new(p) as Arc<dyn Actor>).map_err(Arc::new)
         };
         Self {
             locomotion: load(&cfg.locomotion_onnx, observation::LOCOMOTION_DIM, NUM_JOINTS),
@@ -58,7 +58,7 @@ impl Policies {
     pub fn status(&self) -> [(&'static str, String); 3] {
         let s = |p: &Slot| match p {
             Ok(_) => "ok".to_string(),
-            Err(e) => e.clone(),
+            Err(e) => e.to_string(),
         };
         [("locomotion", s(&self.locomotion)), ("navigation", s(&self.navigation)), ("pedipulation", s(&self.pedipulation))]
     }

@@ -73,14 +73,28 @@ pub fn route(request: Request, phase: Phase, awaiting: Option<Confirmation>) -> 
     }
 }
 
+/// Why a live mission could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum BuildError {
+    /// The builder thread could not start.
+    #[error("could not start the mission builder thread: {0}")]
+    Thread(#[from] std::io::Error),
+    /// The mission could not be made (world, settings).
+    #[error(transparent)]
+    Mission(#[from] crate::mission::MissionError),
+    /// The builder thread ended without answering.
+    #[error("the mission builder thread ended without a mission")]
+    Vanished,
+}
+
 /// A mission being built off the loop's thread.
 pub struct Pending {
-    rx: Receiver<Result<Mission, String>>,
+    rx: Receiver<Result<Mission, crate::mission::MissionError>>,
 }
 
 impl Pending {
     /// Starts building a mission in `scenario`'s world drawn with `seed`.
-    pub fn spawn(scenario: Scenario, scenario_name: String, seed: u64, cfg: MissionConfig) -> Result<Self, String> {
+    pub fn spawn(scenario: Scenario, scenario_name: String, seed: u64, cfg: MissionConfig) -> Result<Self, BuildError> {
         let (tx, rx) = mpsc::sync_channel(1);
         std::thread::Builder::new()
             .name("felis-mission-build".into())
@@ -89,19 +103,19 @@ impl Pending {
                 for (name, status) in policies.status() {
                     tracing::info!(policy = name, status = %status, "live mission policy");
                 }
-                let built = Mission::new(&scenario, &scenario_name, seed, cfg, policies, NavigationMode::Policy).map_err(|e| e.to_string());
+                let built = Mission::new(&scenario, &scenario_name, seed, cfg, policies, NavigationMode::Policy);
                 tx.send(built).ok();
             })
             .map(|_| Self { rx })
-            .map_err(|e| format!("could not start the mission builder thread: {e}"))
+            .map_err(BuildError::Thread)
     }
 
     /// The mission once built (`Some(Err)`: it could not be; `None`: not yet).
-    pub fn poll(&self) -> Option<Result<Mission, String>> {
+    pub fn poll(&self) -> Option<Result<Mission, BuildError>> {
         match self.rx.try_recv() {
-            Ok(r) => Some(r),
+            Ok(r) => Some(r.map_err(BuildError::Mission)),
             Err(mpsc::TryRecvError::Empty) => None,
-            Err(mpsc::TryRecvError::Disconnected) => Some(Err("the mission builder thread ended without a mission".into())),
+            Err(mpsc::TryRecvError::Disconnected) => Some(Err(BuildError::Vanished)),
         }
     }
 }

@@ -186,8 +186,8 @@ impl SimLoop {
     }
 
     /// Rebuilds the world (same scenario) with `seed`.
-    fn reset(&mut self, seed: u64) -> Result<(), String> {
-        let robot = Box::new(SimRobot::from_scenario(&self.scenario, seed).map_err(|e| e.to_string())?);
+    fn reset(&mut self, seed: u64) -> Result<(), crate::sim::SimError> {
+        let robot = Box::new(SimRobot::from_scenario(&self.scenario, seed)?);
         if self.mission.take().is_some() {
             tracing::info!("world reset: the running mission is dropped");
         }
@@ -254,7 +254,7 @@ impl SimLoop {
                     match Pending::spawn(self.scenario.clone(), self.hub.cfg.scenario.clone(), self.seed, cfg) {
                         // Answered once the mission is built (see `adopt_mission`).
                         Ok(p) => self.pending = Some((p, id, reply)),
-                        Err(why) => Self::reply(&reply, id, Outcome::Refused(why)),
+                        Err(why) => Self::reply(&reply, id, Outcome::Refused(why.to_string())),
                     }
                 }
                 Command::MissionAbort => match &mut self.mission {

@@ -28,7 +28,7 @@ impl Mission {
             if let Some(rec) = &mut self.rec {
                 rec.policy(now, "locomotion", &obs, raw.as_deref().ok());
             }
-            let out = raw.map_err(ActionError::Inference).and_then(|raw| {
+            let out = raw.map_err(|e| ActionError::Inference(e.to_string())).and_then(|raw| {
                 self.drivers.walker.targets(&raw).map_err(|e| ActionError::Inference(format!("locomotion action refused: {e}")))
             });
             self.drivers.walk_src.0 = Some(out.map(|t| Action { time_s: now, targets: t.to_vec() }));
@@ -43,7 +43,7 @@ impl Mission {
             if let Some(rec) = &mut self.rec {
                 rec.policy(now, "pedipulation", &obs, raw.as_deref().ok());
             }
-            let out = raw.map_err(ActionError::Inference).and_then(|raw| self.drivers.pedipulator.targets(&raw).map_err(|e| ActionError::Inference(e.to_string())));
+            let out = raw.map_err(|e| ActionError::Inference(e.to_string())).and_then(|raw| self.drivers.pedipulator.targets(&raw).map_err(|e| ActionError::Inference(e.to_string())));
             self.drivers.pedi_src.0 = Some(out.map(|t| Action { time_s: now, targets: t.to_vec() }));
         }
     }
@@ -100,7 +100,7 @@ impl Mission {
             Ok(raw) => self.route.vel_cmd = navigation::velocity_command(&raw, navigation::OUTPUT_SCALE, self.cfg.navigation_clip),
             Err(e) => {
                 self.route.vel_cmd = [0.0; 3];
-                self.fail_with(Failure::PolicyUnavailable { policy: "navigation".into(), reason: e }, Stop::PolicyDriven);
+                self.fail_with(Failure::PolicyUnavailable { policy: "navigation".into(), reason: e.to_string() }, Stop::PolicyDriven);
             }
         }
     }
@@ -134,14 +134,14 @@ impl Mission {
 
     /// Runs the pipeline on the latest cloud from the base pose now; with a forced pushing
     /// heading the run's plan is Algorithm 1 for that heading (what the mission adopts).
-    fn perceive(&mut self) -> Option<Result<PipelineRun, String>> {
+    fn perceive(&mut self) -> Option<Result<PipelineRun, crate::affordance::spline::SplineError>> {
         let scan = self.perception.scan.as_ref()?;
         let raw: Vec<Point3<f64>> = scan.points_w.iter().map(|p| Point3::new(p[0] as f64, p[1] as f64, p[2] as f64)).collect();
         let (p_w, q_w) = self.robot.base_state().pose_w();
         let robot = RobotPose { p_w, q_w };
         self.perception.runs += 1;
         self.perception.last_s = self.now_s();
-        let mut run = pipeline::run(&raw, &robot, &self.cfg.pipeline).map_err(|e| e.to_string());
+        let mut run = pipeline::run(&raw, &robot, &self.cfg.pipeline);
         if let (Some(deg), Ok(run)) = (self.cfg.push_heading_deg, &mut run)
             && let Some(plan) = &run.plan
         {
@@ -195,7 +195,7 @@ impl Mission {
                 if self.stood_since_s.is_some() && now >= self.cfg.perceive_after_s && now - self.perception.last_s >= 0.5 {
                     perceived = match self.perceive() {
                         None => Perceived::Nothing,
-                        Some(Err(e)) => Perceived::Error(e),
+                        Some(Err(e)) => Perceived::Error(e.to_string()),
                         Some(Ok(run)) => match target::decide_target(&run, self.cfg.require_single_object, self.cfg.same_object_within_m) {
                             Ok(Some(plan)) => {
                                 self.adopt_plan(plan, &run);
@@ -270,7 +270,7 @@ impl Mission {
 
     /// The facts of this tick for [`transition::next`].
     fn facts(&self, r: &TickReport, s: &BaseState, perceived: Perceived) -> Tick<'_> {
-        let missing = |name: &'static str, slot: &super::super::policies::Slot| slot.as_ref().err().map(|e| (name, e.clone()));
+        let missing = |name: &'static str, slot: &super::super::policies::Slot| slot.as_ref().err().map(|e| (name, e.to_string()));
         Tick {
             now_s: self.now_s(),
             in_phase_s: self.in_phase_s(),
@@ -282,7 +282,7 @@ impl Mission {
             confirmed: self.gate.confirmed,
             goal_distance_m: self.route.goal.map_or(f64::INFINITY, |g| g.distance_m),
             missing_walk_policy: missing("locomotion", &self.policies.locomotion).or_else(|| missing("navigation", &self.policies.navigation)),
-            missing_pedipulation_policy: self.policies.pedipulation.as_ref().err().cloned(),
+            missing_pedipulation_policy: self.policies.pedipulation.as_ref().err().map(|e| e.to_string()),
             goal_error: self.goal_error(s),
             reached_since_s: self.route.reached_since_s,
             speed_mps: s.v_base_b[0].hypot(s.v_base_b[1]),
