@@ -257,3 +257,53 @@ fn the_route_goes_around_the_rock_that_the_direct_way_walks_into() {
     let moved = direct.table.rock_moved_before_push_m.unwrap();
     assert!(moved > 0.05, "the direct way no longer hits the rock ({moved:.3} m): this test's world needs another seed");
 }
+
+/// The simulated Go2 without its simulator: `MissionRobot::sim` is `None`, as on the real robot.
+struct NoTruth(felis_server::sim::SimRobot);
+
+impl felis_server::robot::Robot for NoTruth {
+    fn low_state(&self) -> &felis_server::robot::LowState {
+        self.0.low_state()
+    }
+    fn send(&mut self, cmd: &felis_server::robot::LowCmd) -> Result<(), felis_server::robot::RobotError> {
+        self.0.send(cmd)
+    }
+    fn advance(&mut self) -> Result<(), felis_server::robot::RobotError> {
+        self.0.advance()
+    }
+}
+
+impl felis_server::robot::MissionRobot for NoTruth {
+    fn base_state(&self) -> felis_server::robot::BaseState {
+        felis_server::robot::MissionRobot::base_state(&self.0)
+    }
+    fn terrain_height_w(&self, x: f64, y: f64) -> f64 {
+        self.0.terrain_height_w(x, y)
+    }
+    fn lidar_period_s(&self) -> f64 {
+        self.0.lidar_period_s()
+    }
+    fn lidar_scan(&mut self) -> felis_server::sim::lidar::LidarScan {
+        self.0.lidar_scan()
+    }
+}
+
+#[test]
+fn simulator_truth_never_steers_the_mission() {
+    // The same trial (shipped policies, navigation included) on the simulated robot and on the same
+    // robot with its simulator hidden: the phases, their timing and the goal are the same, so
+    // nothing the real robot lacks (contact forces, the rock's position, falls by contact) feeds
+    // back into the control path; only the sim-only measures are missing from the second report.
+    let s = default_scenario();
+    let cfg = MissionConfig { auto_confirm: true, ..MissionConfig::default() };
+    let with = mission(&s, 2, cfg.clone(), Policies::load(&cfg), NavigationMode::Policy).run();
+    let robot = felis_server::sim::SimRobot::from_scenario(&s, 2).unwrap();
+    let without = Mission::on(Box::new(NoTruth(robot)), "test", 2, cfg.clone(), Policies::load(&cfg), NavigationMode::Policy).run();
+    assert_eq!(with.failure, None, "{:?}", with.failure);
+    assert_eq!(without.failure, None, "{:?}", without.failure);
+    assert_eq!(with.phases, without.phases);
+    assert_eq!((with.goal, with.push_point_c, with.table.position_error_m), (without.goal, without.push_point_c, without.table.position_error_m));
+    assert!(with.table.displacement_m.is_some() && with.rock.is_some());
+    assert_eq!((without.table.displacement_m, without.rock), (None, None), "no rock measures without a simulator");
+    assert!(without.slope_true_deg.is_nan());
+}

@@ -9,8 +9,8 @@
 //!   then Algorithm 1's goal, the contact point of every strategy and Algorithm 2's spline), publishes
 //!   the exactly labelled cloud and the scene primitives, and replaces the label model.
 //!
-//! The cloud is in the world frame and the robot pose fed to Algorithm 1 is the simulator's truth
-//! (the real robot will give its state estimate here).
+//! The cloud is in the world frame and the robot pose fed to Algorithm 1 is the robot's
+//! `BaseState` at the scan (`MissionRobot::base_state`: the estimate on a real robot).
 
 use std::collections::HashMap;
 use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, TrySendError};
