@@ -2,9 +2,11 @@
 //! Learning for Quadruped Pedipulation") for a Unitree Go2, against an embedded MuJoCo world or the
 //! real robot.
 //!
-//! Layers, bottom up: `go2` (names and constants) → `robot` (the `Robot` trait) → `sim` (MuJoCo world,
-//! sensors, vectorised envs) → `perception` and `affordance` (paper III-C, V) → `control` (FSM,
-//! posture monitor, safe modes; paper V) → `policy` (ONNX actors, observations) → `train` (PPO) → `cli`.
+//! Layers, bottom up: `go2` (names and constants) → `robot` (the `Robot` and `MissionRobot` traits)
+//! → `sim` (MuJoCo world, sensors, vectorised envs) → `perception` and `affordance` (paper III-C, V)
+//! → `control` (FSM, posture monitor, safe modes; paper V) → `policy` (ONNX actors, observations,
+//! drivers) → `train` (PPO) and `eval` → `record` (MCAP recordings) → `mission` (one whole trial) →
+//! `serve` (the console server) → `cli`.
 
 pub mod affordance;
 pub mod cli;

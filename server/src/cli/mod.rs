@@ -1,4 +1,6 @@
-//! The `felis` command line: one module per subcommand; `main.rs` only parses and dispatches.
+//! The `felis` command line: one module per subcommand (`felis serve`'s is `crate::serve`), one per
+//! benchmark (`bench_*`) and the `--record` of `sim`, `mission` and `experiment` (`record`);
+//! `main.rs` only parses and dispatches.
 
 pub mod bench;
 pub mod bench_console;

@@ -7,9 +7,10 @@
 //! warnings go to the console in every [`ReplayStatus`]); every message of ours is decoded up front
 //! into a [`ReplayEvent`]. A thread drives `record::reader::Player` on a 20 ms wall tick: it applies
 //! the events the playhead passed to a [`ReplayModel`] (latest joints, pose, forces, FSM state,
-//! perception), and publishes telemetry at 50 Hz of wall time, the newest cloud, the scene when
-//! perception changed and the replay status. Seeking rebuilds the model from the start up to the
-//! new playhead (the events are already decoded, so this is a pass over plain structs).
+//! perception), and publishes telemetry on each tick that passed a message (50 Hz of wall time at
+//! 0.25× and faster; every 0.5 s while paused), the newest cloud, the scene when perception changed
+//! and the replay status. Seeking rebuilds the model from the start up to the new playhead (the
+//! events are already decoded, so this is a pass over plain structs).
 //!
 //! The 3D robot: when the recording's `felis.trial` metadata names a scenario this build has, the
 //! world is rebuilt from scenario + seed (deterministic, the same world bit for bit) and the recorded
