@@ -3,12 +3,14 @@
 //! real robot.
 //!
 //! Layers, bottom up: `go2` (names and constants) → `robot` (the `Robot` trait) → `sim` (MuJoCo world,
-//! sensors, vectorised envs) → `perception` and `affordance` (paper III-C, V) → `control` (FSM,
-//! posture monitor, safe modes; paper V) → `policy` (ONNX actors, observations) → `train` (PPO) → `cli`.
+//! sensors, vectorised envs) → `estimation` (the base state from `LowState`; paper V) → `perception`
+//! and `affordance` (paper III-C, V) → `control` (FSM, posture monitor, safe modes; paper V) →
+//! `policy` (ONNX actors, observations) → `train` (PPO) → `cli`.
 
 pub mod affordance;
 pub mod cli;
 pub mod control;
+pub mod estimation;
 pub mod eval;
 pub mod go2;
 pub mod mission;
