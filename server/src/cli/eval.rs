@@ -18,6 +18,23 @@ pub enum EvalTarget {
     Pedipulation(PedipulationArgs),
     /// Reaching goal poses with the navigation policy over the frozen locomotion policy.
     Navigation(NavigationArgs),
+    /// The state estimator against the simulator's truth, standing and walking, flat and 8°.
+    Estimator(EstimatorArgs),
+}
+
+/// Options of the estimator evaluation.
+#[derive(clap::Args)]
+pub struct EstimatorArgs {
+    /// The locomotion policy that walks the robot (`--onnx`), episodes, seed, JSON.
+    #[command(flatten)]
+    pub common: Common,
+    /// Estimator settings as TOML (`estimation::EstimatorConfig`; keys left out keep the defaults).
+    #[arg(long, value_name = "FILE.toml")]
+    pub estimator_config: Option<PathBuf>,
+    /// Which state drives the policy: the estimate (default) or truth (the estimator then rides
+    /// along open loop).
+    #[arg(long, value_enum, default_value = "estimate")]
+    pub drive: crate::estimation::StateSource,
 }
 
 /// What every evaluation takes.
@@ -80,6 +97,7 @@ pub fn run(target: EvalTarget) -> Result<()> {
     match target {
         EvalTarget::Pedipulation(args) => pedipulation(args),
         EvalTarget::Navigation(args) => navigation(args),
+        EvalTarget::Estimator(args) => estimator(args),
         EvalTarget::Locomotion(args) => {
             let path = args.common.onnx.unwrap_or_else(|| assets_dir().join("policies/locomotion.onnx"));
             let policy = OnnxPolicy::load(&path, args.layout.obs_dim(), 12)?;
@@ -196,6 +214,37 @@ fn navigation(args: NavigationArgs) -> Result<()> {
                 );
             }
         }
+    }
+    Ok(())
+}
+
+fn estimator(args: EstimatorArgs) -> Result<()> {
+    anyhow::ensure!(args.common.episodes > 0, "--episodes must be at least 1");
+    let path = args.common.onnx.unwrap_or_else(|| assets_dir().join("policies/locomotion.onnx"));
+    let policy = OnnxPolicy::load(&path, crate::policy::observation::LOCOMOTION_DIM, 12)?;
+    let cfg = match &args.estimator_config {
+        Some(p) => crate::estimation::EstimatorConfig::load(p)?,
+        None => crate::estimation::EstimatorConfig::default(),
+    };
+    let report = crate::eval::estimator::evaluate(&policy, &cfg, args.common.episodes, args.common.seed, args.drive)?;
+    if args.common.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+        return Ok(());
+    }
+    for (name, t) in [("flat", &report.flat), ("slope 8°", &report.slope8)] {
+        for (mode, f) in [("standing", &t.standing), ("walking", &t.walking)] {
+            println!(
+                "{name:>9} {mode:>8}: velocity RMSE {:.3} m/s, height RMSE {:.4} m, yaw drift {:.2}°/min, position drift {} % of {:.1} m, contact F1 {:.3} (delay {} ms)",
+                f.velocity_rmse_mps,
+                f.height_rmse_m,
+                f.yaw_drift_deg_per_min,
+                f.position_drift_pct_of_distance.map_or("-".into(), |v| format!("{v:.2}")),
+                f.distance_m,
+                f.contact_f1,
+                f.contact_delay_ms.map_or("-".into(), |v| format!("{v:.1}")),
+            );
+        }
+        println!("{name:>9}: update {:.2} µs (p99 {:.2} µs), falls {} and diverged {} of {}", t.update_us, t.update_us_p99, t.falls, t.diverged, t.episodes);
     }
     Ok(())
 }

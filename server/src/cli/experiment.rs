@@ -26,7 +26,7 @@ use rayon::prelude::*;
 
 use crate::affordance::Strategy;
 use super::record::MissionRecordTo;
-use crate::mission::{metrics, Mission, MissionConfig, MissionReport, NavigationMode, Phase, Policies, Preset};
+use crate::mission::{metrics, MissionConfig, MissionReport, NavigationMode, Phase, Policies, Preset};
 use crate::sim::scenario::assets_dir;
 use crate::sim::Scenario;
 
@@ -664,6 +664,12 @@ fn command_line(name: &str, c: &Common, trials: usize) -> String {
     if c.settings.navigation == NavigationMode::Teleport {
         s.push_str(" --navigation teleport");
     }
+    if c.settings.state == crate::estimation::StateSource::Estimate {
+        s.push_str(" --state estimate");
+        if let Some(p) = &c.settings.estimator_config {
+            s.push_str(&format!(" --estimator-config {}", p.display()));
+        }
+    }
     s
 }
 
@@ -821,7 +827,7 @@ pub fn run(target: ExperimentTarget) -> Result<()> {
         specs
             .par_iter()
             .map(|s| -> Result<Row> {
-                let mut m = Mission::new(&scenarios[&s.scenario], &s.scenario, s.seed, s.cfg.clone(), policies.clone(), c.settings.navigation)?;
+                let mut m = c.settings.mission(&scenarios[&s.scenario], &s.scenario, s.seed, s.cfg.clone(), policies.clone())?;
                 let report = match &c.record {
                     None => m.run(),
                     Some(dir) => {

@@ -83,17 +83,17 @@ pub struct ContactConfig {
     /// Foot force in swing: mean and standard deviation, N.
     pub swing_mean_n: f64,
     pub swing_std_n: f64,
-    /// Foot force in stance: mean and standard deviation, N (a quarter to a half of the Go2's
-    /// 15 kg weight).
+    /// Foot force in stance: mean and standard deviation, N (the Go2's feet carry 20–60 N each
+    /// while they stand).
     pub stance_mean_n: f64,
     pub stance_std_n: f64,
     /// Prior probability of stance.
     pub stance_prior: f64,
-    /// GLRT window, samples (5 ms each).
+    /// GLRT window, samples (5 ms each; longer windows delay touchdowns by as many samples).
     pub glrt_window: usize,
     /// Standard deviation of a stance foot's estimated world velocity, m/s.
     pub foot_velocity_std_mps: f64,
-    /// GLRT threshold on the window's mean ‖v_foot‖² / σ² (3 expected in stance).
+    /// GLRT threshold on the window's mean ‖v_foot‖² / σ² (3 expected in stance; 36 with σ = 0.1 m/s is a 0.6 m/s foot).
     pub glrt_threshold: f64,
     /// Contact probability above which a swing leg is declared in stance, and below which a
     /// stance leg is declared in swing (hysteresis).
@@ -105,15 +105,15 @@ impl Default for ContactConfig {
     fn default() -> Self {
         Self {
             swing_mean_n: 0.0,
-            swing_std_n: 4.0,
-            stance_mean_n: 40.0,
-            stance_std_n: 15.0,
+            swing_std_n: 2.0,
+            stance_mean_n: 25.0,
+            stance_std_n: 12.0,
             stance_prior: 0.5,
-            glrt_window: 3,
+            glrt_window: 1,
             foot_velocity_std_mps: 0.1,
-            glrt_threshold: 9.0,
-            on_probability: 0.6,
-            off_probability: 0.4,
+            glrt_threshold: 36.0,
+            on_probability: 0.5,
+            off_probability: 0.3,
         }
     }
 }
@@ -217,7 +217,7 @@ mod tests {
         assert_eq!(cfg.leg, LegOdometry::default());
         cfg.validate().unwrap();
         let mut bad = cfg.clone();
-        bad.contact.on_probability = 0.3;
+        bad.contact.on_probability = 0.2;
         assert!(bad.validate().is_err());
         assert!(toml::from_str::<EstimatorConfig>("[contact]\nnope = 1\n").is_err());
     }

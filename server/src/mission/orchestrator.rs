@@ -176,6 +176,15 @@ impl Mission {
         Ok(Self::on(Box::new(robot), scenario_name, seed, cfg, policies, nav_mode))
     }
 
+    /// A mission in the simulated world of `scenario` drawn with `seed`, the policies and the
+    /// mission reading the base state `state` names: the simulator's truth, or the estimate of
+    /// paper V's estimator (`estimation::Estimated`, configured by `estimator`).
+    pub fn with_state(scenario: &Scenario, scenario_name: &str, seed: u64, cfg: MissionConfig, policies: Policies, nav_mode: NavigationMode, state: crate::estimation::StateSource, estimator: &crate::estimation::EstimatorConfig) -> Result<Self, MissionError> {
+        cfg.validate()?;
+        let robot = SimRobot::from_scenario(scenario, seed)?;
+        Ok(Self::on(crate::estimation::mission_robot(robot, state, estimator), scenario_name, seed, cfg, policies, nav_mode))
+    }
+
     /// A mission on `robot` (`scenario_name` and `seed` name the world in the report).
     pub fn on(robot: Box<dyn MissionRobot>, scenario_name: &str, seed: u64, cfg: MissionConfig, policies: Policies, nav_mode: NavigationMode) -> Self {
         let mut ctl = ControlLoop::simulated(&*robot);

@@ -79,8 +79,9 @@ pub struct Pending {
 }
 
 impl Pending {
-    /// Starts building a mission in `scenario`'s world drawn with `seed`.
-    pub fn spawn(scenario: Scenario, scenario_name: String, seed: u64, cfg: MissionConfig) -> Result<Self, String> {
+    /// Starts building a mission in `scenario`'s world drawn with `seed`, on the base state
+    /// `state` names (with its estimator settings).
+    pub fn spawn(scenario: Scenario, scenario_name: String, seed: u64, cfg: MissionConfig, state: (crate::estimation::StateSource, crate::estimation::EstimatorConfig)) -> Result<Self, String> {
         let (tx, rx) = mpsc::sync_channel(1);
         std::thread::Builder::new()
             .name("felis-mission-build".into())
@@ -89,7 +90,7 @@ impl Pending {
                 for (name, status) in policies.status() {
                     tracing::info!(policy = name, status = %status, "live mission policy");
                 }
-                let built = Mission::new(&scenario, &scenario_name, seed, cfg, policies, NavigationMode::Policy).map_err(|e| e.to_string());
+                let built = Mission::with_state(&scenario, &scenario_name, seed, cfg, policies, NavigationMode::Policy, state.0, &state.1).map_err(|e| e.to_string());
                 tx.send(built).ok();
             })
             .map(|_| Self { rx })

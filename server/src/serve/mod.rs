@@ -63,6 +63,13 @@ pub struct Args {
     /// Live missions' settings as TOML over the preset (`mission::MissionConfig`).
     #[arg(long, value_name = "FILE.toml")]
     pub config: Option<PathBuf>,
+    /// The base state the controller's policy and live missions read: `truth` (the simulator's)
+    /// or `estimate` (paper V's estimator on LowState, `estimation::Estimated`).
+    #[arg(long, value_enum, default_value = "truth")]
+    pub state: crate::estimation::StateSource,
+    /// Estimator settings as TOML (`estimation::EstimatorConfig`) for `--state estimate`.
+    #[arg(long, value_name = "FILE.toml")]
+    pub estimator_config: Option<PathBuf>,
 }
 
 /// Everything a server needs, resolved.
@@ -89,6 +96,10 @@ pub struct ServeConfig {
     /// Live missions' settings before the server's own (confirmations from the console, longer
     /// waits): the preset's, or a `--config` file's over it.
     pub mission: crate::mission::MissionConfig,
+    /// The base state the loop's policy and live missions read (`--state`).
+    pub state: crate::estimation::StateSource,
+    /// The estimator's settings for `--state estimate`.
+    pub estimator: crate::estimation::EstimatorConfig,
 }
 
 impl ServeConfig {
@@ -105,6 +116,8 @@ impl ServeConfig {
             client_queue: 16,
             record: None,
             mission: crate::mission::MissionConfig::default(),
+            state: crate::estimation::StateSource::Truth,
+            estimator: crate::estimation::EstimatorConfig::default(),
         }
     }
 }
@@ -208,8 +221,12 @@ pub fn run(args: Args) -> Result<()> {
     }
     cfg.record = args.record;
     cfg.mission = crate::mission::MissionConfig::resolve(args.config.as_deref(), Some(args.preset))?;
+    cfg.state = args.state;
+    if let Some(p) = &args.estimator_config {
+        cfg.estimator = crate::estimation::EstimatorConfig::load(p)?;
+    }
     let server = Server::start(cfg)?;
-    let banner = format!("scenario {}, seed {}, {} mission preset", args.scenario, args.seed, args.preset.name());
+    let banner = format!("scenario {}, seed {}, {} mission preset, {:?} state", args.scenario, args.seed, args.preset.name(), args.state);
     serve_until_ctrl_c(server, args.bind, &banner)
 }
 

@@ -112,7 +112,8 @@ pub struct SimLoop {
 impl SimLoop {
     /// Builds the world of `scenario` with `cfg.seed` and loads the policy when there is one.
     pub fn new(cfg: &ServeConfig, scenario: Scenario, hub: Arc<Hub>, clouds: SyncSender<CloudJob>) -> Result<Self> {
-        let robot: Box<dyn MissionRobot> = Box::new(SimRobot::from_scenario(&scenario, cfg.seed).context("building the world")?);
+        let sim = SimRobot::from_scenario(&scenario, cfg.seed).context("building the world")?;
+        let robot = crate::estimation::mission_robot(sim, cfg.state, &cfg.estimator);
         let policy = cfg.policy.as_ref().and_then(|p| match OnnxPolicy::load(p, LocomotionLayout::Locomotion.obs_dim(), 12) {
             Ok(pol) => {
                 tracing::info!(path = %p.display(), "locomotion policy loaded");
@@ -200,7 +201,8 @@ impl SimLoop {
 
     /// Rebuilds the world (same scenario) with `seed`.
     fn reset(&mut self, seed: u64) -> Result<(), String> {
-        let robot = Box::new(SimRobot::from_scenario(&self.scenario, seed).map_err(|e| e.to_string())?);
+        let sim = SimRobot::from_scenario(&self.scenario, seed).map_err(|e| e.to_string())?;
+        let robot = crate::estimation::mission_robot(sim, self.hub.cfg.state, &self.hub.cfg.estimator);
         if self.mission.take().is_some() {
             tracing::info!("world reset: the running mission is dropped");
         }
@@ -264,7 +266,8 @@ impl SimLoop {
                         continue;
                     }
                     let cfg = live_mission::live_config(&self.hub.cfg.mission, self.hub.cfg.mission_locomotion.as_deref());
-                    match Pending::spawn(self.scenario.clone(), self.hub.cfg.scenario.clone(), self.seed, cfg) {
+                    let state = (self.hub.cfg.state, self.hub.cfg.estimator.clone());
+                    match Pending::spawn(self.scenario.clone(), self.hub.cfg.scenario.clone(), self.seed, cfg, state) {
                         // Answered once the mission is built (see `adopt_mission`).
                         Ok(p) => self.pending = Some((p, id, reply)),
                         Err(why) => Self::reply(&reply, id, Outcome::Refused(why)),
