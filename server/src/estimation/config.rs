@@ -198,7 +198,7 @@ impl EstimatorConfig {
         if c.glrt_window == 0 {
             return Err(super::EstimationError::Config("contact.glrt_window must be at least 1".into()));
         }
-        if !(0.0 < c.off_probability && c.off_probability <= c.on_probability && c.on_probability < 1.0) || !(0.0 < c.stance_prior && c.stance_prior < 1.0) {
+        if !(0.0 < c.off_probability && c.off_probability <= c.on_probability && c.on_probability < 1.0 && 0.0 < c.stance_prior && c.stance_prior < 1.0) {
             return Err(super::EstimationError::Config("contact: need 0 < off_probability ≤ on_probability < 1 and 0 < stance_prior < 1".into()));
         }
         Ok(())

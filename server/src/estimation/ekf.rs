@@ -117,7 +117,7 @@ impl ErrorStateEkf {
         let s = h * pht + r;
         let Some(s_inv) = s.try_inverse() else { return Update { nis: f64::NAN, applied: false } };
         let nis = (residual.transpose() * s_inv * residual)[(0, 0)];
-        if !(nis <= nis_gate) {
+        if nis.is_nan() || nis > nis_gate {
             return Update { nis, applied: false };
         }
         let k = pht * s_inv;

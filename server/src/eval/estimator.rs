@@ -120,6 +120,7 @@ fn wrap(a: f64) -> f64 {
 
 /// Runs one episode: `stand_s` standing, then `walk_s` under random commands, on a slope of
 /// `slope_deg` in a random direction, the policy driven by `drive`.
+#[allow(clippy::too_many_arguments)]
 pub fn episode(policy: &OnnxPolicy, cfg: &EstimatorConfig, scenario: &Scenario, slope_deg: f64, seed: u64, stand_s: f64, walk_s: f64, drive: StateSource) -> Result<EpisodeResult, SimError> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut spec = WorldSpec::flat();
@@ -145,10 +146,10 @@ pub fn episode(policy: &OnnxPolicy, cfg: &EstimatorConfig, scenario: &Scenario, 
         if walking && (k - stand_ticks).is_multiple_of(per_cmd) {
             cmd = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
         }
-        if k == stand_ticks {
-            if let Some(start) = mode_start.take() {
-                close_mode(&mut out.stand, &robot, &est, start, stand_s, false);
-            }
+        if k == stand_ticks
+            && let Some(start) = mode_start.take()
+        {
+            close_mode(&mut out.stand, &robot, &est, start, stand_s, false);
         }
         if k.is_multiple_of(go2::POLICY_DECIMATION) {
             let state = match drive {

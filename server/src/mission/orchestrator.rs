@@ -179,6 +179,7 @@ impl Mission {
     /// A mission in the simulated world of `scenario` drawn with `seed`, the policies and the
     /// mission reading the base state `state` names: the simulator's truth, or the estimate of
     /// paper V's estimator (`estimation::Estimated`, configured by `estimator`).
+    #[allow(clippy::too_many_arguments)]
     pub fn with_state(scenario: &Scenario, scenario_name: &str, seed: u64, cfg: MissionConfig, policies: Policies, nav_mode: NavigationMode, state: crate::estimation::StateSource, estimator: &crate::estimation::EstimatorConfig) -> Result<Self, MissionError> {
         cfg.validate()?;
         let robot = SimRobot::from_scenario(scenario, seed)?;
