@@ -105,11 +105,16 @@ impl Mission {
         }
     }
 
-    /// One trace sample (every 4th tick); the rock's forces and position are sim-only (zero and
-    /// none on a real robot).
+    /// One trace sample (every 4th tick). Table III measures the robot where it is: the
+    /// simulator's truth when there is one (the base state itself on the simulator unestimated),
+    /// else the robot's own state; the rock's forces and position are sim-only (zero and none on a
+    /// real robot).
     pub(super) fn record(&mut self) {
-        let s = self.robot.base_state();
         let truth = self.robot.sim().map(SimRobot::truth);
+        let s = match (self.robot.sim(), &truth) {
+            (Some(sim), Some(t)) => sim.base_state_of(t),
+            _ => self.robot.base_state(),
+        };
         let foot_cmd_c = matches!(self.phase, Phase::Pedipulate | Phase::Push | Phase::ReturnHome).then(|| self.push.foot.command(self.now_s()).0);
         let fr_rock_force_n = truth.as_ref().map_or(0.0, |t| t.fr_rock_force_n);
         let m = &mut self.measures;
