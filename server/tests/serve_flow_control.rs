@@ -176,6 +176,7 @@ async fn client_frames_as_hex_text_are_understood() {
     // What the browser console sends (protocol::client_frame_to_text): a command as hex text.
     let server = TestServer::start(64).await;
     let mut c = Console::connect_to(server.addr, "/ws?ack").await;
+    c.take_control(&server.token()).await;
     let frame = felis_shared::protocol::encode_client(&ClientMsg::Command { id: 7, cmd: felis_shared::protocol::Command::Request(felis_shared::modes::Request::Stand) }).unwrap();
     c.send_raw(Message::Text(felis_shared::protocol::client_frame_to_text(&frame).into())).await;
     let reply = c.next_where(|m| matches!(m, ServerMsg::Reply(r) if r.id == 7)).await;

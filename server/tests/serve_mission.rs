@@ -14,7 +14,7 @@ use std::time::Duration;
 use felis_shared::modes::{Mode, Request};
 use felis_shared::protocol::{Command, MissionStage, Outcome, Phase, ServerMsg};
 use felis_server::record::reader::Recording;
-use serve_common::{Console, TestServer, http_get};
+use serve_common::{TestServer, http_get};
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn live_mission_plans_waits_for_start_and_aborts() {
@@ -23,7 +23,7 @@ async fn live_mission_plans_waits_for_start_and_aborts() {
     let mut cfg = TestServer::config(64);
     cfg.record = Some(dir.clone());
     let server = TestServer::start_with(cfg).await;
-    let mut ws = Console::connect(server.addr).await;
+    let mut ws = server.operator().await;
     let t = ws.telemetry().await;
     assert_eq!(t.mission_stage, MissionStage::Idle);
 
@@ -107,7 +107,7 @@ async fn live_mission_plans_waits_for_start_and_aborts() {
     assert_eq!(status, 200);
     assert!(body.contains("\"mission_stage\":\"ABORTED\"") || body.contains("\"mission_stage\":\"FAILED\""), "{body}");
     assert!(body.contains("\"mission_preset\":\"felis\""), "the live missions' preset: {body}");
-    ws.inner.close(None).await.ok();
+    ws.close().await;
     server.stop();
 
     // The mission's world (revision 1) is the second file: state, phases, perception, policies.

@@ -66,7 +66,7 @@ async fn a_live_session_is_recorded_one_file_per_world() {
     cfg.record = Some(dir.clone());
     cfg.perception_hz = 2.0;
     let server = TestServer::start_with(cfg).await;
-    let mut ws = Console::connect(server.addr).await;
+    let mut ws = server.operator().await;
     ws.telemetry().await;
     // The operator stands the robot once the file is open (a loaded machine may open it late).
     recording_to(server.addr, "default_seed1_001.mcap").await;
@@ -81,7 +81,7 @@ async fn a_live_session_is_recorded_one_file_per_world() {
     recording_to(server.addr, "default_seed2_001.mcap").await;
     let t = ws.telemetry().await;
     telemetry_past(&mut ws, t.time_s + 0.2).await;
-    ws.inner.close(None).await.ok();
+    ws.close().await;
     server.stop();
 
     let first = dir.join("default_seed1_001.mcap");
@@ -123,7 +123,7 @@ async fn an_unwritable_folder_is_reported_and_the_session_goes_on() {
     let mut cfg = TestServer::config(16);
     cfg.record = Some(blocker.join("rec"));
     let server = TestServer::start_with(cfg).await;
-    let mut ws = Console::connect(server.addr).await;
+    let mut ws = server.operator().await;
     ws.telemetry().await;
     // The loop runs on: a second later the ticks went on.
     let tick = |body: &str| {

@@ -89,7 +89,8 @@ async fn a_replay_drives_the_console_protocol() {
     assert_eq!(cloud.label_source, LabelSource::Truth);
     assert!(cloud.points_mm.len() > 1000, "{} points", cloud.points_mm.len());
 
-    // Robot commands are refused with the reason.
+    // Robot commands (from the lease holder) are refused with the reason.
+    ws.take_control(&server.token()).await;
     for (id, cmd) in [
         (1, Command::Request(Request::Stand)),
         (2, Command::Request(Request::Kill)),

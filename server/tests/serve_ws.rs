@@ -26,6 +26,7 @@ async fn console_session_stand_garbage_and_http() {
     assert_eq!(t.robot.geom_poses.len(), hello.geoms.len());
     let stand = t.control.verdict(Request::Stand).unwrap();
     assert!(stand.is_allowed(), "{stand:?}");
+    ws.take_control(&server.token()).await;
 
     // A refused request is answered with its reason.
     let outcome = ws.command(1, Command::Request(Request::Start)).await;
@@ -116,7 +117,7 @@ async fn console_session_stand_garbage_and_http() {
     assert_eq!(hello.unwrap().seed, 2);
     assert_eq!(ws.telemetry().await.control.mode, Mode::Idle);
 
-    ws.inner.close(None).await.ok();
+    ws.close().await;
     drop(ws2);
     tokio::time::sleep(Duration::from_millis(300)).await;
     server.stop();

@@ -20,8 +20,22 @@ use crate::modes::{Mode, Request, RequestVerdict};
 /// Protocol version; bump on any change to a message's shape (v2: replay control and status,
 /// truth-labelled clouds; v3: the live mission's phases, the confirmation it waits for and why it
 /// failed; v4: the client's frame acknowledgements, [`ClientMsg::Ack`]; v5: the mission stage as
-/// [`MissionStage`] over the one [`Phase`]).
-pub const PROTOCOL_VERSION: u16 = 5;
+/// [`MissionStage`] over the one [`Phase`]; v6: the operator link — [`ClientMsg::Auth`],
+/// [`ClientMsg::Heartbeat`], the lease commands, [`ServerMsg::Session`] and [`ServerMsg::Lease`]).
+pub const PROTOCOL_VERSION: u16 = 6;
+/// How often the operator's console sends [`ClientMsg::Heartbeat`], s.
+pub const HEARTBEAT_PERIOD_S: f64 = 0.1;
+/// No heartbeat from the lease holder for this long while the robot walks, pedipulates or a
+/// mission runs: the server stops the robot (zero velocity, then Standing), s.
+pub const DEADMAN_S: f64 = 0.5;
+/// The link not back this long after the deadman stopped the robot: Damping, s.
+pub const DEADMAN_DAMPING_S: f64 = 5.0;
+/// How long the lease holder has to refuse a [`Command::TakeControl`] before it is granted, s.
+pub const TAKEOVER_WAIT_S: f64 = 3.0;
+/// Longest token and console name a client may send, bytes.
+pub const MAX_TOKEN_BYTES: usize = 256;
+/// See [`MAX_TOKEN_BYTES`].
+pub const MAX_NAME_BYTES: usize = 64;
 /// Frames the server lets a console that acknowledges ([`ClientMsg::Ack`]) be behind before it
 /// drops stream frames (telemetry, clouds) for it: 4, about 65 ms of the stream, so the full
 /// stream flows while acknowledgements come back within that. A console that acknowledges what it
@@ -565,6 +579,62 @@ pub struct ReplayStatus {
     pub warnings: Vec<String>,
 }
 
+/// A console connection as the others see it (the lease holder, a console asking for control).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Operator {
+    /// The server's id of the connection.
+    pub client: u64,
+    /// The name the console gave in [`ClientMsg::Auth`] (e.g. "browser console", "felis ctl").
+    pub name: String,
+    /// Its address as the server saw it.
+    pub peer: String,
+}
+
+impl Operator {
+    /// `console 3 (felis ctl, 127.0.0.1:5000)`.
+    pub fn label(&self) -> String {
+        format!("console {} ({}, {})", self.client, self.name, self.peer)
+    }
+}
+
+/// The deadman's last trip: the lease holder's heartbeats stopped while the robot was active.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LinkLost {
+    /// Trips since the server started (a console shows each new one).
+    pub count: u32,
+    /// Controller time of the last heartbeat the control loop saw, s.
+    pub last_heartbeat_s: f64,
+    /// Controller time of the trip, s.
+    pub tripped_s: f64,
+    /// What happened (who went silent, in which mode, what the robot did).
+    pub message: String,
+}
+
+/// The operator lease: one console holds control, the others are spectators. Sent on every change
+/// and on connect.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct LeaseStatus {
+    /// Who holds control (`None`: nobody; the first [`Command::TakeControl`] gets it at once).
+    pub holder: Option<Operator>,
+    /// A console asking to take control from the holder, granted unless the holder refuses
+    /// within [`TAKEOVER_WAIT_S`].
+    pub takeover: Option<Operator>,
+    /// The deadman's last trip, if any.
+    pub link_lost: Option<LinkLost>,
+}
+
+/// Where this connection stands: sent when the server has judged its [`ClientMsg::Auth`] (and on
+/// connect, unauthenticated).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Session {
+    /// This connection's id (compare with [`LeaseStatus::holder`]).
+    pub client: u64,
+    /// The token was right: robot commands are possible (with the lease).
+    pub authenticated: bool,
+    /// What the console may do, in words.
+    pub message: String,
+}
+
 /// Server → client.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[allow(clippy::large_enum_variant)]
@@ -595,6 +665,10 @@ pub enum ServerMsg {
     },
     /// This server replays a recording; where the replay stands.
     Replay(ReplayStatus),
+    /// This connection's id and authentication.
+    Session(Session),
+    /// The operator lease.
+    Lease(LeaseStatus),
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -627,6 +701,29 @@ pub enum Command {
     },
     /// Replay transport (only a replay server accepts it).
     Replay(ReplayControl),
+    /// Take the operator lease: granted at once when nobody holds it, else the holder is asked
+    /// and it is granted unless refused within [`TAKEOVER_WAIT_S`].
+    TakeControl,
+    /// Give the lease up.
+    ReleaseControl,
+    /// The holder's answer to a pending takeover ([`LeaseStatus::takeover`]).
+    AnswerTakeover {
+        /// Hand control over (`false`: keep it).
+        allow: bool,
+    },
+}
+
+impl Command {
+    /// Acts on the robot or its world: needs an authenticated console holding the lease (Kill:
+    /// authenticated only, see [`Command::is_kill`]).
+    pub fn needs_lease(&self) -> bool {
+        matches!(self, Command::Request(_) | Command::MissionStart | Command::MissionAbort | Command::ResetScenario { .. } | Command::Velocity { .. })
+    }
+
+    /// The operator's kill: accepted from any authenticated console, on its own lane.
+    pub fn is_kill(&self) -> bool {
+        matches!(self, Command::Request(Request::Kill))
+    }
 }
 
 /// Replay transport commands.
@@ -690,6 +787,24 @@ pub enum ClientMsg {
         /// Frames processed, counting every frame of the connection.
         frames: u64,
     },
+    /// The console's first message: the server's token (`felis serve` prints a URL carrying it
+    /// in the fragment, `#token=…`) and a name the other consoles see. A wrong token closes the
+    /// connection.
+    Auth {
+        /// The token, at most [`MAX_TOKEN_BYTES`].
+        token: String,
+        /// The console's name, at most [`MAX_NAME_BYTES`].
+        name: String,
+    },
+    /// The lease holder's console is alive, every [`HEARTBEAT_PERIOD_S`] (the deadman,
+    /// [`DEADMAN_S`]).
+    Heartbeat,
+}
+
+/// The token in a console URL's fragment (`http://host:port/#token=abc` or `#abc&token=…`), if any.
+pub fn token_from_url(url: &str) -> Option<String> {
+    let (_, fragment) = url.split_once('#')?;
+    fragment.split('&').find_map(|kv| kv.strip_prefix("token=")).filter(|t| !t.is_empty()).map(str::to_string)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -822,7 +937,7 @@ fn validate_server(msg: &ServerMsg) -> Result<(), ProtocolError> {
                 return Err(invalid("replay times are not finite"));
             }
         }
-        ServerMsg::Stats(_) | ServerMsg::Reply(_) | ServerMsg::Pong { .. } | ServerMsg::Error { .. } => {}
+        ServerMsg::Stats(_) | ServerMsg::Reply(_) | ServerMsg::Pong { .. } | ServerMsg::Error { .. } | ServerMsg::Session(_) | ServerMsg::Lease(_) => {}
     }
     Ok(())
 }
@@ -833,6 +948,8 @@ fn validate_client(msg: &ClientMsg) -> Result<(), ProtocolError> {
         ClientMsg::Command { cmd: Command::Replay(ReplayControl::Seek { t_s }), .. } if !t_s.is_finite() => Err(invalid("seek time is not finite")),
         ClientMsg::Command { cmd: Command::Replay(ReplayControl::Speed { x }), .. } if !x.is_finite() => Err(invalid("replay speed is not finite")),
         ClientMsg::Ping { client_ms } if !client_ms.is_finite() => Err(invalid("ping time is not finite")),
+        ClientMsg::Auth { token, .. } if token.len() > MAX_TOKEN_BYTES => Err(invalid(format!("token longer than {MAX_TOKEN_BYTES} bytes"))),
+        ClientMsg::Auth { name, .. } if name.len() > MAX_NAME_BYTES => Err(invalid(format!("name longer than {MAX_NAME_BYTES} bytes"))),
         _ => Ok(()),
     }
 }
@@ -947,6 +1064,12 @@ mod tests {
                 warnings: vec!["the file was not closed properly".into()],
             }),
             ServerMsg::Cloud(PointCloud::quantise(1.0, [0.0; 3], &pts, &labels, LabelSource::Truth)),
+            ServerMsg::Session(Session { client: 3, authenticated: true, message: "operator".into() }),
+            ServerMsg::Lease(LeaseStatus {
+                holder: Some(Operator { client: 3, name: "browser console".into(), peer: "127.0.0.1:4000".into() }),
+                takeover: Some(Operator { client: 4, name: "felis ctl".into(), peer: "127.0.0.1:4001".into() }),
+                link_lost: Some(LinkLost { count: 1, last_heartbeat_s: 1.0, tripped_s: 1.5, message: "link lost".into() }),
+            }),
         ]
     }
 
@@ -975,12 +1098,30 @@ mod tests {
             ClientMsg::Command { id: 108, cmd: Command::Replay(ReplayControl::Speed { x: 0.5 }) },
             ClientMsg::Ping { client_ms: 3.25 },
             ClientMsg::Ack { frames: 123_456 },
+            ClientMsg::Heartbeat,
+            ClientMsg::Command { id: 109, cmd: Command::TakeControl },
+            ClientMsg::Command { id: 110, cmd: Command::ReleaseControl },
+            ClientMsg::Command { id: 111, cmd: Command::AnswerTakeover { allow: false } },
         ]);
         for msg in msgs {
             let frame = encode_client(&msg).unwrap();
             assert!(frame.len() < 32, "{msg:?} is {} bytes", frame.len());
             assert_eq!(decode_client(&frame).unwrap(), msg);
         }
+    }
+
+    #[test]
+    fn auth_carries_a_bounded_token_and_the_url_fragment_holds_it() {
+        let msg = ClientMsg::Auth { token: "ab".repeat(32), name: "browser console".into() };
+        assert_eq!(decode_client(&encode_client(&msg).unwrap()).unwrap(), msg);
+        let long = ClientMsg::Auth { token: "a".repeat(MAX_TOKEN_BYTES + 1), name: String::new() };
+        assert!(decode_client(&encode_client(&long).unwrap()).is_err());
+        assert_eq!(token_from_url("http://127.0.0.1:8480/#token=abc123").as_deref(), Some("abc123"));
+        assert_eq!(token_from_url("http://h:1/#x=1&token=t").as_deref(), Some("t"));
+        assert_eq!(token_from_url("http://h:1/?token=t"), None, "the query is not where the token goes");
+        assert_eq!(token_from_url("http://h:1/#token="), None);
+        assert!(Command::Request(Request::Kill).is_kill() && Command::Request(Request::Kill).needs_lease());
+        assert!(!Command::TakeControl.needs_lease() && !Command::Replay(ReplayControl::Play).needs_lease());
     }
 
     #[test]

@@ -95,6 +95,7 @@ fn serve(args: &Args, bind: std::net::SocketAddr) -> Result<()> {
     }
     let banner = format!("REPLAY of {} ({} messages)", args.file.display(), src.messages.len());
     let opts = ReplayOptions { play: !args.paused, speed: args.speed, repeat: args.repeat };
-    let server = crate::serve::Server::replay(src, opts, args.web_dir.clone(), 16)?;
+    let link = crate::serve::link::LinkConfig { loopback: bind.ip().is_loopback(), ..crate::serve::link::LinkConfig::new() };
+    let server = crate::serve::Server::replay_with(src, opts, args.web_dir.clone(), 16, link)?;
     crate::serve::serve_until_ctrl_c(server, bind, &banner)
 }

@@ -236,6 +236,14 @@ impl Mission {
         }
     }
 
+    /// The mission stops with the robot standing (the operator link was lost, `felis serve`'s
+    /// deadman): a walk or a push ends in Standing instead of the abort's Damping.
+    pub fn stop_standing(&mut self, why: &str) {
+        if !self.phase.is_terminal() {
+            self.fail_with(Failure::Aborted(why.to_string()), Stop::Stand);
+        }
+    }
+
     /// Records the rest of the trial into `handle` (from now: call it before the first tick to
     /// record the whole trial). The current phase is recorded at once.
     pub fn record_to(&mut self, handle: crate::record::RecordHandle) {

@@ -1,5 +1,9 @@
 //! The HTTP routes of `felis serve` (issue 7): `/` and its assets (the console bundle in `web/`, or a
 //! page saying it is missing), `/ws`, `/api/health`, `/api/state`.
+//!
+//! `/api/*` take the token as `Authorization: Bearer …` (issue 33): required off loopback, and a
+//! wrong one is refused (401) anywhere; on a loopback bind their `Host` must name loopback (403:
+//! a DNS-rebinding page). `/api/health` answers 503 with the reason once the watchdog tripped.
 
 use std::path::{Component, Path, PathBuf};
 use std::sync::Arc;
@@ -39,19 +43,50 @@ impl IntoResponse for ApiError {
 /// `/api/health`.
 #[derive(Debug, Serialize)]
 pub struct Health {
-    /// Always "ok" when answered.
+    /// "ok", or "fault" (answered with 503) once the watchdog tripped.
     pub status: &'static str,
+    /// Why the server is unhealthy.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
     /// `felis` version.
     pub version: &'static str,
     /// Console protocol version.
     pub protocol: u16,
 }
 
-async fn health() -> Json<Health> {
-    Json(Health { status: "ok", version: env!("CARGO_PKG_VERSION"), protocol: felis_shared::protocol::PROTOCOL_VERSION })
+/// Whether a `/api` request may be answered: `Err` with the status and why not.
+pub fn authorize(hub: &Hub, headers: &HeaderMap) -> Result<(), ApiError> {
+    let link = &hub.cfg.link;
+    if link.loopback
+        && let Some(h) = headers.get(header::HOST).and_then(|v| v.to_str().ok())
+        && !super::link::is_loopback_host(h)
+    {
+        return Err(ApiError(StatusCode::FORBIDDEN, format!("Host {h:?} is not a loopback name on a loopback-bound server")));
+    }
+    let given = headers.get(header::AUTHORIZATION).and_then(|v| v.to_str().ok()).map(|v| super::link::bearer(v).unwrap_or(""));
+    match given {
+        Some(t) if link.token.matches(t) => Ok(()),
+        Some(_) => Err(ApiError(StatusCode::UNAUTHORIZED, "wrong token".into())),
+        None if link.loopback => Ok(()),
+        None => Err(ApiError(StatusCode::UNAUTHORIZED, "this server is bound off loopback: send Authorization: Bearer TOKEN".into())),
+    }
 }
 
-async fn state(State(hub): State<Arc<Hub>>) -> Result<Response, ApiError> {
+async fn health(State(hub): State<Arc<Hub>>, headers: HeaderMap) -> Result<Response, ApiError> {
+    authorize(&hub, &headers)?;
+    let fault = lock(&hub.health_fault).clone();
+    let h = Health {
+        status: if fault.is_some() { "fault" } else { "ok" },
+        reason: fault.clone(),
+        version: env!("CARGO_PKG_VERSION"),
+        protocol: felis_shared::protocol::PROTOCOL_VERSION,
+    };
+    let code = if fault.is_some() { StatusCode::SERVICE_UNAVAILABLE } else { StatusCode::OK };
+    Ok((code, Json(h)).into_response())
+}
+
+async fn state(State(hub): State<Arc<Hub>>, headers: HeaderMap) -> Result<Response, ApiError> {
+    authorize(&hub, &headers)?;
     let s = lock(&hub.api_state).clone();
     match s {
         Some(s) => Ok(Json(s).into_response()),

@@ -15,11 +15,12 @@ use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 
 use axum::body::Bytes;
 use felis_shared::modes::{Mode, Request};
-use felis_shared::protocol::{self, BaseGoal, Command, FaultInfo, MissionMetrics, Phase, ReplayStatus, ServerMsg, Stats, TraceSample};
+use felis_shared::protocol::{self, BaseGoal, Command, FaultInfo, LeaseStatus, LinkLost, MissionMetrics, Operator, Phase, ReplayStatus, ServerMsg, Stats, TraceSample};
 use serde::Serialize;
 use tokio::sync::{mpsc, watch};
 
 use super::ServeConfig;
+use super::link::{self, LeaseTable, LeaseVerdict};
 
 /// Trace history kept for late clients, samples (50 Hz → 20 s).
 pub const TRACE_HISTORY: usize = 1000;
@@ -27,6 +28,8 @@ pub const TRACE_HISTORY: usize = 1000;
 const DIRECT_QUEUE: usize = 32;
 /// Commands queued for the control loop.
 const COMMAND_QUEUE: usize = 256;
+/// Kill replies waiting for the control loop's next tick (the kill itself is a flag: never full).
+const KILL_REPLIES: usize = 256;
 
 /// Locks a mutex, recovering the data if a holder panicked (the data here stays consistent: each
 /// holder only replaces values).
@@ -60,6 +63,8 @@ struct ClientSlot {
 pub struct ClientHandle {
     /// Client id.
     pub id: u64,
+    /// Its address as the server saw it (`in-process` for channel connections).
+    pub peer: String,
     /// Stream frames.
     pub stream: mpsc::Receiver<Bytes>,
     /// Sender of replies and errors to this client.
@@ -151,6 +156,8 @@ pub struct ApiState {
     pub control_loop: LoopStats,
     /// Connected clients.
     pub clients: u32,
+    /// Who holds control, who asks for it, the deadman's last trip.
+    pub lease: LeaseStatus,
     /// Where the replay stands (`felis replay --bind` only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub replay: Option<ReplayStatus>,
@@ -204,6 +211,18 @@ pub struct Hub {
     pub goal: Mutex<Option<BaseGoal>>,
     /// Clouds skipped because the labeller was busy.
     pub clouds_skipped: AtomicU64,
+    /// The operator lease.
+    lease: Mutex<LeaseTable>,
+    /// Latest `Lease` frame (none until the lease first changes).
+    pub lease_frame: watch::Sender<Option<Bytes>>,
+    /// Heartbeats from the lease holder (and grants) so far: the deadman watches it move.
+    pub heartbeats: AtomicU64,
+    kill_flag: AtomicBool,
+    kill_replies: Mutex<Vec<(u32, mpsc::Sender<Bytes>)>>,
+    /// Why the server is unhealthy (a stalled or dead control loop); latched until a world reset.
+    pub health_fault: Mutex<Option<String>>,
+    /// Test hook: the control loop sleeps this long in its next tick, ms (a stall).
+    pub inject_stall_ms: AtomicU64,
 }
 
 impl Hub {
@@ -227,6 +246,13 @@ impl Hub {
             loop_stats: Mutex::new(LoopStats::default()),
             goal: Mutex::new(None),
             clouds_skipped: AtomicU64::new(0),
+            lease: Mutex::new(LeaseTable::default()),
+            lease_frame: watch::Sender::new(None),
+            heartbeats: AtomicU64::new(0),
+            kill_flag: AtomicBool::new(false),
+            kill_replies: Mutex::new(Vec::new()),
+            health_fault: Mutex::new(None),
+            inject_stall_ms: AtomicU64::new(0),
         }
     }
 
@@ -235,21 +261,146 @@ impl Hub {
         self.stop.load(Ordering::Relaxed)
     }
 
-    /// Registers a client with a stream queue of `cfg.client_queue` frames.
+    /// Registers an in-process client (tests drive connections over channels).
     pub fn register(&self) -> ClientHandle {
+        self.register_from("in-process".into())
+    }
+
+    /// Registers a client from `peer` with a stream queue of `cfg.client_queue` frames.
+    pub fn register_from(&self, peer: String) -> ClientHandle {
         let id = self.next_client.fetch_add(1, Ordering::Relaxed);
         let (stream_tx, stream) = mpsc::channel(self.cfg.client_queue.max(1));
         let (direct_tx, direct) = mpsc::channel(DIRECT_QUEUE);
         let counters = Arc::new(ClientCounters::default());
         lock(&self.clients).push(ClientSlot { id, stream: stream_tx, counters: counters.clone() });
-        tracing::info!(client = id, "console connected");
-        ClientHandle { id, stream, direct_tx, direct, counters }
+        tracing::info!(client = id, peer = %peer, "console connected");
+        ClientHandle { id, peer, stream, direct_tx, direct, counters }
     }
 
-    /// Removes a client.
+    /// Removes a client; its lease and takeover request end.
     pub fn unregister(&self, id: u64) {
         lock(&self.clients).retain(|c| c.id != id);
         tracing::info!(client = id, "console disconnected");
+        let mut lease = lock(&self.lease);
+        let (changed, granted) = lease.forget(id);
+        if let Some(t) = granted {
+            link::reply_takeover(&t, Ok(String::new()), self.mode());
+        }
+        if changed {
+            self.publish_lease(&lease);
+        }
+    }
+
+    /// The mode of the newest `/api/state` (Idle before the first tick).
+    pub fn mode(&self) -> Mode {
+        lock(&self.api_state).as_ref().map_or(Mode::Idle, |s| s.mode)
+    }
+
+    fn publish_lease(&self, lease: &LeaseTable) {
+        self.lease_frame.send_replace(encode(&ServerMsg::Lease(lease.status())));
+    }
+
+    /// The lease as the consoles see it.
+    pub fn lease_status(&self) -> LeaseStatus {
+        lock(&self.lease).status()
+    }
+
+    /// Why `client` may not command the robot (`None`: it holds the lease).
+    pub fn lease_refusal(&self, client: u64) -> Option<String> {
+        lock(&self.lease).refusal(client)
+    }
+
+    /// A heartbeat from `client`: counted when it holds the lease.
+    pub fn heartbeat(&self, client: u64) {
+        if lock(&self.lease).holds(client) {
+            self.heartbeats.fetch_add(1, Ordering::Relaxed);
+        }
+    }
+
+    /// `by` asks for control. A grant counts as a heartbeat (the new holder's deadman starts now).
+    pub fn take_control(&self, by: Operator, id: u32, reply: mpsc::Sender<Bytes>) -> LeaseVerdict {
+        let mut lease = lock(&self.lease);
+        let v = lease.take(by, id, reply);
+        if !matches!(v, LeaseVerdict::Refused(_)) {
+            self.heartbeats.fetch_add(1, Ordering::Relaxed);
+            self.publish_lease(&lease);
+        }
+        v
+    }
+
+    /// The holder `client` answers the pending takeover.
+    pub fn answer_takeover(&self, client: u64, allow: bool) -> LeaseVerdict {
+        let mut lease = lock(&self.lease);
+        let (v, asker) = lease.answer(client, allow);
+        if let Some((t, outcome)) = asker {
+            link::reply_takeover(&t, outcome, self.mode());
+            self.heartbeats.fetch_add(1, Ordering::Relaxed);
+            self.publish_lease(&lease);
+        }
+        v
+    }
+
+    /// The takeover `seq` waited its time: granted unless answered meanwhile.
+    pub fn expire_takeover(&self, seq: u64) {
+        let mut lease = lock(&self.lease);
+        if let Some(t) = lease.expire(seq) {
+            link::reply_takeover(&t, Ok(String::new()), self.mode());
+            self.heartbeats.fetch_add(1, Ordering::Relaxed);
+            self.publish_lease(&lease);
+        }
+    }
+
+    /// `client` gives control up.
+    pub fn release_control(&self, client: u64) -> LeaseVerdict {
+        let mut lease = lock(&self.lease);
+        match lease.release(client) {
+            None => LeaseVerdict::Refused("you do not hold control".into()),
+            Some(granted) => {
+                if let Some(t) = granted {
+                    link::reply_takeover(&t, Ok(String::new()), self.mode());
+                }
+                self.publish_lease(&lease);
+                LeaseVerdict::Done("control released".into())
+            }
+        }
+    }
+
+    /// The deadman tripped: every console is told (and a returning one sees it).
+    pub fn note_link_lost(&self, mut lost: LinkLost) {
+        let mut lease = lock(&self.lease);
+        lost.count = lease.link_lost.as_ref().map_or(1, |l| l.count + 1);
+        tracing::warn!(message = %lost.message, "deadman");
+        lease.link_lost = Some(lost);
+        self.publish_lease(&lease);
+    }
+
+    /// Kill on its own lane: a flag the control loop reads before anything else each tick, so no
+    /// queue can hold it back. The reply comes from that tick's verdict.
+    pub fn submit_kill(&self, id: u32, reply: mpsc::Sender<Bytes>) {
+        {
+            let mut replies = lock(&self.kill_replies);
+            if replies.len() < KILL_REPLIES {
+                replies.push((id, reply));
+            }
+        }
+        self.kill_flag.store(true, Ordering::SeqCst);
+    }
+
+    /// The kills since the last call (`None`: none), with their replies.
+    pub fn take_kills(&self) -> Option<Vec<(u32, mpsc::Sender<Bytes>)>> {
+        if !self.kill_flag.swap(false, Ordering::SeqCst) {
+            return None;
+        }
+        Some(std::mem::take(&mut *lock(&self.kill_replies)))
+    }
+
+    /// Marks the server unhealthy with `why` (the first reason is kept).
+    pub fn fault(&self, why: String) {
+        let mut f = lock(&self.health_fault);
+        if f.is_none() {
+            tracing::error!(reason = %why, "watchdog");
+            *f = Some(why);
+        }
     }
 
     /// Connected clients.

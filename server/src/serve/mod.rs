@@ -11,10 +11,18 @@
 //! - `scene`: labels each cloud from the latest perception run (10 Hz) and, at `--perception-hz`,
 //!   runs perception + the affordance on a low-priority thread; scene primitives go out on change;
 //! - tokio (`http`, `ws`): the HTTP routes and one task pair per WebSocket client, fed by [`hub`]'s
-//!   bounded per-client queues: a slow client drops frames (counted), a vanished one is removed.
+//!   bounded per-client queues: a slow client drops frames (counted), a vanished one is removed;
+//! - `watchdog`: marks the server unhealthy (`/api/health` 503) when the control loop stops
+//!   ticking or its thread dies.
+//!
+//! The operator link (issue 33, [`link`], docs/operator-link.md): `/ws` checks the Origin, robot
+//! commands need the token and the operator lease, Kill has its own lane, the deadman stops an
+//! active robot whose operator's heartbeats stop, the loop's watchdog damps it on a stall, and
+//! SIGTERM / SIGINT damp it before the server exits.
 
 pub mod http;
 pub mod hub;
+pub mod link;
 pub mod live_mission;
 pub mod model;
 pub mod replay;
@@ -32,6 +40,7 @@ use std::thread::JoinHandle;
 use anyhow::{Context, Result};
 
 pub use hub::Hub;
+use hub::lock;
 
 /// Arguments of `felis serve`.
 #[derive(Debug, Clone, clap::Args)]
@@ -63,6 +72,41 @@ pub struct Args {
     /// Live missions' settings as TOML over the preset (`mission::MissionConfig`).
     #[arg(long, value_name = "FILE.toml")]
     pub config: Option<PathBuf>,
+    /// The link's options (token, origins, watchdog).
+    #[command(flatten)]
+    pub link: LinkArgs,
+}
+
+/// The operator link's options of `felis serve` and `felis replay --bind`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct LinkArgs {
+    /// Read the token from this file instead of drawing a fresh one (at least 16 printable
+    /// characters; `felis ctl --token-file` reads the same file).
+    #[arg(long, value_name = "FILE")]
+    pub token_file: Option<PathBuf>,
+    /// Another origin whose pages may open /ws (scheme://host[:port]); repeatable. The server's
+    /// own origin always may.
+    #[arg(long, value_name = "URL")]
+    pub allow_origin: Vec<String>,
+    /// Watchdog: a control tick this much later than its deadline damps the robot and fails
+    /// /api/health, ms.
+    #[arg(long, default_value_t = link::STALL_MS)]
+    pub stall_ms: f64,
+}
+
+impl LinkArgs {
+    /// The link settings for a server bound to `bind`.
+    pub fn resolve(&self, bind: SocketAddr) -> Result<link::LinkConfig> {
+        let mut cfg = link::LinkConfig::new();
+        if let Some(f) = &self.token_file {
+            cfg.token = link::Token::from_file(f)?;
+        }
+        cfg.allowed_origins = self.allow_origin.iter().map(|o| link::normalise_origin(o)).collect::<Result<_, _>>()?;
+        cfg.loopback = bind.ip().is_loopback();
+        anyhow::ensure!(self.stall_ms.is_finite() && self.stall_ms > 0.0, "--stall-ms must be positive");
+        cfg.stall_ms = self.stall_ms;
+        Ok(cfg)
+    }
 }
 
 /// Everything a server needs, resolved.
@@ -89,6 +133,8 @@ pub struct ServeConfig {
     /// Live missions' settings before the server's own (confirmations from the console, longer
     /// waits): the preset's, or a `--config` file's over it.
     pub mission: crate::mission::MissionConfig,
+    /// Token, origins, lease, deadman, watchdog and limits.
+    pub link: link::LinkConfig,
 }
 
 impl ServeConfig {
@@ -105,8 +151,29 @@ impl ServeConfig {
             client_queue: 16,
             record: None,
             mission: crate::mission::MissionConfig::default(),
+            link: link::LinkConfig::new(),
         }
     }
+}
+
+/// The control loop not ticking this long marks the server unhealthy, s (the loop's own
+/// watchdog damps the robot when it wakes; a dead or hung loop cannot).
+pub const WATCHDOG_SILENCE_S: f64 = 1.0;
+
+/// The watchdog thread: every 50 ms, whether the control loop ticked since.
+fn spawn_watchdog(hub: Arc<Hub>) -> Result<JoinHandle<()>> {
+    Ok(std::thread::Builder::new().name("felis-watchdog".into()).spawn(move || {
+        let mut last = (lock(&hub.loop_stats).ticks, std::time::Instant::now());
+        while !hub.stopping() {
+            std::thread::sleep(std::time::Duration::from_millis(50));
+            let ticks = lock(&hub.loop_stats).ticks;
+            if ticks != last.0 {
+                last = (ticks, std::time::Instant::now());
+            } else if ticks > 0 && last.1.elapsed().as_secs_f64() > WATCHDOG_SILENCE_S {
+                hub.fault(format!("the control loop has not ticked for {:.1} s (tick {ticks})", last.1.elapsed().as_secs_f64()));
+            }
+        }
+    })?)
 }
 
 /// The repository's `web/` folder.
@@ -129,14 +196,27 @@ impl Server {
         let (cloud_tx, cloud_rx) = std::sync::mpsc::sync_channel(1);
         let sim = sim_loop::SimLoop::new(&cfg, scenario, hub.clone(), cloud_tx).context("building the simulation")?;
         let mut threads = Vec::new();
-        threads.push(std::thread::Builder::new().name("felis-sim".into()).spawn(move || sim.run())?);
+        let sim_hub = hub.clone();
+        threads.push(std::thread::Builder::new().name("felis-sim".into()).spawn(move || {
+            if let Err(panic) = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| sim.run())) {
+                let why = panic.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| panic.downcast_ref::<String>().cloned()).unwrap_or_default();
+                sim_hub.fault(format!("the control loop thread died: {why}"));
+            }
+        })?);
         threads.extend(scene::spawn(hub.clone(), cloud_rx, cfg.perception_hz)?);
+        threads.push(spawn_watchdog(hub.clone())?);
         Ok(Self { hub, threads })
     }
 
     /// A server that replays a recording instead of running the simulator (`felis replay --bind`).
     pub fn replay(src: replay::ReplaySource, opts: replay::ReplayOptions, web_dir: Option<PathBuf>, client_queue: usize) -> Result<Self> {
+        Self::replay_with(src, opts, web_dir, client_queue, link::LinkConfig::new())
+    }
+
+    /// [`Server::replay`] with these link settings (`felis replay --bind` off loopback).
+    pub fn replay_with(src: replay::ReplaySource, opts: replay::ReplayOptions, web_dir: Option<PathBuf>, client_queue: usize, link: link::LinkConfig) -> Result<Self> {
         let mut cfg = ServeConfig::new(&src.scenario, src.seed);
+        cfg.link = link;
         cfg.perception_hz = 0.0;
         cfg.policy = None;
         cfg.client_queue = client_queue;
@@ -189,10 +269,11 @@ pub fn tune_socket(tcp: &mut tokio::net::TcpStream) {
     }
 }
 
-/// Serves `router` on `listener` with [`tune_socket`] applied to every connection.
+/// Serves `router` on `listener` with [`tune_socket`] applied to every connection (each
+/// request knows its peer's address).
 pub async fn serve_on(listener: tokio::net::TcpListener, router: axum::Router) -> std::io::Result<()> {
     use axum::serve::ListenerExt;
-    axum::serve(listener.tap_io(tune_socket), router).await
+    axum::serve(listener.tap_io(tune_socket), router.into_make_service_with_connect_info::<SocketAddr>()).await
 }
 
 /// `felis serve`.
@@ -208,12 +289,47 @@ pub fn run(args: Args) -> Result<()> {
     }
     cfg.record = args.record;
     cfg.mission = crate::mission::MissionConfig::resolve(args.config.as_deref(), Some(args.preset))?;
+    cfg.link = args.link.resolve(args.bind)?;
     let server = Server::start(cfg)?;
     let banner = format!("scenario {}, seed {}, {} mission preset", args.scenario, args.seed, args.preset.name());
     serve_until_ctrl_c(server, args.bind, &banner)
 }
 
-/// Serves `server` on `bind` until Ctrl-C, then stops its threads.
+/// The console URL with the token in its fragment (never sent to a server, kept out of logs).
+pub fn console_url(addr: SocketAddr, token: &link::Token) -> String {
+    format!("http://{addr}/#token={}", token.expose())
+}
+
+/// SIGINT (Ctrl-C) or SIGTERM.
+async fn shutdown_signal() -> &'static str {
+    #[cfg(unix)]
+    {
+        let mut term = match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
+            Ok(t) => t,
+            Err(e) => {
+                tracing::warn!(error = %e, "SIGTERM handler not installed");
+                return match tokio::signal::ctrl_c().await {
+                    Ok(()) => "SIGINT",
+                    Err(_) => std::future::pending().await,
+                };
+            }
+        };
+        tokio::select! {
+            r = tokio::signal::ctrl_c() => match r { Ok(()) => "SIGINT", Err(_) => std::future::pending().await },
+            _ = term.recv() => "SIGTERM",
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        match tokio::signal::ctrl_c().await {
+            Ok(()) => "SIGINT",
+            Err(_) => std::future::pending().await,
+        }
+    }
+}
+
+/// Serves `server` on `bind` until SIGINT (Ctrl-C) or SIGTERM; then the control loop damps the
+/// robot, the recording is closed, the threads stop.
 pub fn serve_until_ctrl_c(server: Server, bind: SocketAddr, banner: &str) -> Result<()> {
     let rt = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
@@ -222,16 +338,22 @@ pub fn serve_until_ctrl_c(server: Server, bind: SocketAddr, banner: &str) -> Res
         .build()
         .context("starting the async runtime")?;
     let router = server.router();
+    let hub = server.hub.clone();
     rt.block_on(async move {
         let listener = tokio::net::TcpListener::bind(bind).await.with_context(|| format!("binding {bind}"))?;
         let addr = listener.local_addr()?;
-        eprintln!("felis: console at http://{addr}/  ({banner}; Ctrl-C stops)");
+        eprintln!("felis: console at {}  ({banner}; Ctrl-C stops)", console_url(addr, &hub.cfg.link.token));
+        if !hub.cfg.link.loopback {
+            eprintln!("felis: bound off loopback ({addr}): every route and the stream need the token; open the URL with this machine's address");
+        }
         use axum::serve::ListenerExt;
-        axum::serve(listener.tap_io(tune_socket), router)
-            .with_graceful_shutdown(async {
-                if tokio::signal::ctrl_c().await.is_err() {
-                    std::future::pending::<()>().await;
-                }
+        axum::serve(listener.tap_io(tune_socket), router.into_make_service_with_connect_info::<SocketAddr>())
+            .with_graceful_shutdown(async move {
+                let sig = shutdown_signal().await;
+                tracing::warn!(signal = sig, "stopping: the robot goes to Damping, the recording is closed");
+                eprintln!("felis: {sig}: damping the robot, closing the recording");
+                // The consoles' send loops close on it, so the graceful shutdown does not wait on them.
+                hub.stop.store(true, Ordering::SeqCst);
             })
             .await
             .context("serving")

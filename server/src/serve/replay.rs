@@ -757,11 +757,22 @@ impl ReplayLoop {
                     }
                     Err(why) => Outcome::Refused(why.to_string()),
                 },
-                Command::Request(_) | Command::Velocity { .. } | Command::MissionStart | Command::MissionAbort | Command::ResetScenario { .. } => {
-                    Outcome::Refused(REPLAY_REFUSAL.into())
-                }
+                Command::Request(_)
+                | Command::Velocity { .. }
+                | Command::MissionStart
+                | Command::MissionAbort
+                | Command::ResetScenario { .. }
+                | Command::TakeControl
+                | Command::ReleaseControl
+                | Command::AnswerTakeover { .. } => Outcome::Refused(REPLAY_REFUSAL.into()),
             };
             if let Some(f) = hub::encode(&ServerMsg::Reply(Reply { id, outcome })) {
+                reply.try_send(f).ok();
+            }
+        }
+        // A kill on the kill lane: a recording has no robot to kill.
+        for (id, reply) in self.hub.take_kills().unwrap_or_default() {
+            if let Some(f) = hub::encode(&ServerMsg::Reply(Reply { id, outcome: Outcome::Refused(REPLAY_REFUSAL.into()) })) {
                 reply.try_send(f).ok();
             }
         }
@@ -878,6 +889,7 @@ impl ReplayLoop {
             last_fault: telemetry.control.last_fault.clone(),
             control_loop: *lock(&self.hub.loop_stats),
             clients: self.hub.client_count() as u32,
+            lease: self.hub.lease_status(),
             replay: Some(self.status()),
             recording: None,
         };

@@ -13,6 +13,15 @@
 //! go to its FSM as operator requests (applied, they end it), and its perception runs, plan
 //! (goal, contact points, spline), phase, awaited button and failure reason are streamed. When it
 //! ends, the loop goes on with the mission's robot and controller (controller time continuous).
+//!
+//! The operator link (issue 33): each tick first takes the hub's kill lane (a flag no queue can
+//! hold back) and answers those kills from that tick's verdict; the deadman stops an active robot
+//! (Walking, Pedipulation, a mission) when the lease holder's heartbeats stop for `DEADMAN_S` of
+//! controller time (zero velocity and Standing; a mission stops with the robot standing) and
+//! damps it when they are not back within `DEADMAN_DAMPING_S`; a tick that wakes more than
+//! `stall_ms` late damps the robot and marks the server unhealthy; world resets are built on a
+//! thread of their own (as missions are) and limited to one a `reset_min_interval_s`; when the
+//! server stops, the robot is damped before the loop ends (and the recorder closes its file).
 
 use std::sync::mpsc::{Receiver, SyncSender, TrySendError};
 use std::sync::Arc;
@@ -27,6 +36,7 @@ use felis_shared::protocol::{
 };
 
 use super::hub::{self, ApiPose, ApiState, ApiVerdict, Hub, LoopStats, PendingCommand, lock};
+use felis_shared::protocol::LinkLost;
 use super::live_mission::{self, Pending, Route};
 use crate::mission::Mission;
 use super::model::{self, DrawModel};
@@ -48,6 +58,8 @@ pub const TELEMETRY_DECIMATION: u64 = 4;
 pub const VELOCITY_TIMEOUT_S: f64 = 0.5;
 /// Reason given for replay controls on a live server.
 pub const NOT_A_REPLAY: &str = "this server runs live (felis serve): replay controls need `felis replay FILE.mcap --bind ADDR`";
+/// Ticks the loop runs after the server stops, for the damping to take (20 ms).
+pub const EXIT_TICKS: u32 = 4;
 /// Reason given for Abort mission when none runs.
 pub const NO_MISSION: &str = "no mission is running";
 
@@ -63,6 +75,39 @@ pub struct CloudJob {
     pub q_base_w: [f64; 4],
     /// World revision it belongs to.
     pub world_revision: u32,
+}
+
+/// Kills waiting for the verdict of their tick (id, reply queue).
+type Kills = Vec<(u32, tokio::sync::mpsc::Sender<axum::body::Bytes>)>;
+
+/// A world being built off the loop's thread for a reset, and who asked.
+struct PendingWorld {
+    rx: Receiver<Result<SimRobot, String>>,
+    seed: u64,
+    id: u32,
+    reply: tokio::sync::mpsc::Sender<axum::body::Bytes>,
+}
+
+impl PendingWorld {
+    fn spawn(scenario: Scenario, seed: u64, id: u32, reply: tokio::sync::mpsc::Sender<axum::body::Bytes>) -> Result<Self, String> {
+        let (tx, rx) = std::sync::mpsc::sync_channel(1);
+        std::thread::Builder::new()
+            .name("felis-world-build".into())
+            .spawn(move || {
+                tx.send(SimRobot::from_scenario(&scenario, seed).map_err(|e| e.to_string())).ok();
+            })
+            .map(|_| Self { rx, seed, id, reply })
+            .map_err(|e| format!("could not start the world builder thread: {e}"))
+    }
+}
+
+/// The deadman's state: the heartbeat count last seen and when (controller time), the trip.
+#[derive(Debug, Default)]
+struct Deadman {
+    seen: u64,
+    last_s: f64,
+    tripped_s: Option<f64>,
+    damped: bool,
 }
 
 /// A request waiting for the verdict of its tick.
@@ -107,6 +152,11 @@ pub struct SimLoop {
     time_offset_s: f64,
     /// Set when the robot was swapped (mission start or end): the policy driver starts over.
     robot_swapped: bool,
+    /// A world being built for a reset.
+    pending_world: Option<PendingWorld>,
+    /// When the last reset was started (wall clock).
+    last_reset: Option<Instant>,
+    deadman: Deadman,
 }
 
 impl SimLoop {
@@ -157,6 +207,9 @@ impl SimLoop {
             mission_scene_revision: 0,
             time_offset_s: 0.0,
             robot_swapped: false,
+            pending_world: None,
+            last_reset: None,
+            deadman: Deadman::default(),
         };
         s.publish_hello();
         Ok(s)
@@ -198,9 +251,18 @@ impl SimLoop {
         }
     }
 
-    /// Rebuilds the world (same scenario) with `seed`.
+    /// Rebuilds the world (same scenario) with `seed` on this thread (after a simulation failure;
+    /// the console's resets are built off it, `PendingWorld`).
     fn reset(&mut self, seed: u64) -> Result<(), String> {
-        let robot = Box::new(SimRobot::from_scenario(&self.scenario, seed).map_err(|e| e.to_string())?);
+        let robot = SimRobot::from_scenario(&self.scenario, seed).map_err(|e| e.to_string())?;
+        self.install_world(robot, seed);
+        Ok(())
+    }
+
+    /// Installs a freshly built world of `seed`: a new world revision, Idle, no mission; the
+    /// watchdog's fault is cleared with the old world.
+    fn install_world(&mut self, robot: SimRobot, seed: u64) {
+        let robot = Box::new(robot);
         if self.mission.take().is_some() {
             tracing::info!("world reset: the running mission is dropped");
         }
@@ -224,8 +286,134 @@ impl SimLoop {
         self.publish_hello();
         // Late clients get the (now empty) history; connected ones clear on the new revision.
         self.hub.publish_msg(&ServerMsg::Traces(Traces { samples: Vec::new() }));
+        if lock(&self.hub.health_fault).take().is_some() {
+            tracing::info!("world reset: the watchdog's fault is cleared");
+        }
         tracing::info!(seed, revision = self.world_revision, "world reset");
-        Ok(())
+    }
+
+    /// Adopts the world being built for a reset once it is ready.
+    fn adopt_world(&mut self) {
+        let Some(p) = &self.pending_world else { return };
+        let built = match p.rx.try_recv() {
+            Ok(r) => r,
+            Err(std::sync::mpsc::TryRecvError::Empty) => return,
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => Err("the world builder thread ended without a world".into()),
+        };
+        let Some(p) = self.pending_world.take() else { return };
+        let outcome = match built {
+            Ok(robot) => {
+                self.install_world(robot, p.seed);
+                Outcome::Accepted(self.controller.mode())
+            }
+            Err(e) => Outcome::Refused(format!("reset failed: {e}")),
+        };
+        Self::reply(&p.reply, p.id, outcome);
+    }
+
+    /// The mode now (the mission's while one runs).
+    fn mode(&self) -> Mode {
+        self.mission.as_ref().map_or_else(|| self.controller.mode(), Mission::mode)
+    }
+
+    /// An operator request to whichever controller is in command.
+    fn operator_request(&mut self, r: Request) {
+        match &mut self.mission {
+            Some(m) => m.operator_request(r),
+            None => self.controller.submit(r, RequestSource::Operator),
+        }
+    }
+
+    /// Damps the robot (SoftAbort; a mission aborts) unless it is at rest already.
+    fn damp(&mut self, why: &str) {
+        if matches!(self.mode(), Mode::Idle | Mode::Killed | Mode::Damping) {
+            return;
+        }
+        tracing::warn!(reason = why, mode = ?self.mode(), "damping the robot");
+        self.cmd_vel_until_s = f64::NEG_INFINITY;
+        match &mut self.mission {
+            Some(m) => m.abort(why),
+            None => self.controller.submit(Request::SoftAbort, RequestSource::Operator),
+        }
+    }
+
+    /// The kill lane: the kills since the last tick go to the controller before anything else.
+    fn take_kills(&mut self) -> Kills {
+        let Some(kills) = self.hub.take_kills() else { return Vec::new() };
+        self.operator_request(Request::Kill);
+        self.cmd_vel_until_s = f64::NEG_INFINITY;
+        kills
+    }
+
+    /// Answers this tick's kills from its verdict.
+    fn answer_kills(kills: Kills, report: &TickReport) {
+        if kills.is_empty() {
+            return;
+        }
+        let outcome = if report.decision.applied.is_some_and(|a| a.request == Request::Kill) {
+            Outcome::Accepted(report.mode)
+        } else {
+            match report.decision.refused.iter().find(|(s, _)| s.request == Request::Kill) {
+                Some((_, why)) => Outcome::Refused(why.to_string()),
+                None => Outcome::Refused("no verdict for this kill".into()),
+            }
+        };
+        for (id, reply) in kills {
+            Self::reply(&reply, id, outcome.clone());
+        }
+    }
+
+    /// The deadman: heartbeats of the lease holder (any holder's: a console that takes over or
+    /// comes back carries on) seen by this tick, and what their silence does.
+    fn deadman(&mut self, now_s: f64) {
+        let hb = self.hub.heartbeats.load(Ordering::Relaxed);
+        if hb != self.deadman.seen {
+            self.deadman.seen = hb;
+            self.deadman.last_s = now_s;
+            if let Some(t) = self.deadman.tripped_s.take() {
+                tracing::info!(after_s = now_s - t, "operator link back");
+            }
+        }
+        let link = &self.hub.cfg.link;
+        let mode = self.mode();
+        let active = self.mission.as_ref().is_some_and(|m| !m.phase().is_terminal()) || matches!(mode, Mode::Walking | Mode::Pedipulation);
+        let silent_s = now_s - self.deadman.last_s;
+        match self.deadman.tripped_s {
+            None if active && silent_s > link.deadman_s => {
+                let holder = self.hub.lease_status().holder.map_or_else(|| "nobody holds control (the operator's console left)".to_string(), |h| format!("{} went silent", h.label()));
+                let why = format!("link lost: no heartbeat for {silent_s:.2} s in {}; {holder}", mode.label());
+                let did = match &mut self.mission {
+                    Some(m) => {
+                        m.stop_standing(&why);
+                        "the mission stopped, the robot stands"
+                    }
+                    None => {
+                        self.controller.submit(Request::Stand, RequestSource::Operator);
+                        "zero velocity, Standing"
+                    }
+                };
+                self.cmd_vel_until_s = f64::NEG_INFINITY;
+                self.deadman.tripped_s = Some(now_s);
+                self.deadman.damped = false;
+                let message = format!("{why}: {did}; Damping unless the link is back within {} s", link.deadman_damping_s);
+                self.hub.note_link_lost(LinkLost { count: 0, last_heartbeat_s: self.deadman.last_s, tripped_s: now_s, message });
+            }
+            Some(t) if !self.deadman.damped && now_s - t > link.deadman_damping_s => {
+                self.deadman.damped = true;
+                let why = format!("link lost: not back within {} s", link.deadman_damping_s);
+                self.damp(&why);
+                self.hub.note_link_lost(LinkLost { count: 0, last_heartbeat_s: self.deadman.last_s, tripped_s: t, message: format!("{why}: Damping") });
+            }
+            _ => {}
+        }
+    }
+
+    /// The loop's watchdog: a tick `late_s` late (beyond `stall_ms`) damps the robot and fails
+    /// `/api/health`.
+    fn stalled(&mut self, late_s: f64) {
+        let why = format!("control loop stalled: tick {} woke {:.1} ms late (limit {} ms)", self.tick, late_s * 1e3, self.hub.cfg.link.stall_ms);
+        self.hub.fault(why.clone());
+        self.damp(&why);
     }
 
     fn reply(to: &tokio::sync::mpsc::Sender<axum::body::Bytes>, id: u32, outcome: Outcome) {
@@ -278,11 +466,24 @@ impl SimLoop {
                     None => Self::reply(&reply, id, Outcome::Refused(NO_MISSION.into())),
                 },
                 Command::ResetScenario { seed } => {
-                    let outcome = match self.reset(seed.unwrap_or(self.seed)) {
-                        Ok(()) => Outcome::Accepted(self.controller.mode()),
-                        Err(e) => Outcome::Refused(format!("reset failed: {e}")),
-                    };
-                    Self::reply(&reply, id, outcome);
+                    let min_s = self.hub.cfg.link.reset_min_interval_s;
+                    if self.pending_world.is_some() {
+                        Self::reply(&reply, id, Outcome::Refused("a reset is already being built".into()));
+                    } else if self.last_reset.is_some_and(|t| t.elapsed().as_secs_f64() < min_s) {
+                        Self::reply(&reply, id, Outcome::Refused(format!("world resets are limited to one every {min_s} s")));
+                    } else {
+                        // Answered once the world is built (see `adopt_world`).
+                        match PendingWorld::spawn(self.scenario.clone(), seed.unwrap_or(self.seed), id, reply.clone()) {
+                            Ok(p) => {
+                                self.pending_world = Some(p);
+                                self.last_reset = Some(Instant::now());
+                            }
+                            Err(why) => Self::reply(&reply, id, Outcome::Refused(why)),
+                        }
+                    }
+                }
+                Command::TakeControl | Command::ReleaseControl | Command::AnswerTakeover { .. } => {
+                    Self::reply(&reply, id, Outcome::Refused("the lease is the connection's, not the loop's".into()));
                 }
                 Command::Velocity { .. } if self.mission.is_some() => {
                     Self::reply(&reply, id, Outcome::Refused("a mission is running: its navigation policy commands the velocity".into()));
@@ -348,12 +549,31 @@ impl SimLoop {
         let mut busy_max = Duration::ZERO;
         let mut stats = LoopStats::default();
         let mut last_revision = self.world_revision;
-        while !self.hub.stopping() {
+        // Ticks left once the server stops (the robot is damped first).
+        let mut exit_ticks: Option<u32> = None;
+        loop {
+            if self.hub.stopping() {
+                match exit_ticks {
+                    None => {
+                        self.damp("the server is stopping");
+                        exit_ticks = Some(EXIT_TICKS);
+                    }
+                    Some(0) => break,
+                    Some(n) => exit_ticks = Some(n - 1),
+                }
+            }
             let started = Instant::now();
+            let stall_ms = self.hub.inject_stall_ms.swap(0, Ordering::Relaxed);
+            if stall_ms > 0 {
+                std::thread::sleep(Duration::from_millis(stall_ms));
+            }
             let wall_s = clock.now_s();
             let now_s = wall_s + self.time_offset_s;
+            let kills = self.take_kills();
             let waiting = self.drain_commands(now_s);
             self.adopt_mission();
+            self.adopt_world();
+            self.deadman(now_s);
             if self.world_revision != last_revision || self.robot_swapped {
                 last_revision = self.world_revision;
                 self.robot_swapped = false;
@@ -362,11 +582,12 @@ impl SimLoop {
                 }
             }
             if self.mission.is_some() {
-                self.mission_tick(waiting, wall_s);
+                self.mission_tick(waiting, kills, wall_s);
             } else {
                 self.policy_step(now_s, &mut source, &mut driver);
                 let report = self.controller.step(now_s, self.robot.low_state(), &mut source, &mut NoPolicy);
                 Self::answer(waiting, &report);
+                Self::answer_kills(kills, &report);
                 if report.mode != Mode::Walking {
                     // A velocity command never outlives Walking (it would start the next walk moving).
                     self.cmd_vel_until_s = f64::NEG_INFINITY;
@@ -397,6 +618,9 @@ impl SimLoop {
             if let Some(late) = clock.wait_next() {
                 if late > go2::PHYSICS_DT {
                     stats.overruns += 1;
+                }
+                if late * 1e3 > self.hub.cfg.link.stall_ms {
+                    self.stalled(late);
                 }
                 lateness.push(late);
             }
@@ -453,7 +677,7 @@ impl SimLoop {
 
     /// One mission tick: the mission steps its world and FSM; its requests' verdicts, telemetry,
     /// perception and plan go out; at its end the loop takes its robot and controller over.
-    fn mission_tick(&mut self, waiting: Vec<Waiting>, wall_s: f64) {
+    fn mission_tick(&mut self, waiting: Vec<Waiting>, kills: Kills, wall_s: f64) {
         let Some(m) = self.mission.as_mut() else { return };
         if !m.is_recording()
             && let Some(h) = self.record.as_mut().and_then(|r| r.handle_for(self.world_revision))
@@ -464,6 +688,7 @@ impl SimLoop {
         let report = m.last_report().cloned();
         if let Some(report) = &report {
             Self::answer(waiting, report);
+            Self::answer_kills(kills, report);
             if let (Some(r), Some(sim)) = (&mut self.record, m.sim()) {
                 r.tick(&sim.truth(), report, m.controller().last_fault());
             }
@@ -665,6 +890,7 @@ impl SimLoop {
             last_fault,
             control_loop: *lock(&self.hub.loop_stats),
             clients: self.hub.client_count() as u32,
+            lease: self.hub.lease_status(),
             replay: None,
             recording: lock(&self.hub.recording).clone(),
         };

@@ -18,6 +18,14 @@
 //! otherwise queued them without bound and the telemetry behind them (measured: 42 s stale). A
 //! console that never acknowledges is limited by its queue alone.
 //!
+//! The operator link (issue 33, `link`): the upgrade checks the client count and the Origin (403,
+//! logged); on a loopback bind a console may watch unauthenticated and authenticates with
+//! `ClientMsg::Auth` (a wrong token is answered and the connection, after 3, closed); off
+//! loopback the first message must be a right `Auth` or the connection closes before any frame
+//! of the stream. Robot commands need the token and the lease (else refused with who holds it);
+//! Kill needs the token only and goes on the hub's kill lane; other commands are limited per
+//! console ([`super::link::RateLimiter`]). Heartbeats of the lease holder feed the deadman.
+//!
 //! A bad frame (garbage, wrong version, oversized for the protocol) is answered with
 //! `ServerMsg::Error` and counted; the connection stays open. Frames beyond the WebSocket limit
 //! ([`WS_MAX_MESSAGE`]) are refused by the transport, which closes the connection.
@@ -26,30 +34,57 @@ use std::sync::Arc;
 use std::sync::atomic::Ordering;
 use std::time::Duration;
 
+use std::net::SocketAddr;
+
 use axum::body::Bytes;
-use axum::extract::{RawQuery, State};
+use axum::extract::{ConnectInfo, RawQuery, State};
 use axum::extract::ws::{Message, WebSocket, WebSocketUpgrade};
-use axum::response::Response;
-use felis_shared::protocol::{self, ClientMsg, Outcome, Reply, ServerMsg, Traces};
+use axum::http::{HeaderMap, StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use felis_shared::protocol::{self, ClientMsg, Command, Operator, Outcome, Reply, ServerMsg, Session, Traces};
 use futures_util::{Sink, SinkExt, Stream, StreamExt};
 use tokio::sync::mpsc;
 use tokio::time::Instant;
 
 use super::hub::{self, ClientCounters, ClientHandle, Hub, PendingCommand, lock};
+use super::link::{self, LeaseVerdict, RateLimiter};
 
 /// Largest WebSocket message the transport accepts, bytes (bigger ones close the connection).
 pub const WS_MAX_MESSAGE: usize = 64 * 1024;
 /// Rejected frames after which a client is disconnected.
 pub const MAX_REJECTED: u64 = 10_000;
+/// Wrong tokens after which a client is disconnected.
+pub const MAX_BAD_TOKENS: u32 = 3;
+/// Off loopback, how long a new connection has to authenticate, s.
+pub const AUTH_WAIT_S: f64 = 10.0;
+/// What an unauthenticated console is told.
+pub const NOT_AUTHENTICATED: &str =
+    "not authenticated: robot commands need the token (open the URL `felis serve` printed, with #token=…, or pass --token to felis ctl)";
 
-/// Upgrades to a WebSocket.
-pub async fn ws_handler(ws: WebSocketUpgrade, State(hub): State<Arc<Hub>>, RawQuery(query): RawQuery) -> Response {
+/// Upgrades to a WebSocket: refused with 503 beyond the client limit and 403 for a foreign
+/// Origin (or, on a loopback bind, a Host that is not loopback).
+pub async fn ws_handler(
+    ws: WebSocketUpgrade,
+    State(hub): State<Arc<Hub>>,
+    RawQuery(query): RawQuery,
+    ConnectInfo(peer): ConnectInfo<SocketAddr>,
+    headers: HeaderMap,
+) -> Response {
+    let text = |name| headers.get(name).and_then(|v: &axum::http::HeaderValue| v.to_str().ok());
+    if let Err(why) = link::check_origin(text(header::ORIGIN), text(header::HOST), &hub.cfg.link) {
+        tracing::warn!(peer = %peer, reason = %why, "WebSocket refused (403)");
+        return (StatusCode::FORBIDDEN, why).into_response();
+    }
+    if hub.client_count() >= hub.cfg.link.max_clients {
+        tracing::warn!(peer = %peer, max = hub.cfg.link.max_clients, "WebSocket refused: too many clients (503)");
+        return (StatusCode::SERVICE_UNAVAILABLE, format!("at most {} consoles may connect", hub.cfg.link.max_clients)).into_response();
+    }
     let acking = query.is_some_and(|q| q.split('&').any(|kv| kv == "ack" || kv.starts_with("ack=")));
-    ws.max_message_size(WS_MAX_MESSAGE).max_frame_size(WS_MAX_MESSAGE).on_upgrade(move |socket| handle_socket(socket, hub, acking))
+    ws.max_message_size(WS_MAX_MESSAGE).max_frame_size(WS_MAX_MESSAGE).on_upgrade(move |socket| handle_socket(socket, hub, acking, peer))
 }
 
-async fn handle_socket(socket: WebSocket, hub: Arc<Hub>, acking: bool) {
-    let client = hub.register();
+async fn handle_socket(socket: WebSocket, hub: Arc<Hub>, acking: bool, peer: SocketAddr) {
+    let client = hub.register_from(peer.to_string());
     client.counters.acking.store(acking, Ordering::Relaxed);
     let (sink, stream) = socket.split();
     serve_connection(sink, stream, hub, client).await;
@@ -67,31 +102,108 @@ where
     hub.unregister(id);
 }
 
+/// Who is on the other end of a connection.
+#[derive(Debug, Clone)]
+struct Peer {
+    id: u64,
+    peer: String,
+    /// The name it gave; `None` until authenticated.
+    name: Option<String>,
+}
+
+impl Peer {
+    fn operator(&self) -> Operator {
+        Operator { client: self.id, name: self.name.clone().unwrap_or_else(|| "console".into()), peer: self.peer.clone() }
+    }
+}
+
+/// A console name as shown to others: printable, trimmed, bounded.
+fn clean_name(name: &str) -> String {
+    let n: String = name.chars().filter(|c| !c.is_control()).take(protocol::MAX_NAME_BYTES).collect();
+    let n = n.trim();
+    if n.is_empty() { "console".into() } else { n.to_string() }
+}
+
+fn frame_of(msg: &ServerMsg) -> Option<Message> {
+    hub::encode(msg).map(Message::Binary)
+}
+
+/// Off loopback: the first message must be a right `Auth`, within [`AUTH_WAIT_S`]; else the
+/// client is told why and the connection closes. Returns the console's name.
+async fn authenticate_first<S, R>(sink: &mut S, stream: &mut R, hub: &Hub, id: u64, peer: &str) -> Option<String>
+where
+    S: Sink<Message> + Unpin,
+    R: Stream<Item = Result<Message, axum::Error>> + Unpin,
+{
+    let first = tokio::time::timeout(Duration::from_secs_f64(AUTH_WAIT_S), stream.next()).await;
+    let bytes = match first {
+        Ok(Some(Ok(Message::Binary(b)))) => b,
+        Ok(Some(Ok(Message::Text(t)))) => Bytes::from(protocol::client_frame_from_text(t.as_str())),
+        _ => Bytes::new(),
+    };
+    let why = match protocol::decode_client(&bytes) {
+        Ok(ClientMsg::Auth { token, name }) if hub.cfg.link.token.matches(&token) => {
+            let name = clean_name(&name);
+            tracing::info!(client = id, peer, name = %name, "console authenticated");
+            return Some(name);
+        }
+        Ok(ClientMsg::Auth { .. }) => "wrong token",
+        _ => "this server is bound off loopback: the first message must be Auth with the token",
+    };
+    tracing::warn!(client = id, peer, reason = why, "console refused");
+    if let Some(f) = frame_of(&ServerMsg::Error { message: why.into() }) {
+        sink.send(f).await.ok();
+    }
+    sink.send(Message::Close(None)).await.ok();
+    None
+}
+
 /// Runs one connection until either side ends.
-pub async fn run_connection<S, R>(sink: S, stream: R, hub: Arc<Hub>, client: ClientHandle)
+pub async fn run_connection<S, R>(mut sink: S, mut stream: R, hub: Arc<Hub>, client: ClientHandle)
 where
     S: Sink<Message> + Unpin + Send + 'static,
     R: Stream<Item = Result<Message, axum::Error>> + Unpin + Send + 'static,
 {
-    let ClientHandle { stream: frames, direct_tx, direct, counters, .. } = client;
-    let mut send_task = tokio::spawn(send_loop(sink, frames, direct, hub.clone(), counters.clone()));
-    let mut recv_task = tokio::spawn(recv_loop(stream, direct_tx, hub, counters));
+    let ClientHandle { id, peer, stream: frames, direct_tx, direct, counters } = client;
+    let mut who = Peer { id, peer, name: None };
+    if !hub.cfg.link.loopback {
+        let Some(name) = authenticate_first(&mut sink, &mut stream, &hub, who.id, &who.peer).await else { return };
+        who.name = Some(name);
+    }
+    let session = session_of(&who);
+    let mut send_task = tokio::spawn(send_loop(sink, frames, direct, hub.clone(), counters.clone(), session));
+    let mut recv_task = tokio::spawn(recv_loop(stream, direct_tx, hub, counters, who));
     tokio::select! {
         _ = &mut send_task => recv_task.abort(),
         _ = &mut recv_task => send_task.abort(),
     }
 }
 
-async fn send_loop<S>(mut sink: S, mut frames: mpsc::Receiver<Bytes>, mut direct: mpsc::Receiver<Bytes>, hub: Arc<Hub>, counters: Arc<ClientCounters>)
+fn session_of(who: &Peer) -> Session {
+    match &who.name {
+        Some(name) => Session { client: who.id, authenticated: true, message: format!("authenticated as {name}: take control to command") },
+        None => Session { client: who.id, authenticated: false, message: NOT_AUTHENTICATED.into() },
+    }
+}
+
+async fn send_loop<S>(mut sink: S, mut frames: mpsc::Receiver<Bytes>, mut direct: mpsc::Receiver<Bytes>, hub: Arc<Hub>, counters: Arc<ClientCounters>, session: Session)
 where
     S: Sink<Message> + Unpin,
 {
     let mut hello = hub.hello.subscribe();
+    let mut lease = hub.lease_frame.subscribe();
     let mut scene = hub.scene.subscribe();
     let mut replay = hub.replay.subscribe();
     // Every frame sent on this connection (what the console's acknowledgements count).
     let mut sent: u64 = 0;
     let mut first: Vec<Bytes> = Vec::new();
+    // An authenticated connection (off loopback) learns its id at once; on loopback it learns it
+    // when its `Auth` is answered. The lease goes out once anyone ever held it (before that the
+    // console's default, nobody, is right): the flow-control window counts from these frames.
+    if session.authenticated {
+        first.extend(hub::encode(&ServerMsg::Session(session)));
+    }
+    first.extend(lease.borrow_and_update().clone());
     first.extend(hello.borrow_and_update().clone());
     first.extend(replay.borrow_and_update().clone());
     let traces = Traces { samples: lock(&hub.traces).iter().copied().collect() };
@@ -114,6 +226,10 @@ where
             d = direct.recv() => match d { Some(d) => Some((d, false)), None => break },
             r = hello.changed() => match r {
                 Ok(()) => hello.borrow_and_update().clone().map(|h| (h, false)),
+                Err(_) => break,
+            },
+            r = lease.changed() => match r {
+                Ok(()) => lease.borrow_and_update().clone().map(|l| (l, false)),
                 Err(_) => break,
             },
             r = scene.changed() => match r {
@@ -232,10 +348,12 @@ impl Deferred {
     }
 }
 
-async fn recv_loop<R>(mut stream: R, direct_tx: mpsc::Sender<Bytes>, hub: Arc<Hub>, counters: Arc<ClientCounters>)
+async fn recv_loop<R>(mut stream: R, direct_tx: mpsc::Sender<Bytes>, hub: Arc<Hub>, counters: Arc<ClientCounters>, mut who: Peer)
 where
     R: Stream<Item = Result<Message, axum::Error>> + Unpin,
 {
+    let mut limiter = RateLimiter::new(hub.cfg.link.commands_per_s, hub.cfg.link.command_burst);
+    let mut bad_tokens = 0u32;
     while let Some(msg) = stream.next().await {
         let bytes: Bytes = match msg {
             Ok(Message::Binary(b)) => b,
@@ -245,17 +363,34 @@ where
             Ok(Message::Ping(_) | Message::Pong(_)) => continue,
         };
         let answer = match protocol::decode_client(&bytes) {
-            Ok(ClientMsg::Command { id, cmd }) => {
-                if hub.submit(PendingCommand { id, cmd, reply: direct_tx.clone() }) {
-                    None
-                } else {
-                    Some(ServerMsg::Reply(Reply { id, outcome: Outcome::Refused("server busy: command queue full".into()) }))
-                }
-            }
+            Ok(ClientMsg::Command { id, cmd }) => command(&hub, &who, &mut limiter, id, cmd, &direct_tx).map(|outcome| ServerMsg::Reply(Reply { id, outcome })),
             Ok(ClientMsg::Ping { client_ms }) => Some(ServerMsg::Pong { client_ms }),
             Ok(ClientMsg::Ack { frames }) => {
                 counters.acked.fetch_max(frames, Ordering::Relaxed);
                 None
+            }
+            Ok(ClientMsg::Heartbeat) => {
+                hub.heartbeat(who.id);
+                None
+            }
+            Ok(ClientMsg::Auth { token, name }) => {
+                if hub.cfg.link.token.matches(&token) {
+                    let name = clean_name(&name);
+                    tracing::info!(client = who.id, peer = %who.peer, name = %name, "console authenticated");
+                    who.name = Some(name);
+                    Some(ServerMsg::Session(session_of(&who)))
+                } else {
+                    bad_tokens += 1;
+                    tracing::warn!(client = who.id, peer = %who.peer, attempts = bad_tokens, "wrong token");
+                    if let Some(f) = hub::encode(&ServerMsg::Session(Session { client: who.id, authenticated: who.name.is_some(), message: "wrong token".into() })) {
+                        direct_tx.try_send(f).ok();
+                    }
+                    if bad_tokens >= MAX_BAD_TOKENS {
+                        tracing::warn!(client = who.id, peer = %who.peer, "too many wrong tokens; disconnecting the client");
+                        break;
+                    }
+                    Some(ServerMsg::Error { message: "wrong token".into() })
+                }
             }
             Err(e) => {
                 let n = counters.rejected.fetch_add(1, Ordering::Relaxed) + 1;
@@ -269,6 +404,54 @@ where
         };
         if let Some(frame) = answer.as_ref().and_then(hub::encode) {
             direct_tx.try_send(frame).ok();
+        }
+    }
+}
+
+/// Judges one command of `who`: the outcome to reply now, or `None` when the reply comes later
+/// (from the control loop's tick, or when the lease holder answers a takeover).
+fn command(hub: &Arc<Hub>, who: &Peer, limiter: &mut RateLimiter, id: u32, cmd: Command, reply: &mpsc::Sender<Bytes>) -> Option<Outcome> {
+    let authed = who.name.is_some();
+    let lease_cmd = matches!(cmd, Command::TakeControl | Command::ReleaseControl | Command::AnswerTakeover { .. });
+    if (cmd.needs_lease() || lease_cmd) && !authed {
+        return Some(Outcome::Refused(NOT_AUTHENTICATED.into()));
+    }
+    if cmd.is_kill() {
+        // Any authenticated console, never rate-limited, never queued behind other commands.
+        tracing::warn!(client = who.id, peer = %who.peer, "kill from the console");
+        hub.submit_kill(id, reply.clone());
+        return None;
+    }
+    if !limiter.allow() {
+        return Some(Outcome::Refused(format!("rate limited: at most {} commands a second per console", hub.cfg.link.commands_per_s)));
+    }
+    let done = |v: LeaseVerdict| match v {
+        LeaseVerdict::Done(_) => Some(Outcome::Accepted(hub.mode())),
+        LeaseVerdict::Refused(why) => Some(Outcome::Refused(why)),
+        LeaseVerdict::Asked(_) => None,
+    };
+    match cmd {
+        Command::TakeControl => {
+            let v = hub.take_control(who.operator(), id, reply.clone());
+            if let LeaseVerdict::Asked(seq) = v {
+                let (hub, wait) = (hub.clone(), Duration::from_secs_f64(hub.cfg.link.takeover_wait_s));
+                tokio::spawn(async move {
+                    tokio::time::sleep(wait).await;
+                    hub.expire_takeover(seq);
+                });
+            }
+            done(v)
+        }
+        Command::ReleaseControl => done(hub.release_control(who.id)),
+        Command::AnswerTakeover { allow } => done(hub.answer_takeover(who.id, allow)),
+        cmd if cmd.needs_lease() => {
+            if let Some(why) = hub.lease_refusal(who.id) {
+                return Some(Outcome::Refused(why));
+            }
+            if hub.submit(PendingCommand { id, cmd, reply: reply.clone() }) { None } else { Some(Outcome::Refused("server busy: command queue full".into())) }
+        }
+        cmd => {
+            if hub.submit(PendingCommand { id, cmd, reply: reply.clone() }) { None } else { Some(Outcome::Refused("server busy: command queue full".into())) }
         }
     }
 }

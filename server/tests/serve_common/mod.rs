@@ -7,8 +7,11 @@ pub mod channel;
 use std::net::SocketAddr;
 use std::time::Duration;
 
+use std::sync::Arc;
+
 use felis_server::serve::{Server, ServeConfig};
 use felis_shared::protocol::{self, ClientMsg, Command, Outcome, ServerMsg, Telemetry};
+use futures_util::stream::{SplitSink, SplitStream};
 use futures_util::{SinkExt, StreamExt};
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::TcpStream;
@@ -34,7 +37,29 @@ impl TestServer {
         cfg.perception_hz = 1.0;
         cfg.client_queue = queue;
         cfg.policy = None;
+        // The loop's watchdog at 20 ms would trip on a loaded 2-core test machine; the watchdog
+        // test sets its own.
+        cfg.link.stall_ms = 60_000.0;
         cfg
+    }
+
+    /// The server's token.
+    pub fn token(&self) -> String {
+        self.server.hub.cfg.link.token.expose().to_string()
+    }
+
+    /// A console that authenticated, holds the lease and sends heartbeats.
+    pub async fn operator(&self) -> Console {
+        let mut c = Console::connect(self.addr).await;
+        c.take_control(&self.token()).await;
+        c
+    }
+
+    /// A console that authenticated but holds no lease.
+    pub async fn spectator(&self) -> Console {
+        let mut c = Console::connect(self.addr).await;
+        c.authenticate(&self.token()).await;
+        c
     }
 
     /// A server with this configuration.
@@ -59,9 +84,13 @@ impl TestServer {
     }
 }
 
+type Ws = WebSocketStream<MaybeTlsStream<TcpStream>>;
+
 /// A console connection.
 pub struct Console {
-    pub inner: WebSocketStream<MaybeTlsStream<TcpStream>>,
+    sink: Arc<tokio::sync::Mutex<SplitSink<Ws, Message>>>,
+    pub inner: SplitStream<Ws>,
+    heartbeats: Option<tokio::task::JoinHandle<()>>,
 }
 
 impl Console {
@@ -71,17 +100,65 @@ impl Console {
 
     /// Connects to `path` (e.g. `/ws?ack`, the flow-controlled stream).
     pub async fn connect_to(addr: SocketAddr, path: &str) -> Self {
-        let (inner, _) = tokio_tungstenite::connect_async(format!("ws://{addr}{path}")).await.expect("ws connects");
-        Self { inner }
+        let (ws, _) = tokio_tungstenite::connect_async(format!("ws://{addr}{path}")).await.expect("ws connects");
+        let (sink, inner) = ws.split();
+        Self { sink: Arc::new(tokio::sync::Mutex::new(sink)), inner, heartbeats: None }
+    }
+
+    /// Sends the token and waits for the session's verdict (`true`: authenticated).
+    pub async fn try_authenticate(&mut self, token: &str) -> bool {
+        self.send(&ClientMsg::Auth { token: token.into(), name: "test console".into() }).await;
+        match self.next_where(|m| matches!(m, ServerMsg::Session(s) if s.authenticated || s.message.contains("wrong"))).await {
+            ServerMsg::Session(s) => s.authenticated,
+            _ => unreachable!(),
+        }
+    }
+
+    pub async fn authenticate(&mut self, token: &str) {
+        assert!(self.try_authenticate(token).await, "the token is accepted");
+    }
+
+    /// Authenticates, takes the lease (nobody holds it) and starts heartbeats.
+    pub async fn take_control(&mut self, token: &str) {
+        self.authenticate(token).await;
+        assert!(matches!(self.command(900_000, Command::TakeControl).await, Outcome::Accepted(_)), "control granted");
+        self.start_heartbeats();
+    }
+
+    /// Heartbeats every `HEARTBEAT_PERIOD_S` from a task of their own until [`Console::stop_heartbeats`].
+    pub fn start_heartbeats(&mut self) {
+        let sink = self.sink.clone();
+        self.heartbeats = Some(tokio::spawn(async move {
+            let frame = protocol::encode_client(&ClientMsg::Heartbeat).unwrap();
+            loop {
+                if sink.lock().await.send(Message::Binary(frame.clone().into())).await.is_err() {
+                    return;
+                }
+                tokio::time::sleep(Duration::from_secs_f64(protocol::HEARTBEAT_PERIOD_S)).await;
+            }
+        }));
+    }
+
+    /// The console goes silent (a hung page): no more heartbeats, the connection stays.
+    pub fn stop_heartbeats(&mut self) {
+        if let Some(h) = self.heartbeats.take() {
+            h.abort();
+        }
+    }
+
+    /// Closes the connection.
+    pub async fn close(mut self) {
+        self.stop_heartbeats();
+        self.sink.lock().await.close().await.ok();
     }
 
     pub async fn send(&mut self, msg: &ClientMsg) {
         let frame = protocol::encode_client(msg).unwrap();
-        self.inner.send(Message::Binary(frame.into())).await.expect("send");
+        self.sink.lock().await.send(Message::Binary(frame.into())).await.expect("send");
     }
 
     pub async fn send_raw(&mut self, msg: Message) {
-        self.inner.send(msg).await.expect("send");
+        self.sink.lock().await.send(msg).await.expect("send");
     }
 
     /// The next server message matching `pred`, within `limit`.
@@ -131,10 +208,21 @@ impl Console {
     }
 }
 
+impl Drop for Console {
+    fn drop(&mut self) {
+        self.stop_heartbeats();
+    }
+}
+
 /// GET `path`: (status, body).
 pub async fn http_get(addr: SocketAddr, path: &str) -> (u16, String) {
+    http_get_with(addr, path, "").await
+}
+
+/// GET `path` with extra header lines (each ending in CRLF): (status, body).
+pub async fn http_get_with(addr: SocketAddr, path: &str, headers: &str) -> (u16, String) {
     let mut s = TcpStream::connect(addr).await.unwrap();
-    let req = format!("GET {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n");
+    let req = format!("GET {path} HTTP/1.1\r\nHost: {addr}\r\n{headers}Connection: close\r\n\r\n");
     s.write_all(req.as_bytes()).await.unwrap();
     let mut buf = Vec::new();
     tokio::time::timeout(Duration::from_secs(10), s.read_to_end(&mut buf)).await.expect("http in time").unwrap();
