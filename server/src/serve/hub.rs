@@ -221,6 +221,8 @@ pub struct Hub {
     kill_replies: Mutex<Vec<(u32, mpsc::Sender<Bytes>)>>,
     /// Why the server is unhealthy (a stalled or dead control loop); latched until a world reset.
     pub health_fault: Mutex<Option<String>>,
+    /// Set by the control loop (or the replay thread) once it has ended after a stop.
+    pub loop_finished: AtomicBool,
     /// Test hook: the control loop sleeps this long in its next tick, ms (a stall).
     pub inject_stall_ms: AtomicU64,
 }
@@ -253,6 +255,7 @@ impl Hub {
             kill_replies: Mutex::new(Vec::new()),
             health_fault: Mutex::new(None),
             inject_stall_ms: AtomicU64::new(0),
+            loop_finished: AtomicBool::new(false),
         }
     }
 

@@ -58,8 +58,8 @@ pub const TELEMETRY_DECIMATION: u64 = 4;
 pub const VELOCITY_TIMEOUT_S: f64 = 0.5;
 /// Reason given for replay controls on a live server.
 pub const NOT_A_REPLAY: &str = "this server runs live (felis serve): replay controls need `felis replay FILE.mcap --bind ADDR`";
-/// Ticks the loop runs after the server stops, for the damping to take (20 ms).
-pub const EXIT_TICKS: u32 = 4;
+/// Ticks the loop runs after the server stops, for the damping to take and be streamed (40 ms).
+pub const EXIT_TICKS: u32 = 8;
 /// Reason given for Abort mission when none runs.
 pub const NO_MISSION: &str = "no mission is running";
 
@@ -342,6 +342,13 @@ impl SimLoop {
         let Some(kills) = self.hub.take_kills() else { return Vec::new() };
         self.operator_request(Request::Kill);
         self.cmd_vel_until_s = f64::NEG_INFINITY;
+        // A kill also cancels the worlds being built: none may replace the killed robot later.
+        if let Some(p) = self.pending_world.take() {
+            Self::reply(&p.reply, p.id, Outcome::Refused("reset cancelled by a kill".into()));
+        }
+        if let Some((_, id, reply)) = self.pending.take() {
+            Self::reply(&reply, id, Outcome::Refused("mission start cancelled by a kill".into()));
+        }
         kills
     }
 
@@ -638,6 +645,7 @@ impl SimLoop {
             }
         }
         tracing::info!(ticks = stats.ticks, "simulation thread stopped");
+        self.hub.loop_finished.store(true, Ordering::SeqCst);
     }
 
     /// Adopts the mission being built once it is ready (a new world revision on the console), or

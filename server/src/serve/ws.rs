@@ -216,6 +216,7 @@ where
         sent += 1;
     }
     let mut stats = tokio::time::interval(Duration::from_secs(1));
+    let mut stop_ticks = 0u32;
     let mut deferred = Deferred::default();
     loop {
         let frame = tokio::select! {
@@ -241,9 +242,19 @@ where
                 Err(_) => break,
             },
             _ = stats.tick() => {
+                // Stopping: once the control loop has finished (its last frames, the robot damped,
+                // are queued) or a second after, the queued frames go out, then the close.
                 if hub.stopping() {
-                    sink.send(Message::Close(None)).await.ok();
-                    break;
+                    stop_ticks += 1;
+                    if hub.loop_finished.load(Ordering::SeqCst) || stop_ticks > 1 {
+                        while let Ok(f) = frames.try_recv() {
+                            if sink.send(Message::Binary(f)).await.is_err() {
+                                break;
+                            }
+                        }
+                        sink.send(Message::Close(None)).await.ok();
+                        break;
+                    }
                 }
                 deferred.stats_since.get_or_insert_with(Instant::now);
                 None
