@@ -45,6 +45,8 @@ enum Command {
     ExportRrd(cli::export_rrd::Args),
     /// Serve the operator console: simulator, control loop and pipeline live over HTTP + WebSocket.
     Serve(felis_server::serve::Args),
+    /// Operate a running `felis serve` from the command line (same protocol and token as the console).
+    Ctl(cli::ctl::Args),
     /// Benchmarks, each printed beside a baseline measured in the same run.
     Bench {
         #[command(subcommand)]
@@ -79,7 +81,7 @@ fn run() -> Result<()> {
         .with_writer(std::io::stderr)
         .init();
     let cli = Cli::parse();
-    if !matches!(cli.command, Command::Serve(_)) {
+    if !matches!(cli.command, Command::Serve(_) | Command::Ctl(_)) {
         quiet_on_closed_stdout();
     }
     match cli.command {
@@ -91,6 +93,7 @@ fn run() -> Result<()> {
         Command::Eval { target } => cli::eval::run(target),
         Command::RunPolicy(args) => cli::run_policy::run(args),
         Command::Serve(args) => felis_server::serve::run(args),
+        Command::Ctl(args) => cli::ctl::run(args),
         Command::Replay(args) => cli::replay::run(args),
         Command::ExportRrd(args) => cli::export_rrd::run(args),
         Command::Plot(args) => cli::plot::run(args),

@@ -346,3 +346,40 @@ async fn sigterm_damps_the_robot_and_closes_the_recording() {
     assert!(rec.scan(false).summary.complete, "the recording was closed properly");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Runs `felis ctl ARGS` against `addr` off the runtime's threads: (success, stdout, stderr).
+async fn ctl(addr: std::net::SocketAddr, args: &[&str]) -> (bool, String, String) {
+    let mut all = vec!["ctl".to_string(), "--url".into(), format!("http://{addr}")];
+    all.extend(args.iter().map(|a| a.to_string()));
+    let out = tokio::task::spawn_blocking(move || std::process::Command::new(env!("CARGO_BIN_EXE_felis")).args(&all).output().expect("felis ctl runs"))
+        .await
+        .unwrap();
+    (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn felis_ctl_speaks_the_protocol_with_the_token() {
+    let server = TestServer::start(64).await;
+    let (addr, token) = (server.addr, server.token());
+    let (ok, out, err) = ctl(addr, &["--token", &token, "request", "stand"]).await;
+    assert!(ok && out.contains("accepted"), "{out}{err}");
+    let (ok, out, err) = ctl(addr, &["--token", &token, "state"]).await;
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert_eq!(v["mode"], "Standing");
+    let (ok, _, err) = ctl(addr, &["--token", "0123456789abcdef-wrong", "request", "sit"]).await;
+    assert!(!ok && err.contains("wrong token"), "{err}");
+    let (ok, _, err) = ctl(addr, &["mission", "start"]).await;
+    assert!(!ok && err.contains("token"), "no token, no command: {err}");
+
+    // `hold` keeps the lease: a console is a spectator meanwhile, and is told who holds it.
+    let hold = tokio::spawn(async move { ctl(addr, &["--token", &token, "hold", "--seconds", "3"]).await });
+    let mut watcher = server.spectator().await;
+    watcher.next_where(|m| matches!(m, ServerMsg::Lease(l) if l.holder.as_ref().is_some_and(|h| h.name == "felis ctl"))).await;
+    let Outcome::Refused(why) = watcher.command(1, Command::Request(Request::Sit)).await else { panic!("a spectator's Sit accepted") };
+    assert!(why.contains("felis ctl"), "{why}");
+    let (ok, _, err) = hold.await.unwrap();
+    assert!(ok && err.contains("released"), "{err}");
+    assert_eq!(server.server.hub.lease_status().holder, None);
+    server.stop();
+}

@@ -7,6 +7,7 @@ pub mod bench_perceive;
 pub mod bench_record;
 pub mod bench_sim;
 pub mod bench_train;
+pub mod ctl;
 pub mod eval;
 pub mod experiment;
 pub mod export_rrd;
