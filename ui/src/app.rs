@@ -3,12 +3,17 @@
 //! end of the frame. Keyboard shortcuts follow go2_rl_ws' keyboard node (see `controls`); Kill (b or
 //! the button) asks for confirmation (Enter confirms, Escape cancels); the arrow keys and the
 //! velocity pad drive [`Teleop`] (Walking only). A replay server adds the replay bar.
+//!
+//! The operator link (issue 33): the control block says who holds control; a spectator's
+//! buttons are disabled with that reason (Kill stays, for any authenticated console); Take
+//! control asks for confirmation here and the holder is asked on its console (Allow / Refuse,
+//! granted unless refused within `TAKEOVER_WAIT_S`); a deadman trip shows a "link lost" banner.
 
 use eframe::egui::{self, Color32, Key, RichText, Vec2};
 use felis_shared::modes::Request;
-use felis_shared::protocol::{ClientMsg, Command, velocity_refusal};
+use felis_shared::protocol::{ClientMsg, Command, TAKEOVER_WAIT_S, velocity_refusal};
 
-use crate::controls::{self, Teleop, VelocityKeys};
+use crate::controls::{self, Control, Teleop, VelocityKeys};
 use crate::framebench::FrameBench;
 use crate::net::{Connection, Link};
 use crate::panels::{self, ButtonRects, UiCommand};
@@ -23,6 +28,8 @@ pub struct FelisApp {
     /// Seed typed for "Reset world".
     seed: u64,
     confirm_kill: bool,
+    /// The operator asked to take control: the confirmation is open.
+    confirm_take: bool,
     last_ping_s: f64,
     teleop: Teleop,
     /// Replay slider value while dragged.
@@ -66,19 +73,20 @@ pub fn apply_theme(ctx: &egui::Context) {
 }
 
 impl FelisApp {
-    /// A console talking to `url` (ws://host:port/ws).
-    pub fn new(cc: &eframe::CreationContext<'_>, url: String) -> Self {
+    /// A console talking to `url` (ws://host:port/ws) with the server's `token` (none: it watches).
+    pub fn new(cc: &eframe::CreationContext<'_>, url: String, token: Option<String>) -> Self {
         apply_theme(&cc.egui_ctx);
         let now = cc.egui_ctx.input(|i| i.time);
         let mut view = View3d::default();
         view.gpu = crate::view3d_gpu::Renderer3d::install(cc.wgpu_render_state.as_ref());
         Self {
             state: ConsoleState::default(),
-            conn: Connection::new(url, now),
+            conn: Connection::new(url, token, if cfg!(target_arch = "wasm32") { "browser console" } else { "native console" }, now),
             frame_ms: 0.0,
             view,
             seed: 1,
             confirm_kill: false,
+            confirm_take: false,
             last_ping_s: 0.0,
             teleop: Teleop::default(),
             seek_drag: None,
@@ -90,6 +98,16 @@ impl FelisApp {
     /// Mode label (for the browser test hook).
     pub fn mode_label(&self) -> &'static str {
         self.state.telemetry.as_ref().map_or("NONE", |t| t.control.mode.label())
+    }
+
+    /// What this console may command, in one word (for the browser test hook): holder,
+    /// spectator, unauthenticated.
+    pub fn control_label(&self) -> &'static str {
+        match self.state.control() {
+            Control::Holder => "holder",
+            Control::Spectator(_) => "spectator",
+            Control::Unauthenticated(_) => "unauthenticated",
+        }
     }
 
     /// Connected.
@@ -172,6 +190,9 @@ impl FelisApp {
         if self.state.is_replay() {
             return Some("replay of a recording: robot commands are disabled".into());
         }
+        if let Some(why) = self.state.control().refusal() {
+            return Some(why.to_string());
+        }
         match self.state.telemetry.as_ref().filter(|_| self.connected()) {
             None => Some("not connected to the server".into()),
             Some(t) => velocity_refusal(t.control.mode, [0.0; 3]),
@@ -187,7 +208,8 @@ impl FelisApp {
             sidestep: keys.sidestep,
         };
         let v = if stop { [0.0; 3] } else { self.teleop.command(&held) };
-        let mode = if self.state.is_replay() { None } else { self.state.telemetry.as_ref().filter(|_| self.connected()).map(|t| t.control.mode) };
+        let commands = !self.state.is_replay() && self.state.control() == Control::Holder;
+        let mode = if commands { self.state.telemetry.as_ref().filter(|_| self.connected()).map(|t| t.control.mode) } else { None };
         match self.teleop.tick(now_s, v, mode) {
             Ok(Some([vx, vy, wz])) => vec![UiCommand::Velocity(Command::Velocity { vx, vy, wz })],
             _ => Vec::new(),
@@ -206,6 +228,8 @@ impl FelisApp {
                     self.conn.command(cmd);
                 }
                 UiCommand::AskKill => self.confirm_kill = true,
+                UiCommand::AskTakeControl => self.confirm_take = true,
+                UiCommand::DismissLinkLost(count) => self.state.link_lost_dismissed = count,
                 UiCommand::Reconnect => self.conn.connect(now_s),
             }
         }
@@ -238,6 +262,45 @@ impl FelisApp {
     }
 }
 
+impl FelisApp {
+    /// The requester's confirmation of a takeover, and the holder's answer to one.
+    fn lease_dialogs(&mut self, ctx: &egui::Context) -> Vec<UiCommand> {
+        let mut out = Vec::new();
+        if self.confirm_take {
+            let holder = self.state.lease.holder.as_ref().map_or("nobody".to_string(), |h| h.label());
+            egui::Modal::new(egui::Id::unique("confirm_take")).show(ctx, |ui| {
+                ui.label(RichText::new("Take control?").size(26.0).strong());
+                ui.label(format!("{holder} holds control now. It is asked and may refuse within {TAKEOVER_WAIT_S:.0} s; otherwise control passes to this console."));
+                ui.horizontal(|ui| {
+                    if ui.button(RichText::new("Take control").size(20.0)).clicked() {
+                        out.push(UiCommand::Send(Command::TakeControl));
+                        self.confirm_take = false;
+                    }
+                    if ui.button(RichText::new("Cancel").size(20.0)).clicked() {
+                        self.confirm_take = false;
+                    }
+                });
+            });
+        }
+        let asking = self.state.lease.takeover.clone().filter(|_| self.state.control() == Control::Holder);
+        if let Some(by) = asking {
+            egui::Modal::new(egui::Id::unique("takeover_asked")).show(ctx, |ui| {
+                ui.label(RichText::new("Another console asks for control").size(26.0).strong().color(Color32::from_rgb(255, 210, 80)));
+                ui.label(format!("{} wants to take control. It gets it in {TAKEOVER_WAIT_S:.0} s unless you refuse.", by.label()));
+                ui.horizontal(|ui| {
+                    if ui.button(RichText::new("Refuse").size(20.0)).clicked() {
+                        out.push(UiCommand::Send(Command::AnswerTakeover { allow: false }));
+                    }
+                    if ui.button(RichText::new("Hand over").size(20.0)).clicked() {
+                        out.push(UiCommand::Send(Command::AnswerTakeover { allow: true }));
+                    }
+                });
+            });
+        }
+        out
+    }
+}
+
 fn describe(cmd: &Command) -> String {
     match cmd {
         Command::Request(r) => format!("request {r:?}"),
@@ -246,6 +309,9 @@ fn describe(cmd: &Command) -> String {
         Command::ResetScenario { seed } => format!("reset world (seed {seed:?})"),
         Command::Velocity { vx, vy, wz } => format!("velocity {vx:.2} {vy:.2} {wz:.2}"),
         Command::Replay(c) => format!("replay {c:?}"),
+        Command::TakeControl => "take control".into(),
+        Command::ReleaseControl => "release control".into(),
+        Command::AnswerTakeover { allow } => if *allow { "hand control over".into() } else { "refuse the takeover".into() },
     }
 }
 
@@ -264,6 +330,12 @@ impl eframe::App for FelisApp {
         egui::Panel::top("top").show(ui, |ui| {
             cmds.extend(panels::top_bar(ui, &self.state, &self.conn.link, &self.conn.url, self.frame_ms));
         });
+        if let Some(lost) = self.state.link_lost_banner().map(str::to_string) {
+            let count = self.state.lease.link_lost.as_ref().map_or(0, |l| l.count);
+            egui::Panel::top("link_lost").show(ui, |ui| {
+                cmds.extend(panels::link_lost_bar(ui, &lost, count));
+            });
+        }
         if self.state.is_replay() {
             egui::Panel::top("replay").show(ui, |ui| {
                 cmds.extend(panels::replay_bar(ui, &self.state, connected, &mut self.seek_drag));
@@ -289,6 +361,7 @@ impl eframe::App for FelisApp {
         let (keys, stop) = self.velocity_keys(&ctx);
         cmds.extend(self.teleop(keys, pad, stop, now_s));
         cmds.extend(self.kill_dialog(&ctx));
+        cmds.extend(self.lease_dialogs(&ctx));
         self.run(cmds, now_s);
         self.frame_ms = now_ms() - started_ms;
         #[cfg(target_arch = "wasm32")]

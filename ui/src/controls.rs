@@ -13,7 +13,47 @@
 //! ([`velocity_refusal`]: Walking only; the server checks again).
 
 use felis_shared::modes::{Mode, Request, RequestVerdict};
-use felis_shared::protocol::{ControlStatus, MAX_VELOCITY, MissionStage, velocity_refusal};
+use felis_shared::protocol::{ControlStatus, LeaseStatus, MAX_VELOCITY, MissionStage, Session, velocity_refusal};
+
+/// What this console may command (issue 33): the lease holder everything, an authenticated
+/// spectator Kill only, a console without the token nothing.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Control {
+    /// This console holds the lease.
+    Holder,
+    /// Authenticated, another console (or nobody) holds the lease: why it cannot command.
+    Spectator(String),
+    /// Without (or with a wrong) token.
+    Unauthenticated(String),
+}
+
+impl Control {
+    /// Why robot commands other than Kill are disabled (`None`: this console holds the lease).
+    pub fn refusal(&self) -> Option<&str> {
+        match self {
+            Control::Holder => None,
+            Control::Spectator(why) | Control::Unauthenticated(why) => Some(why),
+        }
+    }
+
+    /// Kill is possible (any authenticated console).
+    pub fn may_kill(&self) -> bool {
+        !matches!(self, Control::Unauthenticated(_))
+    }
+}
+
+/// What a console with `session` may command under `lease`.
+pub fn control_of(session: Option<&Session>, lease: &LeaseStatus) -> Control {
+    let Some(s) = session.filter(|s| s.authenticated) else {
+        let why = session.map_or("no token: open the URL `felis serve` printed (…/#token=…)".to_string(), |s| s.message.clone());
+        return Control::Unauthenticated(why);
+    };
+    match &lease.holder {
+        Some(h) if h.client == s.client => Control::Holder,
+        Some(h) => Control::Spectator(format!("spectator: {} holds control", h.label())),
+        None => Control::Spectator("spectator: nobody holds control (Take control)".into()),
+    }
+}
 
 /// One mode button.
 #[derive(Debug, Clone, PartialEq)]
@@ -58,11 +98,13 @@ pub fn awaiting_text(request: Request) -> String {
 }
 
 /// Why Start mission and Abort mission are disabled now (`None`: enabled).
-pub fn mission_refusals(phase: MissionStage, connected: bool, replay: bool) -> (Option<String>, Option<String>) {
+pub fn mission_refusals(phase: MissionStage, connected: bool, replay: bool, control: &Control) -> (Option<String>, Option<String>) {
     let common = if replay {
         Some("replay of a recording: robot commands are disabled".to_string())
     } else if !connected {
         Some("not connected to the server".to_string())
+    } else if let Some(why) = control.refusal() {
+        Some(why.to_string())
     } else if phase == MissionStage::Unavailable {
         Some("no mission orchestrator on this server".to_string())
     } else {
@@ -83,16 +125,23 @@ pub fn request_for_key(key: char) -> Option<Request> {
     BUTTONS.iter().find(|b| b.2 == key.to_ascii_lowercase()).map(|b| b.0)
 }
 
-/// The buttons for the FSM status (`None`: not connected, every button disabled).
-pub fn buttons(status: Option<&ControlStatus>) -> Vec<ButtonSpec> {
+/// The buttons for the FSM status (`None`: not connected, every button disabled) as `control`
+/// allows them (a spectator: Kill only; without the token: none).
+pub fn buttons(status: Option<&ControlStatus>, control: &Control) -> Vec<ButtonSpec> {
     BUTTONS
         .iter()
         .map(|&(request, label, key, remote, what)| {
             let verdict: Option<&RequestVerdict> = status.and_then(|s| s.verdict(request));
-            let (enabled, why) = match (status, verdict) {
-                (None, _) => (false, "not connected to the server".to_string()),
-                (Some(_), None) => (false, "the server did not say".to_string()),
-                (Some(_), Some(v)) => match &v.refusal {
+            let gate = match control {
+                Control::Unauthenticated(why) => Some(why.as_str()),
+                c if request != Request::Kill => c.refusal(),
+                _ => None,
+            };
+            let (enabled, why) = match (status, verdict, gate) {
+                (None, _, _) => (false, "not connected to the server".to_string()),
+                (Some(_), _, Some(why)) => (false, why.to_string()),
+                (Some(_), None, None) => (false, "the server did not say".to_string()),
+                (Some(_), Some(v), None) => match &v.refusal {
                     None => (true, String::new()),
                     Some(r) => (false, r.to_string()),
                 },
@@ -229,7 +278,7 @@ mod tests {
     #[test]
     fn buttons_follow_the_verdicts_with_reasons() {
         let s = status(&[(Request::Start, Refusal::PolicyNotReady(Mode::Walking)), (Request::Stand, Refusal::AlreadyIn(Mode::Standing))]);
-        let b = buttons(Some(&s));
+        let b = buttons(Some(&s), &Control::Holder);
         let start = b.iter().find(|b| b.request == Request::Start).unwrap();
         assert!(!start.enabled);
         assert!(start.hover.contains("no fresh valid Walking policy action"), "{}", start.hover);
@@ -269,19 +318,43 @@ mod tests {
 
     #[test]
     fn disconnected_disables_everything() {
-        assert!(buttons(None).iter().all(|b| !b.enabled && b.hover.contains("not connected")));
+        assert!(buttons(None, &Control::Holder).iter().all(|b| !b.enabled && b.hover.contains("not connected")));
+    }
+
+    #[test]
+    fn a_spectator_may_kill_only_and_says_who_holds_control() {
+        use felis_shared::protocol::Operator;
+        let me = Session { client: 2, authenticated: true, message: String::new() };
+        let other = Operator { client: 1, name: "browser console".into(), peer: "127.0.0.1:5000".into() };
+        let lease = LeaseStatus { holder: Some(other), ..Default::default() };
+        let c = control_of(Some(&me), &lease);
+        assert!(c.refusal().unwrap().contains("console 1 (browser console"), "{c:?}");
+        let s = status(&[]);
+        let b = buttons(Some(&s), &c);
+        for x in &b {
+            assert_eq!(x.enabled, x.request == Request::Kill, "{:?}", x.request);
+        }
+        assert!(b.iter().find(|x| x.request == Request::Stand).unwrap().hover.contains("spectator"));
+        assert!(mission_refusals(MissionStage::Idle, true, false, &c).0.unwrap().contains("spectator"));
+        // Holding the lease: everything the FSM allows.
+        let mine = LeaseStatus { holder: Some(Operator { client: 2, name: "me".into(), peer: "p".into() }), ..Default::default() };
+        assert_eq!(control_of(Some(&me), &mine), Control::Holder);
+        // Without the token: nothing, Kill included.
+        let c = control_of(None, &mine);
+        assert!(!c.may_kill() && buttons(Some(&s), &c).iter().all(|x| !x.enabled));
     }
 
     #[test]
     fn mission_buttons_follow_the_phase() {
-        assert_eq!(mission_refusals(MissionStage::Idle, true, false), (None, Some("no mission is running".to_string())));
-        let (start, abort) = mission_refusals(MissionStage::At(Phase::Navigate), true, false);
+        let h = &Control::Holder;
+        assert_eq!(mission_refusals(MissionStage::Idle, true, false, h), (None, Some("no mission is running".to_string())));
+        let (start, abort) = mission_refusals(MissionStage::At(Phase::Navigate), true, false, h);
         assert!(start.unwrap().contains("NAVIGATING") && abort.is_none());
-        assert_eq!(mission_refusals(MissionStage::At(Phase::Failed), true, false).0, None, "a new mission after a failed one");
-        let (start, abort) = mission_refusals(MissionStage::Idle, false, false);
+        assert_eq!(mission_refusals(MissionStage::At(Phase::Failed), true, false, h).0, None, "a new mission after a failed one");
+        let (start, abort) = mission_refusals(MissionStage::Idle, false, false, h);
         assert!(start.unwrap().contains("not connected") && abort.unwrap().contains("not connected"));
-        assert!(mission_refusals(MissionStage::Idle, true, true).0.unwrap().contains("replay"));
-        assert!(mission_refusals(MissionStage::Unavailable, true, false).0.unwrap().contains("no mission orchestrator"));
+        assert!(mission_refusals(MissionStage::Idle, true, true, h).0.unwrap().contains("replay"));
+        assert!(mission_refusals(MissionStage::Unavailable, true, false, h).0.unwrap().contains("no mission orchestrator"));
         assert_eq!(awaiting_text(Request::Push), "press Push: run the push spline  [f]");
     }
 }

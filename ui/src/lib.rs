@@ -47,6 +47,23 @@ pub fn with_ack(url: &str) -> String {
     }
 }
 
+/// The WebSocket URL and the token (its `#token=` fragment) of a console URL as a person types it:
+/// `http://host:port/#token=…` (what `felis serve` prints), `ws://host:port/ws`, or `host:port`.
+pub fn parse_console_url(url: &str) -> (String, Option<String>) {
+    let token = felis_shared::protocol::token_from_url(url);
+    let base = url.split('#').next().unwrap_or("");
+    let ws = if let Some(rest) = base.strip_prefix("http://") {
+        ws_url(rest.split('/').next().unwrap_or(""), false)
+    } else if let Some(rest) = base.strip_prefix("https://") {
+        ws_url(rest.split('/').next().unwrap_or(""), true)
+    } else if base.starts_with("ws://") || base.starts_with("wss://") {
+        base.to_string()
+    } else {
+        ws_url(base.trim_end_matches('/'), false)
+    };
+    (ws, token)
+}
+
 /// The WebSocket URL of a server reachable at `host` (`host:port`).
 pub fn ws_url(host: &str, secure: bool) -> String {
     format!("{}://{host}/ws", if secure { "wss" } else { "ws" })
@@ -58,6 +75,14 @@ mod tests {
     fn ws_url_from_host() {
         assert_eq!(super::ws_url("127.0.0.1:8480", false), "ws://127.0.0.1:8480/ws");
         assert_eq!(super::ws_url("felis.example", true), "wss://felis.example/ws");
+    }
+
+    #[test]
+    fn console_urls_give_the_stream_and_the_token() {
+        let (ws, token) = super::parse_console_url("http://127.0.0.1:8480/#token=abc");
+        assert_eq!((ws.as_str(), token.as_deref()), ("ws://127.0.0.1:8480/ws", Some("abc")));
+        assert_eq!(super::parse_console_url("ws://h:1/ws").0, "ws://h:1/ws");
+        assert_eq!(super::parse_console_url("h:1"), ("ws://h:1/ws".to_string(), None));
     }
 
     #[test]

@@ -2,6 +2,13 @@
 //! WebSocket on the web), with reconnect every 2 s while down. After each poll it acknowledges the
 //! frames it has applied (`ClientMsg::Ack`), so the server holds the stream back while the console
 //! is behind (a slowly drawing browser sees the newest state, not a backlog).
+//!
+//! The operator link (issue 33): on opening it sends the server's token (`ClientMsg::Auth`; the
+//! browser reads it from the page URL's fragment, the native console from `--token` / `FELIS_TOKEN`
+//! / its URL's fragment); once authenticated it takes control when nobody holds it (a console
+//! opened while another holds it stays a spectator until its operator asks), and it sends a
+//! heartbeat every `HEARTBEAT_PERIOD_S` while open, which the server's deadman watches when this
+//! console holds the lease (a browser that stops drawing, e.g. a hidden tab, stops them too).
 
 use felis_shared::protocol::{self, ClientMsg, Command};
 
@@ -34,12 +41,31 @@ pub struct Connection {
     /// first acknowledgement, sent on opening, turns the server's flow control on).
     applied: u64,
     acked: Option<u64>,
+    /// The server's token, if the console was given one.
+    token: Option<String>,
+    /// The name the other consoles see.
+    name: String,
+    last_heartbeat_s: f64,
+    /// Control was asked for on this connection (once, when nobody held it).
+    took: bool,
 }
 
 impl Connection {
-    /// Connects to `url`.
-    pub fn new(url: String, now_s: f64) -> Self {
-        let mut c = Self { url, link: Link::Connecting, socket: None, down_since_s: now_s, next_id: 1, applied: 0, acked: None };
+    /// Connects to `url`, authenticating with `token` as `name`.
+    pub fn new(url: String, token: Option<String>, name: &str, now_s: f64) -> Self {
+        let mut c = Self {
+            url,
+            link: Link::Connecting,
+            socket: None,
+            down_since_s: now_s,
+            next_id: 1,
+            applied: 0,
+            acked: None,
+            token,
+            name: name.to_string(),
+            last_heartbeat_s: f64::NEG_INFINITY,
+            took: false,
+        };
         c.connect(now_s);
         c
     }
@@ -75,7 +101,16 @@ impl Connection {
             match ev {
                 ewebsock::WsEvent::Opened => {
                     self.link = Link::Open;
+                    self.took = false;
+                    state.reconnected();
                     state.log(now_s, format!("connected to {}", self.url), false);
+                    match self.token.clone() {
+                        Some(token) => {
+                            let name = self.name.clone();
+                            self.send(&ClientMsg::Auth { token, name });
+                        }
+                        None => state.log(now_s, "no token: watching only (open the URL felis serve printed, with #token=…)", true),
+                    }
                 }
                 ewebsock::WsEvent::Message(ewebsock::WsMessage::Binary(b)) => {
                     state.apply_frame(&b, now_s).ok();
@@ -90,6 +125,16 @@ impl Connection {
             && self.send(&ClientMsg::Ack { frames })
         {
             self.acked = Some(frames);
+        }
+        if self.link == Link::Open {
+            if now_s - self.last_heartbeat_s >= protocol::HEARTBEAT_PERIOD_S && self.send(&ClientMsg::Heartbeat) {
+                self.last_heartbeat_s = now_s;
+            }
+            let authenticated = state.session.as_ref().is_some_and(|s| s.authenticated);
+            if !self.took && authenticated && state.lease.holder.is_none() && !state.is_replay() {
+                self.took = true;
+                self.command(Command::TakeControl);
+            }
         }
         if matches!(self.link, Link::Down(_)) && now_s - self.down_since_s >= RETRY_S {
             self.connect(now_s);

@@ -11,7 +11,7 @@ use egui_plot::{HLine, Legend, Line, LineStyle, Plot};
 use felis_shared::modes::{Mode, Request};
 use felis_shared::protocol::{Command, MAX_VELOCITY, MissionStage, ReplayControl};
 
-use crate::controls::{self, Teleop, VelocityKeys};
+use crate::controls::{self, Control, Teleop, VelocityKeys};
 use crate::net::Link;
 use crate::state::ConsoleState;
 
@@ -28,6 +28,10 @@ pub enum UiCommand {
     Velocity(Command),
     /// Open the kill confirmation.
     AskKill,
+    /// Open the take-control confirmation.
+    AskTakeControl,
+    /// Hide the "link lost" banner of this deadman trip.
+    DismissLinkLost(u32),
     /// Reconnect now.
     Reconnect,
 }
@@ -175,6 +179,58 @@ pub fn top_bar(ui: &mut Ui, state: &ConsoleState, link: &Link, url: &str, frame_
     out
 }
 
+/// The deadman's banner: the link to the operator's console was lost and the robot was stopped.
+pub fn link_lost_bar(ui: &mut Ui, message: &str, count: u32) -> Vec<UiCommand> {
+    let mut out = Vec::new();
+    ui.horizontal(|ui| {
+        ui.label(RichText::new("LINK LOST").size(26.0).strong().color(Color32::from_rgb(255, 80, 80)));
+        ui.label(RichText::new(message).size(16.0).color(Color32::from_rgb(255, 170, 170)));
+        if ui.button("Dismiss").clicked() {
+            out.push(UiCommand::DismissLinkLost(count));
+        }
+    });
+    out
+}
+
+/// Height of the control (lease) block, points.
+const LEASE_BLOCK_HEIGHT: f32 = 64.0;
+
+/// Who holds control, with Take control / Release (issue 33). Fixed height: the mode buttons below
+/// do not move.
+fn lease_block(ui: &mut Ui, state: &ConsoleState, connected: bool) -> Vec<UiCommand> {
+    let mut out = Vec::new();
+    let top = ui.cursor().top();
+    let control = state.control();
+    let (text, color) = match &control {
+        Control::Holder => ("CONTROL: this console".to_string(), Color32::from_rgb(90, 220, 110)),
+        Control::Spectator(why) => (why.clone(), Color32::from_rgb(240, 200, 80)),
+        Control::Unauthenticated(why) => (why.clone(), Color32::from_rgb(255, 110, 110)),
+    };
+    ui.add(egui::Label::new(RichText::new(text.clone()).size(16.0).strong().color(color)).truncate()).on_hover_text(text);
+    ui.horizontal(|ui| {
+        let replay = state.is_replay();
+        match control {
+            Control::Holder => {
+                if ui.add_enabled(connected, egui::Button::new("Release control")).on_hover_text("become a spectator; another console may take control").clicked() {
+                    out.push(UiCommand::Send(Command::ReleaseControl));
+                }
+            }
+            Control::Spectator(_) => {
+                let asking = state.lease.takeover.is_some();
+                let ok = connected && !replay && !asking;
+                let why = if asking { "another console is already asking" } else { "not connected, or a replay" };
+                if ui.add_enabled(ok, egui::Button::new("Take control…")).on_hover_text("ask the holder; granted unless it refuses within a few seconds").on_disabled_hover_text(why).clicked() {
+                    out.push(if state.lease.holder.is_some() { UiCommand::AskTakeControl } else { UiCommand::Send(Command::TakeControl) });
+                }
+            }
+            Control::Unauthenticated(_) => {}
+        }
+    });
+    let used = ui.cursor().top() - top;
+    ui.add_space((LEASE_BLOCK_HEIGHT - used).max(0.0));
+    out
+}
+
 /// Rectangle of each mode button drawn this frame (the browser test clicks them).
 pub type ButtonRects = Vec<(String, egui::Rect, bool)>;
 
@@ -226,8 +282,10 @@ pub fn control_panel(
     let used = ui.cursor().top() - status_top;
     ui.add_space((STATUS_BLOCK_HEIGHT - used).max(0.0) + 8.0);
     ui.separator();
+    out.extend(lease_block(ui, state, connected));
+    ui.separator();
 
-    let buttons = controls::buttons(control);
+    let buttons = controls::buttons(control, &state.control());
     let width = (ui.available_width() - 8.0) / 2.0;
     egui::Grid::new("mode_buttons").num_columns(2).spacing(Vec2::new(8.0, 8.0)).show(ui, |ui| {
         for (i, b) in buttons.iter().enumerate() {
@@ -253,7 +311,7 @@ pub fn control_panel(
     ui.separator();
 
     ui.horizontal(|ui| {
-        let (start_why, abort_why) = controls::mission_refusals(phase, connected, state.is_replay());
+        let (start_why, abort_why) = controls::mission_refusals(phase, connected, state.is_replay(), &state.control());
         let start = egui::Button::new(RichText::new("Start mission").size(18.0));
         let hover = "a whole trial in a fresh copy of this world: perceive, plan (Algorithm 1), then Start / Pedipulate / Push confirm its steps";
         let (start_ok, abort_ok) = (start_why.is_none(), abort_why.is_none());
@@ -272,8 +330,8 @@ pub fn control_panel(
     ui.horizontal(|ui| {
         ui.label("seed");
         ui.add(egui::DragValue::new(seed).range(0..=u32::MAX as u64));
-        let can_reset = connected && !state.is_replay();
-        if ui.add_enabled(can_reset, egui::Button::new("Reset world")).on_hover_text("rebuild the scenario's world with this seed").on_disabled_hover_text("not connected, or a replay").clicked() {
+        let can_reset = connected && !state.is_replay() && state.control() == Control::Holder;
+        if ui.add_enabled(can_reset, egui::Button::new("Reset world")).on_hover_text("rebuild the scenario's world with this seed").on_disabled_hover_text("not connected, a replay, or another console holds control").clicked() {
             out.push(UiCommand::Send(Command::ResetScenario { seed: Some(*seed) }));
         }
     });

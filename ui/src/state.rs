@@ -4,8 +4,11 @@
 use std::collections::VecDeque;
 
 use felis_shared::protocol::{
-    self, Hello, MissionStage, Outcome, PointCloud, ProtocolError, ReplayStatus, Scene, ServerMsg, Stats, Telemetry, TraceSample,
+    self, Hello, LeaseStatus, MissionStage, Outcome, PointCloud, ProtocolError, ReplayStatus, Scene, ServerMsg, Session, Stats, Telemetry,
+    TraceSample,
 };
+
+use crate::controls::Control;
 
 /// Trace samples kept for the plots (50 Hz → 30 s).
 pub const TRACE_LEN: usize = 1500;
@@ -48,6 +51,12 @@ pub struct ConsoleState {
     pub rtt_ms: Option<f64>,
     /// Set when the server replays a recording (robot commands are then off).
     pub replay: Option<ReplayStatus>,
+    /// This connection's session (`None` until the server answered the token; reset on reconnect).
+    pub session: Option<Session>,
+    /// The operator lease.
+    pub lease: LeaseStatus,
+    /// The deadman trip the operator dismissed (its count): newer ones show a banner.
+    pub link_lost_dismissed: u32,
     /// Last fault time already logged.
     last_fault_logged: Option<f64>,
 }
@@ -56,6 +65,22 @@ impl ConsoleState {
     /// True when the server replays a recording.
     pub fn is_replay(&self) -> bool {
         self.replay.is_some()
+    }
+
+    /// What this console may command (the lease, the token).
+    pub fn control(&self) -> Control {
+        crate::controls::control_of(self.session.as_ref(), &self.lease)
+    }
+
+    /// The deadman trip to show ("link lost"), unless dismissed.
+    pub fn link_lost_banner(&self) -> Option<&str> {
+        self.lease.link_lost.as_ref().filter(|l| l.count > self.link_lost_dismissed).map(|l| l.message.as_str())
+    }
+
+    /// A new connection: the session and the lease start over.
+    pub fn reconnected(&mut self) {
+        self.session = None;
+        self.lease = LeaseStatus { link_lost: self.lease.link_lost.take(), ..Default::default() };
     }
 
     /// Mission stage (unavailable before the first telemetry).
@@ -138,6 +163,21 @@ impl ConsoleState {
                 Outcome::Refused(why) => self.log(now_s, format!("#{}: refused: {why}", r.id), true),
             },
             ServerMsg::Pong { client_ms } => self.rtt_ms = Some(now_s * 1e3 - client_ms),
+            ServerMsg::Session(s) => {
+                self.log(now_s, s.message.clone(), !s.authenticated);
+                // A refused token leaves an earlier authentication standing.
+                if s.authenticated || self.session.as_ref().is_none_or(|old| !old.authenticated) {
+                    self.session = Some(s);
+                }
+            }
+            ServerMsg::Lease(l) => {
+                if let Some(lost) = &l.link_lost
+                    && self.lease.link_lost.as_ref().is_none_or(|old| old.count != lost.count)
+                {
+                    self.log(now_s, lost.message.clone(), true);
+                }
+                self.lease = l;
+            }
             ServerMsg::Error { message } => self.log(now_s, format!("server rejected a frame: {message}"), true),
             ServerMsg::Replay(r) => {
                 if self.replay.is_none() {
@@ -218,6 +258,28 @@ mod tests {
         s.push_trace(TraceSample { time_s: 2.0, fr_foot_w: [0.0; 3], fr_force_n: 0.0, foot_target_err_m: None, vx: [0.0; 2] });
         s.apply(ServerMsg::Replay(ReplayStatus { position_s: 0.5, ..st }), 0.1);
         assert!(s.traces.is_empty(), "a seek back clears the plots");
+    }
+
+    #[test]
+    fn the_session_and_the_lease_decide_control_and_a_link_loss_is_shown_until_dismissed() {
+        use felis_shared::protocol::{LinkLost, Operator};
+        let mut s = ConsoleState::default();
+        assert!(matches!(s.control(), Control::Unauthenticated(_)));
+        s.apply(ServerMsg::Session(Session { client: 4, authenticated: true, message: "ok".into() }), 0.0);
+        assert!(matches!(s.control(), Control::Spectator(_)));
+        let me = Operator { client: 4, name: "browser console".into(), peer: "p".into() };
+        let lost = LinkLost { count: 1, last_heartbeat_s: 1.0, tripped_s: 1.5, message: "link lost: …".into() };
+        s.apply(ServerMsg::Lease(LeaseStatus { holder: Some(me), takeover: None, link_lost: Some(lost) }), 1.0);
+        assert_eq!(s.control(), Control::Holder);
+        assert_eq!(s.link_lost_banner(), Some("link lost: …"));
+        assert!(s.log.iter().any(|l| l.bad && l.text.contains("link lost")));
+        s.link_lost_dismissed = 1;
+        assert_eq!(s.link_lost_banner(), None);
+        // A wrong token later does not undo the authentication; a reconnect does.
+        s.apply(ServerMsg::Session(Session { client: 4, authenticated: false, message: "wrong token".into() }), 2.0);
+        assert_eq!(s.control(), Control::Holder);
+        s.reconnected();
+        assert!(matches!(s.control(), Control::Unauthenticated(_)) && s.lease.link_lost.is_some());
     }
 
     #[test]

@@ -1,5 +1,6 @@
 //! The browser entry point (issue 7): starts the console on the page's `felis_canvas`, talking to
-//! the server that served the page (`ws://<host>/ws`), and publishes a small status object as
+//! the server that served the page (`ws://<host>/ws`) with the token of the page URL's fragment
+//! (`#token=…`, as `felis serve` prints it; a fragment never reaches a server), and publishes a small status object as
 //! `window.felis_status` each frame (connected, mode, frames drawn, the newest telemetry's sim time,
 //! button rectangles in CSS pixels:
 //! the mode requests by name, `MissionStart`, `MissionAbort`) for the end-to-end browser tests.
@@ -16,6 +17,7 @@ pub fn start() -> Result<(), JsValue> {
     let host = location.host()?;
     let secure = location.protocol()? == "https:";
     let url = crate::ws_url(&host, secure);
+    let token = felis_shared::protocol::token_from_url(&location.href()?);
     let canvas = window
         .document()
         .ok_or("no document")?
@@ -26,7 +28,7 @@ pub fn start() -> Result<(), JsValue> {
     let options = eframe::WebOptions { depth_buffer: crate::view3d_gpu::DEPTH_BITS, ..Default::default() };
     wasm_bindgen_futures::spawn_local(async move {
         let started = eframe::WebRunner::new()
-            .start(canvas, options, Box::new(move |cc| Ok(Box::new(FelisApp::new(cc, url)))))
+            .start(canvas, options, Box::new(move |cc| Ok(Box::new(FelisApp::new(cc, url, token)))))
             .await;
         if let Err(e) = started {
             web_sys::console::error_1(&e);
@@ -52,8 +54,9 @@ pub fn publish_status(app: &FelisApp) {
         })
         .collect();
     let status = format!(
-        "{{\"connected\":{},\"mode\":\"{}\",\"renderer\":\"{}\",\"gpu_frames\":{},\"frames\":{},\"telemetry\":{},\"telemetry_time_s\":{:.3},\"frame_ms\":{:.2},\"buttons\":{{{}}}}}",
+        "{{\"connected\":{},\"control\":\"{}\",\"mode\":\"{}\",\"renderer\":\"{}\",\"gpu_frames\":{},\"frames\":{},\"telemetry\":{},\"telemetry_time_s\":{:.3},\"frame_ms\":{:.2},\"buttons\":{{{}}}}}",
         app.connected(),
+        app.control_label(),
         app.mode_label(),
         app.renderer(),
         app.gpu_frames(),
