@@ -3,12 +3,15 @@
 import { chromium } from "playwright-core";
 import { mkdirSync } from "node:fs";
 
+// The console URL as `felis serve` prints it, the token in its fragment (`…/#token=…`).
 export const url = process.argv[2] ?? "http://127.0.0.1:8480/";
+export const token = (new URL(url).hash.match(/token=([^&]+)/) ?? [])[1];
 export const out = process.argv[3] ?? "/tmp/felis-e2e";
 mkdirSync(out, { recursive: true });
 
 export const fail = (msg) => { console.error("FAIL: " + msg); process.exit(1); };
-export const apiState = async () => (await fetch(new URL("/api/state", url))).json();
+export const apiState = async () =>
+  (await fetch(new URL("/api/state", url), { headers: token ? { Authorization: `Bearer ${token}` } : {} })).json();
 
 // Debian's Chromium with SwiftShader WebGL2 (no GPU); a page (1600 × 1000 unless told) loading the console.
 export async function openConsole(viewport = { width: 1600, height: 1000 }) {

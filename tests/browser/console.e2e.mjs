@@ -63,7 +63,8 @@ const { browser, page, logs, status } = await openConsole();
 let s = null;
 for (let i = 0; i < 240; i++) {
   s = await status();
-  if (s && s.connected && s.frames > 10 && s.telemetry > 20 && s.buttons.Stand) break;
+  // The console takes control once authenticated with the URL's token (nobody else holds it).
+  if (s && s.connected && s.control === "holder" && s.frames > 10 && s.telemetry > 20 && s.buttons.Stand) break;
   await page.waitForTimeout(250);
 }
 if (!s || !s.connected) { console.error(logs.join("\n")); fail(`console never connected: ${JSON.stringify(s)}`); }

@@ -6,7 +6,7 @@
 import { chromium } from "playwright-core";
 const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", args: ["--no-sandbox"] });
 const page = await browser.newPage();
-await page.goto(process.argv[2] + "api/health");
+await page.goto(new URL("/api/health", process.argv[2]).href);
 const period = Number(process.argv[3] ?? 1000);
 const r = await page.evaluate(async (period) => {
   const names = ["Hello","Telemetry","Cloud","Scene","Traces","Stats","Reply","Pong","Error","Replay"];

@@ -12,10 +12,15 @@ if [[ ! -d node_modules/playwright-core ]]; then
 fi
 (cd "$root" && nice -n 19 cargo build -p felis-server --bin felis)
 port=$((20000 + RANDOM % 20000))
-"$root/target/debug/felis" serve --bind "127.0.0.1:$port" --perception-hz 0.5 > /tmp/felis-e2e-serve.log 2>&1 &
+# Software WebGL draws 1-3 frames a second on a loaded machine and the console heartbeats as it
+# draws: the deadman and the loop's watchdog get slow-host limits here (docs/operator-link.md).
+"$root/target/debug/felis" serve --bind "127.0.0.1:$port" --perception-hz 0.5 --deadman-s 10 --stall-ms 1000 > /tmp/felis-e2e-serve.log 2>&1 &
 pid=$!
 trap 'kill $pid 2>/dev/null || true' EXIT
 for _ in $(seq 1 100); do curl -sf "http://127.0.0.1:$port/api/health" > /dev/null && break; sleep 0.2; done
-node console.e2e.mjs "http://127.0.0.1:$port/" "${1:-/tmp/felis-e2e}"
+# The console URL `felis serve` printed, with its fresh token in the fragment.
+url=$(grep -o "http://127.0.0.1:$port/#token=[0-9a-f]*" /tmp/felis-e2e-serve.log | head -1)
+[[ -n "$url" ]] || { echo "felis serve printed no console URL:" >&2; cat /tmp/felis-e2e-serve.log >&2; exit 1; }
+node console.e2e.mjs "$url" "${1:-/tmp/felis-e2e}"
 # A whole mission through the console's buttons (a few minutes with software WebGL).
-node mission.e2e.mjs "http://127.0.0.1:$port/" "${1:-/tmp/felis-e2e}"
+node mission.e2e.mjs "$url" "${1:-/tmp/felis-e2e}"

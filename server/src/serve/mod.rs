@@ -92,6 +92,11 @@ pub struct LinkArgs {
     /// /api/health, ms.
     #[arg(long, default_value_t = link::STALL_MS)]
     pub stall_ms: f64,
+    /// Deadman: the lease holder's heartbeats silent this long while the robot walks,
+    /// pedipulates or a mission runs stop it, s. Raise it only for a console on a slow host
+    /// (software-rendered browsers in the end-to-end tests heartbeat as they draw, 1-3 times a second).
+    #[arg(long, default_value_t = felis_shared::protocol::DEADMAN_S)]
+    pub deadman_s: f64,
 }
 
 impl LinkArgs {
@@ -105,6 +110,8 @@ impl LinkArgs {
         cfg.loopback = bind.ip().is_loopback();
         anyhow::ensure!(self.stall_ms.is_finite() && self.stall_ms > 0.0, "--stall-ms must be positive");
         cfg.stall_ms = self.stall_ms;
+        anyhow::ensure!(self.deadman_s.is_finite() && self.deadman_s > 0.0, "--deadman-s must be positive");
+        cfg.deadman_s = self.deadman_s;
         Ok(cfg)
     }
 }
