@@ -215,7 +215,7 @@ async fn a_console_dropped_while_walking_leaves_the_robot_standing_within_the_de
     assert!(lease.holder.is_none(), "the dropped console's lease ended");
     let silent = lost.tripped_s - lost.last_heartbeat_s;
     // The loop checks every 5 ms tick; a loaded machine may make it skip a few deadlines.
-    assert!(silent >= protocol::DEADMAN_S && silent < protocol::DEADMAN_S + 0.1, "tripped after {silent:.3} s of silence: {lost:?}");
+    assert!((protocol::DEADMAN_S..protocol::DEADMAN_S + 0.1).contains(&silent), "tripped after {silent:.3} s of silence: {lost:?}");
     assert!(lost.message.contains("WALKING") && lost.message.contains("Standing"), "{}", lost.message);
     // Standing, with no velocity command, within the deadman's time of the last heartbeat.
     let ServerMsg::Telemetry(t) = watcher.next_where_for(Duration::from_secs(10), |m| matches!(m, ServerMsg::Telemetry(t) if t.control.mode != Mode::Walking)).await else {

@@ -183,7 +183,7 @@ pub fn check_origin(origin: Option<&str>, host: Option<&str>, cfg: &LinkConfig) 
         let h = h.trim().to_ascii_lowercase();
         o == format!("http://{h}") || o == format!("https://{h}")
     });
-    if own || cfg.allowed_origins.iter().any(|a| *a == o) {
+    if own || cfg.allowed_origins.contains(&o) {
         Ok(())
     } else {
         Err(format!("Origin {origin:?} is neither this server's ({}) nor allowed by --allow-origin", host.unwrap_or("no Host header")))
@@ -237,6 +237,9 @@ pub struct PendingTakeover {
     /// Which takeover this is (the timeout resolves only its own).
     pub seq: u64,
 }
+
+/// A takeover answered by the holder, with what to tell its asker (`Err`: refused, why).
+pub type Answered = (PendingTakeover, Result<String, String>);
 
 /// What a lease operation decided.
 #[derive(Debug)]
@@ -304,7 +307,7 @@ impl LeaseTable {
 
     /// The holder `client` answers the pending takeover; returns the verdict for the holder and,
     /// when there was one, the takeover with what to tell the asker.
-    pub fn answer(&mut self, client: u64, allow: bool) -> (LeaseVerdict, Option<(PendingTakeover, Result<String, String>)>) {
+    pub fn answer(&mut self, client: u64, allow: bool) -> (LeaseVerdict, Option<Answered>) {
         if !self.holds(client) {
             return (LeaseVerdict::Refused("only the holder answers a takeover".into()), None);
         }

@@ -444,7 +444,7 @@ impl ReplayModel {
         });
         let (contacts, chosen, spline) = match &self.foot_poses {
             Some(f) => (
-                f.contacts.iter().filter_map(|c| Some(ContactPoint { strategy: c.strategy, p_w: f3(&c.p_w) })).take(16).collect(),
+                f.contacts.iter().map(|c| ContactPoint { strategy: c.strategy, p_w: f3(&c.p_w) }).take(16).collect(),
                 Some(f.strategy),
                 Some(SplineView {
                     samples_w: f.spline_w.iter().take(protocol_max_list()).map(f3).collect(),
