@@ -265,13 +265,19 @@ async fn a_flood_of_resets_does_not_hold_back_a_kill() {
         flooder.send(&ClientMsg::Command { id: 100 + i, cmd: Command::ResetScenario { seed: Some(u64::from(i)) } }).await;
     }
     let sent = Instant::now();
-    assert_eq!(other.command(2, Command::Request(Request::Kill)).await, Outcome::Accepted(Mode::Killed));
+    other.send(&ClientMsg::Command { id: 2, cmd: Command::Request(Request::Kill) }).await;
+    let ServerMsg::Reply(kill) = other.next_where_for(Duration::from_secs(30), |m| matches!(m, ServerMsg::Reply(r) if r.id == 2)).await else { unreachable!() };
     let took = sent.elapsed();
+    // The reply carries the mode after the tick that took the kill.
+    assert_eq!(kill.outcome, Outcome::Accepted(Mode::Killed));
     // Generous for a loaded 2-core machine; the loop takes the kill lane at its next tick.
     assert!(took < Duration::from_secs(3), "the kill took {took:?}");
-    other.next_where(|m| matches!(m, ServerMsg::Telemetry(t) if t.control.mode == Mode::Killed)).await;
-    // The flood itself was limited.
-    let ServerMsg::Reply(r) = flooder.next_where(|m| matches!(m, ServerMsg::Reply(r) if matches!(&r.outcome, Outcome::Refused(w) if w.contains("rate limited")))).await else {
+    // The flood itself was limited (resets that get through later may rebuild the world: the
+    // kill cancels only those already being built).
+    let ServerMsg::Reply(r) = flooder
+        .next_where_for(Duration::from_secs(30), |m| matches!(m, ServerMsg::Reply(r) if matches!(&r.outcome, Outcome::Refused(w) if w.contains("rate limited"))))
+        .await
+    else {
         unreachable!()
     };
     assert!(r.id >= 100);
@@ -363,10 +369,17 @@ async fn felis_ctl_speaks_the_protocol_with_the_token() {
     let (addr, token) = (server.addr, server.token());
     let (ok, out, err) = ctl(addr, &["--token", &token, "request", "stand"]).await;
     assert!(ok && out.contains("accepted"), "{out}{err}");
-    let (ok, out, err) = ctl(addr, &["--token", &token, "state"]).await;
-    assert!(ok, "{err}");
-    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
-    assert_eq!(v["mode"], "Standing");
+    // /api/state follows at the next telemetry tick.
+    let deadline = Instant::now() + Duration::from_secs(20);
+    loop {
+        let (ok, out, err) = ctl(addr, &["--token", &token, "state"]).await;
+        assert!(ok, "{err}");
+        let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+        if v["mode"] == "Standing" {
+            break;
+        }
+        assert!(Instant::now() < deadline, "{v}");
+    }
     let (ok, _, err) = ctl(addr, &["--token", "0123456789abcdef-wrong", "request", "sit"]).await;
     assert!(!ok && err.contains("wrong token"), "{err}");
     let (ok, _, err) = ctl(addr, &["mission", "start"]).await;
