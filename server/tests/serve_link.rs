@@ -291,6 +291,9 @@ async fn a_stalled_loop_damps_the_robot_and_fails_health() {
     let server = TestServer::start_with(cfg).await;
     let mut op = server.operator().await;
     assert_eq!(op.command(1, Command::Request(Request::Stand)).await, Outcome::Accepted(Mode::Standing));
+    // Past the watchdog's start-up grace (WATCHDOG_GRACE_START ticks).
+    let grace = u64::from(felis_server::serve::sim_loop::WATCHDOG_GRACE_START);
+    op.next_where(|m| matches!(m, ServerMsg::Telemetry(t) if t.tick > 2 * grace)).await;
     server.server.hub.inject_stall_ms.store(400, Ordering::Relaxed);
     op.next_where_for(Duration::from_secs(20), |m| matches!(m, ServerMsg::Telemetry(t) if t.control.mode == Mode::Damping)).await;
     let (status, body) = http_get(server.addr, "/api/health").await;

@@ -58,6 +58,10 @@ pub const TELEMETRY_DECIMATION: u64 = 4;
 pub const VELOCITY_TIMEOUT_S: f64 = 0.5;
 /// Reason given for replay controls on a live server.
 pub const NOT_A_REPLAY: &str = "this server runs live (felis serve): replay controls need `felis replay FILE.mcap --bind ADDR`";
+/// Ticks at start-up before the loop's watchdog judges lateness (1 s, the robot Idle).
+pub const WATCHDOG_GRACE_START: u32 = 200;
+/// Ticks after a world or robot swap (reset, mission start or end) before it judges again.
+pub const WATCHDOG_GRACE_SWAP: u32 = 10;
 /// Ticks the loop runs after the server stops, for the damping to take and be streamed (40 ms).
 pub const EXIT_TICKS: u32 = 8;
 /// Reason given for Abort mission when none runs.
@@ -157,6 +161,9 @@ pub struct SimLoop {
     /// When the last reset was started (wall clock).
     last_reset: Option<Instant>,
     deadman: Deadman,
+    /// Ticks left before the loop's watchdog judges lateness (start-up, a swapped world: one-off
+    /// work in the robot's Idle or a fresh world's first ticks).
+    watchdog_grace: u32,
 }
 
 impl SimLoop {
@@ -210,6 +217,7 @@ impl SimLoop {
             pending_world: None,
             last_reset: None,
             deadman: Deadman::default(),
+            watchdog_grace: WATCHDOG_GRACE_START,
         };
         s.publish_hello();
         Ok(s)
@@ -582,6 +590,7 @@ impl SimLoop {
             self.adopt_world();
             self.deadman(now_s);
             if self.world_revision != last_revision || self.robot_swapped {
+                self.watchdog_grace = self.watchdog_grace.max(WATCHDOG_GRACE_SWAP);
                 last_revision = self.world_revision;
                 self.robot_swapped = false;
                 if let Some(d) = driver.as_mut() {
@@ -626,7 +635,9 @@ impl SimLoop {
                 if late > go2::PHYSICS_DT {
                     stats.overruns += 1;
                 }
-                if late * 1e3 > self.hub.cfg.link.stall_ms {
+                if self.watchdog_grace > 0 {
+                    self.watchdog_grace -= 1;
+                } else if late * 1e3 > self.hub.cfg.link.stall_ms {
                     self.stalled(late);
                 }
                 lateness.push(late);
