@@ -4,7 +4,8 @@
 //! once; a console dropped while walking leaves the robot Standing within the deadman's 0.5 s of
 //! controller time (Damping 5 s later), a silent one stops a mission; a flood of resets does not
 //! hold back a Kill; a stalled loop damps the robot and fails `/api/health`; SIGTERM damps and
-//! closes the recording. Waits are for events with generous timeouts; durations are measured in
+//! closes the recording; `felis ctl` speaks the protocol with the token; consoles beyond the limit
+//! get 503. Waits are for events with generous timeouts; durations are measured in
 //! controller time from the server's own stamps, never by counting frames in wall-clock windows.
 
 mod serve_common;
@@ -397,5 +398,26 @@ async fn felis_ctl_speaks_the_protocol_with_the_token() {
     let (ok, _, err) = hold.await.unwrap();
     assert!(ok && err.contains("released"), "{err}");
     assert_eq!(server.server.hub.lease_status().holder, None);
+    server.stop();
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn consoles_beyond_the_limit_are_turned_away() {
+    let mut cfg = TestServer::config(16);
+    cfg.link.max_clients = 2;
+    let server = TestServer::start_with(cfg).await;
+    let own = format!("http://{}", server.addr);
+    let mut a = Console::connect(server.addr).await;
+    let mut b = Console::connect(server.addr).await;
+    a.telemetry().await;
+    b.telemetry().await;
+    assert_eq!(ws_status(server.addr, &own).await, 503, "a third console");
+    a.close().await;
+    // Once the first is gone (unregistered), there is room again.
+    let deadline = Instant::now() + Duration::from_secs(20);
+    while ws_status(server.addr, &own).await != 101 {
+        assert!(Instant::now() < deadline, "room again after a console left");
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
     server.stop();
 }
