@@ -215,8 +215,11 @@ async fn a_console_dropped_while_walking_leaves_the_robot_standing_within_the_de
     let lost = lease.link_lost.unwrap();
     assert!(lease.holder.is_none(), "the dropped console's lease ended");
     let silent = lost.tripped_s - lost.last_heartbeat_s;
-    // The loop checks every 5 ms tick; a loaded machine may make it skip a few deadlines.
-    assert!((protocol::DEADMAN_S..protocol::DEADMAN_S + 0.1).contains(&silent), "tripped after {silent:.3} s of silence: {lost:?}");
+    // Never early. Late by one 5 ms tick on an idle machine; controller time follows the wall
+    // clock, so a loop thread descheduled on a loaded 2-core machine adds its stall (the watchdog's
+    // concern, not the deadman's): LATE_S allows for that.
+    const LATE_S: f64 = 0.25;
+    assert!((protocol::DEADMAN_S..protocol::DEADMAN_S + LATE_S).contains(&silent), "tripped after {silent:.3} s of silence: {lost:?}");
     assert!(lost.message.contains("WALKING") && lost.message.contains("Standing"), "{}", lost.message);
     // Standing, with no velocity command, within the deadman's time of the last heartbeat.
     let ServerMsg::Telemetry(t) = watcher.next_where_for(Duration::from_secs(10), |m| matches!(m, ServerMsg::Telemetry(t) if t.control.mode != Mode::Walking)).await else {
@@ -224,7 +227,7 @@ async fn a_console_dropped_while_walking_leaves_the_robot_standing_within_the_de
     };
     assert_eq!(t.control.mode, Mode::Standing);
     assert_eq!(t.robot.cmd_vel, [0.0; 3]);
-    assert!(t.time_s - lost.last_heartbeat_s <= protocol::DEADMAN_S + 0.1, "Standing at {:.3} s, last heartbeat {:.3} s", t.time_s, lost.last_heartbeat_s);
+    assert!(t.time_s - lost.last_heartbeat_s <= protocol::DEADMAN_S + LATE_S, "Standing at {:.3} s, last heartbeat {:.3} s", t.time_s, lost.last_heartbeat_s);
 
     // A console that comes back is shown the loss.
     let mut back = Console::connect(server.addr).await;

@@ -30,11 +30,10 @@
 //! `ServerMsg::Error` and counted; the connection stays open. Frames beyond the WebSocket limit
 //! ([`WS_MAX_MESSAGE`]) are refused by the transport, which closes the connection.
 
+use std::net::SocketAddr;
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
 use std::time::Duration;
-
-use std::net::SocketAddr;
 
 use axum::body::Bytes;
 use axum::extract::{ConnectInfo, RawQuery, State};
@@ -455,13 +454,12 @@ fn command(hub: &Arc<Hub>, who: &Peer, limiter: &mut RateLimiter, id: u32, cmd: 
         }
         Command::ReleaseControl => done(hub.release_control(who.id)),
         Command::AnswerTakeover { allow } => done(hub.answer_takeover(who.id, allow)),
-        cmd if cmd.needs_lease() => {
-            if let Some(why) = hub.lease_refusal(who.id) {
+        cmd => {
+            if cmd.needs_lease()
+                && let Some(why) = hub.lease_refusal(who.id)
+            {
                 return Some(Outcome::Refused(why));
             }
-            if hub.submit(PendingCommand { id, cmd, reply: reply.clone() }) { None } else { Some(Outcome::Refused("server busy: command queue full".into())) }
-        }
-        cmd => {
             if hub.submit(PendingCommand { id, cmd, reply: reply.clone() }) { None } else { Some(Outcome::Refused("server busy: command queue full".into())) }
         }
     }
