@@ -289,7 +289,7 @@ impl Hub {
         let mut lease = lock(&self.lease);
         let (changed, granted) = lease.forget(id);
         if let Some(t) = granted {
-            link::reply_takeover(&t, Ok(String::new()), self.mode());
+            reply_takeover(&t, Ok(String::new()), self.mode());
         }
         if changed {
             self.publish_lease(&lease);
@@ -338,7 +338,7 @@ impl Hub {
         let mut lease = lock(&self.lease);
         let (v, asker) = lease.answer(client, allow);
         if let Some((t, outcome)) = asker {
-            link::reply_takeover(&t, outcome, self.mode());
+            reply_takeover(&t, outcome, self.mode());
             self.heartbeats.fetch_add(1, Ordering::Relaxed);
             self.publish_lease(&lease);
         }
@@ -349,7 +349,7 @@ impl Hub {
     pub fn expire_takeover(&self, seq: u64) {
         let mut lease = lock(&self.lease);
         if let Some(t) = lease.expire(seq) {
-            link::reply_takeover(&t, Ok(String::new()), self.mode());
+            reply_takeover(&t, Ok(String::new()), self.mode());
             self.heartbeats.fetch_add(1, Ordering::Relaxed);
             self.publish_lease(&lease);
         }
@@ -362,7 +362,7 @@ impl Hub {
             None => LeaseVerdict::Refused("you do not hold control".into()),
             Some(granted) => {
                 if let Some(t) = granted {
-                    link::reply_takeover(&t, Ok(String::new()), self.mode());
+                    reply_takeover(&t, Ok(String::new()), self.mode());
                 }
                 self.publish_lease(&lease);
                 LeaseVerdict::Done("control released".into())
@@ -513,4 +513,15 @@ impl PerceptionTap {
     }
 }
 
+/// Answers a takeover's asker: accepted with `mode` (the lease changes no mode) or refused.
+fn reply_takeover(t: &link::PendingTakeover, outcome: Result<String, String>, mode: felis_shared::modes::Mode) {
+    use felis_shared::protocol::{Outcome, Reply, ServerMsg};
+    let outcome = match outcome {
+        Ok(_) => Outcome::Accepted(mode),
+        Err(why) => Outcome::Refused(why),
+    };
+    if let Some(frame) = encode(&ServerMsg::Reply(Reply { id: t.id, outcome })) {
+        t.reply.try_send(frame).ok();
+    }
+}
 

@@ -382,18 +382,6 @@ impl LeaseTable {
     }
 }
 
-/// Answers a takeover's asker: accepted with `mode` (the lease changes no mode) or refused.
-pub fn reply_takeover(t: &PendingTakeover, outcome: Result<String, String>, mode: felis_shared::modes::Mode) {
-    use felis_shared::protocol::{Outcome, Reply, ServerMsg};
-    let outcome = match outcome {
-        Ok(_) => Outcome::Accepted(mode),
-        Err(why) => Outcome::Refused(why),
-    };
-    if let Some(frame) = super::hub::encode(&ServerMsg::Reply(Reply { id: t.id, outcome })) {
-        t.reply.try_send(frame).ok();
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
