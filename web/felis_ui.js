@@ -2755,58 +2755,58 @@ function __wbg_get_imports() {
             return ret;
         },
         __wbindgen_generic_0000000000000001: function(arg0, arg1) {
-            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [Externref], shim_idx: 166, ret: Unit, inner_ret: Some(Unit) }, mutable: true }) -> Externref`.
-            const ret = makeMutClosure(arg0, arg1, wasm_bindgen__convert__closures_____invoke__h232dcc15f489e4a9);
+            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [Externref], shim_idx: 202, ret: Unit, inner_ret: Some(Unit) }, mutable: true }) -> Externref`.
+            const ret = makeMutClosure(arg0, arg1, wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___JsValue______true_);
             return ret;
         },
         __wbindgen_generic_0000000000000002: function(arg0, arg1) {
-            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [Externref], shim_idx: 3306, ret: Result(Unit), inner_ret: Some(Result(Unit)) }, mutable: true }) -> Externref`.
-            const ret = makeMutClosure(arg0, arg1, wasm_bindgen__convert__closures_____invoke__h4b931ff1b4a07550);
+            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [Externref], shim_idx: 3305, ret: Result(Unit), inner_ret: Some(Result(Unit)) }, mutable: true }) -> Externref`.
+            const ret = makeMutClosure(arg0, arg1, wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___JsValue__core_11cf33297374e0b2___result__Result_____wasm_bindgen_498190774a7c61a___JsError___true_);
             return ret;
         },
         __wbindgen_generic_0000000000000003: function(arg0, arg1) {
-            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [NamedExternref("Array<any>")], shim_idx: 377, ret: Unit, inner_ret: Some(Unit) }, mutable: true }) -> Externref`.
-            const ret = makeMutClosure(arg0, arg1, wasm_bindgen__convert__closures_____invoke__hf878db70a39714fe);
+            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [NamedExternref("Array<any>")], shim_idx: 428, ret: Unit, inner_ret: Some(Unit) }, mutable: true }) -> Externref`.
+            const ret = makeMutClosure(arg0, arg1, wasm_bindgen_498190774a7c61a___convert__closures_____invoke___js_sys_d45f0bef6d15dcbb___Array______true_);
             return ret;
         },
         __wbindgen_generic_0000000000000004: function(arg0, arg1) {
-            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [NamedExternref("ErrorEvent")], shim_idx: 166, ret: Unit, inner_ret: Some(Unit) }, mutable: true }) -> Externref`.
-            const ret = makeMutClosure(arg0, arg1, wasm_bindgen__convert__closures_____invoke__h232dcc15f489e4a9_4);
+            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [NamedExternref("ErrorEvent")], shim_idx: 202, ret: Unit, inner_ret: Some(Unit) }, mutable: true }) -> Externref`.
+            const ret = makeMutClosure(arg0, arg1, wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___JsValue______true__4);
             return ret;
         },
         __wbindgen_generic_0000000000000005: function(arg0, arg1) {
-            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [NamedExternref("Event")], shim_idx: 377, ret: Unit, inner_ret: Some(Unit) }, mutable: true }) -> Externref`.
-            const ret = makeMutClosure(arg0, arg1, wasm_bindgen__convert__closures_____invoke__hf878db70a39714fe_5);
+            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [NamedExternref("Event")], shim_idx: 428, ret: Unit, inner_ret: Some(Unit) }, mutable: true }) -> Externref`.
+            const ret = makeMutClosure(arg0, arg1, wasm_bindgen_498190774a7c61a___convert__closures_____invoke___js_sys_d45f0bef6d15dcbb___Array______true__5);
             return ret;
         },
         __wbindgen_generic_0000000000000006: function(arg0, arg1) {
-            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [NamedExternref("GPUDevice")], shim_idx: 1011, ret: Result(Unit), inner_ret: Some(Result(Unit)) }, mutable: true }) -> Externref`.
-            const ret = makeMutClosure(arg0, arg1, wasm_bindgen__convert__closures_____invoke__h3ba9ae368054b4f3);
+            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [NamedExternref("GPUDevice")], shim_idx: 1126, ret: Result(Unit), inner_ret: Some(Result(Unit)) }, mutable: true }) -> Externref`.
+            const ret = makeMutClosure(arg0, arg1, wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___sys__JsNullable_wgpu_2d56f44856479085___backend__webgpu__webgpu_sys__gen_GpuError__GpuError___core_11cf33297374e0b2___result__Result_____wasm_bindgen_498190774a7c61a___JsError___true_);
             return ret;
         },
         __wbindgen_generic_0000000000000007: function(arg0, arg1) {
-            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [NamedExternref("MessageEvent")], shim_idx: 166, ret: Unit, inner_ret: Some(Unit) }, mutable: true }) -> Externref`.
-            const ret = makeMutClosure(arg0, arg1, wasm_bindgen__convert__closures_____invoke__h232dcc15f489e4a9_7);
+            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [NamedExternref("MessageEvent")], shim_idx: 202, ret: Unit, inner_ret: Some(Unit) }, mutable: true }) -> Externref`.
+            const ret = makeMutClosure(arg0, arg1, wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___JsValue______true__7);
             return ret;
         },
         __wbindgen_generic_0000000000000008: function(arg0, arg1) {
-            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [NamedExternref("ProgressEvent")], shim_idx: 166, ret: Unit, inner_ret: Some(Unit) }, mutable: true }) -> Externref`.
-            const ret = makeMutClosure(arg0, arg1, wasm_bindgen__convert__closures_____invoke__h232dcc15f489e4a9_8);
+            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [NamedExternref("ProgressEvent")], shim_idx: 202, ret: Unit, inner_ret: Some(Unit) }, mutable: true }) -> Externref`.
+            const ret = makeMutClosure(arg0, arg1, wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___JsValue______true__8);
             return ret;
         },
         __wbindgen_generic_0000000000000009: function(arg0, arg1) {
-            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [NamedExternref("any")], shim_idx: 1011, ret: Result(Unit), inner_ret: Some(Result(Unit)) }, mutable: true }) -> Externref`.
-            const ret = makeMutClosure(arg0, arg1, wasm_bindgen__convert__closures_____invoke__h3ba9ae368054b4f3_9);
+            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [NamedExternref("any")], shim_idx: 1126, ret: Result(Unit), inner_ret: Some(Result(Unit)) }, mutable: true }) -> Externref`.
+            const ret = makeMutClosure(arg0, arg1, wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___sys__JsNullable_wgpu_2d56f44856479085___backend__webgpu__webgpu_sys__gen_GpuError__GpuError___core_11cf33297374e0b2___result__Result_____wasm_bindgen_498190774a7c61a___JsError___true__9);
             return ret;
         },
         __wbindgen_generic_000000000000000a: function(arg0, arg1) {
-            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [NamedExternref("undefined")], shim_idx: 1011, ret: Result(Unit), inner_ret: Some(Result(Unit)) }, mutable: true }) -> Externref`.
-            const ret = makeMutClosure(arg0, arg1, wasm_bindgen__convert__closures_____invoke__h3ba9ae368054b4f3_10);
+            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [NamedExternref("undefined")], shim_idx: 1126, ret: Result(Unit), inner_ret: Some(Result(Unit)) }, mutable: true }) -> Externref`.
+            const ret = makeMutClosure(arg0, arg1, wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___sys__JsNullable_wgpu_2d56f44856479085___backend__webgpu__webgpu_sys__gen_GpuError__GpuError___core_11cf33297374e0b2___result__Result_____wasm_bindgen_498190774a7c61a___JsError___true__10);
             return ret;
         },
         __wbindgen_generic_000000000000000b: function(arg0, arg1) {
-            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [], shim_idx: 379, ret: Result(Unit), inner_ret: Some(Result(Unit)) }, mutable: true }) -> Externref`.
-            const ret = makeMutClosure(arg0, arg1, wasm_bindgen__convert__closures_____invoke__hffcdf6885825fd5a);
+            // Cast intrinsic for `Closure(Closure { owned: true, function: Function { arguments: [], shim_idx: 430, ret: Result(Unit), inner_ret: Some(Result(Unit)) }, mutable: true }) -> Externref`.
+            const ret = makeMutClosure(arg0, arg1, wasm_bindgen_498190774a7c61a___convert__closures_____invoke___core_11cf33297374e0b2___result__Result_____wasm_bindgen_498190774a7c61a___JsValue___true_);
             return ret;
         },
         __wbindgen_generic_000000000000000c: function(arg0) {
@@ -2869,60 +2869,60 @@ function __wbg_get_imports() {
     };
 }
 
-function wasm_bindgen__convert__closures_____invoke__hffcdf6885825fd5a(arg0, arg1) {
-    const ret = wasm.wasm_bindgen__convert__closures_____invoke__hffcdf6885825fd5a(arg0, arg1);
+function wasm_bindgen_498190774a7c61a___convert__closures_____invoke___core_11cf33297374e0b2___result__Result_____wasm_bindgen_498190774a7c61a___JsValue___true_(arg0, arg1) {
+    const ret = wasm.wasm_bindgen_498190774a7c61a___convert__closures_____invoke___core_11cf33297374e0b2___result__Result_____wasm_bindgen_498190774a7c61a___JsValue___true_(arg0, arg1);
     if (ret[1]) {
         throw takeFromExternrefTable0(ret[0]);
     }
 }
 
-function wasm_bindgen__convert__closures_____invoke__h232dcc15f489e4a9(arg0, arg1, arg2) {
-    wasm.wasm_bindgen__convert__closures_____invoke__h232dcc15f489e4a9(arg0, arg1, arg2);
+function wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___JsValue______true_(arg0, arg1, arg2) {
+    wasm.wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___JsValue______true_(arg0, arg1, arg2);
 }
 
-function wasm_bindgen__convert__closures_____invoke__hf878db70a39714fe(arg0, arg1, arg2) {
-    wasm.wasm_bindgen__convert__closures_____invoke__hf878db70a39714fe(arg0, arg1, arg2);
+function wasm_bindgen_498190774a7c61a___convert__closures_____invoke___js_sys_d45f0bef6d15dcbb___Array______true_(arg0, arg1, arg2) {
+    wasm.wasm_bindgen_498190774a7c61a___convert__closures_____invoke___js_sys_d45f0bef6d15dcbb___Array______true_(arg0, arg1, arg2);
 }
 
-function wasm_bindgen__convert__closures_____invoke__h232dcc15f489e4a9_4(arg0, arg1, arg2) {
-    wasm.wasm_bindgen__convert__closures_____invoke__h232dcc15f489e4a9_4(arg0, arg1, arg2);
+function wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___JsValue______true__4(arg0, arg1, arg2) {
+    wasm.wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___JsValue______true__4(arg0, arg1, arg2);
 }
 
-function wasm_bindgen__convert__closures_____invoke__hf878db70a39714fe_5(arg0, arg1, arg2) {
-    wasm.wasm_bindgen__convert__closures_____invoke__hf878db70a39714fe_5(arg0, arg1, arg2);
+function wasm_bindgen_498190774a7c61a___convert__closures_____invoke___js_sys_d45f0bef6d15dcbb___Array______true__5(arg0, arg1, arg2) {
+    wasm.wasm_bindgen_498190774a7c61a___convert__closures_____invoke___js_sys_d45f0bef6d15dcbb___Array______true__5(arg0, arg1, arg2);
 }
 
-function wasm_bindgen__convert__closures_____invoke__h232dcc15f489e4a9_7(arg0, arg1, arg2) {
-    wasm.wasm_bindgen__convert__closures_____invoke__h232dcc15f489e4a9_7(arg0, arg1, arg2);
+function wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___JsValue______true__7(arg0, arg1, arg2) {
+    wasm.wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___JsValue______true__7(arg0, arg1, arg2);
 }
 
-function wasm_bindgen__convert__closures_____invoke__h232dcc15f489e4a9_8(arg0, arg1, arg2) {
-    wasm.wasm_bindgen__convert__closures_____invoke__h232dcc15f489e4a9_8(arg0, arg1, arg2);
+function wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___JsValue______true__8(arg0, arg1, arg2) {
+    wasm.wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___JsValue______true__8(arg0, arg1, arg2);
 }
 
-function wasm_bindgen__convert__closures_____invoke__h4b931ff1b4a07550(arg0, arg1, arg2) {
-    const ret = wasm.wasm_bindgen__convert__closures_____invoke__h4b931ff1b4a07550(arg0, arg1, arg2);
+function wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___JsValue__core_11cf33297374e0b2___result__Result_____wasm_bindgen_498190774a7c61a___JsError___true_(arg0, arg1, arg2) {
+    const ret = wasm.wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___JsValue__core_11cf33297374e0b2___result__Result_____wasm_bindgen_498190774a7c61a___JsError___true_(arg0, arg1, arg2);
     if (ret[1]) {
         throw takeFromExternrefTable0(ret[0]);
     }
 }
 
-function wasm_bindgen__convert__closures_____invoke__h3ba9ae368054b4f3(arg0, arg1, arg2) {
-    const ret = wasm.wasm_bindgen__convert__closures_____invoke__h3ba9ae368054b4f3(arg0, arg1, arg2);
+function wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___sys__JsNullable_wgpu_2d56f44856479085___backend__webgpu__webgpu_sys__gen_GpuError__GpuError___core_11cf33297374e0b2___result__Result_____wasm_bindgen_498190774a7c61a___JsError___true_(arg0, arg1, arg2) {
+    const ret = wasm.wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___sys__JsNullable_wgpu_2d56f44856479085___backend__webgpu__webgpu_sys__gen_GpuError__GpuError___core_11cf33297374e0b2___result__Result_____wasm_bindgen_498190774a7c61a___JsError___true_(arg0, arg1, arg2);
     if (ret[1]) {
         throw takeFromExternrefTable0(ret[0]);
     }
 }
 
-function wasm_bindgen__convert__closures_____invoke__h3ba9ae368054b4f3_9(arg0, arg1, arg2) {
-    const ret = wasm.wasm_bindgen__convert__closures_____invoke__h3ba9ae368054b4f3_9(arg0, arg1, arg2);
+function wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___sys__JsNullable_wgpu_2d56f44856479085___backend__webgpu__webgpu_sys__gen_GpuError__GpuError___core_11cf33297374e0b2___result__Result_____wasm_bindgen_498190774a7c61a___JsError___true__9(arg0, arg1, arg2) {
+    const ret = wasm.wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___sys__JsNullable_wgpu_2d56f44856479085___backend__webgpu__webgpu_sys__gen_GpuError__GpuError___core_11cf33297374e0b2___result__Result_____wasm_bindgen_498190774a7c61a___JsError___true__9(arg0, arg1, arg2);
     if (ret[1]) {
         throw takeFromExternrefTable0(ret[0]);
     }
 }
 
-function wasm_bindgen__convert__closures_____invoke__h3ba9ae368054b4f3_10(arg0, arg1, arg2) {
-    const ret = wasm.wasm_bindgen__convert__closures_____invoke__h3ba9ae368054b4f3_10(arg0, arg1, arg2);
+function wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___sys__JsNullable_wgpu_2d56f44856479085___backend__webgpu__webgpu_sys__gen_GpuError__GpuError___core_11cf33297374e0b2___result__Result_____wasm_bindgen_498190774a7c61a___JsError___true__10(arg0, arg1, arg2) {
+    const ret = wasm.wasm_bindgen_498190774a7c61a___convert__closures_____invoke___wasm_bindgen_498190774a7c61a___sys__JsNullable_wgpu_2d56f44856479085___backend__webgpu__webgpu_sys__gen_GpuError__GpuError___core_11cf33297374e0b2___result__Result_____wasm_bindgen_498190774a7c61a___JsError___true__10(arg0, arg1, arg2);
     if (ret[1]) {
         throw takeFromExternrefTable0(ret[0]);
     }
