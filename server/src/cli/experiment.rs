@@ -664,9 +664,9 @@ fn command_line(name: &str, c: &Common, trials: usize) -> String {
     if c.settings.navigation == NavigationMode::Teleport {
         s.push_str(" --navigation teleport");
     }
-    if c.settings.state == crate::estimation::StateSource::Estimate {
+    if c.settings.state.state == crate::estimation::StateSource::Estimate {
         s.push_str(" --state estimate");
-        if let Some(p) = &c.settings.estimator_config {
+        if let Some(p) = &c.settings.state.estimator_config {
             s.push_str(&format!(" --estimator-config {}", p.display()));
         }
     }

@@ -71,13 +71,9 @@ pub struct Settings {
     /// Pedipulation policy file (default assets/policies/pedipulation.onnx).
     #[arg(long)]
     pub pedipulation_onnx: Option<PathBuf>,
-    /// The base state the policies and the mission read: `truth` (the simulator's, as in
-    /// training) or `estimate` (paper V's estimator on LowState, `estimation::Estimated`).
-    #[arg(long, value_enum, default_value = "truth")]
-    pub state: crate::estimation::StateSource,
-    /// Estimator settings as TOML (`estimation::EstimatorConfig`) for `--state estimate`.
-    #[arg(long, value_name = "FILE.toml")]
-    pub estimator_config: Option<PathBuf>,
+    /// The base state the policies and the mission read.
+    #[command(flatten)]
+    pub state: super::StateArgs,
 }
 
 impl Settings {
@@ -95,18 +91,10 @@ impl Settings {
 }
 
 impl Settings {
-    /// The estimator settings: the `--estimator-config` file over the defaults.
-    pub fn estimator_config(&self) -> Result<crate::estimation::EstimatorConfig> {
-        Ok(match &self.estimator_config {
-            Some(p) => crate::estimation::EstimatorConfig::load(p)?,
-            None => crate::estimation::EstimatorConfig::default(),
-        })
-    }
-
     /// A mission in `scenario`'s world drawn with `seed` on the base state `--state` names.
     pub fn mission(&self, scenario: &Scenario, scenario_name: &str, seed: u64, cfg: MissionConfig, policies: Policies) -> Result<Mission> {
-        let est = self.estimator_config()?;
-        Ok(Mission::with_state(scenario, scenario_name, seed, cfg, policies, self.navigation, self.state, &est)?)
+        let est = self.state.estimator()?;
+        Ok(Mission::with_state(scenario, scenario_name, seed, cfg, policies, self.navigation, self.state.state, &est)?)
     }
 }
 

@@ -23,6 +23,28 @@ pub mod plot;
 pub mod sim;
 pub mod train;
 
+/// The base state a run's policies read (`felis mission`, `felis experiment`, `felis serve`).
+#[derive(clap::Args, Clone, Debug, Default)]
+pub struct StateArgs {
+    /// The base state the policies and the mission read: `truth` (the simulator's, as in
+    /// training) or `estimate` (paper V's estimator on LowState, `estimation::Estimated`).
+    #[arg(long, value_enum, default_value = "truth")]
+    pub state: crate::estimation::StateSource,
+    /// Estimator settings as TOML (`estimation::EstimatorConfig`) for `--state estimate`.
+    #[arg(long, value_name = "FILE.toml")]
+    pub estimator_config: Option<std::path::PathBuf>,
+}
+
+impl StateArgs {
+    /// The estimator settings: the `--estimator-config` file over the defaults.
+    pub fn estimator(&self) -> anyhow::Result<crate::estimation::EstimatorConfig> {
+        Ok(match &self.estimator_config {
+            Some(p) => crate::estimation::EstimatorConfig::load(p)?,
+            None => crate::estimation::EstimatorConfig::default(),
+        })
+    }
+}
+
 /// The world a single run stands in (`felis sim`, `felis mission`).
 #[derive(clap::Args, Clone, Debug)]
 pub struct WorldArgs {

@@ -72,13 +72,9 @@ pub struct Args {
     /// Live missions' settings as TOML over the preset (`mission::MissionConfig`).
     #[arg(long, value_name = "FILE.toml")]
     pub config: Option<PathBuf>,
-    /// The base state the controller's policy and live missions read: `truth` (the simulator's)
-    /// or `estimate` (paper V's estimator on LowState, `estimation::Estimated`).
-    #[arg(long, value_enum, default_value = "truth")]
-    pub state: crate::estimation::StateSource,
-    /// Estimator settings as TOML (`estimation::EstimatorConfig`) for `--state estimate`.
-    #[arg(long, value_name = "FILE.toml")]
-    pub estimator_config: Option<PathBuf>,
+    /// The base state the controller's policy and live missions read.
+    #[command(flatten)]
+    pub state: crate::cli::StateArgs,
     /// The link's options (token, origins, watchdog).
     #[command(flatten)]
     pub link: LinkArgs,
@@ -309,13 +305,11 @@ pub fn run(args: Args) -> Result<()> {
     }
     cfg.record = args.record;
     cfg.mission = crate::mission::MissionConfig::resolve(args.config.as_deref(), Some(args.preset))?;
-    cfg.state = args.state;
-    if let Some(p) = &args.estimator_config {
-        cfg.estimator = crate::estimation::EstimatorConfig::load(p)?;
-    }
+    cfg.state = args.state.state;
+    cfg.estimator = args.state.estimator()?;
     cfg.link = args.link.resolve(args.bind)?;
     let server = Server::start(cfg)?;
-    let banner = format!("scenario {}, seed {}, {} mission preset, {:?} state", args.scenario, args.seed, args.preset.name(), args.state);
+    let banner = format!("scenario {}, seed {}, {} mission preset, {:?} state", args.scenario, args.seed, args.preset.name(), args.state.state);
     serve_until_ctrl_c(server, args.bind, &banner)
 }
 
