@@ -11,6 +11,7 @@
 pub mod affordance;
 pub mod cli;
 pub mod control;
+pub mod dds;
 pub mod estimation;
 pub mod eval;
 pub mod go2;

@@ -45,6 +45,8 @@ enum Command {
     ExportRrd(cli::export_rrd::Args),
     /// Serve the operator console: simulator, control loop and pipeline live over HTTP + WebSocket.
     Serve(felis_server::serve::Args),
+    /// The simulated Go2 as a DDS peer: rt/lowstate, rt/lowcmd, rt/utlidar/cloud, as a real Go2 in low-level mode.
+    Go2Sim(cli::go2_sim::Args),
     /// Operate a running `felis serve` from the command line (same protocol and token as the console).
     Ctl(cli::ctl::Args),
     /// Benchmarks, each printed beside a baseline measured in the same run.
@@ -77,7 +79,7 @@ fn quiet_on_closed_stdout() {
 
 fn run() -> Result<()> {
     tracing_subscriber::fmt()
-        .with_env_filter(tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "warn".into()))
+        .with_env_filter(tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "warn,rustdds=off".into()))
         .with_writer(std::io::stderr)
         .init();
     let cli = Cli::parse();
@@ -94,6 +96,7 @@ fn run() -> Result<()> {
         Command::RunPolicy(args) => cli::run_policy::run(args),
         Command::Serve(args) => felis_server::serve::run(args),
         Command::Ctl(args) => cli::ctl::run(args),
+        Command::Go2Sim(args) => cli::go2_sim::run(args),
         Command::Replay(args) => cli::replay::run(args),
         Command::ExportRrd(args) => cli::export_rrd::run(args),
         Command::Plot(args) => cli::plot::run(args),

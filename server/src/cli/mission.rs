@@ -74,6 +74,9 @@ pub struct Settings {
     /// The base state the policies and the mission read.
     #[command(flatten)]
     pub state: super::StateArgs,
+    /// The robot: the embedded simulator or a Go2 over DDS.
+    #[command(flatten)]
+    pub robot: super::RobotArgs,
 }
 
 impl Settings {
@@ -92,9 +95,23 @@ impl Settings {
 
 impl Settings {
     /// A mission in `scenario`'s world drawn with `seed` on the base state `--state` names.
+    /// With `--robot dds`, a mission on the Go2 over DDS instead, on the estimate (a robot has no
+    /// truth to read).
     pub fn mission(&self, scenario: &Scenario, scenario_name: &str, seed: u64, cfg: MissionConfig, policies: Policies) -> Result<Mission> {
         let est = self.state.estimator()?;
-        Ok(Mission::with_state(scenario, scenario_name, seed, cfg, policies, self.navigation, self.state.state, &est)?)
+        match self.robot.robot {
+            super::RobotKind::Sim => Ok(Mission::with_state(scenario, scenario_name, seed, cfg, policies, self.navigation, self.state.state, &est)?),
+            super::RobotKind::Dds => {
+                cfg.validate()?;
+                if self.navigation != NavigationMode::Policy {
+                    anyhow::bail!("--robot dds walks with the navigation policy: --navigation {:?} needs the simulator", self.navigation);
+                }
+                let bridge = self.robot.bridge();
+                let go2 = crate::dds::Go2Robot::connect(bridge.clone()).with_context(|| format!("connecting to the Go2 on DDS domain {} over {}", bridge.dds.domain, bridge.dds.iface))?;
+                let robot = crate::estimation::Estimated::new(go2, est);
+                Ok(Mission::on(Box::new(robot), "dds", seed, cfg, policies, self.navigation))
+            }
+        }
     }
 }
 

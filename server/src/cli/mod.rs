@@ -14,6 +14,7 @@ pub mod eval;
 pub mod experiment;
 pub mod export_rrd;
 pub mod faults;
+pub mod go2_sim;
 pub mod mission;
 pub mod run_policy;
 pub mod perceive;
@@ -42,6 +43,62 @@ impl StateArgs {
             Some(p) => crate::estimation::EstimatorConfig::load(p)?,
             None => crate::estimation::EstimatorConfig::default(),
         })
+    }
+}
+
+/// Where a DDS participant lives (`felis go2-sim`, `--robot dds`). Loopback unless `--iface`
+/// names another interface: DDS discovery multicasts on the interface it is given.
+#[derive(clap::Args, Clone, Debug)]
+pub struct DdsArgs {
+    /// DDS domain (a real Go2's is 0; unitree_mujoco's is 1).
+    #[arg(long, default_value_t = 0)]
+    pub domain: u16,
+    /// Network interface for DDS (the robot's Ethernet, e.g. `enp1s0`, for a real Go2).
+    #[arg(long, default_value = crate::dds::participant::DEFAULT_IFACE)]
+    pub iface: String,
+}
+
+impl DdsArgs {
+    /// The participant's configuration.
+    pub fn config(&self) -> crate::dds::DdsConfig {
+        crate::dds::DdsConfig { domain: self.domain, iface: self.iface.clone() }
+    }
+}
+
+/// Which robot a run drives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum RobotKind {
+    /// The embedded MuJoCo simulator.
+    #[default]
+    Sim,
+    /// A Go2 over DDS (a real one, or `felis go2-sim`).
+    Dds,
+}
+
+/// The robot a run drives (`felis mission`).
+#[derive(clap::Args, Clone, Debug, Default)]
+pub struct RobotArgs {
+    /// The embedded simulator, or a Go2 over DDS (the pipeline then runs on the state estimate).
+    #[arg(long, value_enum, default_value = "sim")]
+    pub robot: RobotKind,
+    /// DDS domain for `--robot dds` (a real Go2's is 0).
+    #[arg(long, default_value_t = 0)]
+    pub domain: u16,
+    /// Network interface for `--robot dds`; loopback unless named.
+    #[arg(long, default_value = crate::dds::participant::DEFAULT_IFACE)]
+    pub iface: String,
+    /// With `--robot dds`: subscribe and show everything, publish nothing (a first run on a robot).
+    #[arg(long)]
+    pub listen_only: bool,
+    /// With `--robot dds`: a `LowState` older than this damps the robot and fails the run, ms.
+    #[arg(long, default_value_t = 50)]
+    pub stale_ms: u64,
+}
+
+impl RobotArgs {
+    /// The bridge's configuration.
+    pub fn bridge(&self) -> crate::dds::BridgeConfig {
+        crate::dds::BridgeConfig { dds: crate::dds::DdsConfig { domain: self.domain, iface: self.iface.clone() }, listen_only: self.listen_only, stale_after: std::time::Duration::from_millis(self.stale_ms), ..Default::default() }
     }
 }
 

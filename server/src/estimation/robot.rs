@@ -77,8 +77,13 @@ impl<R: MissionRobot> MissionRobot for Estimated<R> {
         self.est.state().clone()
     }
 
+    /// The simulator's terrain when there is one; on a real robot, the plane of the estimate's
+    /// stance feet.
     fn terrain_height_w(&self, x: f64, y: f64) -> f64 {
-        self.inner.terrain_height_w(x, y)
+        match self.inner.sim() {
+            Some(_) => self.inner.terrain_height_w(x, y),
+            None => self.est.ground_height(x, y),
+        }
     }
 
     fn lidar_period_s(&self) -> f64 {
