@@ -156,15 +156,27 @@ class WirelessController_(idl.IdlStruct, typename="unitree_go.msg.dds_.WirelessC
     keys: types.uint16 = 0
 
 
+def _crc_table():
+    table = []
+    for byte in range(256):
+        crc = byte << 24
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x04C11DB7) if crc & 0x80000000 else (crc << 1)
+        table.append(crc & 0xFFFFFFFF)
+    return table
+
+
+_TABLE = _crc_table()
+
+
 def crc32_words(words):
-    """CRC-32, polynomial 0x04C11DB7, init all ones, MSB first on 32-bit words, no final XOR."""
+    """CRC-32, polynomial 0x04C11DB7, init all ones, MSB first on 32-bit words, no final XOR.
+
+    Byte-wise with a table: each word fed most significant byte first is the same bit stream as
+    the SDK's word-wise loop."""
     crc = 0xFFFFFFFF
-    for w in words:
-        for bit in range(31, -1, -1):
-            top = (crc >> 31) & 1
-            crc = (crc << 1) & 0xFFFFFFFF
-            if top ^ ((w >> bit) & 1):
-                crc ^= 0x04C11DB7
+    for b in struct.pack(">%dI" % len(words), *words):
+        crc = ((crc << 8) & 0xFFFFFFFF) ^ _TABLE[(crc >> 24) ^ b]
     return crc
 
 
@@ -206,6 +218,8 @@ def lowlevel_client(dp, args):
     sent = 0
     while time.time() < deadline:
         for s in state_reader.take(N=64):
+            if not isinstance(s, LowState_):
+                continue  # a writer's disposal, not a sample
             if crc_of(pack_low_state(s)) != s.crc:
                 bad_crc += 1
                 continue
@@ -263,6 +277,8 @@ def robot(dp, args):
         if tick % 10 == 0:
             wireless_writer.write(WirelessController_(ly=args.stick_ly, keys=args.keys))
         for c in cmd_reader.take(N=64):
+            if not isinstance(c, LowCmd_):
+                continue  # a writer's disposal, not a sample
             if c.crc == crc_of(pack_low_cmd(c)) and list(c.head) == [0xFE, 0xEF]:
                 good += 1
                 last_kp = c.motor_cmd[0].kp

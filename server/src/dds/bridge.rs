@@ -60,7 +60,7 @@ impl Default for BridgeConfig {
 pub struct LinkStats {
     /// `LowState` frames accepted.
     pub lowstates: u64,
-    /// `LowState` rate over the last second, Hz.
+    /// Accepted `LowState` frames per second over the last second, Hz.
     pub lowstate_hz: f64,
     /// Age of the newest `LowState`, ms.
     pub lowstate_age_ms: f64,
@@ -196,9 +196,13 @@ impl Go2Robot {
     fn receive(&mut self) {
         let now_s = self.now_s();
         let mut newest: Option<LowState> = None;
+        let mut valid = 0usize;
         let stats = &mut self.stats;
         stats.rejected += participant::drain(&mut self.lowstate_r, |m| match convert::low_state_from_idl(&m, now_s) {
-            Ok(s) => newest = Some(s),
+            Ok(s) => {
+                valid += 1;
+                newest = Some(s);
+            }
             Err(convert::FrameError::Crc { .. }) => stats.crc_errors += 1,
             Err(e) => {
                 stats.rejected += 1;
@@ -210,12 +214,12 @@ impl Go2Robot {
             self.state = s;
             self.last_rx = now;
             self.fresh = true;
-            self.stats.lowstates += 1;
-            self.rx_times.push_back(now);
+            self.stats.lowstates += valid as u64;
+            self.rx_times.extend(std::iter::repeat_n(now, valid));
             while self.rx_times.front().is_some_and(|t| now.duration_since(*t) > Duration::from_secs(1)) {
                 self.rx_times.pop_front();
             }
-            self.stats.lowstate_hz = self.rx_times.len() as f64;
+            self.stats.lowstate_hz = self.rx_times.len() as f64 / now.duration_since(self.start).as_secs_f64().clamp(1e-3, 1.0);
         }
         let mut cloud = None;
         let stats = &mut self.stats;

@@ -191,6 +191,14 @@ mod tests {
     }
 
     #[test]
+    fn an_empty_command_carries_the_crc_the_interop_peer_computes() {
+        // tests/dds/unitree_peer.py (a table-driven CRC over the struct module's packing) gives
+        // 0x322AC991 for head FE EF, level_flag 0xFF and every other field zero.
+        let cmd = LowCmd { head: [0xFE, 0xEF], level_flag: 0xFF, ..Default::default() };
+        assert_eq!(low_cmd_crc(&cmd), 0x322A_C991);
+    }
+
+    #[test]
     fn layouts_have_the_sdks_sizes_and_offsets() {
         let mut cmd = LowCmd::default();
         cmd.motor_cmd[0].q = 1.0;
