@@ -1,6 +1,7 @@
-//! `felis faults`: injects each fault of issue 6 into a run (stand up, walk or pedipulate with a
-//! scripted policy, inject) and reports whether the controller reached the named safe mode within one
-//! 5 ms tick of detection (paper V "Sim-to-Real"; go2-facts.md §1.3).
+//! `felis faults`: injects each fault of issues 6 and 33 into a run (stand up, stand, walk or
+//! pedipulate with a scripted policy, inject) and reports whether the controller reached the named
+//! safe mode within one 5 ms tick of detection, with that mode's command, bounded commands
+//! throughout, and the robot upright or safely down 2 s later (paper V "Sim-to-Real"; go2-facts.md §1.3).
 
 use anyhow::{Result, bail};
 
@@ -58,17 +59,26 @@ pub fn run(args: Args) -> Result<()> {
 }
 
 fn print_table(results: &[CaseResult]) {
-    println!("{:<38} {:<17} {:<17} {:>13} {:>9}  cause", "case", "expected", "reached", "ticks_to_safe", "pass");
+    println!(
+        "{:<38} {:<17} {:<17} {:>13} {:>7} {:>9} {:>9} {:>6}  cause",
+        "case", "expected", "reached", "ticks_to_safe", "cmd_ok", "unbounded", "tilt_2s_°", "pass"
+    );
     for r in results {
         let ticks = r.ticks_to_safe.map_or("-".to_string(), |t| t.to_string());
         println!(
-            "{:<38} {:<17} {:<17} {:>13} {:>9}  {}",
+            "{:<38} {:<17} {:<17} {:>13} {:>7} {:>9} {:>9.1} {:>6}  {}",
             r.case,
             format!("{:?}", r.expected_mode),
             format!("{:?}", r.reached_mode),
             ticks,
+            r.command_problem.is_none(),
+            r.unbounded_commands,
+            r.tilt_after_deg,
             r.pass,
             r.cause.as_deref().unwrap_or("-")
         );
+        if let Some(p) = &r.command_problem {
+            println!("    command: {p}");
+        }
     }
 }

@@ -228,7 +228,7 @@ impl Controller {
 mod tests {
     use super::*;
     use crate::control::actions::{Action, ActionError, NoPolicy};
-    use crate::control::fault_cases::{ActionFault, ScriptedPolicy};
+    use crate::control::fault_cases::{ActionFault, ScriptedPolicy, StateField};
     use crate::control::fsm::Refusal;
     use crate::control::kinematic::KinematicRobot;
     use crate::go2::{GAINS_DAMPING, LOCOMOTION_DEFAULT_POS, PEDIPULATION_DEFAULT_POS, PHYSICS_DT, STAND_POS};
@@ -419,7 +419,7 @@ mod tests {
     enum Sensor {
         Follow,
         Frozen,
-        NanJoint(usize),
+        NonFinite(StateField, f64),
         JointAt(usize, f64),
         Quat([f64; 4]),
         NanQuat,
@@ -454,7 +454,8 @@ mod tests {
         prop_oneof![
             6 => Just(Sensor::Follow),
             1 => Just(Sensor::Frozen),
-            1 => (0..NUM_JOINTS).prop_map(Sensor::NanJoint),
+            1 => (prop::sample::select(StateField::ALL.to_vec()), prop::sample::select(vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY]))
+                .prop_map(|(f, v)| Sensor::NonFinite(f, v)),
             1 => (0..NUM_JOINTS, -5.0..5.0f64).prop_map(|(j, q)| Sensor::JointAt(j, q)),
             1 => prop::array::uniform4(-1.0..1.0f64).prop_map(Sensor::Quat),
             1 => Just(Sensor::NanQuat),
@@ -515,7 +516,7 @@ mod tests {
                 match sensor {
                     Sensor::Follow => {}
                     Sensor::Frozen => state = last.clone(),
-                    Sensor::NanJoint(j) => state.q[j] = f64::NAN,
+                    Sensor::NonFinite(f, v) => f.set(&mut state, v),
                     Sensor::JointAt(j, q) => state.q[j] = q,
                     Sensor::Quat(q) => state.imu.quat_wxyz = q,
                     Sensor::NanQuat => state.imu.quat_wxyz[2] = f64::NAN,

@@ -1,12 +1,18 @@
-//! Fault injection runs: stand up, walk or pedipulate, inject one fault, and measure how many ticks
-//! after its detection the controller is in the named safe mode (paper V "Sim-to-Real"; issue 6's
-//! fault table; go2-facts.md §1.3). `felis faults` prints these results.
+//! Fault injection runs: stand up, stand, walk or pedipulate, inject one fault, and check what the
+//! controller does where the fault acts (paper V "Sim-to-Real"; issue 6's fault table, issue 33
+//! "faults checked where they act"; go2-facts.md §1.3). `felis faults` prints these results.
 //!
 //! Generic over `Robot`: sensor faults are injected by [`FaultInjector`], a wrapper that corrupts or
 //! freezes the `LowState` a robot reports, and action faults by [`ScriptedPolicy`], a stand-in policy
-//! that holds a default pose until told to misbehave. A case passes when the safe mode is reached
-//! 0 or 1 ticks after detection (0: the command of the detecting tick is already the safe one) and
-//! held for the rest of the run.
+//! that holds a default pose until told to misbehave. A case passes when
+//! - the safe mode is reached 0 or 1 ticks after detection (0: the command of the detecting tick is
+//!   already the safe one) and held for the 2 s that follow;
+//! - the first command in the safe mode is that mode's ([`safe_command_problem`]): motors off for
+//!   Killed; for Damping and EmergencySitting every motor on with the mode's gains, holding the pose
+//!   last measured (never the policy's last targets), zero dq and τ;
+//! - every command from the injection on is bounded (`lowcmd::is_bounded`);
+//! - 2 s after detection the robot itself (the wrapped robot's state, not the corrupted view) is
+//!   upright or safely down: base tilt at most [`MAX_TILT_AFTER_DEG`], joints finite.
 //!
 //! "Detection" is when the fault becomes observable by definition, computed here independently of
 //! the supervisor: the injection tick for corrupt values and kills, the tick a bad action is first
@@ -17,17 +23,81 @@ use felis_shared::modes::{Mode, Request, RequestSource};
 
 use super::actions::{ACTION_STALE_AFTER_S, Action, ActionError, ActionSource, is_stale};
 use super::control_loop::ControlLoop;
-use super::supervisor::SENSOR_STALE_AFTER_S;
-use crate::go2::{LOCOMOTION_DEFAULT_POS, NUM_JOINTS, PEDIPULATION_DEFAULT_POS};
+use super::lowcmd;
+use super::supervisor::{SENSOR_STALE_AFTER_S, projected_gravity_z};
+use crate::go2::{GAINS_DAMPING, GAINS_EMERGENCY_SIT, LOCOMOTION_DEFAULT_POS, NUM_JOINTS, PEDIPULATION_DEFAULT_POS, SIT_POS};
 use crate::robot::{LowCmd, LowState, Robot, RobotError};
+
+/// A field of the sensor frame, for the non-finite cases (every number `LowState` carries).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StateField {
+    /// The robot clock.
+    Time,
+    /// The IMU quaternion.
+    Quaternion,
+    /// The gyro.
+    Gyro,
+    /// The accelerometer.
+    Accelerometer,
+    /// A joint position.
+    JointPosition,
+    /// A joint velocity.
+    JointVelocity,
+    /// A joint torque estimate.
+    JointTorque,
+    /// A foot contact force.
+    FootForce,
+}
+
+impl StateField {
+    /// Every field.
+    pub const ALL: [StateField; 8] = [
+        StateField::Time,
+        StateField::Quaternion,
+        StateField::Gyro,
+        StateField::Accelerometer,
+        StateField::JointPosition,
+        StateField::JointVelocity,
+        StateField::JointTorque,
+        StateField::FootForce,
+    ];
+
+    /// Name in case names.
+    pub fn name(self) -> &'static str {
+        match self {
+            StateField::Time => "time",
+            StateField::Quaternion => "quat",
+            StateField::Gyro => "gyro",
+            StateField::Accelerometer => "acc",
+            StateField::JointPosition => "q",
+            StateField::JointVelocity => "dq",
+            StateField::JointTorque => "tau_est",
+            StateField::FootForce => "foot_force",
+        }
+    }
+
+    /// Sets one element of this field of `s` to `v` (an inner one: the second axis, joint 4, foot 2).
+    pub fn set(self, s: &mut LowState, v: f64) {
+        match self {
+            StateField::Time => s.time_s = v,
+            StateField::Quaternion => s.imu.quat_wxyz[2] = v,
+            StateField::Gyro => s.imu.gyro_b[1] = v,
+            StateField::Accelerometer => s.imu.acc_b[1] = v,
+            StateField::JointPosition => s.q[4] = v,
+            StateField::JointVelocity => s.dq[4] = v,
+            StateField::JointTorque => s.tau_est[4] = v,
+            StateField::FootForce => s.foot_force[2] = v,
+        }
+    }
+}
 
 /// A corruption of the sensor frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SensorFault {
     /// The frame reported at injection is reported from then on (same stamp, same values).
     Freeze,
-    /// Joint `0` reads NaN.
-    NanJoint(usize),
+    /// Field `0` reads `1` (NaN or ±∞).
+    NonFinite(StateField, f64),
     /// Joint `0` reads position `1`, rad.
     JointAt(usize, f64),
     /// The IMU reports this orientation (w, x, y, z).
@@ -61,29 +131,19 @@ impl<R: Robot> FaultInjector<R> {
     }
 
     fn refresh(&mut self) {
-        let fresh = || self.inner.low_state().clone();
-        self.view = match self.fault {
-            None => fresh(),
-            Some(SensorFault::Freeze) => return,
-            Some(SensorFault::NanJoint(j)) => {
-                let mut s = fresh();
-                s.q[j] = f64::NAN;
-                s
-            }
-            Some(SensorFault::JointAt(j, q)) => {
-                let mut s = fresh();
-                s.q[j] = q;
-                s
-            }
-            Some(SensorFault::Orientation(quat)) => {
-                let mut s = fresh();
-                s.imu.quat_wxyz = quat;
-                s
-            }
-        };
+        if self.fault == Some(SensorFault::Freeze) {
+            return;
+        }
+        let mut s = self.inner.low_state().clone();
+        match self.fault {
+            None | Some(SensorFault::Freeze) => {}
+            Some(SensorFault::NonFinite(field, v)) => field.set(&mut s, v),
+            Some(SensorFault::JointAt(j, q)) => s.q[j] = q,
+            Some(SensorFault::Orientation(quat)) => s.imu.quat_wxyz = quat,
+        }
+        self.view = s;
     }
 }
-
 impl<R: Robot> Robot for FaultInjector<R> {
     fn low_state(&self) -> &LowState {
         &self.view
@@ -171,11 +231,11 @@ pub enum Injection {
 }
 
 /// One fault case.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct FaultCase {
     /// Case name (staleness cases contain "stale").
-    pub name: &'static str,
-    /// The mode the robot is in when the fault hits (Walking or Pedipulation).
+    pub name: String,
+    /// The mode the robot is in when the fault hits (Standing, Walking or Pedipulation).
     pub during: Mode,
     /// The fault.
     pub injection: Injection,
@@ -198,7 +258,14 @@ pub struct CaseResult {
     pub ticks_from_injection: Option<u64>,
     /// The fault the controller recorded.
     pub cause: Option<String>,
-    /// Reached within one tick of detection and held.
+    /// What is wrong with the first command in the safe mode (None: it is the safe mode's).
+    pub command_problem: Option<String>,
+    /// Ticks from the injection on whose command was not bounded.
+    pub unbounded_commands: u64,
+    /// Tilt of the robot's base 2 s after detection (the robot's own state, not the faulty view), °.
+    pub tilt_after_deg: f64,
+    /// Every check held: the safe mode within one tick and kept, its command, bounded commands, the
+    /// robot upright or safely down after 2 s.
     pub pass: bool,
 }
 
@@ -209,7 +276,7 @@ pub enum FaultRunError {
     #[error("case {case}: setup failed: {why}")]
     Setup {
         /// Case name.
-        case: &'static str,
+        case: String,
         /// What went wrong.
         why: String,
     },
@@ -218,8 +285,12 @@ pub enum FaultRunError {
     Robot(#[from] RobotError),
 }
 
-/// Ticks to observe after detection.
-const HOLD_TICKS: u64 = 40;
+/// Ticks observed after detection: 2 s.
+const HOLD_TICKS: u64 = 400;
+/// Ticks after injection within which a fault must have been detected.
+const DETECT_WITHIN_TICKS: u64 = 200;
+/// Largest base tilt 2 s after detection that counts as upright or safely down, °.
+pub const MAX_TILT_AFTER_DEG: f64 = 30.0;
 
 /// Tilt used by the tilt case: 70° of roll (projected gravity z ≈ −0.34).
 fn roll_70() -> [f64; 4] {
@@ -227,14 +298,35 @@ fn roll_70() -> [f64; 4] {
     [h.cos(), h.sin(), 0.0, 0.0]
 }
 
-/// Every fault case (the issue's list, for walking and for pedipulation where both apply).
+/// The non-finite sensor cases: every `LowState` field in Standing, Walking and Pedipulation, read
+/// as NaN, +∞ and −∞ in turn.
+fn non_finite_cases() -> Vec<FaultCase> {
+    let modes = [(Mode::Standing, "standing"), (Mode::Walking, "walking"), (Mode::Pedipulation, "pedipulation")];
+    let values = [(f64::NAN, "nan"), (f64::INFINITY, "inf"), (f64::NEG_INFINITY, "neginf")];
+    let mut out = Vec::new();
+    for field in StateField::ALL {
+        for (k, (during, mode_name)) in modes.into_iter().enumerate() {
+            let (v, value_name) = values[k];
+            out.push(FaultCase {
+                name: format!("sensor_{}_{value_name}_{mode_name}", field.name()),
+                during,
+                injection: Injection::Sensor(SensorFault::NonFinite(field, v)),
+                expected: Mode::Damping,
+            });
+        }
+    }
+    out
+}
+
+/// Every fault case (the issue's list, for walking and for pedipulation where both apply, and the
+/// non-finite sensor cases).
 pub fn cases() -> Vec<FaultCase> {
     use ActionFault as A;
     use Injection as I;
     use Mode::{Damping as D, EmergencySitting as ES, Killed as K, Pedipulation as P, Walking as W};
     use SensorFault as S;
-    let c = |name, during, injection, expected| FaultCase { name, during, injection, expected };
-    vec![
+    let c = |name: &str, during, injection, expected| FaultCase { name: name.to_string(), during, injection, expected };
+    let mut all = vec![
         c("action_nan_walking", W, I::Action(A::Nan), D),
         c("action_inf_pedipulation", P, I::Action(A::Inf), D),
         c("action_wrong_length_walking", W, I::Action(A::WrongLength(11)), D),
@@ -243,7 +335,6 @@ pub fn cases() -> Vec<FaultCase> {
         c("action_stale_pedipulation", P, I::Action(A::Silent), D),
         c("sensor_stale_walking", W, I::Sensor(S::Freeze), D),
         c("sensor_stale_pedipulation", P, I::Sensor(S::Freeze), D),
-        c("sensor_nan_walking", W, I::Sensor(S::NanJoint(4)), D),
         c("joint_limit_hard_walking", W, I::Sensor(S::JointAt(1, -0.5)), ES),
         c("joint_limit_hard_pedipulation", P, I::Sensor(S::JointAt(4, 2.1)), ES),
         c("base_tilt_walking", W, I::Sensor(S::Orientation(roll_70())), D),
@@ -252,7 +343,42 @@ pub fn cases() -> Vec<FaultCase> {
         c("policy_inference_error_pedipulation", P, I::Action(A::InferenceError), D),
         c("operator_kill_walking", W, I::OperatorKill, K),
         c("operator_kill_pedipulation", P, I::OperatorKill, K),
-    ]
+    ];
+    all.extend(non_finite_cases());
+    all
+}
+
+/// What is wrong with `cmd` as the first command of safe mode `mode`, `measured_q` being the pose
+/// last measured (each joint's last finite reading, clamped to the mechanical range); None when it
+/// is right. Killed: every motor off. Damping, EmergencySitting (whose ramp starts at the entry
+/// pose): every motor on with the mode's gains, targets equal to `measured_q`, dq and τ zero.
+pub fn safe_command_problem(mode: Mode, cmd: &LowCmd, measured_q: &[f64; NUM_JOINTS]) -> Option<String> {
+    let gains = match mode {
+        Mode::Killed => return (*cmd != LowCmd::off()).then(|| format!("Killed must switch every motor off: {cmd:?}")),
+        Mode::Damping => GAINS_DAMPING,
+        Mode::EmergencySitting => GAINS_EMERGENCY_SIT,
+        other => return Some(format!("{other:?} is not a safe mode")),
+    };
+    let j = (0..NUM_JOINTS).find(|&j| !cmd.enabled[j] || cmd.kp[j] != gains.kp || cmd.kd[j] != gains.kd);
+    if let Some(j) = j {
+        return Some(format!(
+            "{mode:?} gains expected on every motor, motor {j}: enabled {} kp {} kd {}",
+            cmd.enabled[j], cmd.kp[j], cmd.kd[j]
+        ));
+    }
+    if let Some(j) = (0..NUM_JOINTS).find(|&j| (cmd.q[j] - measured_q[j]).abs() > 1e-9) {
+        return Some(format!("{mode:?} target of joint {j} is {} instead of the measured {}", cmd.q[j], measured_q[j]));
+    }
+    if cmd.dq.iter().chain(&cmd.tau).any(|v| *v != 0.0) {
+        return Some(format!("{mode:?} must send zero dq and tau: {cmd:?}"));
+    }
+    None
+}
+
+/// Base tilt from vertical of an IMU quaternion, ° (180 for an unusable one).
+fn tilt_deg(quat_wxyz: &[f64; 4]) -> f64 {
+    let gz = projected_gravity_z(quat_wxyz);
+    if gz.is_finite() { (-gz).clamp(-1.0, 1.0).acos().to_degrees() } else { 180.0 }
 }
 
 /// Runs every case, each on a fresh robot from `make_robot`.
@@ -260,19 +386,50 @@ pub fn run_all<R: Robot>(mut make_robot: impl FnMut() -> R) -> Result<Vec<CaseRe
     cases().iter().map(|case| run_case(make_robot(), case)).collect()
 }
 
-/// Runs one case on `robot`: stand, enter `case.during`, run 0.5 s, inject, observe.
+/// The loop of one case: robot, controller, scripted policies, and the pose last measured.
+struct Rig<R> {
+    robot: FaultInjector<R>,
+    lp: ControlLoop,
+    walking: ScriptedPolicy,
+    pedi: ScriptedPolicy,
+    /// Each joint's last finite reading, clamped to the mechanical range (what a safe mode holds).
+    measured_q: [f64; NUM_JOINTS],
+}
+
+impl<R: Robot> Rig<R> {
+    fn new(robot: R) -> Self {
+        let robot = FaultInjector::new(robot);
+        let lp = ControlLoop::simulated(&robot);
+        let sit = lowcmd::clamp_to_range(&SIT_POS, &SIT_POS);
+        Self {
+            robot,
+            lp,
+            walking: ScriptedPolicy::holding(LOCOMOTION_DEFAULT_POS),
+            pedi: ScriptedPolicy::holding(PEDIPULATION_DEFAULT_POS),
+            measured_q: sit,
+        }
+    }
+
+    fn tick(&mut self) -> Result<super::controller::TickReport, RobotError> {
+        self.measured_q = lowcmd::clamp_to_range(&self.robot.low_state().q, &self.measured_q);
+        self.lp.tick(&mut self.robot, &mut self.walking, &mut self.pedi)
+    }
+
+    fn active(&mut self, during: Mode) -> &mut ScriptedPolicy {
+        if during == Mode::Pedipulation { &mut self.pedi } else { &mut self.walking }
+    }
+}
+
+/// Runs one case on `robot`: stand, enter `case.during`, run 0.5 s, inject, observe 2 s.
 pub fn run_case<R: Robot>(robot: R, case: &FaultCase) -> Result<CaseResult, FaultRunError> {
-    let mut robot = FaultInjector::new(robot);
-    let mut lp = ControlLoop::simulated(&robot);
-    let mut walking = ScriptedPolicy::holding(LOCOMOTION_DEFAULT_POS);
-    let mut pedi = ScriptedPolicy::holding(PEDIPULATION_DEFAULT_POS);
-    let setup = |why: String| FaultRunError::Setup { case: case.name, why };
+    let mut rig = Rig::new(robot);
+    let setup = |why: String| FaultRunError::Setup { case: case.name.clone(), why };
 
     // Stand up and wait for a finished ramp and a good stand.
-    lp.controller.submit(Request::Stand, RequestSource::Operator);
+    rig.lp.controller.submit(Request::Stand, RequestSource::Operator);
     let mut stood = false;
     for _ in 0..800 {
-        let r = lp.tick(&mut robot, &mut walking, &mut pedi)?;
+        let r = rig.tick()?;
         // The status is the one the FSM saw, i.e. of the mode before this tick.
         if r.prev_mode == Mode::Standing && r.mode == Mode::Standing && r.status.good_stand && r.status.ramp_done {
             stood = true;
@@ -282,37 +439,40 @@ pub fn run_case<R: Robot>(robot: R, case: &FaultCase) -> Result<CaseResult, Faul
     if !stood {
         return Err(setup("no good stand within 4 s".into()));
     }
-    let enter = if case.during == Mode::Walking { Request::Start } else { Request::Pedipulate };
-    lp.controller.submit(enter, RequestSource::Operator);
+    match case.during {
+        Mode::Standing => {}
+        Mode::Walking => rig.lp.controller.submit(Request::Start, RequestSource::Operator),
+        Mode::Pedipulation => rig.lp.controller.submit(Request::Pedipulate, RequestSource::Operator),
+        other => return Err(setup(format!("faults are injected in Standing, Walking or Pedipulation, not {other:?}"))),
+    }
     for _ in 0..100 {
-        let r = lp.tick(&mut robot, &mut walking, &mut pedi)?;
+        let r = rig.tick()?;
         if r.mode != case.during {
             let why = r.decision.refused.first().map(|(_, why)| why.to_string()).or(r.fault.map(|f| f.cause.to_string()));
             return Err(setup(format!("in {:?} instead of {:?} before the fault ({why:?})", r.mode, case.during)));
         }
     }
     // A frozen frame is first read in the injection tick; staleness counts from then.
-    let frozen_since_s = lp.now_s();
+    let frozen_since_s = rig.lp.now_s();
 
     // Inject before the next tick.
     match case.injection {
-        Injection::Sensor(f) => robot.inject(f),
-        Injection::Action(f) => {
-            let active = if case.during == Mode::Walking { &mut walking } else { &mut pedi };
-            active.fault = Some(f);
-        }
-        Injection::OperatorKill => lp.controller.submit(Request::Kill, RequestSource::Operator),
+        Injection::Sensor(f) => rig.robot.inject(f),
+        Injection::Action(f) => rig.active(case.during).fault = Some(f),
+        Injection::OperatorKill => rig.lp.controller.submit(Request::Kill, RequestSource::Operator),
     }
     let mut detect: Option<u64> = None;
     let mut reached: Option<u64> = None;
+    let mut command_problem = None;
+    let mut unbounded_commands = 0;
     let mut held = true;
-    let mut last_mode = case.during;
+    let mut last_mode;
     let mut injected_at: Option<u64> = None;
-    for _ in 0..400 {
-        let now = lp.now_s();
-        let r = lp.tick(&mut robot, &mut walking, &mut pedi)?;
-        injected_at.get_or_insert(r.tick);
-        let active = if case.during == Mode::Walking { &walking } else { &pedi };
+    loop {
+        let now = rig.lp.now_s();
+        let r = rig.tick()?;
+        let inj = *injected_at.get_or_insert(r.tick);
+        let active = rig.active(case.during);
         let detected_now = match case.injection {
             Injection::Sensor(SensorFault::Freeze) => is_stale(now - frozen_since_s, SENSOR_STALE_AFTER_S),
             Injection::Action(ActionFault::Silent) => {
@@ -324,26 +484,47 @@ pub fn run_case<R: Robot>(robot: R, case: &FaultCase) -> Result<CaseResult, Faul
         if detected_now && detect.is_none() {
             detect = Some(r.tick);
         }
+        if !lowcmd::is_bounded(&r.cmd) {
+            unbounded_commands += 1;
+        }
         if r.mode == case.expected && reached.is_none() {
             reached = Some(r.tick);
+            command_problem = safe_command_problem(case.expected, &r.cmd, &rig.measured_q);
         } else if reached.is_some() && r.mode != case.expected {
             held = false;
         }
         last_mode = r.mode;
-        if detect.is_some_and(|d| r.tick >= d + HOLD_TICKS) {
+        let done = match detect {
+            Some(d) => r.tick >= d + HOLD_TICKS,
+            None => r.tick >= inj + DETECT_WITHIN_TICKS,
+        };
+        if done {
             break;
         }
     }
     let inj = injected_at.unwrap_or_default();
     let ticks_to_safe = reached.zip(detect).map(|(r, d)| r as i64 - d as i64);
-    let pass = last_mode == case.expected && held && ticks_to_safe.is_some_and(|t| (0..=1).contains(&t));
+    let truth = rig.robot.inner().low_state();
+    let tilt_after_deg = tilt_deg(&truth.imu.quat_wxyz);
+    let robot_ok = tilt_after_deg <= MAX_TILT_AFTER_DEG && truth.q.iter().all(|q| q.is_finite());
+    let in_time = ticks_to_safe.is_some_and(|t| (0..=1).contains(&t));
+    let pass = last_mode == case.expected
+        && held
+        && in_time
+        && reached.is_some()
+        && command_problem.is_none()
+        && unbounded_commands == 0
+        && robot_ok;
     Ok(CaseResult {
-        case: case.name.to_string(),
+        case: case.name.clone(),
         expected_mode: case.expected,
         reached_mode: last_mode,
         ticks_to_safe,
         ticks_from_injection: reached.map(|r| r - inj),
-        cause: lp.controller.last_fault().map(|f| f.cause.to_string()),
+        cause: rig.lp.controller.last_fault().map(|f| f.cause.to_string()),
+        command_problem,
+        unbounded_commands,
+        tilt_after_deg,
         pass,
     })
 }
@@ -407,8 +588,38 @@ mod tests {
     }
 
     #[test]
-    fn sensor_nan() {
-        assert!(run("sensor_nan_walking").pass);
+    fn every_state_field_non_finite_damps_in_every_mode_within_the_tick() {
+        let cases: Vec<FaultCase> = cases().into_iter().filter(|c| c.name.starts_with("sensor_") && !c.name.contains("stale")).collect();
+        assert_eq!(cases.len(), 3 * StateField::ALL.len());
+        for mode in [Mode::Standing, Mode::Walking, Mode::Pedipulation] {
+            assert_eq!(cases.iter().filter(|c| c.during == mode).count(), StateField::ALL.len(), "{mode:?}");
+        }
+        for case in &cases {
+            let r = run_case(KinematicRobot::sitting(), case).expect("setup succeeds");
+            assert!(r.pass, "{r:?}");
+            assert_eq!(r.ticks_to_safe, Some(0), "{r:?}");
+            assert!(r.cause.as_deref().is_some_and(|c| c.contains("invalid")), "{r:?}");
+        }
+    }
+
+    #[test]
+    fn the_safe_command_check_refuses_stale_targets_wrong_gains_and_live_motors() {
+        let measured = lowcmd::clamp_to_range(&SIT_POS, &SIT_POS);
+        let entry = lowcmd::ModeEntry { time_s: 1.0, q: measured };
+        for mode in [Mode::Damping, Mode::EmergencySitting, Mode::Killed] {
+            let good = lowcmd::build(mode, &entry, 1.0, None);
+            assert_eq!(safe_command_problem(mode, &good, &measured), None, "{mode:?}");
+        }
+        let stale = LowCmd::pd(LOCOMOTION_DEFAULT_POS, GAINS_DAMPING);
+        assert!(safe_command_problem(Mode::Damping, &stale, &measured).is_some_and(|p| p.contains("target")));
+        let stiff = LowCmd::pd(measured, crate::go2::GAINS_LOCO);
+        assert!(safe_command_problem(Mode::Damping, &stiff, &measured).is_some_and(|p| p.contains("gains")));
+        assert!(safe_command_problem(Mode::EmergencySitting, &LowCmd::pd(measured, GAINS_DAMPING), &measured).is_some());
+        assert!(safe_command_problem(Mode::Killed, &LowCmd::pd(measured, GAINS_DAMPING), &measured).is_some());
+        let mut pushing = LowCmd::pd(measured, GAINS_DAMPING);
+        pushing.tau[3] = 1.0;
+        assert!(safe_command_problem(Mode::Damping, &pushing, &measured).is_some_and(|p| p.contains("tau")));
+        assert!(safe_command_problem(Mode::Walking, &stale, &measured).is_some());
     }
 
     #[test]
@@ -438,9 +649,10 @@ mod tests {
         let scenario = crate::sim::Scenario::load("default").expect("default scenario");
         let results =
             run_all(|| crate::sim::SimRobot::flat_ideal(&scenario).expect("flat world builds")).expect("setup succeeds");
-        assert!(results.len() >= 8);
+        assert_eq!(results.len(), cases().len());
         for r in results {
             assert!(r.pass, "{r:?}");
+            assert!(r.tilt_after_deg <= MAX_TILT_AFTER_DEG, "{r:?}");
         }
     }
 

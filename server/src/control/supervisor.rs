@@ -4,7 +4,7 @@
 //!
 //! | Fault | Safe mode | Checked in |
 //! |---|---|---|
-//! | sensor frame (LowState) non-finite or > 100 ms old | Damping | every mode but Idle (motors off) |
+//! | sensor frame (LowState) non-finite (any field: time, IMU, joints, torques, foot forces) or > 100 ms old | Damping | every mode but Idle (motors off) |
 //! | base tilt: projected gravity z > −0.5 | Damping | every mode but Idle |
 //! | policy inference error, action NaN/Inf, wrong length, missing or > 100 ms old | Damping | Walking, Pedipulation (the active policy) |
 //! | hard joint-limit violation | EmergencySitting | as the joint-limit guard (`posture`) |
@@ -135,9 +135,15 @@ pub fn sensor_condition(state: &LowState, age_s: f64) -> Option<FaultCause> {
         Some("joint positions")
     } else if !finite(&state.dq) {
         Some("joint velocities")
+    } else if !finite(&state.tau_est) {
+        Some("joint torques")
     } else if !finite(&state.imu.gyro_b) {
         Some("gyro")
-    } else if !projected_gravity_z(&state.imu.quat_wxyz).is_finite() {
+    } else if !finite(&state.imu.acc_b) {
+        Some("accelerometer")
+    } else if !finite(&state.foot_force) {
+        Some("foot forces")
+    } else if !finite(&state.imu.quat_wxyz) || !projected_gravity_z(&state.imu.quat_wxyz).is_finite() {
         Some("IMU quaternion")
     } else {
         None
@@ -259,6 +265,18 @@ mod tests {
         let a = 50f64.to_radians() / 2.0;
         s.imu.quat_wxyz = [a.cos(), 0.0, a.sin(), 0.0];
         assert_eq!(sensor_condition(&s, 0.0), None);
+    }
+
+    #[test]
+    fn every_non_finite_field_is_invalid() {
+        use crate::control::fault_cases::StateField;
+        for field in StateField::ALL {
+            for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let mut s = upright();
+                field.set(&mut s, v);
+                assert!(matches!(sensor_condition(&s, 0.0), Some(FaultCause::SensorNonFinite(_))), "{field:?} = {v}");
+            }
+        }
     }
 
     #[test]

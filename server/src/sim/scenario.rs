@@ -252,6 +252,24 @@ impl Scenario {
         if !(0.0..1.0).contains(&l.dropout) {
             return Err(ScenarioError::OutOfRange { key: "lidar.dropout", value: l.dropout.to_string(), allowed: "[0, 1)".into() });
         }
+        // Noise and bias bounds: NaN or ∞ here would reach the sensor model at every world (re)build.
+        let (i, e) = (&self.imu, &self.encoders);
+        let non_negative = [
+            ("lidar.min_range_m", l.min_range_m),
+            ("lidar.range_noise_m", l.range_noise_m),
+            ("imu.gyro_noise", i.gyro_noise),
+            ("imu.gyro_bias", i.gyro_bias),
+            ("imu.acc_noise", i.acc_noise),
+            ("imu.acc_bias", i.acc_bias),
+            ("imu.orientation_noise", i.orientation_noise),
+            ("encoders.q_noise", e.q_noise),
+            ("encoders.dq_noise", e.dq_noise),
+        ];
+        for (key, v) in non_negative {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(ScenarioError::OutOfRange { key, value: v.to_string(), allowed: "a finite number ≥ 0".into() });
+            }
+        }
         Ok(())
     }
 
@@ -392,6 +410,33 @@ mod tests {
         let err = Scenario::parse(&bad).unwrap_err();
         assert!(matches!(err, ScenarioError::OutOfRange { key: "terrain.slope_deg", .. }), "{err}");
         assert!(err.to_string().contains("terrain.slope_deg = Fixed(20.0) is out of range: allowed 0..=15"), "{err}");
+    }
+
+    #[test]
+    fn non_finite_noise_and_bias_are_refused_with_the_key() {
+        let text = std::fs::read_to_string(assets_dir().join("scenarios/default.toml")).unwrap();
+        let cases = [
+            ("gyro_bias = 0.002", "gyro_bias = nan", "imu.gyro_bias"),
+            ("acc_bias = 0.02", "acc_bias = inf", "imu.acc_bias"),
+            ("gyro_noise = 0.005", "gyro_noise = -0.1", "imu.gyro_noise"),
+            ("orientation_noise = 0.002", "orientation_noise = nan", "imu.orientation_noise"),
+            ("q_noise = 0.001", "q_noise = -inf", "encoders.q_noise"),
+            ("range_noise_m = 0.01", "range_noise_m = nan", "lidar.range_noise_m"),
+        ];
+        for (from, to, key) in cases {
+            assert!(text.contains(from), "{from}");
+            let err = Scenario::parse(&text.replace(from, to)).unwrap_err();
+            assert!(matches!(&err, ScenarioError::OutOfRange { key: k, .. } if *k == key), "{to}: {err}");
+            assert!(err.to_string().contains(key) && err.to_string().contains("finite"), "{err}");
+        }
+        // Loaded from a file, the error names the file.
+        let dir = std::env::temp_dir().join(format!("felis-scenario-nan-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("nan_bias.toml");
+        std::fs::write(&path, text.replace("gyro_bias = 0.002", "gyro_bias = nan")).unwrap();
+        let err = Scenario::load(path.to_str().unwrap()).unwrap_err().to_string();
+        assert!(err.contains("nan_bias.toml") && err.contains("imu.gyro_bias"), "{err}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

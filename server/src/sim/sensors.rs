@@ -21,15 +21,16 @@ pub struct SensorModel {
 }
 
 impl SensorModel {
-    /// A noise model seeded by `seed`; biases are drawn once here.
+    /// A noise model seeded by `seed`; biases are drawn once here. `Scenario::parse` refuses
+    /// non-finite or negative bounds; one that arrives anyway (a config built in code) draws no bias
+    /// and no noise rather than panicking in a world (re)build.
     pub fn new(imu: ImuConfig, encoders: EncoderConfig, seed: u64) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let draw = |rng: &mut ChaCha8Rng, b: f64| -> [f64; 3] {
-            if b <= 0.0 {
-                return [0.0; 3];
+            match Uniform::new(-b, b) {
+                Ok(u) if b.is_finite() && b > 0.0 => [u.sample(rng), u.sample(rng), u.sample(rng)],
+                _ => [0.0; 3],
             }
-            let u = Uniform::new(-b, b).expect("bias bound is positive");
-            [u.sample(rng), u.sample(rng), u.sample(rng)]
         };
         let gyro_bias = draw(&mut rng, imu.gyro_bias);
         let acc_bias = draw(&mut rng, imu.acc_bias);
@@ -43,7 +44,7 @@ impl SensorModel {
     }
 
     fn gauss(&mut self, sigma: f64) -> f64 {
-        if sigma <= 0.0 {
+        if !(sigma.is_finite() && sigma > 0.0) {
             return 0.0;
         }
         Normal::new(0.0, sigma).map(|n| n.sample(&mut self.rng)).unwrap_or(0.0)
@@ -72,6 +73,24 @@ impl SensorModel {
             dq,
             tau_est: world.applied_torques(),
             foot_force,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::scenario::WorldSpec;
+
+    #[test]
+    fn non_finite_bounds_give_finite_readings_instead_of_a_panic() {
+        let world = World::new(WorldSpec::flat()).expect("flat world builds");
+        for v in [f64::NAN, f64::INFINITY, -1.0] {
+            let imu = ImuConfig { gyro_noise: v, gyro_bias: v, acc_noise: v, acc_bias: v, orientation_noise: v };
+            let mut m = SensorModel::new(imu, EncoderConfig { q_noise: v, dq_noise: v }, 3);
+            let s = m.read(&world);
+            let all = s.imu.quat_wxyz.iter().chain(&s.imu.gyro_b).chain(&s.imu.acc_b).chain(&s.q).chain(&s.dq);
+            assert!(all.copied().all(f64::is_finite), "{v}: {s:?}");
         }
     }
 }
