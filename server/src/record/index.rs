@@ -2,7 +2,10 @@
 //! trial — scenario, seed, slope, object features, target and achieved base pose, strategy,
 //! contact point, waypoint errors, max force, displacement, efficiency, outcome, file — the table a
 //! paper table is built from. A field a run does not produce is left empty, never guessed. Appends
-//! from the threads of one process (parallel experiment trials) go one at a time.
+//! from the threads of one process (parallel experiment trials) and from several processes go one
+//! at a time (a lock file), and each writes the whole new table beside the old one and renames it
+//! over: a `kill -9` mid-append leaves the old table or the new one, never a half-written row
+//! (issue 33 "recorder under kill").
 //!
 //! Plain CSV (RFC 4180 quoting), written by hand: no dependency. Parquet was left out: the `arrow`
 //! and `parquet` crates cost minutes of compile time for a table of a few hundred rows.
@@ -195,16 +198,20 @@ impl TrialIndex {
     }
 
     /// Appends a row, writing the header first into a new file. A file whose header differs (an
-    /// older column set) is refused rather than mixed.
+    /// older column set) is refused rather than mixed. The new table is written to
+    /// `trials.csv.tmp`, synced and renamed over `trials.csv`, under an exclusive lock on
+    /// `trials.csv.lock` (released by the OS if the process dies).
     pub fn append(&self, row: &TrialRow) -> Result<(), RecordError> {
-        // One append at a time in this process: two parallel trials must not both see a new file
-        // and both write the header.
+        // One append at a time in this process (the file lock is per open file, not per thread,
+        // on some systems), then across processes.
         static APPEND: std::sync::Mutex<()> = std::sync::Mutex::new(());
         let _one_at_a_time = APPEND.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
         let io = |source| RecordError::Io { path: self.path.clone(), source };
         if let Some(dir) = self.path.parent() {
             std::fs::create_dir_all(dir).map_err(io)?;
         }
+        let lock = OpenOptions::new().create(true).truncate(false).write(true).open(self.path.with_extension("csv.lock")).map_err(io)?;
+        lock.lock().map_err(io)?;
         let existing = match std::fs::read_to_string(&self.path) {
             Ok(s) => Some(s),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
@@ -227,9 +234,13 @@ impl TrialIndex {
             }
         }
         out.push_str(&row.to_csv_line());
-        // One write of a whole line into an append-only file.
-        let mut f = OpenOptions::new().create(true).append(true).open(&self.path).map_err(io)?;
-        f.write_all(out.as_bytes()).map_err(io)
+        let tmp = self.path.with_extension("csv.tmp");
+        let mut f = std::fs::File::create(&tmp).map_err(io)?;
+        f.write_all(existing.as_deref().unwrap_or("").as_bytes()).map_err(io)?;
+        f.write_all(out.as_bytes()).map_err(io)?;
+        f.sync_all().map_err(io)?;
+        drop(f);
+        std::fs::rename(&tmp, &self.path).map_err(io)
     }
 }
 

@@ -1,6 +1,8 @@
 //! The recorder: a bounded channel from the run loop to a background thread that encodes samples
-//! and writes one MCAP file per trial (lz4 chunks, closed and flushed every second of recorded time
-//! so a kill loses at most the last second). Recording never takes the loop down: an unwritable
+//! and writes one MCAP file per trial (lz4 chunks, closed and flushed every half second of recorded
+//! time). A kill loses what is not yet flushed: under [`Overflow::Block`] the run waits whenever it
+//! is more than [`RecorderOptions::max_unflushed_s`] (1 s) of recorded time ahead of the flushed
+//! part, so a `kill -9` loses at most that (issue 33 "recorder under kill"). Recording never takes the loop down: an unwritable
 //! folder fails [`Recorder::start`] (the caller goes on unrecorded), a later write error stops the
 //! writer and comes back as [`RecordingStatus::Unrecorded`].
 
@@ -41,13 +43,16 @@ pub struct RecorderOptions {
     pub chunk_size: u64,
     /// A chunk is closed and flushed to the OS at least this often in recorded time, s.
     pub flush_every_s: f64,
+    /// [`Overflow::Block`] only: a sample more than this far (recorded time, s) ahead of everything
+    /// flushed to the OS waits until the writer has caught up, bounding what a kill loses.
+    pub max_unflushed_s: f64,
     /// Compress chunks with lz4 (off: uncompressed chunks).
     pub compress: bool,
 }
 
 impl Default for RecorderOptions {
     fn default() -> Self {
-        Self { capacity: 4096, overflow: Overflow::Drop, chunk_size: 4 << 20, flush_every_s: 1.0, compress: true }
+        Self { capacity: 4096, overflow: Overflow::Drop, chunk_size: 4 << 20, flush_every_s: 0.5, max_unflushed_s: 1.0, compress: true }
     }
 }
 
@@ -108,6 +113,18 @@ struct Shared {
     dropped: [AtomicU64; Topic::ALL.len()],
     discarded: AtomicU64,
     error: Mutex<Option<String>>,
+    /// Samples queued by the handles.
+    sent: AtomicU64,
+    /// Samples the writer has flushed to the OS (or discarded after a failure).
+    flushed: AtomicU64,
+    /// Largest log time flushed to the OS, ns.
+    durable_ns: AtomicU64,
+    /// Log time a handle waits to queue (0: none), so an idle writer flushes for it.
+    waiting_ns: AtomicU64,
+    /// [`RecorderOptions::max_unflushed_s`], ns.
+    max_unflushed_ns: AtomicU64,
+    /// The writer thread has stopped.
+    closed: AtomicBool,
 }
 
 impl Shared {
@@ -148,11 +165,22 @@ impl RecordHandle {
             return false;
         }
         let topics = sample.topics();
-        let env = Envelope::Sample(to_ns(t_s), sample);
+        let t_ns = to_ns(t_s);
+        let env = Envelope::Sample(t_ns, sample);
         match self.overflow {
-            Overflow::Block => self.tx.send(env).is_ok(),
+            Overflow::Block => {
+                self.wait_for_flushed(t_ns);
+                let ok = self.tx.send(env).is_ok();
+                if ok {
+                    self.shared.sent.fetch_add(1, Ordering::Release);
+                }
+                ok
+            }
             Overflow::Drop => match self.tx.try_send(env) {
-                Ok(()) => true,
+                Ok(()) => {
+                    self.shared.sent.fetch_add(1, Ordering::Release);
+                    true
+                }
                 Err(TrySendError::Full(_)) => {
                     for t in topics {
                         self.shared.dropped[t.index()].fetch_add(1, Ordering::Relaxed);
@@ -162,6 +190,27 @@ impl RecordHandle {
                 Err(TrySendError::Disconnected(_)) => false,
             },
         }
+    }
+
+    /// Waits while `t_ns` is more than `max_unflushed_ns` ahead of the flushed log time and the
+    /// writer still holds unflushed samples (it flushes at the next chunk boundary, or at once when
+    /// its queue runs dry with a handle waiting).
+    fn wait_for_flushed(&self, t_ns: u64) {
+        let sh = &self.shared;
+        let behind = || {
+            t_ns > sh.durable_ns.load(Ordering::Acquire).saturating_add(sh.max_unflushed_ns.load(Ordering::Relaxed))
+                && sh.flushed.load(Ordering::Acquire) < sh.sent.load(Ordering::Acquire)
+                && !sh.failed.load(Ordering::Relaxed)
+                && !sh.closed.load(Ordering::Acquire)
+        };
+        if !behind() {
+            return;
+        }
+        sh.waiting_ns.store(t_ns.max(1), Ordering::Release);
+        while behind() {
+            std::thread::sleep(std::time::Duration::from_micros(50));
+        }
+        sh.waiting_ns.store(0, Ordering::Release);
     }
 
     /// Samples dropped so far (channel full).
@@ -241,6 +290,7 @@ impl Recorder {
     pub fn start_sink<W: Write + Seek + Send + 'static>(sink: W, label: PathBuf, meta: TrialMeta, opts: RecorderOptions) -> Result<Self, RecordError> {
         let (tx, rx) = mpsc::sync_channel(opts.capacity.max(1));
         let shared = Arc::new(Shared::default());
+        shared.max_unflushed_ns.store(to_ns(opts.max_unflushed_s).max(1), Ordering::Relaxed);
         let (init_tx, init_rx) = mpsc::channel();
         let thread_shared = shared.clone();
         let thread_opts = opts.clone();
@@ -412,6 +462,16 @@ fn writer_thread<W: Write + Seek>(
     };
     let flush_ns = to_ns(opts.flush_every_s).max(1);
     let mut next_flush = flush_ns;
+    // Samples taken off the channel; after a flush all of them are on the OS's side.
+    let mut received: u64 = 0;
+    let flushed = |w: &mut mcap::Writer<W>, out: &WriterOutcome, received: u64| -> Result<(), mcap::McapError> {
+        w.flush()?;
+        if let Some((_, last)) = out.time_range_ns {
+            shared.durable_ns.fetch_max(last, Ordering::AcqRel);
+        }
+        shared.flushed.store(received, Ordering::Release);
+        Ok(())
+    };
     let mut seq = [0u32; Topic::ALL.len()];
     let mut encoded: Vec<(Topic, Vec<u8>)> = Vec::new();
     let fail = |out: &mut WriterOutcome, e: &dyn std::error::Error| {
@@ -448,6 +508,16 @@ fn writer_thread<W: Write + Seek>(
         let env = match rx.try_recv() {
             Ok(env) => env,
             Err(TryRecvError::Empty) => {
+                // A handle waits on a flush that no chunk boundary in the queue will bring: flush now.
+                let waiting = shared.waiting_ns.load(Ordering::Acquire);
+                let max_unflushed = shared.max_unflushed_ns.load(Ordering::Relaxed);
+                let durable = shared.durable_ns.load(Ordering::Acquire);
+                if out.error.is_none() && waiting > durable.saturating_add(max_unflushed) && shared.flushed.load(Ordering::Acquire) < received {
+                    if let Err(e) = flushed(&mut w, &out, received) {
+                        fail(&mut out, &e);
+                    }
+                    continue;
+                }
                 std::thread::sleep(POLL);
                 continue;
             }
@@ -455,6 +525,7 @@ fn writer_thread<W: Write + Seek>(
         };
         match env {
             Envelope::Sample(t_ns, sample) => {
+                received += 1;
                 if out.error.is_some() {
                     shared.discarded.fetch_add(1, Ordering::Relaxed);
                     continue;
@@ -465,7 +536,7 @@ fn writer_thread<W: Write + Seek>(
                     continue;
                 }
                 if t_ns >= next_flush {
-                    if let Err(e) = w.flush() {
+                    if let Err(e) = flushed(&mut w, &out, received) {
                         fail(&mut out, &e);
                     }
                     next_flush = (t_ns / flush_ns + 1) * flush_ns;
@@ -506,6 +577,7 @@ fn writer_thread<W: Write + Seek>(
             }
         }
     }
+    shared.closed.store(true, Ordering::Release);
     out
 }
 
@@ -598,6 +670,45 @@ mod tests {
         fn seek(&mut self, p: std::io::SeekFrom) -> std::io::Result<u64> {
             self.bytes.lock().unwrap().seek(p)
         }
+    }
+
+    /// Takes 10 ms per write: a disk far slower than the run.
+    struct SlowDisk(SharedSink);
+
+    impl Write for SlowDisk {
+        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+            std::thread::sleep(Duration::from_millis(10));
+            self.0.write(b)
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    impl Seek for SlowDisk {
+        fn seek(&mut self, p: std::io::SeekFrom) -> std::io::Result<u64> {
+            self.0.seek(p)
+        }
+    }
+
+    #[test]
+    fn a_blocking_run_never_gets_more_than_max_unflushed_ahead_of_a_slow_disk() {
+        let sink = SharedSink::default();
+        let opts = RecorderOptions::blocking();
+        let rec = Recorder::start_sink(SlowDisk(sink.clone()), "slow".into(), meta(), opts.clone()).unwrap();
+        let h = rec.handle();
+        let mut worst_s: f64 = 0.0;
+        for i in 0..2000 {
+            let t_s = i as f64 * 0.005;
+            assert!(h.record(t_s, Sample::Action(PolicyVector { policy: "loco".into(), values: vec![i as f32; 48] })));
+            // What a kill now would lose: recorded time queued or in the open chunk.
+            let durable_s = h.shared.durable_ns.load(Ordering::Acquire) as f64 * 1e-9;
+            worst_s = worst_s.max(t_s - durable_s);
+        }
+        assert!(worst_s <= opts.max_unflushed_s + 0.005, "ran {worst_s:.3} s ahead of the disk");
+        assert!(worst_s > opts.flush_every_s, "the disk was slow enough to hold the run back: {worst_s:.3} s");
+        let r = rec.finish(None);
+        assert!(r.is_recorded() && r.messages == 2000, "{r:?}");
     }
 
     #[test]
