@@ -196,12 +196,10 @@ fn fuzz_point_cloud_readers() {
     static SEEDS: OnceLock<Vec<Vec<u8>>> = OnceLock::new();
     let seeds = static_seeds(&SEEDS, cloud_seeds);
     fuzz("PCD/PLY", inputs(seeds, CLOUD_WORDS), |bytes| {
-        for parsed in [parse_cloud(bytes), pcd::parse(bytes), ply::parse(bytes)] {
-            // Non-finite coordinates are kept by design (perception's cleaning drops them); what a
-            // reader may not do is invent points the bytes do not hold (LZF expands at most ~8000×).
-            if let Ok(points) = parsed {
-                prop_assert!(points.len() <= 8192 * (bytes.len() + 1), "{} points from {} bytes", points.len(), bytes.len());
-            }
+        // Non-finite coordinates are kept by design (perception's cleaning drops them); what a
+        // reader may not do is invent points the bytes do not hold (LZF expands at most ~8000×).
+        for points in [parse_cloud(bytes), pcd::parse(bytes), ply::parse(bytes)].into_iter().flatten() {
+            prop_assert!(points.len() <= 8192 * (bytes.len() + 1), "{} points from {} bytes", points.len(), bytes.len());
         }
         Ok(())
     });

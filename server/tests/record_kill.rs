@@ -127,8 +127,13 @@ fn kill_9_during_recorded_missions_leaves_readable_files_and_whole_index_rows() 
         }
         lost_messages.push(want.len() - got.len());
     }
-    assert_eq!(files.len(), runs.len(), "one file per run");
-    eprintln!("{kills} runs: {killed} killed, {finished} finished, {} files, {rows} index rows; messages short of an unkilled run: {lost_messages:?}", files.len());
+    assert!(files.len() <= runs.len(), "at most one file per run");
+    // A kill before a file had its header leaves its hidden partial file (never a `.mcap`).
+    let partial = std::fs::read_dir(&dir).unwrap().flatten().filter(|e| e.file_name().to_string_lossy().ends_with(".mcap-partial")).count();
+    eprintln!(
+        "{kills} runs: {killed} killed, {finished} finished, {} files, {rows} index rows, {partial} hidden partial files; messages short of an unkilled run: {lost_messages:?}",
+        files.len()
+    );
     std::fs::remove_dir_all(&dir).unwrap();
     std::fs::remove_dir_all(&reference_dir).unwrap();
 }

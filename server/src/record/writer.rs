@@ -250,14 +250,18 @@ pub fn default_stem(meta: &TrialMeta) -> String {
     format!("{}_seed{}", sanitize(&meta.scenario), meta.seed)
 }
 
-/// Creates `DIR/<stem>_<n>.mcap` with the first free `n` (`stem` made file-name safe).
-fn create_trial_file(dir: &Path, stem: &str) -> Result<(PathBuf, File), RecordError> {
-    std::fs::create_dir_all(dir).map_err(|source| RecordError::Io { path: dir.to_path_buf(), source })?;
+/// Gives the file written under the hidden name `partial` the name `DIR/<stem>_<n>.mcap` with the
+/// first free `n` (a hard link, which fails on a taken name, so two processes never share one),
+/// then drops the hidden name.
+fn claim_trial_name(dir: &Path, stem: &str, partial: &Path) -> Result<PathBuf, RecordError> {
     let stem = sanitize(stem);
     for n in 1..100_000u32 {
         let path = dir.join(format!("{stem}_{n:03}.mcap"));
-        match OpenOptions::new().write(true).create_new(true).open(&path) {
-            Ok(f) => return Ok((path, f)),
+        match std::fs::hard_link(partial, &path) {
+            Ok(()) => {
+                let _ = std::fs::remove_file(partial);
+                return Ok(path);
+            }
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
             Err(source) => return Err(RecordError::Io { path, source }),
         }
@@ -275,9 +279,33 @@ impl Recorder {
 
     /// Starts recording a trial into a new file `DIR/<stem>_<n>.mcap` (first free `n`; `stem` made
     /// file-name safe: characters other than ASCII letters, digits, `-` and `_` become `_`).
+    ///
+    /// The file is started under a hidden name (`.<stem>.<pid>.<k>.mcap-partial`) and takes its
+    /// name only once its header, schemas and channels are on the OS's side, so a kill at any
+    /// moment never leaves an empty or headless `.mcap` (a kill before that leaves the hidden file).
     pub fn start_named(dir: &Path, stem: &str, meta: TrialMeta, opts: RecorderOptions) -> Result<Self, RecordError> {
-        let (path, file) = create_trial_file(dir, stem)?;
-        Self::start_sink(BufWriter::with_capacity(1 << 20, file), path, meta, opts)
+        static PARTIAL: AtomicU64 = AtomicU64::new(0);
+        std::fs::create_dir_all(dir).map_err(|source| RecordError::Io { path: dir.to_path_buf(), source })?;
+        let k = PARTIAL.fetch_add(1, Ordering::Relaxed);
+        let partial = dir.join(format!(".{}.{}.{k}.mcap-partial", sanitize(stem), std::process::id()));
+        let file = OpenOptions::new().write(true).create(true).truncate(true).open(&partial).map_err(|source| RecordError::Io { path: partial.clone(), source })?;
+        let mut rec = match Self::start_sink(BufWriter::with_capacity(1 << 20, file), partial.clone(), meta, opts) {
+            Ok(rec) => rec,
+            Err(e) => {
+                let _ = std::fs::remove_file(&partial);
+                return Err(e);
+            }
+        };
+        match claim_trial_name(dir, stem, &partial) {
+            Ok(path) => {
+                rec.path = path;
+                Ok(rec)
+            }
+            Err(e) => {
+                let _ = std::fs::remove_file(&partial);
+                Err(e)
+            }
+        }
     }
 
     /// Starts recording into the file `path` (created or truncated).
