@@ -159,6 +159,37 @@ impl BaseState {
     }
 }
 
+/// The health of the link to a robot outside this process (a Go2 over DDS).
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+pub struct LinkHealth {
+    /// Which link (`dds`).
+    pub kind: &'static str,
+    /// Fresh `LowState` is arriving.
+    pub connected: bool,
+    /// `LowState` frames accepted per second over the last second, Hz.
+    pub lowstate_hz: f64,
+    /// Age of the newest `LowState`, ms.
+    pub lowstate_age_ms: f64,
+    /// Frames dropped for a CRC mismatch.
+    pub crc_errors: u64,
+    /// Publishing nothing (a dry run).
+    pub listen_only: bool,
+    /// Why the robot is being damped by the link itself, if it is.
+    pub fault: Option<String>,
+}
+
+/// The robot's own remote (the Go2's wireless controller, `WirelessController_`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Remote {
+    /// Key bits (go2-facts.md §1.2: R1 0, L1 1, START 2, SELECT 3, R2 4, L2 5, F1 6, F2 7, A 8,
+    /// B 9, X 10, Y 11, UP 12, RIGHT 13, DOWN 14, LEFT 15).
+    pub keys: u16,
+    /// Sticks (lx, ly, rx, ry), each in [−1, 1].
+    pub sticks: [f64; 4],
+    /// Seconds since the sample arrived.
+    pub age_s: f64,
+}
+
 /// A robot a mission can run on: the motors of [`Robot`], the base's state, the LiDAR and the
 /// terrain (the simulated Go2 now, the real one over DDS).
 pub trait MissionRobot: Robot + Send {
@@ -178,6 +209,14 @@ pub trait MissionRobot: Robot + Send {
     }
     /// The simulator, mutably (teleporting the base in experiments); `None` on a real robot.
     fn sim_mut(&mut self) -> Option<&mut crate::sim::SimRobot> {
+        None
+    }
+    /// The link to the robot, when it is outside this process.
+    fn link(&self) -> Option<LinkHealth> {
+        None
+    }
+    /// The newest sample of the robot's own remote, when it has one.
+    fn remote(&self) -> Option<Remote> {
         None
     }
 }

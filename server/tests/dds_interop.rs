@@ -163,3 +163,15 @@ fn a_second_program_on_rt_lowcmd_is_a_fault() {
     assert!(failed.contains("another program publishes on rt/lowcmd"), "{failed}");
     assert!(go2.stats().foreign_lowcmd_writer.is_some());
 }
+
+#[test]
+fn the_bridge_refuses_to_command_a_robot_in_sport_mode() {
+    let _one = serial();
+    let robot = peer(&["robot", "--domain", "26", "--seconds", "4", "--sport"]);
+    let cfg = BridgeConfig { dds: lo(26), connect_timeout: Duration::from_secs(20), ..Default::default() };
+    let refused = Go2Robot::connect(cfg).err().expect("sport mode on: no low-level control").to_string();
+    let r = report(robot);
+    assert!(refused.contains("sport mode is on"), "{refused}");
+    assert_eq!(r["lowcmd_good"], 0, "nothing was published: {r}");
+    assert_eq!(r["lowcmd_bad"], 0, "{r}");
+}

@@ -8,7 +8,7 @@ It plays either side of the Go2's low-level interface with the CycloneDDS Python
                    rt/lowcmd (sealed with the SDK's CRC) holding the joints at a target, and
                    reports what the robot's joints did, as one JSON line.
   robot            a stand-in Go2 firmware: publishes rt/lowstate at 500 Hz and
-                   rt/wirelesscontroller, counts the rt/lowcmd it receives (CRC-valid or not),
+                   rt/wirelesscontroller (and with --sport rt/sportmodestate), counts the rt/lowcmd it receives (CRC-valid or not),
                    and reports them as one JSON line.
 
 The message types are declared here from the SDK's IDL field lists (go2-facts.md §4.2); the CRC is
@@ -156,6 +156,46 @@ class WirelessController_(idl.IdlStruct, typename="unitree_go.msg.dds_.WirelessC
     keys: types.uint16 = 0
 
 
+@dataclass
+@annotate.final
+class TimeSpec_(idl.IdlStruct, typename="unitree_go.msg.dds_.TimeSpec_"):
+    sec: types.int32 = 0
+    nanosec: types.uint32 = 0
+
+
+@dataclass
+@annotate.final
+class PathPoint_(idl.IdlStruct, typename="unitree_go.msg.dds_.PathPoint_"):
+    t_from_start: types.float32 = 0.0
+    x: types.float32 = 0.0
+    y: types.float32 = 0.0
+    yaw: types.float32 = 0.0
+    vx: types.float32 = 0.0
+    vy: types.float32 = 0.0
+    vyaw: types.float32 = 0.0
+
+
+@dataclass
+@annotate.final
+class SportModeState_(idl.IdlStruct, typename="unitree_go.msg.dds_.SportModeState_"):
+    stamp: TimeSpec_ = field(default_factory=TimeSpec_)
+    error_code: types.uint32 = 0
+    imu_state: IMUState_ = field(default_factory=IMUState_)
+    mode: types.uint8 = 0
+    progress: types.float32 = 0.0
+    gait_type: types.uint8 = 0
+    foot_raise_height: types.float32 = 0.0
+    position: types.array[types.float32, 3] = field(default_factory=lambda: [0.0] * 3)
+    body_height: types.float32 = 0.0
+    velocity: types.array[types.float32, 3] = field(default_factory=lambda: [0.0] * 3)
+    yaw_speed: types.float32 = 0.0
+    range_obstacle: types.array[types.float32, 4] = field(default_factory=lambda: [0.0] * 4)
+    foot_force: types.array[types.int16, 4] = field(default_factory=lambda: [0] * 4)
+    foot_position_body: types.array[types.float32, 12] = field(default_factory=lambda: [0.0] * 12)
+    foot_speed_body: types.array[types.float32, 12] = field(default_factory=lambda: [0.0] * 12)
+    path_point: types.array[PathPoint_, 10] = field(default_factory=lambda: [PathPoint_() for _ in range(10)])
+
+
 def _crc_table():
     table = []
     for byte in range(256):
@@ -264,6 +304,7 @@ def robot(dp, args):
     state_writer = DataWriter(dp, Topic(dp, "rt/lowstate", LowState_))
     wireless_writer = DataWriter(dp, Topic(dp, "rt/wirelesscontroller", WirelessController_))
     cmd_reader = DataReader(dp, Topic(dp, "rt/lowcmd", LowCmd_))
+    sport_writer = DataWriter(dp, Topic(dp, "rt/sportmodestate", SportModeState_)) if args.sport else None
     t0 = time.time()
     tick, good, bad, first_cmd = 0, 0, 0, None
     last_kp = None
@@ -276,6 +317,8 @@ def robot(dp, args):
         state_writer.write(s)
         if tick % 10 == 0:
             wireless_writer.write(WirelessController_(ly=args.stick_ly, keys=args.keys))
+            if sport_writer is not None:
+                sport_writer.write(SportModeState_(mode=1, body_height=0.3))
         for c in cmd_reader.take(N=64):
             if not isinstance(c, LowCmd_):
                 continue  # a writer's disposal, not a sample
@@ -306,6 +349,7 @@ def main():
     ap.add_argument("--bad-crc-every", type=int, default=0)
     ap.add_argument("--keys", type=int, default=0)
     ap.add_argument("--stick-ly", type=float, default=0.0)
+    ap.add_argument("--sport", action="store_true", help="also publish rt/sportmodestate (sport mode on)")
     args = ap.parse_args()
     dp = DomainParticipant(args.domain)
     {"lowlevel-client": lowlevel_client, "robot": robot}[args.mode](dp, args)

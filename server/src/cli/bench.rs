@@ -19,6 +19,9 @@ pub enum BenchTarget {
     /// Console stream: telemetry latency p50/p99, bytes/s per console, frames dropped for a slow
     /// console, server CPU with 1 and 10 consoles, beside the server with none.
     Console(super::bench_console::Args),
+    /// The Go2's DDS link on loopback: LowCmd → LowState round trip, 500 Hz lowstate jitter and
+    /// bytes/s, the 200 Hz loop's lateness over DDS, beside in-process baselines.
+    Dds(super::bench_dds::Args),
 }
 
 /// Runs one benchmark.
@@ -30,5 +33,6 @@ pub fn run(target: BenchTarget) -> Result<()> {
         BenchTarget::Control(args) => super::bench_control::run(args),
         BenchTarget::Record(args) => super::bench_record::run(args),
         BenchTarget::Console(args) => super::bench_console::run(args),
+        BenchTarget::Dds(args) => super::bench_dds::run(args),
     }
 }

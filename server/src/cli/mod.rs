@@ -5,6 +5,7 @@
 pub mod bench;
 pub mod bench_console;
 pub mod bench_control;
+pub mod bench_dds;
 pub mod bench_perceive;
 pub mod bench_record;
 pub mod bench_sim;

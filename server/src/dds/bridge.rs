@@ -11,6 +11,8 @@
 //!   controller commands again;
 //! - another program publishing on `rt/lowcmd` (a second writer's samples seen on the topic) is a
 //!   fault: the bridge damps the robot, stops commanding and says which writer;
+//! - while the robot publishes `rt/sportmodestate` (sport mode on) it refuses to connect, and
+//!   damps if sport mode comes back;
 //! - `--listen-only` subscribes and reports everything and publishes nothing.
 //!
 //! The base state it reports is what `LowState` alone gives (attitude, rates, joints, feet; the
@@ -33,6 +35,9 @@ use crate::sim::lidar::{HitObject, LidarScan};
 
 /// A `LowState` older than this fails the tick and damps the robot.
 pub const STALE_AFTER: Duration = Duration::from_millis(50);
+/// How long the bridge listens for `rt/sportmodestate` before commanding, and how recent a sample
+/// must be to count as sport mode on.
+pub const SPORT_MODE_LISTEN: Duration = Duration::from_millis(500);
 /// How long [`Go2Robot::connect`] waits for the first `LowState` by default.
 pub const CONNECT_TIMEOUT: Duration = Duration::from_secs(10);
 
@@ -105,6 +110,8 @@ pub struct Go2Robot {
     cloud_r: Reader<idl::PointCloud2>,
     wireless_r: Reader<idl::WirelessController>,
     truth_r: Reader<Truth>,
+    sport_r: Reader<idl::SportModeState>,
+    sport_seen: Option<Instant>,
     lowcmd_spy: Reader<idl::LowCmd>,
     lowcmd_w: Option<Writer<idl::LowCmd>>,
     own_writer: Option<rustdds::GUID>,
@@ -137,6 +144,8 @@ impl Go2Robot {
             cloud_r: participant::reader(&dp, participant::TOPIC_LIDAR_CLOUD, idl::POINT_CLOUD2, 2)?,
             wireless_r: participant::reader(&dp, participant::TOPIC_WIRELESS_CONTROLLER, idl::WIRELESS_CONTROLLER, 4)?,
             truth_r: participant::reader(&dp, participant::TOPIC_TRUTH, TRUTH_TYPE, 2)?,
+            sport_r: participant::reader(&dp, participant::TOPIC_SPORT_MODE_STATE, idl::SPORT_MODE_STATE, 1)?,
+            sport_seen: None,
             lowcmd_spy: participant::reader(&dp, participant::TOPIC_LOW_CMD, idl::LOW_CMD, 16)?,
             lowcmd_w,
             own_writer,
@@ -165,7 +174,17 @@ impl Go2Robot {
             std::thread::sleep(Duration::from_millis(2));
             robot.receive();
         }
-        // Hold the joints where they are: the first command a controller replaces.
+        // Sport mode publishes rt/sportmodestate; low-level commands would fight its controller.
+        let listen = Instant::now();
+        while listen.elapsed() < SPORT_MODE_LISTEN {
+            std::thread::sleep(Duration::from_millis(5));
+            robot.receive();
+        }
+        if robot.sport_mode_on() && !robot.cfg.listen_only {
+            return Err(DdsError::Participant(
+                "the robot publishes rt/sportmodestate: sport mode is on. Lay the robot down and release it (the Unitree app, or the SDK's motion_switcher ReleaseMode) before low-level control; --listen-only watches without commanding".into(),
+            ));
+        }
         robot.cmd = LowCmd::off();
         robot.next_tick = Instant::now();
         Ok(robot)
@@ -176,6 +195,12 @@ impl Go2Robot {
         let mut s = self.stats.clone();
         s.lowstate_age_ms = self.last_rx.elapsed().as_secs_f64() * 1e3;
         s
+    }
+
+    /// `rt/sportmodestate` came within the last [`SPORT_MODE_LISTEN`]: the robot's own
+    /// locomotion controller is running.
+    pub fn sport_mode_on(&self) -> bool {
+        self.sport_seen.is_some_and(|t| t.elapsed() < SPORT_MODE_LISTEN)
     }
 
     /// The newest wireless-controller sample.
@@ -243,6 +268,11 @@ impl Go2Robot {
         if let Some(msg) = wireless.filter(|w: &idl::WirelessController| [w.lx, w.ly, w.rx, w.ry].iter().all(|v| v.is_finite())) {
             self.wireless = Some(Wireless { msg, at: Instant::now() });
         }
+        let mut sport = false;
+        participant::drain(&mut self.sport_r, |_| sport = true);
+        if sport {
+            self.sport_seen = Some(Instant::now());
+        }
         let mut truth = None;
         participant::drain(&mut self.truth_r, |t| truth = Some(t));
         if truth.is_some() {
@@ -272,7 +302,7 @@ impl Go2Robot {
     /// The command the bridge publishes: the controller's, or damping when the link is stale or
     /// another writer commands the robot.
     fn effective_command(&self) -> LowCmd {
-        if self.stats.stale || !self.commanded_since_stale || self.stats.foreign_lowcmd_writer.is_some() {
+        if self.stats.stale || !self.commanded_since_stale || self.stats.foreign_lowcmd_writer.is_some() || self.sport_mode_on() {
             damping(&self.state)
         } else {
             self.cmd.clone()
@@ -341,6 +371,9 @@ impl Robot for Go2Robot {
         if self.stats.stale {
             return Err(RobotError::Backend(format!("rt/lowstate is {:.0} ms old (limit {} ms): the robot is damped", age.as_secs_f64() * 1e3, self.cfg.stale_after.as_millis())));
         }
+        if self.sport_mode_on() {
+            return Err(RobotError::Backend("the robot publishes rt/sportmodestate again: sport mode is on; the bridge only damps".into()));
+        }
         if let Some(w) = &self.stats.foreign_lowcmd_writer {
             return Err(RobotError::Backend(format!("another program publishes on rt/lowcmd ({w}): the robot is damped")));
         }
@@ -384,6 +417,32 @@ impl MissionRobot for Go2Robot {
 
     fn lidar_period_s(&self) -> f64 {
         self.cloud_period_s
+    }
+
+    fn link(&self) -> Option<crate::robot::LinkHealth> {
+        let s = self.stats();
+        let fault = match (&s.foreign_lowcmd_writer, s.stale) {
+            (Some(w), _) => Some(format!("another program publishes on rt/lowcmd ({w})")),
+            (None, true) => Some(format!("rt/lowstate is {:.0} ms old", s.lowstate_age_ms)),
+            (None, false) => None,
+        };
+        Some(crate::robot::LinkHealth {
+            kind: "dds",
+            connected: !s.stale,
+            lowstate_hz: s.lowstate_hz,
+            lowstate_age_ms: s.lowstate_age_ms,
+            crc_errors: s.crc_errors,
+            listen_only: s.listen_only,
+            fault,
+        })
+    }
+
+    fn remote(&self) -> Option<crate::robot::Remote> {
+        self.wireless.map(|w| crate::robot::Remote {
+            keys: w.msg.keys,
+            sticks: [w.msg.lx, w.msg.ly, w.msg.rx, w.msg.ry].map(|v| (v as f64).clamp(-1.0, 1.0)),
+            age_s: w.at.elapsed().as_secs_f64(),
+        })
     }
 
     fn lidar_scan(&mut self) -> LidarScan {

@@ -115,4 +115,12 @@ impl<R: MissionRobot> MissionRobot for Estimated<R> {
         self.reanchor = true;
         self.inner.sim_mut()
     }
+
+    fn link(&self) -> Option<crate::robot::LinkHealth> {
+        self.inner.link()
+    }
+
+    fn remote(&self) -> Option<crate::robot::Remote> {
+        self.inner.remote()
+    }
 }

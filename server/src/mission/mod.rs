@@ -22,6 +22,7 @@ pub mod phase;
 pub mod policies;
 pub mod preset;
 pub mod record;
+pub mod remote;
 pub mod report;
 pub mod target;
 pub mod transition;

@@ -159,6 +159,7 @@ pub struct Mission {
     wind_down: u32,
     rec: Option<MissionTap>,
     last_report: Option<TickReport>,
+    remote: super::remote::RemoteOperator,
 }
 
 /// Ticks run after a failure so the safe request is applied.
@@ -217,6 +218,7 @@ impl Mission {
             wind_down: 0,
             rec: None,
             last_report: None,
+            remote: Default::default(),
         };
         m.log.enter(Phase::Perceive, 0.0);
         m.request(Request::Stand);
@@ -439,6 +441,7 @@ impl Mission {
         if self.finished() {
             return;
         }
+        self.operate_remote();
         let now = self.now_s();
         if self.tick.is_multiple_of(POLICY_DECIMATION as u64) {
             self.prepare_actions(now);
@@ -484,6 +487,19 @@ impl Mission {
             self.fail_with(Failure::TimeLimit(limit), Stop::PolicyDriven);
         }
         self.log.touch(self.now_s());
+    }
+
+    /// The robot's own remote, if it has one, confirms steps and requests modes as the console's
+    /// buttons do (`mission::remote`).
+    fn operate_remote(&mut self) {
+        let Some(remote) = self.robot.remote() else { return };
+        for r in self.remote.presses(&remote) {
+            tracing::info!(request = ?r, "wireless controller");
+            match super::remote::confirmation_of(r) {
+                Some(c) => self.confirm(c),
+                None => self.operator_request(r),
+            }
+        }
     }
 
     /// Sim-only: the forces on the rock after this tick.
