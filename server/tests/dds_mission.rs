@@ -47,8 +47,7 @@ fn a_mission_runs_over_loopback_dds_on_the_estimate() {
     assert!(phases.contains(&Phase::Navigate), "the mission perceived the rock in the DDS cloud, planned and walked: {phases:?}, {:?}", report.failure);
     let walked = ((truth.p_base_w[0] - rock_start[0]).hypot(truth.p_base_w[1] - rock_start[1]), truth.p_base_w[2]);
     assert!(walked.1 > 0.2, "the robot stood up from lying and stayed up: base at {:?}", truth.p_base_w);
-    if let Some(f) = &report.failure {
-        assert!(!f.reason.contains("rt/lowstate") && !f.reason.contains("rt/lowcmd"), "the link held: {}", f.reason);
-    }
-    eprintln!("over DDS: phases {phases:?}, failure {:?}, base {:.2} m from the rock's start", report.failure, walked.0);
+    assert!(report.failure.is_none(), "the mission ran to its end over DDS: {:?}", report.failure);
+    assert_eq!(phases.last(), Some(&Phase::Done), "{phases:?}");
+    eprintln!("over DDS: phases {phases:?}, touch {}, base {:.2} m from the rock's start", report.table.touch, walked.0);
 }

@@ -309,7 +309,7 @@ def robot(dp, args):
     tick, good, bad, first_cmd = 0, 0, 0, None
     last_kp = None
     while time.time() - t0 < args.seconds:
-        s = LowState_(tick=tick)
+        s = LowState_(tick=2 * tick)  # the firmware's millisecond counter
         for j in range(12):
             s.motor_state[j].q = 0.1 * j
         s.foot_force = [30, 31, 32, 33]

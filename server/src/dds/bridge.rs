@@ -122,6 +122,7 @@ pub struct Go2Robot {
     truth: Option<Truth>,
     stats: LinkStats,
     rx_times: std::collections::VecDeque<Instant>,
+    clock: RobotClock,
     _dp: rustdds::DomainParticipant,
 }
 
@@ -156,6 +157,7 @@ impl Go2Robot {
             truth: None,
             stats: LinkStats { listen_only: cfg.listen_only, ..Default::default() },
             rx_times: Default::default(),
+            clock: RobotClock::default(),
             cfg,
             _dp: dp,
         };
@@ -223,8 +225,10 @@ impl Go2Robot {
         let mut newest: Option<LowState> = None;
         let mut valid = 0usize;
         let stats = &mut self.stats;
-        stats.rejected += participant::drain(&mut self.lowstate_r, |m| match convert::low_state_from_idl(&m, now_s) {
-            Ok(s) => {
+        let clock = &mut self.clock;
+        stats.rejected += participant::drain(&mut self.lowstate_r, |m| match convert::low_state_from_idl(&m, 0.0) {
+            Ok(mut s) => {
+                s.time_s = clock.stamp(m.tick, now_s);
                 valid += 1;
                 newest = Some(s);
             }
@@ -318,10 +322,54 @@ impl Go2Robot {
     }
 }
 
+/// The robot's clock from `LowState::tick`, read as the firmware's millisecond counter: the
+/// estimator integrates the IMU over the robot's time, not over when frames happened to arrive
+/// (a `felis go2-sim --lockstep` runs faster or slower than the wall clock). A tick that does not
+/// move forward by 1 ms to 1 s (a firmware that leaves it at zero, a wrap, a restart) falls back
+/// to the receiver's clock for that frame.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct RobotClock {
+    last: Option<(u32, f64, f64)>,
+}
+
+impl RobotClock {
+    /// The time of a frame carrying `tick` that arrived at receiver time `now_s`, s.
+    pub fn stamp(&mut self, tick: u32, now_s: f64) -> f64 {
+        let t = match self.last {
+            None => now_s,
+            Some((t0, s0, rx0)) => {
+                let d = tick.wrapping_sub(t0);
+                if (1..=1000).contains(&d) { s0 + d as f64 * 1e-3 } else { s0 + (now_s - rx0).max(0.0) }
+            }
+        };
+        self.last = Some((tick, t, now_s));
+        t
+    }
+}
+
 /// Damping as the bridge applies it on a lost link: no stiffness, the Damping mode's damping, no
 /// targets (go2_rl_ws' Damping with kp = 0).
 pub fn damping(state: &LowState) -> LowCmd {
     LowCmd { enabled: [true; NUM_JOINTS], q: state.q, dq: [0.0; NUM_JOINTS], kp: [0.0; NUM_JOINTS], kd: [go2::GAINS_DAMPING.kd; NUM_JOINTS], tau: [0.0; NUM_JOINTS] }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_robot_clock_follows_the_tick_and_falls_back_to_arrival() {
+        let mut c = RobotClock::default();
+        assert_eq!(c.stamp(1000, 10.0), 10.0);
+        assert!((c.stamp(1005, 10.001) - 10.005).abs() < 1e-12, "5 ms of robot time whenever it arrives");
+        assert!((c.stamp(1010, 10.2) - 10.010).abs() < 1e-12);
+        // A tick left at its value: the receiver's 4 ms since the last frame.
+        assert!((c.stamp(1010, 10.204) - 10.014).abs() < 1e-9);
+        // A wrap of the u32 counter still counts forward.
+        let mut w = RobotClock::default();
+        w.stamp(u32::MAX - 1, 0.0);
+        assert!((w.stamp(3, 0.0) - 0.005).abs() < 1e-12);
+    }
 }
 
 impl Robot for Go2Robot {

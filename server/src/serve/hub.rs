@@ -166,6 +166,9 @@ pub struct ApiState {
     /// The session recording (`felis serve --record DIR` only): the file, or why there is none.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub recording: Option<RecordingState>,
+    /// The robot's link: `kind` (`sim`, `dds`, `replay`), `connected`, `lowstate_hz`,
+    /// `lowstate_age_ms`, `crc_errors`, `listen_only`, `fault`.
+    pub robot: crate::robot::LinkHealth,
 }
 
 /// The live session's recording, in `/api/state`.

@@ -75,6 +75,9 @@ pub struct Args {
     /// The base state the controller's policy and live missions read.
     #[command(flatten)]
     pub state: crate::cli::StateArgs,
+    /// The robot: the embedded simulator or a Go2 over DDS.
+    #[command(flatten)]
+    pub robot: crate::cli::RobotArgs,
     /// The link's options (token, origins, watchdog).
     #[command(flatten)]
     pub link: LinkArgs,
@@ -149,6 +152,8 @@ pub struct ServeConfig {
     pub estimator: crate::estimation::EstimatorConfig,
     /// Token, origins, lease, deadman, watchdog and limits.
     pub link: link::LinkConfig,
+    /// A Go2 over DDS instead of the simulator (`--robot dds`).
+    pub robot: Option<crate::dds::BridgeConfig>,
 }
 
 impl ServeConfig {
@@ -168,6 +173,7 @@ impl ServeConfig {
             state: crate::estimation::StateSource::Truth,
             estimator: crate::estimation::EstimatorConfig::default(),
             link: link::LinkConfig::new(),
+            robot: None,
         }
     }
 }
@@ -308,8 +314,18 @@ pub fn run(args: Args) -> Result<()> {
     cfg.state = args.state.state;
     cfg.estimator = args.state.estimator()?;
     cfg.link = args.link.resolve(args.bind)?;
+    if args.robot.robot == crate::cli::RobotKind::Dds {
+        if args.state.state != crate::estimation::StateSource::Estimate {
+            anyhow::bail!("--robot dds has no simulator truth to read: run it with --state estimate");
+        }
+        cfg.robot = Some(args.robot.bridge());
+    }
     let server = Server::start(cfg)?;
-    let banner = format!("scenario {}, seed {}, {} mission preset, {:?} state", args.scenario, args.seed, args.preset.name(), args.state.state);
+    let robot = match args.robot.robot {
+        crate::cli::RobotKind::Sim => "the simulator".to_string(),
+        crate::cli::RobotKind::Dds => format!("a Go2 on DDS domain {} over {}{}", args.robot.domain, args.robot.iface, if args.robot.listen_only { " (listen only)" } else { "" }),
+    };
+    let banner = format!("{robot}, scenario {}, seed {}, {} mission preset, {:?} state", args.scenario, args.seed, args.preset.name(), args.state.state);
     serve_until_ctrl_c(server, args.bind, &banner)
 }
 

@@ -893,6 +893,7 @@ impl ReplayLoop {
             lease: self.hub.lease_status(),
             replay: Some(self.status()),
             recording: None,
+            robot: crate::robot::LinkHealth { kind: "replay", ..Default::default() },
         };
         *lock(&self.hub.api_state) = Some(api);
         self.hub.publish_msg(&ServerMsg::Telemetry(telemetry));

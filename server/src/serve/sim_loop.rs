@@ -167,11 +167,24 @@ pub struct SimLoop {
     watchdog_grace: u32,
 }
 
+/// `/api/state`'s `robot` for the embedded simulator: always connected, a state every tick.
+fn in_process_link() -> crate::robot::LinkHealth {
+    crate::robot::LinkHealth { kind: "sim", connected: true, lowstate_hz: 1.0 / go2::PHYSICS_DT, ..Default::default() }
+}
+
 impl SimLoop {
     /// Builds the world of `scenario` with `cfg.seed` and loads the policy when there is one.
     pub fn new(cfg: &ServeConfig, scenario: Scenario, hub: Arc<Hub>, clouds: SyncSender<CloudJob>) -> Result<Self> {
-        let sim = SimRobot::from_scenario(&scenario, cfg.seed).context("building the world")?;
-        let robot = crate::estimation::mission_robot(sim, cfg.state, &cfg.estimator);
+        let robot: Box<dyn MissionRobot> = match &cfg.robot {
+            None => {
+                let sim = SimRobot::from_scenario(&scenario, cfg.seed).context("building the world")?;
+                crate::estimation::mission_robot(sim, cfg.state, &cfg.estimator)
+            }
+            Some(bridge) => {
+                let go2 = crate::dds::Go2Robot::connect(bridge.clone()).with_context(|| format!("connecting to the Go2 on DDS domain {} over {}", bridge.dds.domain, bridge.dds.iface))?;
+                Box::new(crate::estimation::Estimated::new(go2, cfg.estimator.clone()))
+            }
+        };
         let policy = cfg.policy.as_ref().and_then(|p| match OnnxPolicy::load(p, LocomotionLayout::Locomotion.obs_dim(), 12) {
             Ok(pol) => {
                 tracing::info!(path = %p.display(), "locomotion policy loaded");
@@ -485,7 +498,9 @@ impl SimLoop {
                 },
                 Command::ResetScenario { seed } => {
                     let min_s = self.hub.cfg.link.reset_min_interval_s;
-                    if self.pending_world.is_some() {
+                    if self.robot.sim().is_none() {
+                        Self::reply(&reply, id, Outcome::Refused("a real robot has no world to reset".into()));
+                    } else if self.pending_world.is_some() {
                         Self::reply(&reply, id, Outcome::Refused("a reset is already being built".into()));
                     } else if self.last_reset.is_some_and(|t| t.elapsed().as_secs_f64() < min_s) {
                         Self::reply(&reply, id, Outcome::Refused(format!("world resets are limited to one every {min_s} s")));
@@ -614,6 +629,11 @@ impl SimLoop {
                     tracing::error!(error = %e, mode = ?report.mode, "LowCmd refused by the robot");
                 }
                 if let Err(e) = self.robot.advance() {
+                    if self.robot.sim().is_none() {
+                        // The bridge damps the robot itself; the controller follows it into Damping.
+                        self.damp(&e.to_string());
+                        continue;
+                    }
                     tracing::error!(error = %e, "simulation failed; resetting the world");
                     if let Err(e) = self.reset(self.seed) {
                         tracing::error!(error = %e, "reset failed; stopping the simulation");
@@ -914,6 +934,7 @@ impl SimLoop {
             lease: self.hub.lease_status(),
             replay: None,
             recording: lock(&self.hub.recording).clone(),
+            robot: self.robot.link().unwrap_or_else(in_process_link),
         };
         // The state is in place before the frame goes out: a client that saw tick N finds at least N in
         // `/api/state`.
