@@ -32,8 +32,7 @@ fn a_mission_runs_over_loopback_dds_on_the_estimate() {
     // link's 50 ms watchdog is tested in dds_interop.
     let bridge = BridgeConfig { dds: lo, connect_timeout: Duration::from_secs(30), stale_after: Duration::from_secs(2), ..Default::default() };
     let go2 = Go2Robot::connect(bridge).expect("the bridge finds go2-sim on loopback");
-    let mut cfg = MissionConfig::default();
-    cfg.auto_confirm = true;
+    let cfg = MissionConfig { auto_confirm: true, ..Default::default() };
     let policies = Policies::load(&cfg);
     let robot = Estimated::new(go2, EstimatorConfig::default());
     let mut m = Mission::on(Box::new(robot), "dds", 1, cfg, policies, NavigationMode::Policy);

@@ -131,7 +131,7 @@ impl Go2Robot {
     pub fn connect(cfg: BridgeConfig) -> Result<Self, DdsError> {
         let dp = participant::participant(&cfg.dds)?;
         let lowcmd_w: Option<Writer<idl::LowCmd>> = if cfg.listen_only { None } else { Some(participant::writer(&dp, participant::TOPIC_LOW_CMD, idl::LOW_CMD)?) };
-        let own_writer = lowcmd_w.as_ref().map(|w| rustdds::RTPSEntity::guid(w));
+        let own_writer = lowcmd_w.as_ref().map(rustdds::RTPSEntity::guid);
         let now = Instant::now();
         let mut robot = Self {
             start: now,
@@ -353,25 +353,6 @@ pub fn damping(state: &LowState) -> LowCmd {
     LowCmd { enabled: [true; NUM_JOINTS], q: state.q, dq: [0.0; NUM_JOINTS], kp: [0.0; NUM_JOINTS], kd: [go2::GAINS_DAMPING.kd; NUM_JOINTS], tau: [0.0; NUM_JOINTS] }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_robot_clock_follows_the_tick_and_falls_back_to_arrival() {
-        let mut c = RobotClock::default();
-        assert_eq!(c.stamp(1000, 10.0), 10.0);
-        assert!((c.stamp(1005, 10.001) - 10.005).abs() < 1e-12, "5 ms of robot time whenever it arrives");
-        assert!((c.stamp(1010, 10.2) - 10.010).abs() < 1e-12);
-        // A tick left at its value: the receiver's 4 ms since the last frame.
-        assert!((c.stamp(1010, 10.204) - 10.014).abs() < 1e-9);
-        // A wrap of the u32 counter still counts forward.
-        let mut w = RobotClock::default();
-        w.stamp(u32::MAX - 1, 0.0);
-        assert!((w.stamp(3, 0.0) - 0.005).abs() < 1e-12);
-    }
-}
-
 impl Robot for Go2Robot {
     fn low_state(&self) -> &LowState {
         &self.state
@@ -497,5 +478,24 @@ impl MissionRobot for Go2Robot {
         let Some((points_b, time_s)) = self.cloud.clone() else { return LidarScan::default() };
         let n = points_b.len();
         LidarScan { time_s, points_w: points_b.clone(), points_b, hits: vec![HitObject::Other; n], rays_cast: n, cast_wall_s: 0.0 }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_robot_clock_follows_the_tick_and_falls_back_to_arrival() {
+        let mut c = RobotClock::default();
+        assert_eq!(c.stamp(1000, 10.0), 10.0);
+        assert!((c.stamp(1005, 10.001) - 10.005).abs() < 1e-12, "5 ms of robot time whenever it arrives");
+        assert!((c.stamp(1010, 10.2) - 10.010).abs() < 1e-12);
+        // A tick left at its value: the receiver's 4 ms since the last frame.
+        assert!((c.stamp(1010, 10.204) - 10.014).abs() < 1e-9);
+        // A wrap of the u32 counter still counts forward.
+        let mut w = RobotClock::default();
+        w.stamp(u32::MAX - 1, 0.0);
+        assert!((w.stamp(3, 0.0) - 0.005).abs() < 1e-12);
     }
 }

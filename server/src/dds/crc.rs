@@ -208,8 +208,7 @@ mod tests {
         // motor_cmd starts at 24 (after head, flags, sn, version, bandwidth and 2 pad bytes); q at +4.
         assert_eq!(&b[28..32], &1.0f32.to_le_bytes());
         assert_eq!(&b[808..812], &0xAABB_CCDDu32.to_le_bytes());
-        let mut s = LowState::default();
-        s.tick = 0x0102_0304;
+        let s = LowState { tick: 0x0102_0304, ..Default::default() };
         let b = low_state_layout(&s);
         assert_eq!(b.len(), LOW_STATE_C_SIZE);
         // tick after: 24 header + 56 imu + 20·48 motors + 44 bms + 16 foot forces = 1100.
