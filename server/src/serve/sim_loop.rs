@@ -239,7 +239,11 @@ impl SimLoop {
     }
 
     fn capabilities(&self) -> Vec<String> {
-        let mut c = vec!["simulator: MuJoCo 3.17".to_string(), "control: 200 Hz FSM + supervisor".to_string()];
+        let robot = match &self.hub.cfg.robot {
+            None => "simulator: MuJoCo 3.17".to_string(),
+            Some(b) => format!("robot: Go2 over DDS, domain {} on {}{} (state estimate; link health in /api/state)", b.dds.domain, b.dds.iface, if b.listen_only { ", listen only" } else { "" }),
+        };
+        let mut c = vec![robot, "control: 200 Hz FSM + supervisor".to_string()];
         c.push(match &self.policy {
             Some(p) => format!("locomotion policy: {}", p.path().display()),
             None => "locomotion policy: none (Start unavailable)".to_string(),
