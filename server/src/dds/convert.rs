@@ -327,4 +327,54 @@ mod tests {
         c.point_step = 8;
         assert!(cloud_from_idl(&c).is_err());
     }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(2000))]
+
+        /// Any cloud a peer can send is read or refused, never read out of bounds.
+        #[test]
+        fn any_cloud_is_read_or_refused(
+            width in 0u32..64, height in 0u32..4, step in 0u32..40,
+            offsets in proptest::collection::vec((0u32..48, 0u8..10), 0..5),
+            data in proptest::collection::vec(proptest::prelude::any::<u8>(), 0..2048),
+            lidar_frame in proptest::prelude::any::<bool>(),
+        ) {
+            let names = ["x", "y", "z", "intensity", "x"];
+            let fields = offsets.iter().enumerate().map(|(i, (o, t))| idl::PointField { name: names[i].into(), offset: *o, datatype: *t, count: 1 }).collect();
+            let c = idl::PointCloud2 {
+                header: idl::Header { stamp: idl::Time::default(), frame_id: if lidar_frame { LIDAR_FRAME.into() } else { "base".into() } },
+                height, width, fields, is_bigendian: false, point_step: step, row_step: step * width, data, is_dense: true,
+            };
+            if let Ok(points) = cloud_from_idl(&c) {
+                proptest::prop_assert!(points.len() <= (width as usize) * (height.max(1) as usize));
+                proptest::prop_assert!(points.iter().all(|p| p.iter().all(|v| v.is_finite())));
+            }
+        }
+
+        /// Any `LowState_` is refused or gives finite readings and a unit quaternion.
+        #[test]
+        fn any_low_state_is_refused_or_finite(
+            floats in proptest::collection::vec(proptest::prelude::any::<f32>(), 13 + 12 * 3),
+            forces in proptest::prelude::any::<[i16; 4]>(), seal in proptest::prelude::any::<bool>(),
+        ) {
+            let mut m = idl::LowState::default();
+            m.imu_state.quaternion.copy_from_slice(&floats[0..4]);
+            m.imu_state.gyroscope.copy_from_slice(&floats[4..7]);
+            m.imu_state.accelerometer.copy_from_slice(&floats[7..10]);
+            for j in 0..NUM_JOINTS {
+                m.motor_state[j].q = floats[13 + 3 * j];
+                m.motor_state[j].dq = floats[14 + 3 * j];
+                m.motor_state[j].tau_est = floats[15 + 3 * j];
+            }
+            m.foot_force = forces;
+            if seal {
+                crc::seal_low_state(&mut m);
+            }
+            if let Ok(s) = low_state_from_idl(&m, 0.0) {
+                let q = s.imu.quat_wxyz;
+                proptest::prop_assert!(((q.iter().map(|v| v * v).sum::<f64>()).sqrt() - 1.0).abs() < 1e-9);
+                proptest::prop_assert!(s.q.iter().chain(&s.dq).chain(&s.tau_est).chain(&s.imu.acc_b).chain(&s.imu.gyro_b).all(|v| v.is_finite()));
+            }
+        }
+    }
 }
