@@ -15,7 +15,9 @@ for ((seed = first; seed < first + count; seed++)); do
   domain=$((50 + seed % 100))
   "$felis" go2-sim --domain "$domain" --seed "$seed" --lockstep --seconds 300 >"$out/go2-sim-$seed.log" 2>&1 &
   sim=$!
-  "$felis" mission --robot dds --domain "$domain" --seed "$seed" --auto --state estimate --json 2>"$out/mission-$seed.err" | tr -d '\n' >>"$out/dds.jsonl" || true
+  # Lockstep paces the simulator by the mission; the robot's 50 ms link watchdog (tested in
+  # server/tests/dds_interop.rs) would trip on a loaded machine's scheduling, not on the link.
+  "$felis" mission --robot dds --domain "$domain" --seed "$seed" --auto --state estimate --stale-ms 1000 --json 2>"$out/mission-$seed.err" | tr -d '\n' >>"$out/dds.jsonl" || true
   echo >>"$out/dds.jsonl"
   kill "$sim" 2>/dev/null || true
   wait "$sim" 2>/dev/null || true
@@ -36,7 +38,7 @@ dds, local = load("dds"), load("in-process")
 def summary(rows):
     ok = [r for r in rows if r]
     done = sum(1 for r in ok if r.get("failure") is None)
-    touch = sum(1 for r in ok if r["table"]["touch"])
+    touch = sum(1 for r in ok if r["touch"])
     return len(rows), done, touch
 for name, rows in (("over DDS", dds), ("in process", local)):
     n, done, touch = summary(rows)

@@ -986,7 +986,7 @@ mod tests {
         let mut never = report(None);
         never.table = crate::mission::metrics::table_row(&[], &Default::default());
         never.table.position_error_m = Some(0.5);
-        let f = crate::mission::Failure::TimeLimit(90.0);
+        let f = crate::mission::Failure::TimeLimit { limit_s: 90.0 };
         never.failure = Some(crate::mission::report::FailureReport { phase: Phase::Navigate, reason: f.to_string(), detail: f });
         let rows: Vec<Row> = [touch, slid, stuck, never].into_iter().map(|report| Row { group: "all".into(), report }).collect();
         let s = summarise("all", &rows.iter().collect::<Vec<_>>());

@@ -244,7 +244,7 @@ impl Mission {
     pub fn abort(&mut self, why: &str) {
         if !self.phase.is_terminal() {
             self.request(Request::SoftAbort);
-            self.fail(Failure::Aborted(why.to_string()));
+            self.fail(Failure::Aborted { reason: why.to_string() });
         }
     }
 
@@ -252,7 +252,7 @@ impl Mission {
     /// deadman): a walk or a push ends in Standing instead of the abort's Damping.
     pub fn stop_standing(&mut self, why: &str) {
         if !self.phase.is_terminal() {
-            self.fail_with(Failure::Aborted(why.to_string()), Stop::Stand);
+            self.fail_with(Failure::Aborted { reason: why.to_string() }, Stop::Stand);
         }
     }
 
@@ -449,7 +449,7 @@ impl Mission {
         let report = match self.ctl.tick(&mut *self.robot, &mut self.drivers.walk_src, &mut self.drivers.pedi_src) {
             Ok(r) => r,
             Err(e) => {
-                self.fail(Failure::Simulation(e.to_string()));
+                self.fail(Failure::Simulation { reason: e.to_string() });
                 self.wind_down = WIND_DOWN_TICKS;
                 return;
             }
@@ -484,7 +484,7 @@ impl Mission {
         }
         if !self.phase.is_terminal() && self.now_s() >= self.cfg.max_mission_s {
             let limit = self.cfg.max_mission_s;
-            self.fail_with(Failure::TimeLimit(limit), Stop::PolicyDriven);
+            self.fail_with(Failure::TimeLimit { limit_s: limit }, Stop::PolicyDriven);
         }
         self.log.touch(self.now_s());
     }
@@ -519,7 +519,7 @@ impl Mission {
             && matches!(f.to, Mode::Damping | Mode::EmergencySitting | Mode::Killed)
         {
             let failure = match f.cause {
-                crate::control::supervisor::FaultCause::Kill(_) => Failure::Aborted(f.cause.to_string()),
+                crate::control::supervisor::FaultCause::Kill(_) => Failure::Aborted { reason: f.cause.to_string() },
                 _ => Failure::Fault { phase: self.phase, cause: f.cause.to_string(), mode: f.to.label().to_string() },
             };
             self.fail(failure);
@@ -537,7 +537,7 @@ impl Mission {
         }
         // An operator request that takes the robot out of the mission's mode ends the mission.
         if let Some(a) = r.decision.applied.filter(|a| a.source == RequestSource::Operator) {
-            self.fail(Failure::Aborted(format!("operator requested {:?}", a.request)));
+            self.fail(Failure::Aborted { reason: format!("operator requested {:?}", a.request) });
             return;
         }
         let moving = matches!(self.phase, Phase::Navigate | Phase::Settle | Phase::Pedipulate | Phase::Push | Phase::ReturnHome);

@@ -110,15 +110,24 @@ pub enum Failure {
         /// The safe mode, go2_rl_ws label.
         mode: String,
     },
-    /// The simulator failed.
-    #[error("simulation failed: {0}")]
-    Simulation(String),
+    /// The simulator (or the link to the robot) failed.
+    #[error("simulation failed: {reason}")]
+    Simulation {
+        /// The robot backend's message.
+        reason: String,
+    },
     /// The operator aborted.
-    #[error("aborted: {0}")]
-    Aborted(String),
+    #[error("aborted: {reason}")]
+    Aborted {
+        /// Who or what aborted it.
+        reason: String,
+    },
     /// The mission ran past its overall time limit.
-    #[error("mission time limit of {0:.0} s reached")]
-    TimeLimit(f64),
+    #[error("mission time limit of {limit_s:.0} s reached")]
+    TimeLimit {
+        /// The limit, s.
+        limit_s: f64,
+    },
 }
 
 /// One phase as it happened.
@@ -172,6 +181,28 @@ impl PhaseLog {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_failure_serialises_with_its_kind() {
+        // Internally tagged: a newtype variant holding a string could not be written at all.
+        let all = [
+            Failure::NoObject { waited_s: 1.0 },
+            Failure::SeveralObjects { count: 2 },
+            Failure::OutOfReach { distance_m: 3.0, limit_m: 2.0 },
+            Failure::NoPlan { reason: "r".into() },
+            Failure::PolicyUnavailable { policy: "p".into(), reason: "r".into() },
+            Failure::ConfirmationTimeout { what: Confirmation::TriggerPush, waited_s: 1.0 },
+            Failure::Refused { request: "Start".into(), reason: "r".into() },
+            Failure::Fault { phase: Phase::Push, cause: "c".into(), mode: "DAMPING".into() },
+            Failure::Simulation { reason: "rt/lowstate is 60 ms old".into() },
+            Failure::Aborted { reason: "operator".into() },
+            Failure::TimeLimit { limit_s: 90.0 },
+        ];
+        for f in all {
+            let json = serde_json::to_value(&f).unwrap_or_else(|e| panic!("{f:?}: {e}"));
+            assert!(json["kind"].is_string(), "{json}");
+        }
+    }
 
     #[test]
     fn the_log_closes_each_phase_when_the_next_begins() {

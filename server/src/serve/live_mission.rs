@@ -35,7 +35,7 @@ pub fn live_config(base: &MissionConfig, locomotion: Option<&std::path::Path>) -
 /// operator's abort is shown as such).
 pub fn stage(phase: Phase, failure: Option<&Failure>) -> MissionStage {
     match (phase, failure) {
-        (Phase::Failed, Some(Failure::Aborted(_))) => MissionStage::Aborted,
+        (Phase::Failed, Some(Failure::Aborted { .. })) => MissionStage::Aborted,
         _ => MissionStage::At(phase),
     }
 }
@@ -128,8 +128,8 @@ mod tests {
     #[test]
     fn an_operators_abort_is_a_stage_of_its_own() {
         assert_eq!(stage(Phase::PlanBase, None), MissionStage::At(Phase::PlanBase));
-        assert_eq!(stage(Phase::Failed, Some(&Failure::Aborted("operator".into()))), MissionStage::Aborted);
-        assert_eq!(stage(Phase::Failed, Some(&Failure::TimeLimit(90.0))), MissionStage::At(Phase::Failed));
+        assert_eq!(stage(Phase::Failed, Some(&Failure::Aborted { reason: "operator".into() })), MissionStage::Aborted);
+        assert_eq!(stage(Phase::Failed, Some(&Failure::TimeLimit { limit_s: 90.0 })), MissionStage::At(Phase::Failed));
         // Every phase but the end is "running" on the console.
         for p in Phase::SEQUENCE.iter().take(7) {
             assert!(stage(*p, None).is_running(), "{p:?}");
