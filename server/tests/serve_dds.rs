@@ -58,3 +58,35 @@ async fn the_console_stands_up_a_go2_over_dds() {
     let (truth, ground) = go2.join().unwrap();
     assert!(truth.p_base_w[2] - ground > 0.25, "the lying robot stood up over DDS: base at {:?}", truth.p_base_w);
 }
+
+/// The Go2's wireless controller is an operator: UP held on a CycloneDDS "firmware"
+/// (`tests/dds/unitree_peer.py robot --keys 4096`) stands the robot up through the FSM with no
+/// console connected at all.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_wireless_controller_stands_the_robot_up() {
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let python = root.join("third_party/cyclonedds-venv/bin/python");
+    assert!(python.exists(), "{} is missing: run scripts/setup-dds-peer.sh (scripts/test does)", python.display());
+    let mut peer = std::process::Command::new(python)
+        .arg(root.join("tests/dds/unitree_peer.py"))
+        .args(["robot", "--domain", "34", "--seconds", "20", "--keys", "4096"])
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut cfg = TestServer::config(16);
+    cfg.state = StateSource::Estimate;
+    cfg.robot = Some(BridgeConfig { dds: DdsConfig { domain: 34, iface: "lo".into() }, connect_timeout: Duration::from_secs(30), stale_after: Duration::from_millis(1000), ..Default::default() });
+    let server = TestServer::start_with(cfg).await;
+    let deadline = Instant::now() + Duration::from_secs(15);
+    let mode = loop {
+        let mode = server.server.hub.api_state.lock().unwrap().as_ref().map(|s| s.mode);
+        if mode == Some(Mode::Standing) || Instant::now() > deadline {
+            break mode;
+        }
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    };
+    server.stop();
+    peer.kill().ok();
+    peer.wait().ok();
+    assert_eq!(mode, Some(Mode::Standing), "UP on the remote requested Stand");
+}

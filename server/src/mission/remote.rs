@@ -3,6 +3,9 @@
 //! buttons do — START arms navigation, SELECT enters pedipulation, F1 triggers the push — and
 //! A (soft abort), B (kill), UP (stand) and DOWN (sit) go to the FSM as operator requests.
 //!
+//! Without a mission (`felis serve --robot dds`), the keys go to the FSM and the sticks drive
+//! Walking ([`stick_velocity`]).
+//!
 //! A key acts on its press (a bit that was clear in the previous sample), so holding it down
 //! sends it once; a remote sample older than [`REMOTE_TIMEOUT_S`] counts as no input, as
 //! go2_rl_ws' 0.5 s timeout does.
@@ -38,6 +41,21 @@ pub fn pressed(prev_keys: u16, keys: u16) -> Vec<Request> {
     let down = keys & !prev_keys;
     let map = [(keys::B, Request::Kill), (keys::A, Request::SoftAbort), (keys::UP, Request::Stand), (keys::DOWN, Request::Sit), (keys::SELECT, Request::Pedipulate), (keys::START, Request::Start), (keys::F1, Request::Push)];
     map.iter().filter(|(bit, _)| down & bit != 0).map(|(_, r)| *r).collect()
+}
+
+/// Sticks within this of centre are at rest.
+pub const STICK_DEADBAND: f64 = 0.05;
+/// Base velocity at full stick: vx, vy (m/s), wz (rad/s) (go2_rl_ws' 1.0 m/s and 1.0 rad/s).
+pub const STICK_FULL_SCALE: [f64; 3] = [1.0, 1.0, 1.0];
+
+/// The velocity command (vx, vy, wz) of the sticks (lx, ly, rx, ry) as go2_rl_ws reads them:
+/// vx = ly, vy = −lx, wz = −rx; `None` when every stick is within the deadband.
+pub fn stick_velocity(sticks: [f64; 4]) -> Option<[f64; 3]> {
+    let [lx, ly, rx, _] = sticks.map(|v| if v.is_finite() { v.clamp(-1.0, 1.0) } else { 0.0 });
+    if [lx, ly, rx].iter().all(|v| v.abs() <= STICK_DEADBAND) {
+        return None;
+    }
+    Some([ly * STICK_FULL_SCALE[0], -lx * STICK_FULL_SCALE[1], -rx * STICK_FULL_SCALE[2]])
 }
 
 /// The mission step a request confirms, if it confirms one.
@@ -98,6 +116,13 @@ mod tests {
         assert_eq!(confirmation_of(Request::Pedipulate), Some(Confirmation::EnterPedipulation));
         assert_eq!(confirmation_of(Request::Push), Some(Confirmation::TriggerPush));
         assert_eq!(confirmation_of(Request::Kill), None);
+    }
+
+    #[test]
+    fn the_sticks_give_the_velocity_command_with_a_deadband() {
+        assert_eq!(stick_velocity([0.0, 0.02, -0.03, 0.9]), None, "ry is unused");
+        assert_eq!(stick_velocity([0.5, 1.0, -0.25, 0.0]), Some([1.0, -0.5, 0.25]));
+        assert_eq!(stick_velocity([f64::NAN, 2.0, 0.0, 0.0]), Some([1.0, 0.0, 0.0]), "clamped, NaN at rest");
     }
 
     #[test]

@@ -162,6 +162,8 @@ pub struct SimLoop {
     /// When the last reset was started (wall clock).
     last_reset: Option<Instant>,
     deadman: Deadman,
+    /// The robot's remote, key presses from its samples.
+    remote_op: crate::mission::remote::RemoteOperator,
     /// Ticks left before the loop's watchdog judges lateness (start-up, a swapped world: one-off
     /// work in the robot's Idle or a fresh world's first ticks).
     watchdog_grace: u32,
@@ -232,6 +234,7 @@ impl SimLoop {
             pending_world: None,
             last_reset: None,
             deadman: Deadman::default(),
+            remote_op: Default::default(),
             watchdog_grace: WATCHDOG_GRACE_START,
         };
         s.publish_hello();
@@ -397,11 +400,34 @@ impl SimLoop {
         }
     }
 
+    /// The robot's own remote (a Go2's wireless controller over DDS) outside a mission: its keys
+    /// are operator requests, its sticks the velocity command while Walking. A mission reads the
+    /// remote itself (`mission::remote`).
+    fn remote(&mut self, now_s: f64) {
+        if self.mission.is_some() {
+            return;
+        }
+        let Some(remote) = self.robot.remote() else { return };
+        for r in self.remote_op.presses(&remote) {
+            tracing::info!(request = ?r, "wireless controller");
+            self.operator_request(r);
+        }
+        let fresh = remote.age_s <= crate::mission::remote::REMOTE_TIMEOUT_S;
+        if let Some(v) = crate::mission::remote::stick_velocity(remote.sticks).filter(|_| fresh)
+            && protocol::velocity_refusal(self.controller.mode(), v.map(|c| c as f32)).is_none()
+        {
+            self.cmd_vel = v;
+            self.cmd_vel_until_s = now_s + VELOCITY_TIMEOUT_S;
+        }
+    }
+
     /// The deadman: heartbeats of the lease holder (any holder's: a console that takes over or
     /// comes back carries on) seen by this tick, and what their silence does.
     fn deadman(&mut self, now_s: f64) {
         let hb = self.hub.heartbeats.load(Ordering::Relaxed);
-        if hb != self.deadman.seen {
+        // A live wireless controller is an operator at the robot: it counts as a heartbeat.
+        let remote_live = self.robot.remote().is_some_and(|r| r.age_s <= crate::mission::remote::REMOTE_TIMEOUT_S);
+        if hb != self.deadman.seen || remote_live {
             self.deadman.seen = hb;
             self.deadman.last_s = now_s;
             if let Some(t) = self.deadman.tripped_s.take() {
@@ -610,6 +636,7 @@ impl SimLoop {
             self.adopt_mission();
             self.adopt_world();
             self.deadman(now_s);
+            self.remote(now_s);
             if self.world_revision != last_revision || self.robot_swapped {
                 self.watchdog_grace = self.watchdog_grace.max(WATCHDOG_GRACE_SWAP);
                 last_revision = self.world_revision;
