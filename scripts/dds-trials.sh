@@ -13,12 +13,13 @@ mkdir -p "$out"
 : >"$out/in-process.jsonl"
 for ((seed = first; seed < first + count; seed++)); do
   domain=$((50 + seed % 100))
-  "$felis" go2-sim --domain "$domain" --seed "$seed" --lockstep --seconds 300 >"$out/go2-sim-$seed.log" 2>&1 &
+  "$felis" go2-sim --domain "$domain" --seed "$seed" --lockstep --seconds 300 --until-idle 2 --json >"$out/go2-sim-$seed.json" 2>"$out/go2-sim-$seed.log" &
   sim=$!
   # Lockstep paces the simulator by the mission; the robot's 50 ms link watchdog (tested in
   # server/tests/dds_interop.rs) would trip on a loaded machine's scheduling, not on the link.
   "$felis" mission --robot dds --domain "$domain" --seed "$seed" --auto --state estimate --stale-ms 1000 --json 2>"$out/mission-$seed.err" | tr -d '\n' >>"$out/dds.jsonl" || true
   echo >>"$out/dds.jsonl"
+  for _ in $(seq 20); do kill -0 "$sim" 2>/dev/null || break; sleep 0.5; done
   kill "$sim" 2>/dev/null || true
   wait "$sim" 2>/dev/null || true
   "$felis" mission --seed "$seed" --auto --state estimate --json 2>/dev/null | tr -d '\n' >>"$out/in-process.jsonl" || true
@@ -35,6 +36,13 @@ def load(name):
         rows.append(json.loads(line) if line else None)
     return rows
 dds, local = load("dds"), load("in-process")
+import glob, os
+truth = {}
+for f in glob.glob(f"{out}/go2-sim-*.json"):
+    try:
+        truth[int(os.path.basename(f)[8:-5])] = json.load(open(f))
+    except (ValueError, json.JSONDecodeError):
+        pass
 def summary(rows):
     ok = [r for r in rows if r]
     done = sum(1 for r in ok if r.get("failure") is None)
@@ -43,4 +51,7 @@ def summary(rows):
 for name, rows in (("over DDS", dds), ("in process", local)):
     n, done, touch = summary(rows)
     print(f"{name:>11}: {n} trials, {done} done, {touch} touches ({100 * touch / max(n, 1):.0f} %)")
+moved = [t["rock_displacement_m"] for t in truth.values() if t.get("rock_displacement_m") is not None]
+if moved:
+    print(f"over DDS, felis/truth: rock moved {sum(moved) / len(moved):.3f} m on average over {len(moved)} trials")
 PY

@@ -53,7 +53,7 @@ fn go2_sim(domain: u16) -> (Arc<AtomicBool>, std::thread::JoinHandle<felis_serve
     let flag = stop.clone();
     let handle = std::thread::spawn(move || {
         let mut g = Go2Sim::new(sim, &lo(domain)).unwrap();
-        g.run(None, false, &flag).unwrap()
+        g.run(&Default::default(), &flag).unwrap()
     });
     (stop, handle)
 }

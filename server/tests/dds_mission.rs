@@ -25,7 +25,7 @@ fn a_mission_runs_over_loopback_dds_on_the_estimate() {
     let sim_lo = lo.clone();
     let server = std::thread::spawn(move || {
         let mut g = Go2Sim::new(sim, &sim_lo).unwrap();
-        let report = g.run(Some(120.0), true, &flag).unwrap();
+        let report = g.run(&felis_server::dds::RunOptions { seconds: Some(120.0), lockstep: true, until_idle: None }, &flag).unwrap();
         (report, g.sim().truth())
     });
     // Lockstep paces the simulator by the mission, so a loaded CI machine slows both alike; the

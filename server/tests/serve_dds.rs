@@ -24,7 +24,7 @@ async fn the_console_stands_up_a_go2_over_dds() {
     let sim_lo = lo.clone();
     let go2 = std::thread::spawn(move || {
         let mut g = Go2Sim::new(sim, &sim_lo).unwrap();
-        g.run(Some(60.0), false, &flag).unwrap();
+        g.run(&felis_server::dds::RunOptions { seconds: Some(60.0), ..Default::default() }, &flag).unwrap();
         let t = g.sim().truth();
         let ground = g.sim().world().spec.ground_height(t.p_base_w[0], t.p_base_w[1]);
         (t, ground)

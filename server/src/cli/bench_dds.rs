@@ -225,7 +225,7 @@ fn loops(domain: u16, seconds: f64) -> Result<(Vec<f64>, Vec<f64>)> {
     let flag = stop.clone();
     let sim_thread = std::thread::spawn(move || -> Result<()> {
         let mut g = Go2Sim::new(sim, &lo(domain))?;
-        g.run(None, false, &flag)?;
+        g.run(&Default::default(), &flag)?;
         Ok(())
     });
     let mut go2 = Go2Robot::connect(BridgeConfig { dds: lo(domain), ..Default::default() }).context("connecting to the go2-sim thread")?;

@@ -25,6 +25,10 @@ pub struct Args {
     /// controller slower than real time: a loaded machine, a debugger, CI).
     #[arg(long)]
     pub lockstep: bool,
+    /// Exit once a controller has commanded and then stopped for this many seconds (the mission
+    /// is over), printing the counters and the rock's displacement.
+    #[arg(long, value_name = "S")]
+    pub until_idle: Option<f64>,
     /// Print the counters as one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -38,7 +42,7 @@ pub fn run(args: Args) -> Result<()> {
     let mut go2 = Go2Sim::new(sim, &cfg).with_context(|| format!("joining DDS domain {} on {}", cfg.domain, cfg.iface))?;
     eprintln!("go2-sim: scenario {} seed {} on DDS domain {} over {}: rt/lowstate, rt/utlidar/cloud, felis/truth out; rt/lowcmd in", args.world.scenario, args.world.seed, cfg.domain, cfg.iface);
     let stop = AtomicBool::new(false);
-    let report = go2.run(args.seconds, args.lockstep, &stop)?;
+    let report = go2.run(&crate::dds::RunOptions { seconds: args.seconds, lockstep: args.lockstep, until_idle: args.until_idle.map(std::time::Duration::from_secs_f64) }, &stop)?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {

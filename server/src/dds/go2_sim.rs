@@ -96,6 +96,25 @@ pub struct Go2SimReport {
     pub max_step_ms: f64,
     /// The longest LiDAR cast, ms.
     pub max_lidar_ms: f64,
+    /// Sim-only: the rock's centroid when the run began, world frame, m.
+    pub rock_start_w: Option<[f64; 3]>,
+    /// Sim-only: the rock's centroid now, world frame, m.
+    pub rock_now_w: Option<[f64; 3]>,
+    /// Sim-only: how far the rock moved over the ground, m.
+    pub rock_displacement_m: Option<f64>,
+    /// Sim-only: the largest force of the rock on the FR lower leg, N.
+    pub fr_rock_peak_n: f64,
+}
+
+/// How [`Go2Sim::run`] runs.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Stop after this many simulated seconds.
+    pub seconds: Option<f64>,
+    /// One physics step per command once a controller commands.
+    pub lockstep: bool,
+    /// Stop once commands have come and then none for this long (the controller is done).
+    pub until_idle: Option<Duration>,
 }
 
 /// The simulated Go2 on DDS.
@@ -173,7 +192,14 @@ impl Go2Sim {
         let ls = convert::low_state_to_idl(self.sim.low_state(), tick);
         write(&self.lowstate_w, ls, participant::TOPIC_LOW_STATE)?;
         self.report.lowstates += 1;
-        write(&self.truth_w, Truth::of(&self.sim), participant::TOPIC_TRUTH)?;
+        let truth = Truth::of(&self.sim);
+        if truth.has_rock {
+            let start = *self.report.rock_start_w.get_or_insert(truth.p_rock_w);
+            self.report.rock_now_w = Some(truth.p_rock_w);
+            self.report.rock_displacement_m = Some((truth.p_rock_w[0] - start[0]).hypot(truth.p_rock_w[1] - start[1]));
+        }
+        self.report.fr_rock_peak_n = self.report.fr_rock_peak_n.max(truth.fr_rock_n);
+        write(&self.truth_w, truth, participant::TOPIC_TRUTH)?;
         if self.report.steps.is_multiple_of(self.lidar_every) {
             let scan = self.sim.lidar_scan();
             self.report.max_lidar_ms = self.report.max_lidar_ms.max(scan.cast_wall_s * 1e3);
@@ -185,17 +211,18 @@ impl Go2Sim {
         Ok(())
     }
 
-    /// Runs until `stop` is set or `seconds` of simulated time have passed: in real time, or with
-    /// `lockstep` one physics step per `rt/lowcmd` once a controller commands (free-running in
-    /// real time again when none has come for [`LOCKSTEP_WAIT`]), so a controller slower than
-    /// real time, on a loaded machine or in a debugger, still sees the dynamics it would at speed.
-    pub fn run(&mut self, seconds: Option<f64>, lockstep: bool, stop: &AtomicBool) -> Result<Go2SimReport, DdsError> {
+    /// Runs until `stop` is set or `opts` says: in real time, or with `opts.lockstep` one physics
+    /// step per `rt/lowcmd` once a controller commands (free-running in real time again when none
+    /// has come for [`LOCKSTEP_WAIT`]), so a controller slower than real time, on a loaded machine
+    /// or in a debugger, still sees the dynamics it would at speed.
+    pub fn run(&mut self, opts: &RunOptions, stop: &AtomicBool) -> Result<Go2SimReport, DdsError> {
         let dt = Duration::from_secs_f64(go2::PHYSICS_DT);
         let start = Instant::now();
         let t0 = self.sim.world().time();
         let mut next = start;
-        while !stop.load(Ordering::Relaxed) && seconds.is_none_or(|s| self.sim.world().time() - t0 < s) {
-            if lockstep && self.report.lowcmds > 0 {
+        let mut last_cmd = (self.report.lowcmds, Instant::now());
+        while !stop.load(Ordering::Relaxed) && opts.seconds.is_none_or(|s| self.sim.world().time() - t0 < s) {
+            if opts.lockstep && self.report.lowcmds > 0 {
                 let waited = Instant::now();
                 while !self.lowcmd_waiting() && waited.elapsed() < LOCKSTEP_WAIT {
                     std::thread::sleep(Duration::from_micros(100));
@@ -203,6 +230,14 @@ impl Go2Sim {
                 next = Instant::now();
             }
             self.step()?;
+            if self.report.lowcmds != last_cmd.0 {
+                last_cmd = (self.report.lowcmds, Instant::now());
+            } else if let Some(idle) = opts.until_idle
+                && self.report.lowcmds > 0
+                && last_cmd.1.elapsed() > idle
+            {
+                break;
+            }
             next += dt;
             let now = Instant::now();
             if now > next + dt {

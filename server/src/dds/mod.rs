@@ -11,7 +11,7 @@ pub mod idl;
 pub mod participant;
 
 pub use bridge::{BridgeConfig, Go2Robot, LinkStats};
-pub use go2_sim::Go2Sim;
+pub use go2_sim::{Go2Sim, RunOptions};
 pub use participant::DdsConfig;
 
 /// Errors of the DDS layer.
