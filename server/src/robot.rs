@@ -180,4 +180,9 @@ pub trait MissionRobot: Robot + Send {
     fn sim_mut(&mut self) -> Option<&mut crate::sim::SimRobot> {
         None
     }
+    /// The state estimator's view after the last tick (contact probabilities, covariances) when
+    /// `base_state` is an estimate; `None` when the robot reports its state itself.
+    fn estimation(&self) -> Option<&crate::estimation::Diagnostics> {
+        None
+    }
 }

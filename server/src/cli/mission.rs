@@ -39,7 +39,9 @@ pub struct Args {
     #[arg(long, value_name = "DIR")]
     pub record: Option<PathBuf>,
     /// Write the trial's trace (every policy step: phase, base, FR foot and its command in the
-    /// command frame, the rock in the base's heading frame, the FR-foot/rock force) to this CSV file.
+    /// command frame, the rock in the base's heading frame, the FR-foot/rock force; the base is the
+    /// simulator's truth, and under `--state estimate` the estimated pose follows in `est_*`) to this
+    /// CSV file.
     #[arg(long, value_name = "FILE.csv")]
     pub trace: Option<PathBuf>,
     /// Algorithm 1's desired foot position p_ee,d in the base frame, "x,y,z" m (default
@@ -134,6 +136,11 @@ struct TraceRow {
     fr_rock_force_n: f64,
     /// The largest over the 5 ms ticks since the previous row, N.
     fr_rock_peak_n: f64,
+    /// The estimated pose the mission steered by (`--state estimate`; empty on truth): world m, rad.
+    est_x_w: Option<f64>,
+    est_y_w: Option<f64>,
+    est_z_w: Option<f64>,
+    est_yaw_rad: Option<f64>,
 }
 
 fn write_trace(path: &std::path::Path, trace: &[crate::mission::metrics::TraceSample]) -> Result<()> {
@@ -164,6 +171,10 @@ fn write_trace(path: &std::path::Path, trace: &[crate::mission::metrics::TraceSa
             fr_foot_rock_peak_n: s.fr_foot_rock_peak_n,
             fr_rock_force_n: s.fr_rock_force_n,
             fr_rock_peak_n: s.fr_rock_peak_n,
+            est_x_w: s.estimate.map(|e| e[0]),
+            est_y_w: s.estimate.map(|e| e[1]),
+            est_z_w: s.estimate.map(|e| e[2]),
+            est_yaw_rad: s.estimate.map(|e| e[3]),
         })?;
     }
     w.flush()?;

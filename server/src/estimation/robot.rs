@@ -2,9 +2,11 @@
 //! the inner robot reports. Each `advance()` feeds the inner robot's new `LowState` to the
 //! estimator; `base_state()` returns the estimate, its ground height from the stance feet; the
 //! LiDAR cloud's world points are placed with the estimated pose, as on the real robot. The
-//! terrain map (`terrain_height_w`) and the simulator (`sim()`, for sim-only metrics and truth
-//! overlays) pass through. A diverged estimate fails the tick with the estimator's reason, so no
-//! non-finite state reaches a policy.
+//! terrain (`terrain_height_w`, the navigation goal's height) is the estimator's ground plane
+//! through the stance feet, extended to (x, y): it lies in the estimate's frame, vertical drift
+//! included, as the base height the policies read does; the simulator's terrain would not. The
+//! simulator (`sim()`, for sim-only metrics and truth overlays) passes through. A diverged
+//! estimate fails the tick with the estimator's reason, so no non-finite state reaches a policy.
 //!
 //! The odometry frame is anchored at the pose the inner robot reports when it is wrapped (the
 //! world frame of the trial); a sim-only teleport (`sim_mut`) re-anchors it at the new pose. Apart
@@ -78,7 +80,7 @@ impl<R: MissionRobot> MissionRobot for Estimated<R> {
     }
 
     fn terrain_height_w(&self, x: f64, y: f64) -> f64 {
-        self.inner.terrain_height_w(x, y)
+        self.est.ground_height(x, y)
     }
 
     fn lidar_period_s(&self) -> f64 {
@@ -109,5 +111,9 @@ impl<R: MissionRobot> MissionRobot for Estimated<R> {
     fn sim_mut(&mut self) -> Option<&mut SimRobot> {
         self.reanchor = true;
         self.inner.sim_mut()
+    }
+
+    fn estimation(&self) -> Option<&Diagnostics> {
+        Some(self.est.diagnostics())
     }
 }

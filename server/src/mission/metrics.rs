@@ -80,6 +80,9 @@ pub struct TraceSample {
     pub fr_rock_peak_n: f64,
     /// Rock centre, world, m.
     pub p_rock_w: Option<[f64; 3]>,
+    /// The pose the mission steered by, when it is an estimate: base x, y, z (world, m) and yaw
+    /// (rad). The columns above are the robot where it is.
+    pub estimate: Option<[f64; 4]>,
 }
 
 /// What the metrics compare the trace against.
@@ -382,6 +385,7 @@ mod tests {
             fr_rock_force_n: force,
             fr_rock_peak_n: force,
             p_rock_w: Some([rock[0], rock[1], 0.1]),
+            estimate: None,
         }
     }
 

@@ -133,6 +133,7 @@ mod tests {
             fr_rock_force_n: 0.0,
             fr_rock_peak_n: 0.0,
             p_rock_w: None,
+            estimate: None,
         };
         let m = trial_metrics(&report(None), Some(&arrival), None, Some([1.4, -0.5, 0.1]));
         assert_eq!((m.scenario.as_str(), m.seed, m.duration_s, m.slope_deg), ("flat", 7, Some(12.5), Some(0.0)));

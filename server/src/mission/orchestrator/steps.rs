@@ -85,11 +85,14 @@ impl Mission {
 
     fn navigation_step(&mut self, s: &BaseState) {
         let (Some(p_goal_w), Ok(nav)) = (self.route.p_goal_w, &self.policies.navigation) else { return };
-        // The next intermediate goal of the route, else the base-pose goal.
-        let (goal, yaw_goal_w) = match self.route.waypoints.first() {
-            Some(w) => ([w.p_w[0], w.p_w[1], self.robot.terrain_height_w(w.p_w[0], w.p_w[1]) + navigation::NOMINAL_HEIGHT_M], w.yaw_w),
-            None => (p_goal_w, self.route.goal_yaw_w),
+        // The next intermediate goal of the route, else the base-pose goal; its height is the
+        // terrain's there now, so it stays in the frame of the base height the policy reads (an
+        // estimate's ground moves with the estimate's vertical drift).
+        let (goal_xy, yaw_goal_w) = match self.route.waypoints.first() {
+            Some(w) => (w.p_w, w.yaw_w),
+            None => ([p_goal_w[0], p_goal_w[1]], self.route.goal_yaw_w),
         };
+        let goal = [goal_xy[0], goal_xy[1], self.robot.terrain_height_w(goal_xy[0], goal_xy[1]) + navigation::NOMINAL_HEIGHT_M];
         let obs = navigation::observe(&s.v_base_b, &s.g_proj_b, &s.p_base_w, s.yaw_rad, &goal, yaw_goal_w);
         let raw = nav.act(&obs);
         let now = self.now_s();
@@ -115,6 +118,10 @@ impl Mission {
             (Some(sim), Some(t)) => sim.base_state_of(t),
             _ => self.robot.base_state(),
         };
+        let estimate = self.robot.estimation().map(|_| {
+            let e = self.robot.base_state();
+            [e.p_base_w[0], e.p_base_w[1], e.p_base_w[2], e.yaw_rad]
+        });
         let foot_cmd_c = matches!(self.phase, Phase::Pedipulate | Phase::Push | Phase::ReturnHome).then(|| self.push.foot.command(self.now_s()).0);
         let fr_rock_force_n = truth.as_ref().map_or(0.0, |t| t.fr_rock_force_n);
         let m = &mut self.measures;
@@ -131,6 +138,7 @@ impl Mission {
             fr_rock_force_n,
             fr_rock_peak_n: m.fr_rock_peak_n.max(fr_rock_force_n),
             p_rock_w: truth.and_then(|t| t.p_rock_w),
+            estimate,
         });
         m.fr_rock_peak_n = 0.0;
         m.fr_foot_sensor_peak_n = 0.0;
