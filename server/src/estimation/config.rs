@@ -38,11 +38,18 @@ pub struct LegOdometry {
     pub velocity_noise_mps: f64,
     /// Innovations whose NIS exceeds this (χ²₃) are dropped as outliers (a slipping foot).
     pub nis_gate: f64,
+    /// After a touchdown the foot centre rises off the ground along the ground's normal at this
+    /// speed, m/s, until it has risen `touchdown_compression_m`: the contact's compression at impact
+    /// (taken before the detector sees the foot still) relaxing through the stance. The defaults
+    /// are the simulated Go2's soft contact (3–6 mm at impact, relaxing over the stance, against
+    /// MuJoCo truth, `docs/estimation.md`); a real foot's rubber needs its own figures (0: off).
+    pub stance_rise_mps: f64,
+    pub touchdown_compression_m: f64,
 }
 
 impl Default for LegOdometry {
     fn default() -> Self {
-        Self { velocity_noise_mps: 0.08, nis_gate: 30.0 }
+        Self { velocity_noise_mps: 0.08, nis_gate: 30.0, stance_rise_mps: 0.035, touchdown_compression_m: 0.005 }
     }
 }
 
@@ -193,6 +200,11 @@ impl EstimatorConfig {
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
                 return Err(super::EstimationError::Config(format!("{name} must be a positive number, got {v}")));
+            }
+        }
+        for (name, v) in [("leg.stance_rise_mps", self.leg.stance_rise_mps), ("leg.touchdown_compression_m", self.leg.touchdown_compression_m)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(super::EstimationError::Config(format!("{name} must be a number ≥ 0, got {v}")));
             }
         }
         if c.glrt_window == 0 {

@@ -139,7 +139,8 @@ impl ErrorStateEkf {
 
     /// The leg-odometry pseudo-measurement of a stance foot (paper V): h(x) = v + R·v_rel with
     /// v_rel = J·q̇ + ω × p_foot (base frame), y = 0, so ν = −h(x). `extra_w` is a known world
-    /// velocity added to h (the rolling foot sphere's centre). Noise σ per axis, m/s.
+    /// velocity added to h (the contact point's motion relative to the foot centre: rolling, the
+    /// compression relaxing). Noise σ per axis, m/s.
     pub fn update_leg_velocity(&mut self, p_foot_b: &Vector3<f64>, v_foot_rel_b: &Vector3<f64>, gyro_b: &Vector3<f64>, extra_w: &Vector3<f64>, sigma: f64, nis_gate: f64) -> Update {
         let r = self.rotation();
         let w = self.omega_b(gyro_b);

@@ -43,6 +43,8 @@ pub struct Estimator {
     contacts: [LegContact; NUM_FEET],
     /// Each foot's centre at its latest stance, world frame.
     touch_w: [Vector3<f64>; NUM_FEET],
+    /// Each stance foot's touchdown compression still to relax, m.
+    compression_m: [f64; NUM_FEET],
     last_time_s: f64,
     diag: Diagnostics,
     state: BaseState,
@@ -62,7 +64,7 @@ impl Estimator {
         let q = imu_quaternion(low);
         let ekf = ErrorStateEkf::new(Vector3::from(p_base_w), q, [i.position_m, i.velocity_mps, i.attitude_rad, i.acc_bias, i.gyro_bias], cfg.imu.clone());
         let contacts = std::array::from_fn(|_| LegContact::new(&cfg.contact));
-        let mut e = Self { cfg, ekf, contacts, touch_w: [Vector3::zeros(); NUM_FEET], last_time_s: low.time_s, diag: Diagnostics::default(), state: BaseState::default(), diverged: None };
+        let mut e = Self { cfg, ekf, contacts, touch_w: [Vector3::zeros(); NUM_FEET], compression_m: [0.0; NUM_FEET], last_time_s: low.time_s, diag: Diagnostics::default(), state: BaseState::default(), diverged: None };
         let r = e.ekf.rotation();
         for (l, k) in kinematics::legs(&low.q).iter().enumerate() {
             e.touch_w[l] = e.ekf.p + r * k.p_foot_b;
@@ -126,7 +128,7 @@ impl Estimator {
             _ => None,
         };
         self.diag.nis_attitude = att_update.map_or(f64::NAN, |u| u.nis);
-        self.legs(low, &gyro);
+        self.legs(low, &gyro, dt);
         let d = &mut self.diag;
         let cov = &self.ekf.cov;
         let sd = |b: usize| (0..3).map(|i| cov[(b + i, b + i)]).fold(0.0, f64::max).sqrt();
@@ -160,36 +162,47 @@ impl Estimator {
     }
 
     /// Contact detection and the stance legs' velocity updates.
-    fn legs(&mut self, low: &LowState, gyro: &Vector3<f64>) {
+    fn legs(&mut self, low: &LowState, gyro: &Vector3<f64>, dt: f64) {
         let kin = kinematics::legs(&low.q);
         let c = self.cfg.contact.clone();
         let leg = self.cfg.leg.clone();
+        let n = self.ground_normal();
         for l in 0..NUM_FEET {
             let k = &kin[l];
             let dq = kinematics::leg_rates(&low.dq, l);
             let r = self.ekf.rotation();
             let w = self.ekf.omega_b(gyro);
             let v_rel = k.foot_velocity_b(&dq);
-            // The foot sphere rolls: its contact point moves at the centre's velocity plus the
-            // calf's world rate × (−r·up).
-            let roll_w = (r * (w + k.calf_rate_b(&dq))).cross(&(-FOOT_RADIUS_M * Vector3::z()));
-            let v_contact_w = self.ekf.v + r * (v_rel + w.cross(&k.p_foot_b)) + roll_w;
+            // Known motions of the contact point relative to the foot centre: the foot sphere
+            // rolls (the calf's world rate × (−r·n)), and its centre rises off the ground along n
+            // as the touchdown's compression relaxes.
+            let was_stance = self.contacts[l].stance();
+            let (rise_mps, _) = relaxation(self.compression_m[l], leg.stance_rise_mps, dt);
+            let v_contact_w = self.ekf.v + r * (v_rel + w.cross(&k.p_foot_b)) + contact_point_rate(&(r * (w + k.calf_rate_b(&dq))), &n, FOOT_RADIUS_M, rise_mps);
             let e: ContactEstimate = self.contacts[l].update(&c, low.foot_force[l], &v_contact_w);
+            if !e.stance {
+                self.compression_m[l] = 0.0;
+            } else if !was_stance {
+                self.compression_m[l] = leg.touchdown_compression_m;
+            }
+            let (rise_mps, left_m) = relaxation(self.compression_m[l], leg.stance_rise_mps, dt);
+            self.compression_m[l] = left_m;
+            let extra_w = contact_point_rate(&(r * (w + k.calf_rate_b(&dq))), &n, FOOT_RADIUS_M, rise_mps);
             self.diag.contact_probability[l] = e.probability;
             self.diag.stance[l] = e.stance;
             self.diag.nis_leg[l] = f64::NAN;
             if e.stance {
                 let sigma = leg.velocity_noise_mps / e.probability.max(0.1).sqrt();
-                let u: Update = self.ekf.update_leg_velocity(&k.p_foot_b, &v_rel, gyro, &roll_w, sigma, leg.nis_gate);
+                let u: Update = self.ekf.update_leg_velocity(&k.p_foot_b, &v_rel, gyro, &extra_w, sigma, leg.nis_gate);
                 self.diag.nis_leg[l] = u.nis;
                 self.touch_w[l] = self.ekf.p + self.ekf.rotation() * k.p_foot_b;
             }
         }
     }
 
-    /// The ground height under (x, y): the plane through the feet's last stance centres (least
-    /// squares; their mean height when they are collinear), lowered by the foot radius.
-    pub fn ground_height(&self, x: f64, y: f64) -> f64 {
+    /// The plane through the feet's last stance centres at (x, y), least squares: its height there
+    /// and its slopes (∂z/∂x, ∂z/∂y); None when the feet are collinear.
+    fn stance_plane(&self, x: f64, y: f64) -> Option<Vector3<f64>> {
         let mut ata = Matrix3::zeros();
         let mut atb = Vector3::zeros();
         for p in &self.touch_w {
@@ -197,15 +210,25 @@ impl Estimator {
             ata += row * row.transpose();
             atb += row * p.z;
         }
-        let mean_z = self.touch_w.iter().map(|p| p.z).sum::<f64>() / NUM_FEET as f64;
         match ata.try_inverse() {
-            Some(inv) if ata.determinant().abs() > 1e-8 => {
-                let sol = inv * atb;
-                let tilt = (1.0 + sol.y * sol.y + sol.z * sol.z).sqrt();
-                sol.x - FOOT_RADIUS_M * tilt
-            }
-            _ => mean_z - FOOT_RADIUS_M,
+            Some(inv) if ata.determinant().abs() > 1e-8 => Some(inv * atb),
+            _ => None,
         }
+    }
+
+    /// The ground height under (x, y): the plane through the feet's last stance centres (their
+    /// mean height when they are collinear), lowered by the foot radius.
+    pub fn ground_height(&self, x: f64, y: f64) -> f64 {
+        match self.stance_plane(x, y) {
+            Some(sol) => sol.x - FOOT_RADIUS_M * (1.0 + sol.y * sol.y + sol.z * sol.z).sqrt(),
+            None => self.touch_w.iter().map(|p| p.z).sum::<f64>() / NUM_FEET as f64 - FOOT_RADIUS_M,
+        }
+    }
+
+    /// The ground's upward unit normal, world frame, from the stance plane (up when the feet are
+    /// collinear).
+    pub fn ground_normal(&self) -> Vector3<f64> {
+        self.stance_plane(self.ekf.p.x, self.ekf.p.y).map_or(Vector3::z(), |sol| plane_normal(sol.y, sol.z))
     }
 
     fn base_state_of(&self, low: &LowState) -> BaseState {
@@ -232,9 +255,74 @@ impl Estimator {
     }
 }
 
+/// The compression left after `dt` relaxing at `rate_mps` from `left_m`, and the mean rise speed
+/// over `dt` that takes it there, m/s.
+pub fn relaxation(left_m: f64, rate_mps: f64, dt: f64) -> (f64, f64) {
+    let step = (rate_mps * dt).min(left_m).max(0.0);
+    (if dt > 0.0 { step / dt } else { 0.0 }, left_m - step)
+}
+
+/// The upward unit normal of the plane z = a + sx·x + sy·y.
+pub fn plane_normal(sx: f64, sy: f64) -> Vector3<f64> {
+    Vector3::new(-sx, -sy, 1.0).normalize()
+}
+
+/// The world velocity of a stance foot's contact point relative to its centre: the sphere of radius
+/// `radius_m` rolls at the calf's world rate `w_calf_w` (the contact point at −r·n from the centre),
+/// and the centre rises along the ground normal `n` at `rise_mps`.
+pub fn contact_point_rate(w_calf_w: &Vector3<f64>, n: &Vector3<f64>, radius_m: f64, rise_mps: f64) -> Vector3<f64> {
+    w_calf_w.cross(&(-radius_m * n)) - rise_mps * n
+}
+
 fn state_is_finite(s: &BaseState) -> bool {
     s.p_base_w.iter().chain(&s.q_base_w).chain(&s.v_base_b).chain(&s.w_base_b).chain(&s.g_proj_b).chain(&s.q).chain(&s.dq).all(|x| x.is_finite())
         && s.p_feet_w.iter().flatten().all(|x| x.is_finite())
         && s.yaw_rad.is_finite()
         && s.ground_z_m.is_finite()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_compression_relaxes_at_its_rate_until_spent() {
+        // 5 mm at 0.035 m/s over 5 ms ticks: 0.175 mm a tick, 28 of them (4.9 mm), and a 29th that
+        // takes the last 0.1 mm at 0.02 m/s.
+        let (mut left, mut ticks) = (0.005, 0);
+        while left > 1e-12 {
+            let (rate, next) = relaxation(left, 0.035, 0.005);
+            assert!(rate <= 0.035 + 1e-12 && next < left);
+            left = next;
+            ticks += 1;
+        }
+        assert_eq!(ticks, 29);
+        let (rate, left) = relaxation(0.0001, 0.035, 0.005);
+        assert!((rate - 0.02).abs() < 1e-12 && left == 0.0, "{rate} {left}");
+        assert_eq!(relaxation(0.0, 0.035, 0.005), (0.0, 0.0));
+    }
+
+    #[test]
+    fn the_plane_normal_by_hand() {
+        assert!((plane_normal(0.0, 0.0) - Vector3::z()).norm() < 1e-15);
+        // Rising 8° along +x: the normal leans back, (−sin 8°, 0, cos 8°) = (−0.139173, 0, 0.990268).
+        let n = plane_normal(8f64.to_radians().tan(), 0.0);
+        assert!((n - Vector3::new(-0.139173, 0.0, 0.990268)).norm() < 1e-6, "{n}");
+    }
+
+    #[test]
+    fn the_contact_point_rate_by_hand() {
+        // Calf turning at 10 rad/s about +y over flat ground: the contact point 0.022 m below the
+        // centre moves at (0, 10, 0) × (0, 0, −0.022) = (−0.22, 0, 0) m/s; the centre rising at
+        // 0.035 m/s puts −0.035 m/s on z.
+        let w = Vector3::new(0.0, 10.0, 0.0);
+        let v = contact_point_rate(&w, &Vector3::z(), 0.022, 0.0);
+        assert!((v - Vector3::new(-0.22, 0.0, 0.0)).norm() < 1e-12, "{v}");
+        let v = contact_point_rate(&w, &Vector3::z(), 0.022, 0.035);
+        assert!((v - Vector3::new(-0.22, 0.0, -0.035)).norm() < 1e-12, "{v}");
+        // On the 8° plane the rise is along its normal: (0.035·sin 8°, 0, −0.035·cos 8°).
+        let n = plane_normal(8f64.to_radians().tan(), 0.0);
+        let v = contact_point_rate(&Vector3::zeros(), &n, 0.022, 0.035);
+        assert!((v - Vector3::new(0.004871, 0.0, -0.034659)).norm() < 1e-6, "{v}");
+    }
 }

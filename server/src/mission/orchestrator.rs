@@ -457,6 +457,9 @@ impl Mission {
             && let Some(sim) = self.robot.sim()
         {
             rec.tick(&sim.truth(), &report, self.ctl.controller.last_fault());
+            if let Some(d) = self.robot.estimation() {
+                rec.estimate(&self.robot.base_state(), d);
+            }
         }
         self.last_report = Some(report.clone());
         if self.phase.is_terminal() {

@@ -1,7 +1,8 @@
 //! Recording a mission (issue 9 "`felis mission ... --record DIR` records the whole trial"; paper I
 //! contribution 4 and IV, the dataset of open-world pedipulation): what the orchestrator hands the
 //! recorder — each control tick the robot's state at the documented rates (`record::tap::SimTap`:
-//! 200 Hz joints, feet, odometry; 50 Hz `/tf`; the FSM state on change and at 1 Hz), each LiDAR
+//! 200 Hz joints, feet, odometry, and on the estimate `/odom/estimate` with its state; 50 Hz `/tf`;
+//! the FSM state on change and at 1 Hz), each LiDAR
 //! cloud the mission takes, each perception run with the plan the mission adopts, each phase
 //! change, every policy's observation and raw action at its rate — and the trial's index row from
 //! the mission's report ([`trial_metrics`], a pure function).
@@ -48,6 +49,13 @@ impl MissionTap {
         }
         let control = ControlState::from_tick(report, last_fault);
         self.tap.tick(&self.handle, truth, Some(&report.cmd), &control);
+    }
+
+    /// The tick's state estimate, when the mission runs on one (after [`MissionTap::tick`]).
+    pub fn estimate(&mut self, state: &crate::robot::BaseState, diag: &crate::estimation::Diagnostics) {
+        if self.ticks {
+            self.tap.estimate(&self.handle, state, diag);
+        }
     }
 
     /// A LiDAR cloud the mission took.

@@ -58,6 +58,7 @@ pub fn encode(t_ns: u64, sample: &Sample, out: &mut Vec<(Topic, Vec<u8>)>) {
         Sample::Joints(j) => out.push((Topic::JointStates, json(j))),
         Sample::Feet(f) => out.push((Topic::FootForces, json(f))),
         Sample::Twist(t) => out.push((Topic::BaseTwist, json(t))),
+        Sample::Estimate(e) => out.push((Topic::EstimateState, json(e))),
         Sample::Control(c) => out.push((Topic::ControlState, json(c))),
         Sample::Mission(m) => out.push((Topic::MissionPhase, json(m))),
         Sample::Observation(o) => out.push((Topic::PolicyObservation, json(o))),

@@ -32,7 +32,8 @@
 //! | --- | --- | --- | --- | --- |
 //! | `/tf` | `foxglove.FrameTransforms` (protobuf) | world → base → 4 feet; world → rock | 50 Hz | truth poses |
 //! | `/odom/truth` | `foxglove.PoseInFrame` (protobuf) | world | 200 Hz | base pose, ground truth |
-//! | `/odom/estimate` | `foxglove.PoseInFrame` (protobuf) | world | — (no estimator yet) | base pose, state estimate |
+//! | `/odom/estimate` | `foxglove.PoseInFrame` (protobuf) | world | 200 Hz on the estimate (`--state estimate`) | base pose, state estimate |
+//! | `/odom/estimate/state` | `felis.EstimateState` (json) | world / base | with `/odom/estimate` | estimated v in base (m/s), ground height (m), contact probability and stance per foot, position and velocity σ |
 //! | `/lidar/points` | `foxglove.PointCloud` (protobuf) | world | LiDAR rate (10 Hz) | x, y, z float32; `hit` uint8: 0 terrain, 1 rock, 2 other |
 //! | `/perception/points` | `foxglove.PointCloud` (protobuf) | world | per perception run | cleaned cloud; `label` uint8: 0 ground, 1 object not clustered, 2 target cluster, 3 other cluster; `cluster` int32 (−1 none) |
 //! | `/perception/scene` | `foxglove.SceneUpdate` (protobuf) | world | per perception run | cluster boxes, slope arrow, goal sphere + heading arrow, push heading, contact points, spline line, waypoints |

@@ -131,6 +131,29 @@ pub enum OdomSource {
     Estimate,
 }
 
+/// The state estimator's view beside its pose (`/odom/estimate/state`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EstimateState {
+    /// Estimated base velocity, base frame, m/s.
+    pub v_b: [f64; 3],
+    /// Estimated ground height under the base, world frame, m.
+    pub ground_z_m: f64,
+    /// Contact probability per foot (FR, FL, RR, RL).
+    pub contact_probability: [f64; NUM_FEET],
+    /// Stance decision per foot.
+    pub stance: [bool; NUM_FEET],
+    /// Standard deviations of the position and velocity errors (largest axis), m and m/s.
+    pub position_std_m: f64,
+    pub velocity_std_mps: f64,
+}
+
+impl EstimateState {
+    /// From the estimate and the estimator's diagnostics.
+    pub fn new(s: &crate::robot::BaseState, d: &crate::estimation::Diagnostics) -> Self {
+        Self { v_b: s.v_base_b, ground_z_m: s.ground_z_m, contact_probability: d.contact_probability, stance: d.stance, position_std_m: d.position_std_m, velocity_std_mps: d.velocity_std_mps }
+    }
+}
+
 /// Base velocities.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BaseTwist {
@@ -595,6 +618,8 @@ pub enum Sample {
     Odometry(OdomSource, WorldPose),
     /// `/odom/truth/twist`.
     Twist(BaseTwist),
+    /// `/odom/estimate/state`.
+    Estimate(EstimateState),
     /// `/tf`.
     Frames(Frames),
     /// `/lidar/points`.
@@ -623,6 +648,7 @@ impl Sample {
             Sample::Odometry(OdomSource::Truth, _) => &[OdomTruth],
             Sample::Odometry(OdomSource::Estimate, _) => &[OdomEstimate],
             Sample::Twist(_) => &[BaseTwist],
+            Sample::Estimate(_) => &[EstimateState],
             Sample::Frames(_) => &[Tf],
             Sample::Lidar(_) => &[LidarPoints],
             Sample::Control(_) => &[ControlState],

@@ -4,7 +4,9 @@
 //! control state on change and once a second; LiDAR clouds as they are published. It also keeps
 //! the trial's measured figures (largest FR-leg/rock force, rock displacement) for the index.
 
-use super::samples::{hit_label, BaseTwist, Cloud, ControlState, FootForces, Frames, JointStates, OdomSource, Sample, TrialMetrics, WorldPose};
+use super::samples::{hit_label, BaseTwist, Cloud, ControlState, EstimateState, FootForces, Frames, JointStates, OdomSource, Sample, TrialMetrics, WorldPose};
+use crate::estimation::Diagnostics;
+use crate::robot::BaseState;
 use super::writer::RecordHandle;
 use crate::robot::LowCmd;
 use crate::sim::Truth;
@@ -110,6 +112,17 @@ impl SimTap {
                 self.last_control = Some(control.clone());
             }
         }
+    }
+
+    /// Records the state estimate of the tick `tick` last recorded, at the state rate: its pose on
+    /// `/odom/estimate`, its velocity, ground and the contact probabilities on `/odom/estimate/state`.
+    pub fn estimate(&mut self, rec: &impl SampleSink, state: &BaseState, diag: &Diagnostics) {
+        if self.tick == 0 || !(self.tick - 1).is_multiple_of(self.rates.state_every.max(1)) {
+            return;
+        }
+        let t = self.t_now;
+        rec.put(t, Sample::Odometry(OdomSource::Estimate, WorldPose { p_w: state.p_base_w, q_wxyz: state.q_base_w }));
+        rec.put(t, Sample::Estimate(EstimateState::new(state, diag)));
     }
 
     /// Records a published LiDAR cloud (world frame, truth hit labels).

@@ -51,6 +51,8 @@ pub enum Topic {
     AffordanceFootPoses,
     /// `/trial/metrics`.
     TrialMetrics,
+    /// `/odom/estimate/state`.
+    EstimateState,
 }
 
 /// A schema as written to the file.
@@ -85,7 +87,7 @@ fn json_schema(name: &str, title: &str, properties: &[(&str, &str)]) -> SchemaDe
 
 impl Topic {
     /// Every topic, in channel-id order.
-    pub const ALL: [Topic; 17] = [
+    pub const ALL: [Topic; 18] = [
         Topic::Tf,
         Topic::OdomTruth,
         Topic::OdomEstimate,
@@ -103,6 +105,7 @@ impl Topic {
         Topic::AffordanceBasePose,
         Topic::AffordanceFootPoses,
         Topic::TrialMetrics,
+        Topic::EstimateState,
     ];
 
     /// Index in [`Topic::ALL`].
@@ -130,6 +133,7 @@ impl Topic {
             Topic::AffordanceBasePose => "/affordance/target_base_pose",
             Topic::AffordanceFootPoses => "/affordance/target_foot_poses",
             Topic::TrialMetrics => "/trial/metrics",
+            Topic::EstimateState => "/odom/estimate/state",
         }
     }
 
@@ -155,6 +159,7 @@ impl Topic {
             Topic::AffordanceBasePose => "felis.TargetBasePose",
             Topic::AffordanceFootPoses => "felis.TargetFootPoses",
             Topic::TrialMetrics => "felis.TrialMetrics",
+            Topic::EstimateState => "felis.EstimateState",
         }
     }
 
@@ -169,7 +174,7 @@ impl Topic {
             Topic::Tf => "world → base → {FR,FL,RR,RL}_foot; world → rock",
             Topic::OdomTruth | Topic::OdomEstimate | Topic::LidarPoints | Topic::PerceptionPoints | Topic::PerceptionScene => "world",
             Topic::FootForces | Topic::AffordanceObject | Topic::AffordanceBasePose | Topic::TrialMetrics => "world",
-            Topic::BaseTwist => "world and base",
+            Topic::BaseTwist | Topic::EstimateState => "world and base",
             Topic::AffordanceFootPoses => "goal base frame and world",
             Topic::JointStates => "joint space, SDK order",
             _ => "—",
@@ -211,6 +216,18 @@ impl Topic {
                 "felis.FootForces",
                 "Foot contact forces (FR, FL, RR, RL): normal_n N, force_w world frame N; fr_rock_n FR-leg/rock force magnitude N",
                 &[("normal_n", v12), ("force_w", r#"{"type":"array","items":{"type":"array","items":{"type":"number"}}}"#), ("fr_rock_n", r#"{"type":"number"}"#)],
+            ),
+            Topic::EstimateState => json_schema(
+                "felis.EstimateState",
+                "The state estimator beside /odom/estimate: v_b base velocity m/s, ground_z_m ground under the base (world, m), per foot (FR, FL, RR, RL) contact_probability and stance, position_std_m and velocity_std_mps (largest axis)",
+                &[
+                    ("v_b", v12),
+                    ("ground_z_m", r#"{"type":"number"}"#),
+                    ("contact_probability", v12),
+                    ("stance", r#"{"type":"array","items":{"type":"boolean"}}"#),
+                    ("position_std_m", r#"{"type":"number"}"#),
+                    ("velocity_std_mps", r#"{"type":"number"}"#),
+                ],
             ),
             Topic::BaseTwist => json_schema(
                 "felis.BaseTwist",

@@ -223,7 +223,7 @@ pub fn event_of(m: &RecordedMessage) -> Result<Option<ReplayEvent>, EventError> 
         Topic::AffordanceObject => ReplayEvent::Object(typed(json(reader::decode(topic, &m.data)?)?)?),
         Topic::AffordanceBasePose => ReplayEvent::BasePose(typed(json(reader::decode(topic, &m.data)?)?)?),
         Topic::AffordanceFootPoses => ReplayEvent::FootPoses(typed(json(reader::decode(topic, &m.data)?)?)?),
-        Topic::PerceptionScene | Topic::PolicyObservation | Topic::PolicyAction | Topic::TrialMetrics => return Ok(None),
+        Topic::PerceptionScene | Topic::PolicyObservation | Topic::PolicyAction | Topic::TrialMetrics | Topic::EstimateState => return Ok(None),
     }))
 }
 
@@ -260,10 +260,13 @@ impl ReplaySource {
         let scan = rec.scan(true);
         let mut warnings = scan.summary.warnings.clone();
         let mut failures = std::collections::BTreeMap::<String, (u64, String)>::new();
+        // The console shows truth where the recording has it; the estimate's pose only stands in.
+        let has_truth = scan.messages.iter().any(|m| m.topic == Some(Topic::OdomTruth));
         let events: Vec<Option<ReplayEvent>> = scan
             .messages
             .iter()
             .map(|m| match event_of(m) {
+                Ok(Some(ReplayEvent::Odom(_))) if has_truth && m.topic == Some(Topic::OdomEstimate) => None,
                 Ok(e) => e,
                 Err(e) => {
                     let f = failures.entry(m.topic_name.clone()).or_insert_with(|| (0, e.to_string()));
