@@ -234,10 +234,11 @@ fn estimator(args: EstimatorArgs) -> Result<()> {
     for (name, t) in [("flat", &report.flat), ("slope 8°", &report.slope8)] {
         for (mode, f) in [("standing", &t.standing), ("walking", &t.walking)] {
             println!(
-                "{name:>9} {mode:>8}: velocity RMSE {:.3} m/s, height RMSE {:.4} m, yaw drift {:.2}°/min, position drift {} % of {:.1} m, contact F1 {:.3} (delay {} ms)",
+                "{name:>9} {mode:>8}: velocity RMSE {:.3} m/s, height RMSE {:.4} m, yaw drift {:.2}°/min, vertical drift {:.3} m/min, position drift {} % of {:.1} m, contact F1 {:.3} (delay {} ms)",
                 f.velocity_rmse_mps,
                 f.height_rmse_m,
                 f.yaw_drift_deg_per_min,
+                f.vertical_drift_m_per_min,
                 f.position_drift_pct_of_distance.map_or("-".into(), |v| format!("{v:.2}")),
                 f.distance_m,
                 f.contact_f1,

@@ -42,6 +42,9 @@ pub struct Figures {
     pub yaw_drift_deg_per_min: f64,
     /// Planar position error grown over the mode, % of the distance walked (None standing).
     pub position_drift_pct_of_distance: Option<f64>,
+    /// |Growth of the world-height error| over the mode, per minute, m (the height over the ground
+    /// may stay right while the odometry frame sinks or rises).
+    pub vertical_drift_m_per_min: f64,
     /// Contact F1 over every leg and tick.
     pub contact_f1: f64,
     /// Contact precision and recall.
@@ -95,6 +98,7 @@ struct Acc {
     delays_ms: Vec<f64>,
     touchdowns: usize,
     yaw_drift_deg_per_min: Option<f64>,
+    z_drift_m_per_min: Option<f64>,
     pos_drift_pct: Option<f64>,
     distance_m: f64,
 }
@@ -139,7 +143,7 @@ pub fn episode(policy: &OnnxPolicy, cfg: &EstimatorConfig, scenario: &Scenario, 
     let mut cmd = [0.0; 3];
     let mut truth_prev = [true; NUM_FEET];
     let mut pending: [Option<usize>; NUM_FEET] = [None; NUM_FEET];
-    let mut mode_start: Option<(f64, [f64; 2], f64)> = None;
+    let mut mode_start: Option<ModeStart> = None;
     let mut last_xy = robot.base_state().p_base_w;
     for k in 0..stand_ticks + walk_ticks {
         let walking = k >= stand_ticks;
@@ -183,7 +187,8 @@ pub fn episode(policy: &OnnxPolicy, cfg: &EstimatorConfig, scenario: &Scenario, 
         let e_state = est.state();
         if mode_start.is_none() {
             let yaw_err = wrap(e_state.yaw_rad - t_state.yaw_rad);
-            mode_start = Some((yaw_err, [e_state.p_base_w[0] - t_state.p_base_w[0], e_state.p_base_w[1] - t_state.p_base_w[1]], truth.time_s));
+            let p_err = std::array::from_fn(|i| e_state.p_base_w[i] - t_state.p_base_w[i]);
+            mode_start = Some(ModeStart { yaw_err, p_err });
             last_xy = t_state.p_base_w;
         }
         let acc = if walking { &mut out.walk } else { &mut out.stand };
@@ -228,15 +233,22 @@ pub fn episode(policy: &OnnxPolicy, cfg: &EstimatorConfig, scenario: &Scenario, 
     Ok(out)
 }
 
-/// The mode's drifts: the yaw error's and the planar position error's growth since its start.
-fn close_mode(acc: &mut Acc, robot: &SimRobot, est: &Estimator, start: (f64, [f64; 2], f64), span_s: f64, walking: bool) {
+/// The estimate's errors at the start of a mode.
+struct ModeStart {
+    yaw_err: f64,
+    p_err: [f64; 3],
+}
+
+/// The mode's drifts: the yaw error's and the position error's growth since its start.
+fn close_mode(acc: &mut Acc, robot: &SimRobot, est: &Estimator, start: ModeStart, span_s: f64, walking: bool) {
     let t = robot.base_state();
     let e = est.state();
     let yaw_err = wrap(e.yaw_rad - t.yaw_rad);
+    let off: [f64; 3] = std::array::from_fn(|i| e.p_base_w[i] - t.p_base_w[i] - start.p_err[i]);
     if span_s > 0.5 {
-        acc.yaw_drift_deg_per_min = Some(wrap(yaw_err - start.0).abs().to_degrees() / (span_s / 60.0));
+        acc.yaw_drift_deg_per_min = Some(wrap(yaw_err - start.yaw_err).abs().to_degrees() / (span_s / 60.0));
+        acc.z_drift_m_per_min = Some(off[2].abs() / (span_s / 60.0));
     }
-    let off = [e.p_base_w[0] - t.p_base_w[0] - start.1[0], e.p_base_w[1] - t.p_base_w[1] - start.1[1]];
     if walking && acc.distance_m > 0.5 {
         acc.pos_drift_pct = Some(100.0 * off[0].hypot(off[1]) / acc.distance_m);
     }
@@ -257,6 +269,7 @@ fn figures(accs: &[&Acc], episodes: usize) -> Figures {
         velocity_rmse_mps: (sum(&|a| a.v_sq) / n.max(1) as f64).sqrt(),
         height_rmse_m: (sum(&|a| a.h_sq) / n.max(1) as f64).sqrt(),
         yaw_drift_deg_per_min: mean_opt(&|a| a.yaw_drift_deg_per_min).unwrap_or(f64::NAN),
+        vertical_drift_m_per_min: mean_opt(&|a| a.z_drift_m_per_min).unwrap_or(f64::NAN),
         position_drift_pct_of_distance: mean_opt(&|a| a.pos_drift_pct),
         contact_f1: 2.0 * precision * recall / (precision + recall).max(1e-12),
         contact_precision: precision,
