@@ -159,6 +159,19 @@ impl BaseState {
     }
 }
 
+/// What a state estimator reports beside its base state: each foot's contact and the estimate's
+/// uncertainty.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EstimateHealth {
+    /// Contact probability per foot (FR, FL, RR, RL).
+    pub contact_probability: [f64; NUM_FEET],
+    /// Stance decision per foot.
+    pub stance: [bool; NUM_FEET],
+    /// Standard deviations of the position and velocity errors (largest axis), m and m/s.
+    pub position_std_m: f64,
+    pub velocity_std_mps: f64,
+}
+
 /// A robot a mission can run on: the motors of [`Robot`], the base's state, the LiDAR and the
 /// terrain (the simulated Go2 now, the real one over DDS).
 pub trait MissionRobot: Robot + Send {
@@ -180,9 +193,9 @@ pub trait MissionRobot: Robot + Send {
     fn sim_mut(&mut self) -> Option<&mut crate::sim::SimRobot> {
         None
     }
-    /// The state estimator's view after the last tick (contact probabilities, covariances) when
+    /// The state estimator's view after the last tick (contact probabilities, uncertainty) when
     /// `base_state` is an estimate; `None` when the robot reports its state itself.
-    fn estimation(&self) -> Option<&crate::estimation::Diagnostics> {
+    fn estimation(&self) -> Option<EstimateHealth> {
         None
     }
 }

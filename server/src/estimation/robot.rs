@@ -16,7 +16,7 @@ use nalgebra::{Point3, UnitQuaternion};
 
 use super::config::EstimatorConfig;
 use super::estimator::{Diagnostics, Estimator};
-use crate::robot::{BaseState, LowCmd, LowState, MissionRobot, Robot, RobotError};
+use crate::robot::{BaseState, EstimateHealth, LowCmd, LowState, MissionRobot, Robot, RobotError};
 use crate::sim::lidar::LidarScan;
 use crate::sim::SimRobot;
 
@@ -113,7 +113,8 @@ impl<R: MissionRobot> MissionRobot for Estimated<R> {
         self.inner.sim_mut()
     }
 
-    fn estimation(&self) -> Option<&Diagnostics> {
-        Some(self.est.diagnostics())
+    fn estimation(&self) -> Option<EstimateHealth> {
+        let d = self.est.diagnostics();
+        Some(EstimateHealth { contact_probability: d.contact_probability, stance: d.stance, position_std_m: d.position_std_m, velocity_std_mps: d.velocity_std_mps })
     }
 }

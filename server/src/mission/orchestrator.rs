@@ -458,7 +458,7 @@ impl Mission {
         {
             rec.tick(&sim.truth(), &report, self.ctl.controller.last_fault());
             if let Some(d) = self.robot.estimation() {
-                rec.estimate(&self.robot.base_state(), d);
+                rec.estimate(&self.robot.base_state(), &d);
             }
         }
         self.last_report = Some(report.clone());

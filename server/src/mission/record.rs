@@ -52,7 +52,7 @@ impl MissionTap {
     }
 
     /// The tick's state estimate, when the mission runs on one (after [`MissionTap::tick`]).
-    pub fn estimate(&mut self, state: &crate::robot::BaseState, diag: &crate::estimation::Diagnostics) {
+    pub fn estimate(&mut self, state: &crate::robot::BaseState, diag: &crate::robot::EstimateHealth) {
         if self.ticks {
             self.tap.estimate(&self.handle, state, diag);
         }

@@ -149,7 +149,7 @@ pub struct EstimateState {
 
 impl EstimateState {
     /// From the estimate and the estimator's diagnostics.
-    pub fn new(s: &crate::robot::BaseState, d: &crate::estimation::Diagnostics) -> Self {
+    pub fn new(s: &crate::robot::BaseState, d: &crate::robot::EstimateHealth) -> Self {
         Self { v_b: s.v_base_b, ground_z_m: s.ground_z_m, contact_probability: d.contact_probability, stance: d.stance, position_std_m: d.position_std_m, velocity_std_mps: d.velocity_std_mps }
     }
 }

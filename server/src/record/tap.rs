@@ -5,8 +5,7 @@
 //! the trial's measured figures (largest FR-leg/rock force, rock displacement) for the index.
 
 use super::samples::{hit_label, BaseTwist, Cloud, ControlState, EstimateState, FootForces, Frames, JointStates, OdomSource, Sample, TrialMetrics, WorldPose};
-use crate::estimation::Diagnostics;
-use crate::robot::BaseState;
+use crate::robot::{BaseState, EstimateHealth};
 use super::writer::RecordHandle;
 use crate::robot::LowCmd;
 use crate::sim::Truth;
@@ -116,7 +115,7 @@ impl SimTap {
 
     /// Records the state estimate of the tick `tick` last recorded, at the state rate: its pose on
     /// `/odom/estimate`, its velocity, ground and the contact probabilities on `/odom/estimate/state`.
-    pub fn estimate(&mut self, rec: &impl SampleSink, state: &BaseState, diag: &Diagnostics) {
+    pub fn estimate(&mut self, rec: &impl SampleSink, state: &BaseState, diag: &EstimateHealth) {
         if self.tick == 0 || !(self.tick - 1).is_multiple_of(self.rates.state_every.max(1)) {
             return;
         }
