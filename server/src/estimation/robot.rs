@@ -79,6 +79,7 @@ impl<R: MissionRobot> MissionRobot for Estimated<R> {
         self.est.state().clone()
     }
 
+    /// The estimator's stance plane, in the estimate's frame (the simulator's terrain is not).
     fn terrain_height_w(&self, x: f64, y: f64) -> f64 {
         self.est.ground_height(x, y)
     }
@@ -116,5 +117,13 @@ impl<R: MissionRobot> MissionRobot for Estimated<R> {
     fn estimation(&self) -> Option<EstimateHealth> {
         let d = self.est.diagnostics();
         Some(EstimateHealth { contact_probability: d.contact_probability, stance: d.stance, position_std_m: d.position_std_m, velocity_std_mps: d.velocity_std_mps })
+    }
+
+    fn link(&self) -> Option<crate::robot::LinkHealth> {
+        self.inner.link()
+    }
+
+    fn remote(&self) -> Option<crate::robot::Remote> {
+        self.inner.remote()
     }
 }
