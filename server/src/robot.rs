@@ -159,6 +159,19 @@ impl BaseState {
     }
 }
 
+/// What a state estimator reports beside its base state: each foot's contact and the estimate's
+/// uncertainty.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EstimateHealth {
+    /// Contact probability per foot (FR, FL, RR, RL).
+    pub contact_probability: [f64; NUM_FEET],
+    /// Stance decision per foot.
+    pub stance: [bool; NUM_FEET],
+    /// Standard deviations of the position and velocity errors (largest axis), m and m/s.
+    pub position_std_m: f64,
+    pub velocity_std_mps: f64,
+}
+
 /// The health of the link to a robot outside this process (a Go2 over DDS).
 #[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
 pub struct LinkHealth {
@@ -209,6 +222,11 @@ pub trait MissionRobot: Robot + Send {
     }
     /// The simulator, mutably (teleporting the base in experiments); `None` on a real robot.
     fn sim_mut(&mut self) -> Option<&mut crate::sim::SimRobot> {
+        None
+    }
+    /// The state estimator's view after the last tick (contact probabilities, uncertainty) when
+    /// `base_state` is an estimate; `None` when the robot reports its state itself.
+    fn estimation(&self) -> Option<EstimateHealth> {
         None
     }
     /// The link to the robot, when it is outside this process.

@@ -2,9 +2,11 @@
 //! the inner robot reports. Each `advance()` feeds the inner robot's new `LowState` to the
 //! estimator; `base_state()` returns the estimate, its ground height from the stance feet; the
 //! LiDAR cloud's world points are placed with the estimated pose, as on the real robot. The
-//! terrain map (`terrain_height_w`) and the simulator (`sim()`, for sim-only metrics and truth
-//! overlays) pass through. A diverged estimate fails the tick with the estimator's reason, so no
-//! non-finite state reaches a policy.
+//! terrain (`terrain_height_w`, the navigation goal's height) is the estimator's ground plane
+//! through the stance feet, extended to (x, y): it lies in the estimate's frame, vertical drift
+//! included, as the base height the policies read does; the simulator's terrain would not. The
+//! simulator (`sim()`, for sim-only metrics and truth overlays) passes through. A diverged
+//! estimate fails the tick with the estimator's reason, so no non-finite state reaches a policy.
 //!
 //! The odometry frame is anchored at the pose the inner robot reports when it is wrapped (the
 //! world frame of the trial); a sim-only teleport (`sim_mut`) re-anchors it at the new pose. Apart
@@ -14,7 +16,7 @@ use nalgebra::{Point3, UnitQuaternion};
 
 use super::config::EstimatorConfig;
 use super::estimator::{Diagnostics, Estimator};
-use crate::robot::{BaseState, LowCmd, LowState, MissionRobot, Robot, RobotError};
+use crate::robot::{BaseState, EstimateHealth, LowCmd, LowState, MissionRobot, Robot, RobotError};
 use crate::sim::lidar::LidarScan;
 use crate::sim::SimRobot;
 
@@ -77,13 +79,9 @@ impl<R: MissionRobot> MissionRobot for Estimated<R> {
         self.est.state().clone()
     }
 
-    /// The simulator's terrain when there is one; on a real robot, the plane of the estimate's
-    /// stance feet.
+    /// The estimator's stance plane, in the estimate's frame (the simulator's terrain is not).
     fn terrain_height_w(&self, x: f64, y: f64) -> f64 {
-        match self.inner.sim() {
-            Some(_) => self.inner.terrain_height_w(x, y),
-            None => self.est.ground_height(x, y),
-        }
+        self.est.ground_height(x, y)
     }
 
     fn lidar_period_s(&self) -> f64 {
@@ -114,6 +112,11 @@ impl<R: MissionRobot> MissionRobot for Estimated<R> {
     fn sim_mut(&mut self) -> Option<&mut SimRobot> {
         self.reanchor = true;
         self.inner.sim_mut()
+    }
+
+    fn estimation(&self) -> Option<EstimateHealth> {
+        let d = self.est.diagnostics();
+        Some(EstimateHealth { contact_probability: d.contact_probability, stance: d.stance, position_std_m: d.position_std_m, velocity_std_mps: d.velocity_std_mps })
     }
 
     fn link(&self) -> Option<crate::robot::LinkHealth> {
