@@ -9,7 +9,7 @@ use anyhow::Result;
 
 use crate::control::control_loop::{Clock, ControlLoop, JitterSummary, jitter_summary};
 use crate::control::controller::Controller;
-use crate::control::fault_cases::ScriptedPolicy;
+use crate::control::injection::ScriptedPolicy;
 use crate::control::fsm::{self, Mode, Request, RequestSource, Status, Submitted};
 use crate::control::kinematic::KinematicRobot;
 use crate::go2::{LOCOMOTION_DEFAULT_POS, PEDIPULATION_DEFAULT_POS, PHYSICS_DT};

@@ -11,7 +11,7 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 
 use crate::control::control_loop::{Clock, ControlLoop, JitterSummary, jitter_summary};
-use crate::control::fault_cases::ScriptedPolicy;
+use crate::control::injection::ScriptedPolicy;
 use crate::control::fsm::{Request, RequestSource};
 use crate::go2::{self, LOCOMOTION_DEFAULT_POS, PEDIPULATION_DEFAULT_POS, PHYSICS_DT};
 use crate::record::samples::ControlState;

@@ -228,7 +228,7 @@ impl Controller {
 mod tests {
     use super::*;
     use crate::control::actions::{Action, ActionError, NoPolicy};
-    use crate::control::fault_cases::{ActionFault, ScriptedPolicy, StateField};
+    use crate::control::injection::{ActionFault, ScriptedPolicy, StateField};
     use crate::control::fsm::Refusal;
     use crate::control::kinematic::KinematicRobot;
     use crate::go2::{GAINS_DAMPING, LOCOMOTION_DEFAULT_POS, PEDIPULATION_DEFAULT_POS, PHYSICS_DT, STAND_POS};

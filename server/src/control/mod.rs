@@ -9,6 +9,7 @@ pub mod actions;
 pub mod control_loop;
 pub mod controller;
 pub mod fault_cases;
+pub mod injection;
 pub mod fsm;
 pub mod kinematic;
 pub mod lowcmd;

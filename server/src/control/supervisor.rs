@@ -269,7 +269,7 @@ mod tests {
 
     #[test]
     fn every_non_finite_field_is_invalid() {
-        use crate::control::fault_cases::StateField;
+        use crate::control::injection::StateField;
         for field in StateField::ALL {
             for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
                 let mut s = upright();
