@@ -137,3 +137,57 @@ fn kill_9_during_recorded_missions_leaves_readable_files_and_whole_index_rows() 
     std::fs::remove_dir_all(&dir).unwrap();
     std::fs::remove_dir_all(&reference_dir).unwrap();
 }
+
+/// GET /api/state with the token: the loop's tick then.
+fn api_tick(port: u16, token: &str) -> Option<u64> {
+    use std::io::{Read, Write};
+    let mut s = std::net::TcpStream::connect(("127.0.0.1", port)).ok()?;
+    s.set_read_timeout(Some(Duration::from_secs(5))).ok()?;
+    write!(s, "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nAuthorization: Bearer {token}\r\nConnection: close\r\n\r\n").ok()?;
+    let mut text = String::new();
+    s.read_to_string(&mut text).ok()?;
+    let body = text.split_once("\r\n\r\n")?.1;
+    serde_json::from_str::<serde_json::Value>(body).ok()?["tick"].as_u64()
+}
+
+/// `felis serve --record` runs in real time and never makes its loop wait on the recorder: a
+/// `kill -9` may lose what is queued and not yet written. Measured here: the newest message of the
+/// killed session's file against the tick `/api/state` reported just before the kill.
+#[test]
+fn kill_9_of_a_recording_server_loses_at_most_a_second() {
+    use std::io::BufRead;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+    for round in 0..3 {
+        let dir = temp_dir(&format!("serve-{round}"));
+        let port = std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port();
+        let mut child = Command::new(env!("CARGO_BIN_EXE_felis"))
+            .args(["serve", "--bind", &format!("127.0.0.1:{port}"), "--perception-hz", "0.5", "--stall-ms", "60000", "--record"])
+            .arg(&dir)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let stderr = std::io::BufReader::new(child.stderr.take().unwrap());
+        let token = stderr
+            .lines()
+            .map_while(Result::ok)
+            .find_map(|l| l.split("#token=").nth(1).map(|t| t.split_whitespace().next().unwrap_or_default().to_string()))
+            .expect("felis serve printed its console URL");
+        let up = Instant::now();
+        while api_tick(port, &token).is_none() {
+            assert!(up.elapsed() < Duration::from_secs(60), "felis serve did not answer /api/state");
+            std::thread::sleep(Duration::from_millis(100));
+        }
+        std::thread::sleep(Duration::from_millis(rng.random_range(2000..5000)));
+        let tick = api_tick(port, &token).expect("/api/state before the kill");
+        child.kill().unwrap();
+        child.wait().unwrap();
+        let file = std::fs::read_dir(&dir).unwrap().filter_map(Result::ok).map(|e| e.path()).find(|p| p.extension().is_some_and(|e| e == "mcap")).expect("the session's file");
+        let last_s = messages(&file).iter().map(|m| m.log_time_ns).max().unwrap_or(0) as f64 * 1e-9;
+        let at_kill_s = tick as f64 * felis_server::go2::PHYSICS_DT;
+        let lost_s = at_kill_s - last_s;
+        eprintln!("round {round}: killed at {at_kill_s:.2} s of the session, file ends at {last_s:.2} s: {lost_s:.2} s lost");
+        assert!(lost_s <= 1.0, "round {round}: {lost_s:.2} s lost (killed at {at_kill_s:.2} s, file ends at {last_s:.2} s)");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
