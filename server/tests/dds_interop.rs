@@ -47,12 +47,22 @@ fn lo(domain: u16) -> DdsConfig {
 /// A `Go2Sim` of the default scenario running in real time on its own thread until the returned
 /// flag is set; its report comes back through the handle.
 fn go2_sim(domain: u16) -> (Arc<AtomicBool>, std::thread::JoinHandle<felis_server::dds::go2_sim::Go2SimReport>) {
-    let scenario = Scenario::load("default").unwrap();
+    go2_sim_with(domain, false)
+}
+
+/// [`go2_sim`], in sport mode when `sport` (the shipped locomotion policy as its gait).
+fn go2_sim_with(domain: u16, sport: bool) -> (Arc<AtomicBool>, std::thread::JoinHandle<felis_server::dds::go2_sim::Go2SimReport>) {
+    let scenario = Scenario::load("flat").unwrap();
     let sim = SimRobot::from_scenario(&scenario, 0).unwrap();
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();
     let handle = std::thread::spawn(move || {
         let mut g = Go2Sim::new(sim, &lo(domain)).unwrap();
+        if sport {
+            let path = root().join("assets/policies/locomotion.onnx");
+            let policy = felis_server::policy::onnx::OnnxPolicy::load(&path, 49, 12).unwrap();
+            g = g.with_sport(Some(policy)).unwrap();
+        }
         g.run(&Default::default(), &flag).unwrap()
     });
     (stop, handle)
@@ -174,4 +184,38 @@ fn the_bridge_refuses_to_command_a_robot_in_sport_mode() {
     assert!(refused.contains("sport mode is on"), "{refused}");
     assert_eq!(r["lowcmd_good"], 0, "nothing was published: {r}");
     assert_eq!(r["lowcmd_bad"], 0, "{r}");
+}
+
+#[test]
+fn an_sdk_sport_client_walks_the_simulated_go2_in_sport_mode() {
+    let _one = serial();
+    let (stop, sim) = go2_sim_with(27, true);
+    let r = report(peer(&["sport-client", "--domain", "27", "--hold", "3", "--vx", "0.4", "--timeout", "40"]));
+    stop.store(true, Ordering::Relaxed);
+    let s = sim.join().unwrap();
+    assert_eq!(r["codes"]["1004"], 0, "StandUp answered: {r}");
+    assert_eq!(r["codes"]["1008"], 0, "Move answered: {r}");
+    assert!(r["stood_height"].as_f64().unwrap() > 0.25, "stood up: {r}");
+    assert!(r["walked_m"].as_f64().unwrap() > 0.5, "Move(0.4) for 3 s walked the robot: {r}");
+    assert_eq!(s.lowcmds, 0, "no low-level command in sport mode: {s:?}");
+}
+
+#[test]
+fn the_bridge_releases_sport_mode_before_taking_over() {
+    let _one = serial();
+    let (stop, sim) = go2_sim_with(28, true);
+    let refused = Go2Robot::connect(BridgeConfig { dds: lo(28), connect_timeout: Duration::from_secs(20), ..Default::default() }).err().expect("sport mode on, no --release-sport");
+    assert!(refused.to_string().contains("--release-sport"), "{refused}");
+    let cfg = BridgeConfig { dds: lo(28), connect_timeout: Duration::from_secs(20), release_sport: true, stale_after: Duration::from_millis(500), ..Default::default() };
+    let mut go2 = Go2Robot::connect(cfg).expect("laid down, released, taken over");
+    assert!(!go2.sport_mode_on());
+    let cmd = LowCmd::pd(go2::STAND_POS, go2::GAINS_STAND);
+    for _ in 0..200 {
+        go2.send(&cmd).unwrap();
+        go2.advance().expect("low-level control after the release");
+    }
+    drop(go2);
+    stop.store(true, Ordering::Relaxed);
+    let s = sim.join().unwrap();
+    assert!(s.lowcmds > 100 && s.lowcmds_refused == 0, "the released robot obeys rt/lowcmd: {s:?}");
 }

@@ -7,6 +7,8 @@ It plays either side of the Go2's low-level interface with the CycloneDDS Python
   lowlevel-client  an SDK2 low-level program: waits for rt/lowstate (checks its CRC), then sends
                    rt/lowcmd (sealed with the SDK's CRC) holding the joints at a target, and
                    reports what the robot's joints did, as one JSON line.
+  sport-client     the SDK's SportClient: StandUp, Move repeated, StopMove over rt/api/sport,
+                   reading rt/sportmodestate, and reports how far the robot walked.
   robot            a stand-in Go2 firmware: publishes rt/lowstate at 500 Hz and
                    rt/wirelesscontroller (and with --sport rt/sportmodestate), counts the rt/lowcmd it receives (CRC-valid or not),
                    and reports them as one JSON line.
@@ -196,6 +198,63 @@ class SportModeState_(idl.IdlStruct, typename="unitree_go.msg.dds_.SportModeStat
     path_point: types.array[PathPoint_, 10] = field(default_factory=lambda: [PathPoint_() for _ in range(10)])
 
 
+@dataclass
+@annotate.final
+class RequestIdentity_(idl.IdlStruct, typename="unitree_api.msg.dds_.RequestIdentity_"):
+    id: types.int64 = 0
+    api_id: types.int64 = 0
+
+
+@dataclass
+@annotate.final
+class RequestLease_(idl.IdlStruct, typename="unitree_api.msg.dds_.RequestLease_"):
+    id: types.int64 = 0
+
+
+@dataclass
+@annotate.final
+class RequestPolicy_(idl.IdlStruct, typename="unitree_api.msg.dds_.RequestPolicy_"):
+    priority: types.int32 = 0
+    noreply: bool = False
+
+
+@dataclass
+@annotate.final
+class RequestHeader_(idl.IdlStruct, typename="unitree_api.msg.dds_.RequestHeader_"):
+    identity: RequestIdentity_ = field(default_factory=RequestIdentity_)
+    lease: RequestLease_ = field(default_factory=RequestLease_)
+    policy: RequestPolicy_ = field(default_factory=RequestPolicy_)
+
+
+@dataclass
+@annotate.final
+class Request_(idl.IdlStruct, typename="unitree_api.msg.dds_.Request_"):
+    header: RequestHeader_ = field(default_factory=RequestHeader_)
+    parameter: str = ""
+    binary: types.sequence[types.uint8] = field(default_factory=list)
+
+
+@dataclass
+@annotate.final
+class ResponseStatus_(idl.IdlStruct, typename="unitree_api.msg.dds_.ResponseStatus_"):
+    code: types.int32 = 0
+
+
+@dataclass
+@annotate.final
+class ResponseHeader_(idl.IdlStruct, typename="unitree_api.msg.dds_.ResponseHeader_"):
+    identity: RequestIdentity_ = field(default_factory=RequestIdentity_)
+    status: ResponseStatus_ = field(default_factory=ResponseStatus_)
+
+
+@dataclass
+@annotate.final
+class Response_(idl.IdlStruct, typename="unitree_api.msg.dds_.Response_"):
+    header: ResponseHeader_ = field(default_factory=ResponseHeader_)
+    data: str = ""
+    binary: types.sequence[types.uint8] = field(default_factory=list)
+
+
 def _crc_table():
     table = []
     for byte in range(256):
@@ -299,6 +358,58 @@ def lowlevel_client(dp, args):
     print(json.dumps(out), flush=True)
 
 
+def sport_client(dp, args):
+    """The SDK's SportClient: StandUp, then Move(vx) repeated, StopMove; report the walk."""
+    req_w = DataWriter(dp, Topic(dp, "rt/api/sport/request", Request_))
+    resp_r = DataReader(dp, Topic(dp, "rt/api/sport/response", Response_))
+    state_r = DataReader(dp, Topic(dp, "rt/sportmodestate", SportModeState_))
+    deadline = time.time() + args.timeout
+    first = last = None
+    codes = {}
+    seq = 0
+
+    def call(api_id, parameter=""):
+        nonlocal seq
+        seq += 1
+        req_w.write(Request_(header=RequestHeader_(identity=RequestIdentity_(id=seq, api_id=api_id)), parameter=parameter))
+
+    def pump():
+        nonlocal first, last
+        for r in resp_r.take(N=64):
+            if isinstance(r, Response_):
+                codes[str(r.header.identity.api_id)] = r.header.status.code
+        for st in state_r.take(N=64):
+            if isinstance(st, SportModeState_):
+                last = st
+                if first is None:
+                    first = st
+
+    while first is None and time.time() < deadline:
+        pump()
+        time.sleep(0.01)
+    for _ in range(40):  # StandUp until answered (the service's reader may still be discovering us)
+        call(1004)
+        time.sleep(0.1)
+        pump()
+        if "1004" in codes:
+            break
+    time.sleep(2.0)
+    pump()
+    stood = last.body_height if last else None
+    start = list(last.position) if last else None
+    t0 = time.time()
+    while time.time() - t0 < args.hold and time.time() < deadline:
+        call(1008, json.dumps({"x": args.vx, "y": 0.0, "z": 0.0}))
+        time.sleep(0.05)
+        pump()
+    call(1003)
+    time.sleep(0.3)
+    pump()
+    end = list(last.position) if last else None
+    walked = ((end[0] - start[0]) ** 2 + (end[1] - start[1]) ** 2) ** 0.5 if start and end else None
+    print(json.dumps({"codes": codes, "stood_height": stood, "walked_m": walked, "mode": last.mode if last else None}), flush=True)
+
+
 def robot(dp, args):
     """Publish rt/lowstate at 500 Hz (and the wireless controller's keys), count rt/lowcmd."""
     state_writer = DataWriter(dp, Topic(dp, "rt/lowstate", LowState_))
@@ -336,7 +447,8 @@ def robot(dp, args):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("mode", choices=["lowlevel-client", "robot"])
+    ap.add_argument("mode", choices=["lowlevel-client", "robot", "sport-client"])
+    ap.add_argument("--vx", type=float, default=0.4)
     ap.add_argument("--domain", type=int, default=7)
     ap.add_argument("--timeout", type=float, default=20.0)
     ap.add_argument("--hold", type=float, default=2.0)
@@ -352,7 +464,7 @@ def main():
     ap.add_argument("--sport", action="store_true", help="also publish rt/sportmodestate (sport mode on)")
     args = ap.parse_args()
     dp = DomainParticipant(args.domain)
-    {"lowlevel-client": lowlevel_client, "robot": robot}[args.mode](dp, args)
+    {"lowlevel-client": lowlevel_client, "robot": robot, "sport-client": sport_client}[args.mode](dp, args)
     return 0
 
 

@@ -29,6 +29,11 @@ pub struct Args {
     /// is over), printing the counters and the rock's displacement.
     #[arg(long, value_name = "S")]
     pub until_idle: Option<f64>,
+    /// Start in sport mode: `rt/sportmodestate`, the sport API (Damp, BalanceStand, StopMove,
+    /// StandUp, StandDown, RecoveryStand, Move with our locomotion policy as the gait) and the
+    /// motion switcher; `rt/lowcmd` is ignored until ReleaseMode.
+    #[arg(long)]
+    pub sport: bool,
     /// Print the counters as one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -40,6 +45,13 @@ pub fn run(args: Args) -> Result<()> {
     let sim = SimRobot::from_scenario(&scenario, args.world.seed).with_context(|| format!("building scenario {} seed {}", args.world.scenario, args.world.seed))?;
     let cfg = args.dds.config();
     let mut go2 = Go2Sim::new(sim, &cfg).with_context(|| format!("joining DDS domain {} on {}", cfg.domain, cfg.iface))?;
+    if args.sport {
+        let path = crate::sim::scenario::assets_dir().join("policies/locomotion.onnx");
+        let policy = crate::policy::onnx::OnnxPolicy::load(&path, crate::policy::driver::LocomotionLayout::Locomotion.obs_dim(), 12)
+            .map_err(|e| tracing::warn!("go2-sim --sport: no gait ({}: {e}); Move is refused", path.display()))
+            .ok();
+        go2 = go2.with_sport(policy)?;
+    }
     eprintln!("go2-sim: scenario {} seed {} on DDS domain {} over {}: rt/lowstate, rt/utlidar/cloud, felis/truth out; rt/lowcmd in", args.world.scenario, args.world.seed, cfg.domain, cfg.iface);
     let stop = AtomicBool::new(false);
     let report = go2.run(&crate::dds::RunOptions { seconds: args.seconds, lockstep: args.lockstep, until_idle: args.until_idle.map(std::time::Duration::from_secs_f64) }, &stop)?;

@@ -91,6 +91,10 @@ pub struct RobotArgs {
     /// With `--robot dds`: subscribe and show everything, publish nothing (a first run on a robot).
     #[arg(long)]
     pub listen_only: bool,
+    /// With `--robot dds`: when sport mode is on, lay the robot down (sport StandDown) and release
+    /// sport mode (motion switcher ReleaseMode) before taking over.
+    #[arg(long)]
+    pub release_sport: bool,
     /// With `--robot dds`: a `LowState` older than this damps the robot and fails the run, ms.
     #[arg(long, default_value_t = 50)]
     pub stale_ms: u64,
@@ -99,7 +103,7 @@ pub struct RobotArgs {
 impl RobotArgs {
     /// The bridge's configuration.
     pub fn bridge(&self) -> crate::dds::BridgeConfig {
-        crate::dds::BridgeConfig { dds: crate::dds::DdsConfig { domain: self.domain, iface: self.iface.clone() }, listen_only: self.listen_only, stale_after: std::time::Duration::from_millis(self.stale_ms), ..Default::default() }
+        crate::dds::BridgeConfig { dds: crate::dds::DdsConfig { domain: self.domain, iface: self.iface.clone() }, listen_only: self.listen_only, stale_after: std::time::Duration::from_millis(self.stale_ms), release_sport: self.release_sport, ..Default::default() }
     }
 }
 

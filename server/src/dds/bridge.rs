@@ -11,8 +11,9 @@
 //!   controller commands again;
 //! - another program publishing on `rt/lowcmd` (a second writer's samples seen on the topic) is a
 //!   fault: the bridge damps the robot, stops commanding and says which writer;
-//! - while the robot publishes `rt/sportmodestate` (sport mode on) it refuses to connect, and
-//!   damps if sport mode comes back;
+//! - while the robot publishes `rt/sportmodestate` (sport mode on) it refuses to connect (with
+//!   `--release-sport` it lays the robot down and releases sport mode first), and damps if sport
+//!   mode comes back;
 //! - `--listen-only` subscribes and reports everything and publishes nothing.
 //!
 //! The base state it reports is what `LowState` alone gives (attitude, rates, joints, feet; the
@@ -38,6 +39,8 @@ pub const STALE_AFTER: Duration = Duration::from_millis(50);
 /// How long the bridge listens for `rt/sportmodestate` before commanding, and how recent a sample
 /// must be to count as sport mode on.
 pub const SPORT_MODE_LISTEN: Duration = Duration::from_millis(500);
+/// Sport mode's body height below which the robot counts as lying down, m.
+pub const LYING_BODY_HEIGHT_M: f32 = 0.18;
 /// How long [`Go2Robot::connect`] waits for the first `LowState` by default.
 pub const CONNECT_TIMEOUT: Duration = Duration::from_secs(10);
 
@@ -52,11 +55,14 @@ pub struct BridgeConfig {
     pub connect_timeout: Duration,
     /// A `LowState` older than this fails the tick and damps the robot ([`STALE_AFTER`] by default).
     pub stale_after: Duration,
+    /// When sport mode is on: lay the robot down (sport StandDown), release sport mode (motion
+    /// switcher ReleaseMode) and take over, as go2_rl_ws' motion prep does.
+    pub release_sport: bool,
 }
 
 impl Default for BridgeConfig {
     fn default() -> Self {
-        Self { dds: DdsConfig::default(), listen_only: false, connect_timeout: CONNECT_TIMEOUT, stale_after: STALE_AFTER }
+        Self { dds: DdsConfig::default(), listen_only: false, connect_timeout: CONNECT_TIMEOUT, stale_after: STALE_AFTER, release_sport: false }
     }
 }
 
@@ -112,6 +118,7 @@ pub struct Go2Robot {
     truth_r: Reader<Truth>,
     sport_r: Reader<idl::SportModeState>,
     sport_seen: Option<Instant>,
+    sport_state: Option<idl::SportModeState>,
     lowcmd_spy: Reader<idl::LowCmd>,
     lowcmd_w: Option<Writer<idl::LowCmd>>,
     own_writer: Option<rustdds::GUID>,
@@ -147,6 +154,7 @@ impl Go2Robot {
             truth_r: participant::reader(&dp, participant::TOPIC_TRUTH, TRUTH_TYPE, 2)?,
             sport_r: participant::reader(&dp, participant::TOPIC_SPORT_MODE_STATE, idl::SPORT_MODE_STATE, 1)?,
             sport_seen: None,
+            sport_state: None,
             lowcmd_spy: participant::reader(&dp, participant::TOPIC_LOW_CMD, idl::LOW_CMD, 16)?,
             lowcmd_w,
             own_writer,
@@ -182,9 +190,13 @@ impl Go2Robot {
             std::thread::sleep(Duration::from_millis(5));
             robot.receive();
         }
+        if robot.sport_mode_on() && robot.cfg.release_sport && !robot.cfg.listen_only {
+            let dp = robot._dp.clone();
+            robot.release_sport(&dp)?;
+        }
         if robot.sport_mode_on() && !robot.cfg.listen_only {
             return Err(DdsError::Participant(
-                "the robot publishes rt/sportmodestate: sport mode is on. Lay the robot down and release it (the Unitree app, or the SDK's motion_switcher ReleaseMode) before low-level control; --listen-only watches without commanding".into(),
+                "the robot publishes rt/sportmodestate: sport mode is on. Pass --release-sport (lays it down, then the motion switcher's ReleaseMode), or release it in the Unitree app; --listen-only watches without commanding".into(),
             ));
         }
         robot.cmd = LowCmd::off();
@@ -197,6 +209,47 @@ impl Go2Robot {
         let mut s = self.stats.clone();
         s.lowstate_age_ms = self.last_rx.elapsed().as_secs_f64() * 1e3;
         s
+    }
+
+    /// Lays the robot down with sport StandDown, waits until `rt/sportmodestate` shows it down,
+    /// then calls the motion switcher's ReleaseMode and waits for sport mode to go quiet.
+    fn release_sport(&mut self, dp: &rustdds::DomainParticipant) -> Result<(), DdsError> {
+        let sport_w = participant::writer::<idl::Request>(dp, participant::TOPIC_SPORT_REQUEST, idl::REQUEST)?;
+        let switcher_w = participant::writer::<idl::Request>(dp, participant::TOPIC_MOTION_SWITCHER_REQUEST, idl::REQUEST)?;
+        let request = |api_id: i64, id: i64| idl::Request { header: idl::RequestHeader { identity: idl::RequestIdentity { id, api_id }, ..Default::default() }, parameter: String::new(), binary: Vec::new() };
+        let wait = |robot: &mut Self, limit: Duration, done: &dyn Fn(&Self) -> bool| -> bool {
+            let t0 = Instant::now();
+            while t0.elapsed() < limit {
+                robot.receive();
+                if done(robot) {
+                    return true;
+                }
+                std::thread::sleep(Duration::from_millis(10));
+            }
+            false
+        };
+        tracing::warn!("sport mode is on: laying the robot down (StandDown), then ReleaseMode");
+        // Discovery of the new writers by the robot's readers takes a moment: repeat the request.
+        let lying = |r: &Self| r.sport_state.as_ref().is_some_and(|s| s.body_height < LYING_BODY_HEIGHT_M);
+        let mut down = false;
+        for k in 0..10 {
+            sport_w.write(request(super::sport::api::STAND_DOWN, k), None).map_err(|e| DdsError::Write { topic: participant::TOPIC_SPORT_REQUEST, reason: format!("{e:?}") })?;
+            if wait(self, Duration::from_millis(600), &lying) {
+                down = true;
+                break;
+            }
+        }
+        if !down {
+            return Err(DdsError::Participant(format!("sport StandDown: the robot is not down after 6 s (body height {:?} m)", self.sport_state.as_ref().map(|s| s.body_height))));
+        }
+        for k in 0..10 {
+            switcher_w.write(request(super::sport::api::RELEASE_MODE, 100 + k), None).map_err(|e| DdsError::Write { topic: participant::TOPIC_MOTION_SWITCHER_REQUEST, reason: format!("{e:?}") })?;
+            if wait(self, SPORT_MODE_LISTEN + Duration::from_millis(300), &|r: &Self| !r.sport_mode_on()) {
+                tracing::warn!("sport mode released: low-level control");
+                return Ok(());
+            }
+        }
+        Err(DdsError::Participant("motion switcher ReleaseMode: rt/sportmodestate still comes after 8 s".into()))
     }
 
     /// `rt/sportmodestate` came within the last [`SPORT_MODE_LISTEN`]: the robot's own
@@ -272,10 +325,11 @@ impl Go2Robot {
         if let Some(msg) = wireless.filter(|w: &idl::WirelessController| [w.lx, w.ly, w.rx, w.ry].iter().all(|v| v.is_finite())) {
             self.wireless = Some(Wireless { msg, at: Instant::now() });
         }
-        let mut sport = false;
-        participant::drain(&mut self.sport_r, |_| sport = true);
-        if sport {
+        let mut sport = None;
+        participant::drain(&mut self.sport_r, |s| sport = Some(s));
+        if sport.is_some() {
             self.sport_seen = Some(Instant::now());
+            self.sport_state = sport;
         }
         let mut truth = None;
         participant::drain(&mut self.truth_r, |t| truth = Some(t));

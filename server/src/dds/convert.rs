@@ -45,6 +45,9 @@ pub enum FrameError {
     /// A number the pipeline would use is not finite.
     #[error("non-finite {0}")]
     NonFinite(&'static str),
+    /// A low-level command while sport mode runs the robot.
+    #[error("sport mode is on: low-level commands are ignored until the motion switcher's ReleaseMode")]
+    SportMode,
 }
 
 /// The `LowCmd_` for `cmd`, sealed.

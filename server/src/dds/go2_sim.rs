@@ -8,6 +8,10 @@
 //! Simulator truth (base and rock pose, the FR foot's contact forces) goes on `felis/truth`, a
 //! topic a real robot does not have: only metrics read it.
 //!
+//! With `--sport` it also plays the firmware's sport mode (`dds::sport`): on from the start,
+//! `rt/sportmodestate`, the sport API and the motion switcher, `rt/lowcmd` ignored until
+//! ReleaseMode.
+//!
 //! Any Unitree SDK2 program (C++, Python, Felis' own bridge) can practise against it.
 
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -17,6 +21,7 @@ use serde::{Deserialize, Serialize};
 
 use super::convert::{self, FrameError};
 use super::idl;
+use super::sport::SportFirmware;
 use super::participant::{self, DdsConfig, Reader, Writer};
 use super::DdsError;
 use crate::go2;
@@ -125,6 +130,7 @@ pub struct Go2Sim {
     truth_w: Writer<Truth>,
     lowcmd_r: Reader<idl::LowCmd>,
     pending: Option<LowCmd>,
+    sport: Option<SportLink>,
     lidar_every: u64,
     report: Go2SimReport,
     _dp: rustdds::DomainParticipant,
@@ -132,6 +138,16 @@ pub struct Go2Sim {
 
 /// In lockstep, how long a step waits for a command before running on in real time.
 pub const LOCKSTEP_WAIT: Duration = Duration::from_secs(1);
+
+/// The sport firmware and its topics (`--sport`).
+struct SportLink {
+    fw: SportFirmware,
+    state_w: Writer<idl::SportModeState>,
+    sport_r: Reader<idl::Request>,
+    sport_w: Writer<idl::Response>,
+    switcher_r: Reader<idl::Request>,
+    switcher_w: Writer<idl::Response>,
+}
 
 /// Base height over the ground when lying, m.
 const LYING_HEIGHT_M: f64 = 0.12;
@@ -150,11 +166,58 @@ impl Go2Sim {
             truth_w: participant::writer(&dp, participant::TOPIC_TRUTH, TRUTH_TYPE)?,
             lowcmd_r: participant::reader(&dp, participant::TOPIC_LOW_CMD, idl::LOW_CMD, 4)?,
             pending: None,
+            sport: None,
             sim,
             lidar_every,
             report: Go2SimReport::default(),
             _dp: dp,
         })
+    }
+
+    /// Serves sport mode too, on from the start (`felis go2-sim --sport`): the sport API and the
+    /// motion switcher on `rt/api/.../request`, `rt/sportmodestate`; `policy` is the gait.
+    pub fn with_sport(mut self, policy: Option<crate::policy::onnx::OnnxPolicy>) -> Result<Self, DdsError> {
+        let dp = &self._dp;
+        self.sport = Some(SportLink {
+            fw: SportFirmware::new(policy),
+            state_w: participant::writer(dp, participant::TOPIC_SPORT_MODE_STATE, idl::SPORT_MODE_STATE)?,
+            sport_r: participant::reader(dp, participant::TOPIC_SPORT_REQUEST, idl::REQUEST, 16)?,
+            sport_w: participant::writer(dp, participant::TOPIC_SPORT_RESPONSE, idl::RESPONSE)?,
+            switcher_r: participant::reader(dp, participant::TOPIC_MOTION_SWITCHER_REQUEST, idl::REQUEST, 16)?,
+            switcher_w: participant::writer(dp, participant::TOPIC_MOTION_SWITCHER_RESPONSE, idl::RESPONSE)?,
+        });
+        Ok(self)
+    }
+
+    /// Whether sport mode is on (never without `--sport`).
+    pub fn sport_mode_on(&self) -> bool {
+        self.sport.as_ref().is_some_and(|s| s.fw.on)
+    }
+
+    /// Answers the sport and motion-switcher requests waiting, and gives sport mode's command for
+    /// this step when it is on.
+    fn serve_sport(&mut self) -> Option<LowCmd> {
+        let link = self.sport.as_mut()?;
+        let now_s = self.sim.world().time();
+        let mut requests = Vec::new();
+        participant::drain(&mut link.switcher_r, |r| requests.push(r));
+        for r in requests.drain(..) {
+            let (code, data) = link.fw.switcher_request(&r);
+            tracing::info!(api = r.header.identity.api_id, code, "go2-sim: motion switcher");
+            let _ = link.switcher_w.write(response(&r, code, data), None);
+        }
+        participant::drain(&mut link.sport_r, |r| requests.push(r));
+        for r in requests {
+            let code = link.fw.sport_request(&r, &self.sim, now_s);
+            let _ = link.sport_w.write(response(&r, code, String::new()), None);
+        }
+        if !link.fw.on {
+            return None;
+        }
+        if self.report.steps.is_multiple_of(2) {
+            let _ = link.state_w.write(link.fw.state(&self.sim, now_s), None);
+        }
+        Some(link.fw.command(&self.sim, now_s))
     }
 
     /// The simulated robot.
@@ -179,6 +242,12 @@ impl Go2Sim {
     pub fn step(&mut self) -> Result<(), DdsError> {
         let began = Instant::now();
         self.poll_commands();
+        if let Some(sport_cmd) = self.serve_sport() {
+            if self.pending.take().is_some() {
+                refuse(&mut self.report, &FrameError::SportMode);
+            }
+            self.pending = Some(sport_cmd);
+        }
         if let Some(cmd) = self.pending.take()
             && let Err(e) = self.sim.send(&cmd)
         {
@@ -260,6 +329,10 @@ impl Go2Sim {
     pub fn report(&self) -> &Go2SimReport {
         &self.report
     }
+}
+
+fn response(req: &idl::Request, code: i32, data: String) -> idl::Response {
+    idl::Response { header: idl::ResponseHeader { identity: req.header.identity, status: idl::ResponseStatus { code } }, data, binary: Vec::new() }
 }
 
 fn refuse(report: &mut Go2SimReport, e: &FrameError) {

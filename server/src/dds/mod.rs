@@ -9,6 +9,7 @@ pub mod crc;
 pub mod go2_sim;
 pub mod idl;
 pub mod participant;
+pub mod sport;
 
 pub use bridge::{BridgeConfig, Go2Robot, LinkStats};
 pub use go2_sim::{Go2Sim, RunOptions};
