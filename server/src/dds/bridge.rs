@@ -318,7 +318,8 @@ impl Go2Robot {
                 self.cloud_period_s = 0.8 * self.cloud_period_s + 0.2 * (now_s - last).clamp(0.01, 2.0);
             }
             self.last_cloud_s = Some(now_s);
-            self.cloud = Some((points, now_s));
+            // Stamped on the robot's clock, as the state it arrived with.
+            self.cloud = Some((points, self.state.time_s));
         }
         let mut wireless = None;
         participant::drain(&mut self.wireless_r, |w| wireless = Some(w));

@@ -505,9 +505,15 @@ impl Mission {
         }
     }
 
-    /// Sim-only: the forces on the rock after this tick.
+    /// The forces on the rock after this tick (sim-only), the FR foot sensor's peak (any robot).
     fn measure(&mut self) {
-        let Some(sim) = self.robot.sim() else { return };
+        let Some(sim) = self.robot.sim() else {
+            // A real robot: the FR foot's force sensor as its LowState reads it, every tick, so
+            // the touch's peak is not only the policy steps' samples of it.
+            let f = self.robot.low_state().foot_force[go2::FR_FOOT];
+            self.measures.fr_foot_sensor_peak_n = self.measures.fr_foot_sensor_peak_n.max(f);
+            return;
+        };
         let contacts = sim.world().contact_forces();
         let m = &mut self.measures;
         m.fr_rock_n = contacts.fr_rock_n();
